@@ -1,0 +1,1 @@
+"""rotorrub: nonlinear dynamics of a rub-impact rotor-disk-bearing system."""

@@ -1,0 +1,62 @@
+"""Dense output between step ends, and locating an event's zero on it.
+
+Every method in this package exposes the same cubic Hermite interpolant on a
+step ``[t0, t0 + h]`` from ``y0, f0 = f(t0, y0)`` and ``y1, f1 = f(t1, y1)``
+(all methods have ``f1`` anyway: it starts the next step). Its error is
+O(h^4), one order below DP5's own step, which is ample for plotting, for
+spectra and for placing step ends on a contact surface.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+
+@nb.njit(cache=True, inline="always")
+def hermite(theta: float, h: float, y0: np.ndarray, f0: np.ndarray, y1: np.ndarray, f1: np.ndarray, out: np.ndarray) -> None:
+    """Cubic Hermite interpolant at ``t0 + theta*h`` written into ``out``."""
+    a = theta - 1.0
+    b = 1.0 - 2.0 * theta
+    for i in range(y0.shape[0]):
+        dy = y1[i] - y0[i]
+        out[i] = (1.0 - theta) * y0[i] + theta * y1[i] + theta * a * (b * dy + a * h * f0[i] + theta * h * f1[i])
+
+
+@nb.njit(cache=True)
+def locate_zero(event, p, t0, h, y0, f0, y1, f1, g0, g1, work):
+    """``theta`` in (0, 1) where ``event`` vanishes on the interpolant.
+
+    ``g0`` and ``g1`` are the event values at the step ends, of opposite signs.
+    Illinois (modified regula falsi) iteration to |dtheta| < 1e-13: it
+    converges superlinearly and never leaves the bracket.
+    """
+    lo = 0.0
+    hi = 1.0
+    glo = g0
+    ghi = g1
+    side = 0
+    theta = 0.5
+    for _ in range(60):
+        theta = (lo * ghi - hi * glo) / (ghi - glo)
+        if not (lo < theta < hi):
+            theta = 0.5 * (lo + hi)
+        hermite(theta, h, y0, f0, y1, f1, work)
+        g = event(t0 + theta * h, work, p)
+        if g == 0.0:
+            return theta
+        if (g > 0.0) == (ghi > 0.0):
+            hi = theta
+            ghi = g
+            if side == 1:
+                glo *= 0.5
+            side = 1
+        else:
+            lo = theta
+            glo = g
+            if side == -1:
+                ghi *= 0.5
+            side = -1
+        if hi - lo < 1e-13:
+            break
+    return theta

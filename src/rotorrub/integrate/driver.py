@@ -1,0 +1,310 @@
+"""The integration loop: step control, stroboscopic samples, dense output, events.
+
+One compiled loop drives every method (:mod:`.dopri5`, :mod:`.rodas`,
+:mod:`.rk4`) over any system of :mod:`rotorrub.system`. Its contract:
+
+* **Sampling.** Time runs from ``t0`` over ``n_transient + n_periods``
+  periods of length ``period``. Steps are shortened to land *exactly* on
+  every ``t0 + k * period``; the state there, for ``k = n_transient + 1 ...
+  n_transient + n_periods``, is written to ``samples`` (the stroboscopic /
+  Poincare map). If ``dense_per_period = D > 0``, the cubic Hermite
+  interpolant (:mod:`.dense`) is sampled at ``t_rec + j * period / D``,
+  ``j = 1 ... n_periods * D``, ``t_rec = t0 + n_transient * period``.
+* **Step control** (adaptive methods). A trial step passes when the RMS of
+  ``err_i / (atol + rtol * max(|y_i|, |y1_i|))`` is <= 1; the next step is
+  ``h * min(5, max(0.2, 0.9 * err**(-1/(q+1))))`` (no growth right after a
+  rejection), ``q`` the embedded order, and at most ``hmax``. A step whose
+  trial produced a non-finite value is rejected and quartered. RK4 takes
+  ``rk4_steps`` equal steps per period and never rejects.
+* **Events.** With ``locate_events`` the sign of ``event(t, y)`` is compared
+  across each passing trial step; on a change, the zero is found on the
+  interpolant (:func:`.dense.locate_zero`), the trial is rejected, and the
+  step is retaken to end on the zero. So no step straddles the kink of the
+  right-hand side, and the method keeps its order. A zero within
+  ``1e-9 * period`` of either end is accepted as is. Retaken steps are
+  counted in ``stats[S_EVENTS]`` and their discarded trials as rejections.
+* **Failures.** The loop stops, leaving ``stats[S_T_FAIL]`` at the time
+  reached, with status 2 (blow-up) when an accepted state is non-finite or
+  exceeds ``blowup`` in magnitude, 3 when the step falls below ``hmin``, 4
+  past ``max_steps``, or whatever nonzero code ``monitor`` returns.
+  Samples not reached are left untouched (callers fill them with NaN).
+
+``cfg`` and ``stats`` are float64 vectors with the layouts ``C_*`` and
+``S_*`` below; :mod:`.settings` builds ``cfg`` from a Python object.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+from numba import types
+
+from ..system import (
+    STATUS_BLOW_UP,
+    STATUS_MAX_STEPS,
+    STATUS_OK,
+    STATUS_STEP_UNDERFLOW,
+    EventType,
+    JacType,
+    MonitorType,
+    RhsType,
+)
+from .dense import hermite, locate_zero
+from .dopri5 import dopri5_step
+from .rk4 import rk4_step
+from .rodas import rodas_step
+
+METHOD_DOPRI5 = 0
+METHOD_RODAS = 1
+METHOD_RK4 = 2
+
+C_METHOD = 0
+C_RTOL = 1
+C_ATOL = 2
+C_T0 = 3
+C_PERIOD = 4
+C_N_TRANSIENT = 5
+C_N_PERIODS = 6
+C_DENSE = 7
+C_H0 = 8
+C_HMAX = 9
+C_HMIN = 10
+C_MAX_STEPS = 11
+C_LOCATE = 12
+C_RK4_STEPS = 13
+C_BLOWUP = 14
+N_CFG = 15
+
+S_ACCEPTED = 0
+S_REJECTED = 1
+S_RHS = 2
+S_JAC = 3
+S_T_FAIL = 4
+S_T_END = 5
+S_EVENTS = 6
+S_H_LAST = 7
+N_STATS = 8
+
+_vec = types.float64[::1]
+_mat = types.float64[:, ::1]
+RUN_SIG = types.int64(RhsType, JacType, EventType, MonitorType, _vec, _vec, _vec, _mat, _mat, _vec, _vec, _vec)
+
+
+@nb.njit(cache=True)
+def _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, ftmp, hmax):
+    """Hairer & Wanner's starting step (II.4, algorithm of DOPRI5)."""
+    n = y.shape[0]
+    d0 = 0.0
+    d1 = 0.0
+    for i in range(n):
+        sc = atol + rtol * abs(y[i])
+        d0 += (y[i] / sc) ** 2
+        d1 += (f0[i] / sc) ** 2
+    d0 = math.sqrt(d0 / n)
+    d1 = math.sqrt(d1 / n)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, hmax)
+    for i in range(n):
+        ytmp[i] = y[i] + h0 * f0[i]
+    rhs(t + h0, ytmp, p, ftmp)
+    d2 = 0.0
+    for i in range(n):
+        sc = atol + rtol * abs(y[i])
+        d2 += ((ftmp[i] - f0[i]) / sc) ** 2
+    d2 = math.sqrt(d2 / n) / h0
+    big = max(d1, d2)
+    h1 = max(1e-6, h0 * 1e-3) if big <= 1e-15 else (0.01 / big) ** (1.0 / (order + 1))
+    return min(100.0 * h0, h1, hmax)
+
+
+@nb.njit(RUN_SIG, cache=True)
+def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_final):
+    """Integrate one trajectory (see module docstring); returns a status code."""
+    n = y0.shape[0]
+    method = int(cfg[C_METHOD])
+    rtol = cfg[C_RTOL]
+    atol = cfg[C_ATOL]
+    t0 = cfg[C_T0]
+    period = cfg[C_PERIOD]
+    n_trans = int(cfg[C_N_TRANSIENT])
+    n_per = int(cfg[C_N_PERIODS])
+    n_dense_pp = int(cfg[C_DENSE])
+    hmax = cfg[C_HMAX]
+    hmin = cfg[C_HMIN]
+    max_steps = int(cfg[C_MAX_STEPS])
+    locate = cfg[C_LOCATE] != 0.0 and method != METHOD_RK4
+    blowup = cfg[C_BLOWUP]
+    k_end = n_trans + n_per
+    dt_dense = period / n_dense_pp if n_dense_pp > 0 else 0.0
+    n_dense = n_per * n_dense_pp
+    t_rec = t0 + n_trans * period
+    ev_tol = 1e-9 * period
+
+    y = y0.copy()
+    y1 = np.empty(n)
+    f0 = np.empty(n)
+    f1 = np.empty(n)
+    ytmp = np.empty(n)
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    k5 = np.empty(n)
+    k6 = np.empty(n)
+    J = np.zeros((n, n))
+    dfdt = np.zeros(n)
+    lu = np.empty((n, n))
+    piv = np.zeros(n, dtype=np.int64)
+    for i in range(N_STATS):
+        stats[i] = 0.0
+
+    t = t0
+    rhs(t, y, p, f0)
+    n_rhs = 1
+    n_jac = 0
+    order = 3 if method == METHOD_RODAS else 4
+    if method == METHOD_RK4:
+        h = period / cfg[C_RK4_STEPS]
+    elif cfg[C_H0] > 0.0:
+        h = min(cfg[C_H0], hmax)
+    else:
+        h = _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, k1, hmax)
+        n_rhs += 1
+    expo = 1.0 / (order + 1)
+
+    g0 = event(t, y, p) if locate else 1.0
+    k_next = 1  # index of the next period boundary to land on
+    j_dense = 1  # index of the next dense sample
+    recording = n_trans == 0
+    n_acc = 0
+    n_rej = 0
+    n_ev = 0
+    jac_fresh = False  # J, dfdt belong to the current (t, y)
+    h_event = 0.0  # > 0: the next trial must end on a located zero
+    last_rejected = False
+    status = STATUS_OK
+
+    while True:
+        if n_acc + n_rej >= max_steps:
+            status = STATUS_MAX_STEPS
+            break
+        t_target = t0 + k_next * period
+        if h_event > 0.0:
+            h_try = h_event
+            hit = False
+        else:
+            h_try = h
+            hit = t + h_try >= t_target - 1e-12 * period
+            if hit:
+                h_try = t_target - t
+        if method == METHOD_RK4:
+            rk4_step(rhs, p, t, y, f0, h_try, k2, k3, k4, ytmp, y1, f1)
+            n_rhs += 4
+            err = 0.0
+        elif method == METHOD_DOPRI5:
+            err = dopri5_step(rhs, p, t, y, f0, h_try, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
+            n_rhs += 6
+        else:
+            if not jac_fresh:
+                jac(t, y, p, J, dfdt)
+                n_jac += 1
+                jac_fresh = True
+            err = rodas_step(rhs, p, t, y, f0, h_try, J, dfdt, lu, piv, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
+            n_rhs += 6
+
+        if not math.isfinite(err):
+            n_rej += 1
+            h_event = 0.0
+            h = 0.25 * h_try
+            last_rejected = True
+            if method == METHOD_RK4 or h < hmin:
+                status = STATUS_BLOW_UP if method == METHOD_RK4 else STATUS_STEP_UNDERFLOW
+                break
+            continue
+
+        if err > 1.0:
+            n_rej += 1
+            h_event = 0.0
+            h = h_try * max(0.2, 0.9 * err ** (-expo))
+            last_rejected = True
+            if h < hmin:
+                status = STATUS_STEP_UNDERFLOW
+                break
+            continue
+
+        t_new = t_target if hit else t + h_try
+        if locate:
+            g1 = event(t_new, y1, p)
+            if h_event == 0.0 and g0 != 0.0 and (g0 > 0.0) != (g1 > 0.0):
+                theta = locate_zero(event, p, t, h_try, y, f0, y1, f1, g0, g1, ytmp)
+                if theta * h_try > ev_tol and (1.0 - theta) * h_try > ev_tol:
+                    n_rej += 1
+                    n_ev += 1
+                    h_event = theta * h_try
+                    continue
+        else:
+            g1 = 1.0
+
+        # ---- accept ----
+        if n_dense > 0 and recording:
+            while j_dense <= n_dense:
+                td = t_rec + j_dense * dt_dense
+                if td > t_new + 1e-12 * period:
+                    break
+                theta = (td - t) / h_try
+                hermite(min(max(theta, 0.0), 1.0), h_try, y, f0, y1, f1, dense[j_dense - 1])
+                j_dense += 1
+        code = monitor(t, t_new - t, y, y1, p, acc, recording)
+        big = 0.0
+        for i in range(n):
+            big = max(big, abs(y1[i]))
+        t = t_new
+        for i in range(n):
+            y[i] = y1[i]
+            f0[i] = f1[i]
+        g0 = g1
+        n_acc += 1
+        jac_fresh = False
+        stats[S_H_LAST] = h_try
+        if code != 0:
+            status = code
+            break
+        if not (big <= blowup):
+            status = STATUS_BLOW_UP
+            break
+
+        if h_event > 0.0:
+            h_event = 0.0  # the step size before the event stays the basis
+        elif method != METHOD_RK4:
+            fac = 0.9 * err ** (-expo) if err > 0.0 else 5.0
+            fac = min(5.0, max(0.2, fac))
+            if last_rejected:
+                fac = min(1.0, fac)
+            h_new = h_try * fac
+            # A step shortened to land on a sample says nothing against the old size.
+            h = max(h_new, h) if hit and h_try < h else h_new
+            h = min(h, hmax)
+        last_rejected = False
+
+        if hit:
+            if k_next > n_trans:
+                for i in range(n):
+                    samples[k_next - n_trans - 1, i] = y[i]
+            if k_next == n_trans:
+                recording = True
+            k_next += 1
+            if k_next > k_end:
+                break
+
+    for i in range(n):
+        y_final[i] = y[i]
+    stats[S_ACCEPTED] = n_acc
+    stats[S_REJECTED] = n_rej
+    stats[S_RHS] = n_rhs
+    stats[S_JAC] = n_jac
+    stats[S_EVENTS] = n_ev
+    stats[S_T_END] = t
+    stats[S_T_FAIL] = t if status != STATUS_OK else math.nan
+    return status

@@ -1,0 +1,102 @@
+"""Python entry to the compiled loop: allocate, run, package the result."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..system import STATUS_NAMES, System
+from . import driver as d
+from .solvers import Solver, config_vector
+
+
+@dataclass
+class Trajectory:
+    """What one integration produced.
+
+    ``samples[i]`` is the state at ``sample_t[i] = t0 + period * (transient + i + 1)``
+    (NaN rows if the run stopped before); ``dense`` the interpolated states at
+    ``dense_t`` (uniform, ``dense_per_period`` per period over the sampled
+    window); ``acc`` the system monitor's accumulators over that window.
+    """
+
+    samples: np.ndarray
+    sample_t: np.ndarray
+    dense: np.ndarray
+    dense_t: np.ndarray
+    y_final: np.ndarray
+    acc: np.ndarray
+    status: str
+    t_end: float
+    t_fail: float | None
+    n_accepted: int
+    n_rejected: int
+    n_rhs: int
+    n_jac: int
+    n_events: int
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+def integrate(
+    system: System,
+    y0: np.ndarray,
+    solver: Solver,
+    *,
+    transient: int,
+    periods: int,
+    dense_per_period: int = 0,
+    t0: float = 0.0,
+) -> Trajectory:
+    """Integrate ``system`` from ``y0`` at ``t0`` for ``transient + periods`` periods.
+
+    See :mod:`.driver` for the numerical contract (landing on sample times,
+    events, failure codes). Never raises for a numerical failure: the
+    trajectory's ``status`` says what happened and when.
+    """
+    n = system.n_states
+    y0 = np.ascontiguousarray(y0, dtype=np.float64)
+    if y0.shape != (n,):
+        raise ValueError(f"initial state must have {n} entries ({', '.join(system.state_names)}), got shape {y0.shape}")
+    if not np.all(np.isfinite(y0)):
+        raise ValueError("initial state must be finite")
+    transient = int(transient)
+    periods = int(periods)
+    if transient < 0 or periods < 1:
+        raise ValueError(f"need transient >= 0 and periods >= 1, got {transient} and {periods}")
+    cfg = config_vector(
+        solver, period=system.period, t0=t0, transient=transient, periods=periods, dense_per_period=dense_per_period
+    )
+    samples = np.full((periods, n), np.nan)
+    dense = np.full((periods * dense_per_period, n), np.nan)
+    acc = np.array(system.acc_init, dtype=np.float64)
+    if acc.size == 0:
+        acc = np.zeros(1)
+    stats = np.zeros(d.N_STATS)
+    y_final = np.empty(n)
+    code = d.run(
+        system.rhs, system.jac, system.event, system.monitor, y0, np.ascontiguousarray(system.p, dtype=np.float64),
+        cfg, samples, dense, acc, stats, y_final,
+    )
+    period = system.period
+    status = STATUS_NAMES.get(int(code), f"code-{int(code)}")
+    t_rec = t0 + transient * period
+    return Trajectory(
+        samples=samples,
+        sample_t=t_rec + period * np.arange(1, periods + 1),
+        dense=dense,
+        dense_t=t_rec + period / max(dense_per_period, 1) * np.arange(1, periods * dense_per_period + 1),
+        y_final=y_final,
+        acc=acc,
+        status=status,
+        t_end=float(stats[d.S_T_END]),
+        t_fail=None if status == "ok" else float(stats[d.S_T_FAIL]),
+        n_accepted=int(stats[d.S_ACCEPTED]),
+        n_rejected=int(stats[d.S_REJECTED]),
+        n_rhs=int(stats[d.S_RHS]),
+        n_jac=int(stats[d.S_JAC]),
+        n_events=int(stats[d.S_EVENTS]),
+    )

@@ -1,0 +1,118 @@
+"""Solver choices as explicit objects (no flag soup).
+
+Each object only describes a method and its numerical settings; the compiled
+loop in :mod:`.driver` does the work. Tolerances apply to the dimensionless
+state: a trial step passes when the RMS over components of
+``err_i / (atol + rtol * max(|y_i|, |y1_i|))`` is <= 1 (local error per step,
+not global error).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from . import driver as d
+
+
+@dataclass(frozen=True)
+class _Adaptive:
+    rtol: float = 1e-6
+    atol: float = 1e-9
+    locate_events: bool = True
+    h0: float = 0.0  # first trial step (0: automatic)
+    hmax_per_period: float = 0.25  # largest step, as a fraction of the sampling period
+    hmin_per_period: float = 1e-14  # smaller steps mean step-underflow
+    max_steps: int = 50_000_000
+    blowup: float = 1e8  # |state| beyond this is a blow-up
+
+    def __post_init__(self) -> None:
+        if not (self.rtol > 0 and self.atol > 0 and math.isfinite(self.rtol) and math.isfinite(self.atol)):
+            raise ValueError(f"rtol and atol must be positive numbers, got rtol={self.rtol!r}, atol={self.atol!r}")
+        if self.rtol < 1e-14:
+            raise ValueError(f"rtol={self.rtol!r} is below what float64 can deliver; use rtol >= 1e-14")
+
+
+@dataclass(frozen=True)
+class Dopri5(_Adaptive):
+    """Explicit Dormand-Prince 5(4) with its order-4 error estimate.
+
+    Best where the oil-film mode is not stiff (high speeds); at low speed it
+    is stability-limited (MODEL.md section 8)."""
+
+    method_code = d.METHOD_DOPRI5
+    name = "dopri5"
+
+
+@dataclass(frozen=True)
+class Rodas(_Adaptive):
+    """Stiffly accurate Rosenbrock RODAS 4(3) with the analytic Jacobian (L-stable)."""
+
+    method_code = d.METHOD_RODAS
+    name = "rodas"
+
+
+@dataclass(frozen=True)
+class RK4:
+    """Classical fixed-step RK4, ``steps_per_period`` equal steps per sampling period.
+
+    No error control and no event location: the method of the cited studies,
+    for comparison. Trust it only after a refinement study."""
+
+    steps_per_period: int = 400
+    max_steps: int = 50_000_000
+    blowup: float = 1e8
+    method_code = d.METHOD_RK4
+    name = "rk4"
+
+    def __post_init__(self) -> None:
+        if int(self.steps_per_period) < 1:
+            raise ValueError(f"steps_per_period must be >= 1, got {self.steps_per_period!r}")
+
+
+Solver = Dopri5 | Rodas | RK4
+
+SOLVERS = {"dopri5": Dopri5, "rodas": Rodas, "rk4": RK4}
+
+
+def make_solver(method: str, **options) -> Solver:
+    """``make_solver("rodas", rtol=1e-8)``; unknown names raise ValueError."""
+    try:
+        cls = SOLVERS[method]
+    except KeyError:
+        raise ValueError(f"unknown method {method!r}; choose one of {', '.join(SOLVERS)}") from None
+    return cls(**options)
+
+
+def describe(solver: Solver) -> dict:
+    """Plain-dict description (for result metadata)."""
+    out = {"method": solver.name}
+    out.update({k: (float(v) if isinstance(v, float) else v) for k, v in asdict(solver).items()})
+    return out
+
+
+def config_vector(solver: Solver, *, period: float, t0: float, transient: int, periods: int, dense_per_period: int) -> np.ndarray:
+    cfg = np.zeros(d.N_CFG)
+    cfg[d.C_METHOD] = solver.method_code
+    cfg[d.C_T0] = t0
+    cfg[d.C_PERIOD] = period
+    cfg[d.C_N_TRANSIENT] = transient
+    cfg[d.C_N_PERIODS] = periods
+    cfg[d.C_DENSE] = dense_per_period
+    cfg[d.C_MAX_STEPS] = solver.max_steps
+    cfg[d.C_BLOWUP] = solver.blowup
+    if isinstance(solver, RK4):
+        cfg[d.C_RK4_STEPS] = int(solver.steps_per_period)
+        cfg[d.C_HMAX] = period
+        cfg[d.C_RTOL] = 1.0
+        cfg[d.C_ATOL] = 1.0
+    else:
+        cfg[d.C_RTOL] = solver.rtol
+        cfg[d.C_ATOL] = solver.atol
+        cfg[d.C_H0] = solver.h0
+        cfg[d.C_HMAX] = solver.hmax_per_period * period
+        cfg[d.C_HMIN] = solver.hmin_per_period * period
+        cfg[d.C_LOCATE] = 1.0 if solver.locate_events else 0.0
+    return cfg

@@ -1,0 +1,140 @@
+"""Nonlinear short-bearing oil film: Capone's closed form, with its exact gradient.
+
+All quantities here are dimensionless in the *bearing clearance* ``c``:
+``x = x2 / c``, ``y = y2 / c`` and ``xd = dx/dtau``, ``yd = dy/dtau`` with
+``tau = Omega t``. The dimensional force is
+
+    (px, py) = mu * Omega * R * L * (R/c)**2 * (L/(2R))**2 * (fx, fy)      [N]
+
+(MODEL.md section 4). The formula is the paper's eqs (3)-(4) with its
+transcription errors corrected; the film angle ``a`` is evaluated through its
+robust equivalent ``a = atan2(v, u) - pi`` with ``u = x - 2 yd`` and
+``v = y + 2 xd``, so that ``cos a = -u/rho`` and ``sin a = -v/rho``
+(``rho = hypot(u, v)``) and no trigonometric call is needed for it.
+
+The force is continuous everywhere inside the bearing and vanishes with
+``rho``. Where ``rho = 0`` the film angle is 0/0:
+
+* at the bearing centre at rest (``x = y = xd = yd = 0``, the default initial
+  state) the force is differentiable and its Jacobian is the limit
+  ``fx = -pi (y + 2 xd)``, ``fy = pi (x - 2 yd)``, which is what
+  :func:`film_force_jac` returns there;
+* away from the centre ``rho = 0`` (pure half-frequency whirl) is a set of
+  measure zero where the force is only Lipschitz; the Jacobian returned there
+  is the one-sided limit along ``v = 0, u -> 0+``.
+
+Both functions return NaN when ``x**2 + y**2 >= 1`` (the journal touches the
+bearing): callers treat that as a bearing failure, never as a value.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+HALF_PI = 0.5 * math.pi
+
+
+@nb.njit(cache=True, inline="always")
+def film_force(x: float, y: float, xd: float, yd: float) -> tuple[float, float]:
+    """Dimensionless Capone short-bearing force ``(fx, fy)`` (see module docs)."""
+    d = 1.0 - x * x - y * y
+    if d <= 0.0:
+        return math.nan, math.nan
+    u = x - 2.0 * yd
+    v = y + 2.0 * xd
+    rho = math.sqrt(u * u + v * v)
+    if rho == 0.0:
+        return 0.0, 0.0
+    ca = -u / rho
+    sa = -v / rho
+    sd = math.sqrt(d)
+    a_ = y * ca - x * sa
+    b_ = x * ca + y * sa
+    g_ = 2.0 / sd * (HALF_PI + math.atan(a_ / sd))
+    v_ = (2.0 + a_ * g_) / d
+    s_ = b_ / (1.0 - b_ * b_)
+    pref = -rho / d
+    fx = pref * (3.0 * x * v_ - sa * g_ - 2.0 * ca * s_)
+    fy = pref * (3.0 * y * v_ + ca * g_ - 2.0 * sa * s_)
+    return fx, fy
+
+
+@nb.njit(cache=True)
+def film_force_jac(x: float, y: float, xd: float, yd: float, jac: np.ndarray) -> tuple[float, float]:
+    """Force ``(fx, fy)`` and its 2x4 Jacobian written into ``jac``.
+
+    ``jac[i, j]`` is the derivative of force component ``i`` (fx, fy) with
+    respect to ``(x, y, xd, yd)[j]``. Derived by forward-mode differentiation
+    of the same expression as :func:`film_force`, one input direction at a
+    time, so the two agree to rounding.
+    """
+    d = 1.0 - x * x - y * y
+    if d <= 0.0:
+        for i in range(2):
+            for j in range(4):
+                jac[i, j] = math.nan
+        return math.nan, math.nan
+    u = x - 2.0 * yd
+    v = y + 2.0 * xd
+    rho = math.sqrt(u * u + v * v)
+    if rho == 0.0:
+        if x == 0.0 and y == 0.0:
+            # Differentiable limit at the centre at rest: f = pi * (-(y + 2xd), x - 2yd).
+            jac[0, 0] = 0.0
+            jac[0, 1] = -math.pi
+            jac[0, 2] = -2.0 * math.pi
+            jac[0, 3] = 0.0
+            jac[1, 0] = math.pi
+            jac[1, 1] = 0.0
+            jac[1, 2] = 0.0
+            jac[1, 3] = -2.0 * math.pi
+            return 0.0, 0.0
+        # One-sided limit along v = 0, u -> 0+ (measure-zero set, see module docs).
+        u = 1e-300
+        rho = 1e-300
+
+    ca = -u / rho
+    sa = -v / rho
+    sd = math.sqrt(d)
+    a_ = y * ca - x * sa
+    b_ = x * ca + y * sa
+    w = a_ / sd
+    at = HALF_PI + math.atan(w)
+    g_ = 2.0 / sd * at
+    num = 2.0 + a_ * g_
+    v_ = num / d
+    one_b2 = 1.0 - b_ * b_
+    s_ = b_ / one_b2
+    pref = -rho / d
+    kx = 3.0 * x * v_ - sa * g_ - 2.0 * ca * s_
+    ky = 3.0 * y * v_ + ca * g_ - 2.0 * sa * s_
+
+    # Forward mode, one seed direction j at a time; a leading "d" marks the
+    # derivative along that direction. Scalar code only: no allocation.
+    for j in range(4):
+        dx = 1.0 if j == 0 else 0.0
+        dy = 1.0 if j == 1 else 0.0
+        dxd = 1.0 if j == 2 else 0.0
+        dyd = 1.0 if j == 3 else 0.0
+        du = dx - 2.0 * dyd
+        dv = dy + 2.0 * dxd
+        dd = -2.0 * (x * dx + y * dy)
+        drho = (u * du + v * dv) / rho
+        dca = -(du * rho - u * drho) / (rho * rho)
+        dsa = -(dv * rho - v * drho) / (rho * rho)
+        dsd = dd / (2.0 * sd)
+        da = ca * dy + y * dca - sa * dx - x * dsa
+        db = ca * dx + x * dca + sa * dy + y * dsa
+        dw = (da * sd - a_ * dsd) / d
+        dg = -2.0 * dsd / d * at + (2.0 / sd) * dw / (1.0 + w * w)
+        dV = ((da * g_ + a_ * dg) * d - num * dd) / (d * d)
+        ds = db * (1.0 + b_ * b_) / (one_b2 * one_b2)
+        dpref = -(drho * d - rho * dd) / (d * d)
+        dkx = 3.0 * v_ * dx + 3.0 * x * dV - g_ * dsa - sa * dg - 2.0 * s_ * dca - 2.0 * ca * ds
+        dky = 3.0 * v_ * dy + 3.0 * y * dV + g_ * dca + ca * dg - 2.0 * s_ * dsa - 2.0 * sa * ds
+        jac[0, j] = dpref * kx + pref * dkx
+        jac[1, j] = dpref * ky + pref * dky
+    return pref * kx, pref * ky

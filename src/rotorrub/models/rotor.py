@@ -1,0 +1,240 @@
+"""The rub-impact rotor-disk-bearing system (MODEL.md section 2), compiled.
+
+State (dimensionless, lengths / h, derivatives d/dtau with tau = Omega t)::
+
+    0 x1  1 dx1  2 y1  3 dy1      disk centre
+    4 x2  5 dx2  6 y2  7 dy2      journal centre
+    8 xs  9 dxs 10 ys 11 dys      stator centre (dynamic stator only)
+
+A state of length 8 is the rigid-stator model (stator fixed at the origin),
+12 the stator-dynamics model. With the bearing pinned (``I_PINNED``) the
+journal is held at the bearing centre: its slots are ignored and their
+derivatives are zero, which turns the disk into the classical Jeffcott rotor.
+
+The right-hand side, its analytic Jacobian, the contact switching function
+and the run monitor follow the fixed signatures of :mod:`rotorrub.system`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from ..params.nondim import (
+    I_C1,
+    I_C2,
+    I_CS,
+    I_DYNAMIC,
+    I_EMAX,
+    I_FA,
+    I_FB,
+    I_FILM,
+    I_FRIC,
+    I_G,
+    I_HC,
+    I_K1,
+    I_K2,
+    I_KR1,
+    I_KRS,
+    I_KS,
+    I_PINNED,
+)
+from ..params.nondim import coefficients
+from ..params.schema import Params
+from ..system import EVENT_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, STATUS_BEARING_FAILURE, System
+from .oil_film import film_force, film_force_jac
+from .rub import contact_gap, rub_force, rub_force_jac
+
+STATE_NAMES_RIGID = ("x1", "dx1", "y1", "dy1", "x2", "dx2", "y2", "dy2")
+STATE_NAMES_DYNAMIC = STATE_NAMES_RIGID + ("xs", "dxs", "ys", "dys")
+
+# Accumulator slots written by `monitor` (all over the recorded window).
+ACC_MAX_RADIUS = 0  # max |disk - stator| / h
+ACC_MAX_ECC = 1  # max journal eccentricity ratio |journal| / c
+ACC_CONTACT_TIME = 2  # tau spent in contact
+ACC_TIME = 3  # tau recorded
+N_ACC = 4
+
+
+@nb.njit(RHS_SIG, cache=True)
+def rotor_rhs(t, y, p, out):
+    x1 = y[0]
+    v1 = y[1]
+    y1 = y[2]
+    w1 = y[3]
+    pinned = p[I_PINNED] != 0.0
+    if pinned:
+        x2 = 0.0
+        y2 = 0.0
+    else:
+        x2 = y[4]
+        y2 = y[6]
+    dynamic = y.shape[0] == 12
+    if dynamic:
+        xs = y[8]
+        ys = y[10]
+    else:
+        xs = 0.0
+        ys = 0.0
+    fxr, fyr = rub_force(x1 - xs, y1 - ys, p[I_FRIC])
+    ct = math.cos(t)
+    st = math.sin(t)
+    g = p[I_G]
+
+    out[0] = v1
+    out[1] = -p[I_C1] * v1 - p[I_K1] * (x1 - x2) + p[I_KR1] * fxr + p[I_FA] * ct + p[I_FB] * st
+    out[2] = w1
+    out[3] = -p[I_C1] * w1 - p[I_K1] * (y1 - y2) + p[I_KR1] * fyr + p[I_FA] * st - p[I_FB] * ct - g
+
+    if pinned:
+        out[4] = 0.0
+        out[5] = 0.0
+        out[6] = 0.0
+        out[7] = 0.0
+    else:
+        v2 = y[5]
+        w2 = y[7]
+        hc = p[I_HC]
+        fx, fy = film_force(x2 * hc, y2 * hc, v2 * hc, w2 * hc)
+        out[4] = v2
+        out[5] = -p[I_C2] * v2 - p[I_K2] * (x2 - x1) + p[I_FILM] * fx
+        out[6] = w2
+        out[7] = -p[I_C2] * w2 - p[I_K2] * (y2 - y1) + p[I_FILM] * fy - g
+
+    if dynamic:
+        out[8] = y[9]
+        out[9] = -p[I_CS] * y[9] - p[I_KS] * xs - p[I_KRS] * fxr
+        out[10] = y[11]
+        out[11] = -p[I_CS] * y[11] - p[I_KS] * ys - p[I_KRS] * fyr - g
+
+
+@nb.njit(JAC_SIG, cache=True)
+def rotor_jac(t, y, p, J, dfdt):
+    n = y.shape[0]
+    for i in range(n):
+        dfdt[i] = 0.0
+        for j in range(n):
+            J[i, j] = 0.0
+    x1 = y[0]
+    y1 = y[2]
+    pinned = p[I_PINNED] != 0.0
+    dynamic = n == 12
+    xs = y[8] if dynamic else 0.0
+    ys = y[10] if dynamic else 0.0
+
+    jr = np.empty((2, 2))
+    rub_force_jac(x1 - xs, y1 - ys, p[I_FRIC], jr)
+    kr1 = p[I_KR1]
+    k1 = p[I_K1]
+    c1 = p[I_C1]
+
+    J[0, 1] = 1.0
+    J[1, 0] = -k1 + kr1 * jr[0, 0]
+    J[1, 1] = -c1
+    J[1, 2] = kr1 * jr[0, 1]
+    J[2, 3] = 1.0
+    J[3, 0] = kr1 * jr[1, 0]
+    J[3, 2] = -k1 + kr1 * jr[1, 1]
+    J[3, 3] = -c1
+    ct = math.cos(t)
+    st = math.sin(t)
+    dfdt[1] = -p[I_FA] * st + p[I_FB] * ct
+    dfdt[3] = p[I_FA] * ct + p[I_FB] * st
+
+    if not pinned:
+        J[1, 4] = k1
+        J[3, 6] = k1
+        hc = p[I_HC]
+        jf = np.empty((2, 4))
+        film_force_jac(y[4] * hc, y[6] * hc, y[5] * hc, y[7] * hc, jf)
+        a = p[I_FILM] * hc
+        k2 = p[I_K2]
+        c2 = p[I_C2]
+        J[4, 5] = 1.0
+        J[5, 0] = k2
+        J[5, 4] = -k2 + a * jf[0, 0]
+        J[5, 5] = -c2 + a * jf[0, 2]
+        J[5, 6] = a * jf[0, 1]
+        J[5, 7] = a * jf[0, 3]
+        J[6, 7] = 1.0
+        J[7, 2] = k2
+        J[7, 4] = a * jf[1, 0]
+        J[7, 5] = a * jf[1, 2]
+        J[7, 6] = -k2 + a * jf[1, 1]
+        J[7, 7] = -c2 + a * jf[1, 3]
+
+    if dynamic:
+        krs = p[I_KRS]
+        J[1, 8] = -kr1 * jr[0, 0]
+        J[1, 10] = -kr1 * jr[0, 1]
+        J[3, 8] = -kr1 * jr[1, 0]
+        J[3, 10] = -kr1 * jr[1, 1]
+        J[8, 9] = 1.0
+        J[9, 0] = -krs * jr[0, 0]
+        J[9, 2] = -krs * jr[0, 1]
+        J[9, 8] = -p[I_KS] + krs * jr[0, 0]
+        J[9, 9] = -p[I_CS]
+        J[9, 10] = krs * jr[0, 1]
+        J[10, 11] = 1.0
+        J[11, 0] = -krs * jr[1, 0]
+        J[11, 2] = -krs * jr[1, 1]
+        J[11, 8] = krs * jr[1, 0]
+        J[11, 10] = -p[I_KS] + krs * jr[1, 1]
+        J[11, 11] = -p[I_CS]
+
+
+@nb.njit(EVENT_SIG, cache=True)
+def rotor_contact_event(t, y, p):
+    if y.shape[0] == 12:
+        return contact_gap(y[0] - y[8], y[2] - y[10])
+    return contact_gap(y[0], y[2])
+
+
+@nb.njit(MONITOR_SIG, cache=True)
+def rotor_monitor(t, dt, y_old, y_new, p, acc, record):
+    hc = p[I_HC]
+    if p[I_PINNED] == 0.0:
+        ecc = hc * math.sqrt(y_new[4] * y_new[4] + y_new[6] * y_new[6])
+        if ecc >= p[I_EMAX]:
+            return STATUS_BEARING_FAILURE
+    else:
+        ecc = 0.0
+    if not record:
+        return 0
+    dynamic = y_new.shape[0] == 12
+    dx = y_new[0] - (y_new[8] if dynamic else 0.0)
+    dy = y_new[2] - (y_new[10] if dynamic else 0.0)
+    r = math.sqrt(dx * dx + dy * dy)
+    if r > acc[ACC_MAX_RADIUS]:
+        acc[ACC_MAX_RADIUS] = r
+    if ecc > acc[ACC_MAX_ECC]:
+        acc[ACC_MAX_ECC] = ecc
+    # Steps end on the contact surface, so each step lies wholly on one side
+    # of it and the gap at one end is ~0: the sum of both ends tells which.
+    ox = y_old[0] - (y_old[8] if dynamic else 0.0)
+    oy = y_old[2] - (y_old[10] if dynamic else 0.0)
+    if contact_gap(dx, dy) + contact_gap(ox, oy) > 0.0:
+        acc[ACC_CONTACT_TIME] += dt
+    acc[ACC_TIME] += dt
+    return 0
+
+
+def rotor_system(params: Params, speed: float) -> System:
+    """The rotor at shaft speed ``speed`` [rad/s] as a :class:`~rotorrub.system.System`.
+
+    Time is ``tau = speed * t`` and the sampling period is one shaft
+    revolution, ``2 pi``.
+    """
+    names = STATE_NAMES_DYNAMIC if params.stator == "dynamic" else STATE_NAMES_RIGID
+    return System(
+        rhs=rotor_rhs,
+        jac=rotor_jac,
+        p=coefficients(params, speed),
+        state_names=names,
+        event=rotor_contact_event,
+        monitor=rotor_monitor,
+        acc_init=(0.0,) * N_ACC,
+        name=f"rotor ({params.stator} stator, {params.bearing} bearing) at {float(speed):g} rad/s",
+    )

@@ -1,0 +1,68 @@
+"""Dimensionless coefficients of the rotor equations (MODEL.md section 5).
+
+Lengths are divided by the rub clearance ``h`` and time is ``tau = Omega t``;
+each equation is divided by ``m Omega**2 h`` of its own mass. The coefficients
+are packed into one float64 vector whose layout (the ``I_*`` indices below)
+the compiled models read. Nothing else in the package depends on the layout.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .schema import Params
+
+I_C1 = 0  # c1 / (m1 W)                    disk damping
+I_K1 = 1  # k / (m1 W^2)                   shaft stiffness on the disk
+I_KR1 = 2  # ks1 / (m1 W^2)                rub stiffness on the disk
+I_FA = 3  # em/h + (k r0/(m1 W^2 h)) cos(beta)   forcing, cos(tau) part
+I_FB = 4  # (k r0/(m1 W^2 h)) sin(beta)           forcing, sin(tau) part
+I_G = 5  # g / (W^2 h)                     gravity
+I_FRIC = 6  # f                            friction coefficient
+I_C2 = 7  # c2 / (m2 W)                    journal damping
+I_K2 = 8  # k / (2 m2 W^2)                 shaft stiffness on the journal
+I_FILM = 9  # mu R L (R/c)^2 (L/2R)^2 / (m2 W h)   oil-film force scale
+I_HC = 10  # h / c                          journal position in clearance units
+I_CS = 11  # cs / (ms W)                    stator damping
+I_KS = 12  # ks / (ms W^2)                  stator support stiffness
+I_KRS = 13  # ks1 / (ms W^2)                rub stiffness on the stator
+I_PINNED = 14  # 1.0: journal pinned at the bearing centre; 0.0: oil film
+I_DYNAMIC = 15  # 1.0: stator dynamics (12 states); 0.0: rigid stator
+I_EMAX = 16  # journal eccentricity ratio at which the bearing has failed
+N_COEFFS = 17
+
+
+def coefficients(params: Params, speed: float) -> np.ndarray:
+    """Dimensionless coefficient vector for shaft speed ``speed`` [rad/s]."""
+    W = float(speed)
+    if not (W > 0.0 and math.isfinite(W)):
+        raise ValueError(f"speed must be a positive number of rad/s, got {speed!r}")
+    p = params
+    q = np.zeros(N_COEFFS)
+    bow = p.k * p.r0 / (p.m1 * W * W * p.h)
+    q[I_C1] = p.c1 / (p.m1 * W)
+    q[I_K1] = p.k / (p.m1 * W * W)
+    q[I_KR1] = p.ks1 / (p.m1 * W * W)
+    q[I_FA] = p.em / p.h + bow * math.cos(p.beta)
+    q[I_FB] = bow * math.sin(p.beta)
+    q[I_G] = p.g / (W * W * p.h)
+    q[I_FRIC] = p.f
+    q[I_C2] = p.c2 / (p.m2 * W)
+    q[I_K2] = p.k / (2.0 * p.m2 * W * W)
+    q[I_FILM] = film_scale(p) / (p.m2 * W * p.h)
+    q[I_HC] = p.h / p.c
+    q[I_CS] = p.cs / (p.ms * W)
+    q[I_KS] = p.ks / (p.ms * W * W)
+    q[I_KRS] = p.ks1 / (p.ms * W * W)
+    q[I_PINNED] = 1.0 if p.bearing == "rigid" else 0.0
+    q[I_DYNAMIC] = 1.0 if p.stator == "dynamic" else 0.0
+    q[I_EMAX] = p.max_eccentricity
+    return q
+
+
+def film_scale(params: Params) -> float:
+    """``mu R L (R/c)^2 (L/(2R))^2`` [N s/m]: the film force is this times Omega times (fx, fy)."""
+    p = params
+    return p.mu * p.R * p.L * (p.R / p.c) ** 2 * (p.L / (2.0 * p.R)) ** 2

@@ -1,0 +1,95 @@
+"""The compiled contract of a dynamical system, shared by models and integrators.
+
+A system is four compiled functions over a state ``y`` (float64, C-contiguous)
+and a parameter vector ``p`` (float64):
+
+``rhs(t, y, p, out)``
+    writes ``dy/dt`` into ``out``.
+``jac(t, y, p, J, dfdt)``
+    writes ``J[i, j] = d rhs_i / d y_j`` and ``dfdt[i] = d rhs_i / dt``.
+``event(t, y, p) -> float``
+    a switching function whose sign change marks a kink of ``rhs`` (for the
+    rotor: disk-stator contact). Integrators end steps on its zeros.
+``monitor(t, dt, y_old, y_new, p, acc, record) -> int``
+    called after every accepted step; updates the accumulators ``acc`` when
+    ``record`` is true and returns a status code (0 = carry on, see
+    :data:`STATUS_NAMES`) so a model can stop a run that left its physical range.
+
+The signatures are fixed first-class function types, so one compiled
+integrator serves every system and is cached on disk (a Python-level
+closure over the model would be recompiled in every process).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numba as nb
+import numpy as np
+from numba import types
+
+_vec = types.float64[::1]
+_mat = types.float64[:, ::1]
+
+RHS_SIG = types.void(types.float64, _vec, _vec, _vec)
+JAC_SIG = types.void(types.float64, _vec, _vec, _mat, _vec)
+EVENT_SIG = types.float64(types.float64, _vec, _vec)
+MONITOR_SIG = types.int64(types.float64, types.float64, _vec, _vec, _vec, _vec, types.boolean)
+
+RhsType = types.FunctionType(RHS_SIG)
+JacType = types.FunctionType(JAC_SIG)
+EventType = types.FunctionType(EVENT_SIG)
+MonitorType = types.FunctionType(MONITOR_SIG)
+
+STATUS_OK = 0
+STATUS_BEARING_FAILURE = 1
+STATUS_BLOW_UP = 2
+STATUS_STEP_UNDERFLOW = 3
+STATUS_MAX_STEPS = 4
+STATUS_NAMES = {
+    STATUS_OK: "ok",
+    STATUS_BEARING_FAILURE: "bearing-failure",
+    STATUS_BLOW_UP: "blow-up",
+    STATUS_STEP_UNDERFLOW: "step-underflow",
+    STATUS_MAX_STEPS: "max-steps",
+}
+
+
+@nb.njit(EVENT_SIG, cache=True)
+def no_event(t, y, p):
+    """Event function of a system without kinks (never changes sign)."""
+    return 1.0
+
+
+@nb.njit(MONITOR_SIG, cache=True)
+def no_monitor(t, dt, y_old, y_new, p, acc, record):
+    """Monitor that records nothing and never stops a run."""
+    return 0
+
+
+@dataclass(frozen=True)
+class System:
+    """A compiled dynamical system ready for the integrators.
+
+    ``p`` is the parameter vector handed to every compiled function;
+    ``n_acc`` the length of the monitor's accumulator vector and
+    ``acc_init`` its starting values (for maxima, use 0 or -inf).
+    ``period`` is the natural sampling interval in the time units of ``rhs``
+    (2 pi for a system forced at unit frequency).
+    """
+
+    rhs: Any
+    jac: Any
+    p: np.ndarray
+    state_names: tuple[str, ...]
+    event: Any = no_event
+    monitor: Any = no_monitor
+    acc_init: tuple[float, ...] = ()
+    period: float = 2.0 * math.pi
+    name: str = "system"
+
+    @property
+    def n_states(self) -> int:
+        return len(self.state_names)
