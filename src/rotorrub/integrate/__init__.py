@@ -1,6 +1,6 @@
 """Integration layer: methods (DOPRI5, RODAS, RK4), one compiled loop, Python entry."""
 
 from .solve import Trajectory, integrate
-from .solvers import RK4, Dopri5, Rodas, Solver, make_solver
+from .solvers import RK4, Auto, Dopri5, Rodas, Solver, make_solver
 
-__all__ = ["RK4", "Dopri5", "Rodas", "Solver", "Trajectory", "integrate", "make_solver"]
+__all__ = ["RK4", "Auto", "Dopri5", "Rodas", "Solver", "Trajectory", "integrate", "make_solver"]

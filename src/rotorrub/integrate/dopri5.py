@@ -7,6 +7,8 @@ right-hand-side evaluations.
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 
 from .norms import error_norm
@@ -25,7 +27,10 @@ E1, E3, E4, E5, E6, E7 = 71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200, 22
 
 @nb.njit(cache=True)
 def dopri5_step(rhs, p, t, y, f0, h, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol):
-    """One trial step from ``(t, y)``; writes ``y1``, ``f1``; returns the error norm."""
+    """One trial step from ``(t, y)``; writes ``y1``, ``f1``; returns the error norm.
+
+    On return ``ytmp`` and ``k6`` hold the sixth stage (state and slope) for
+    :func:`stiffness_ratio`."""
     n = y.shape[0]
     for i in range(n):
         ytmp[i] = y[i] + h * A21 * f0[i]
@@ -45,7 +50,22 @@ def dopri5_step(rhs, p, t, y, f0, h, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, ato
     for i in range(n):
         y1[i] = y[i] + h * (A71 * f0[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i])
     rhs(t + h, y1, p, f1)
-    # ytmp now holds the error estimate.
+    # k2 (not needed by the last stages) takes the error estimate, so that
+    # ytmp keeps the sixth stage's state for stiffness detection.
     for i in range(n):
-        ytmp[i] = h * (E1 * f0[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * f1[i])
-    return error_norm(ytmp, y, y1, rtol, atol)
+        k2[i] = h * (E1 * f0[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * f1[i])
+    return error_norm(k2, y, y1, rtol, atol)
+
+
+@nb.njit(cache=True)
+def stiffness_ratio(h, y1, ytmp, f1, k6):
+    """Hairer's estimate of ``h * |lambda|`` from the last two stages (both at t + h).
+
+    Values near or above 3.3 mean the step is limited by stability, not accuracy.
+    """
+    num = 0.0
+    den = 0.0
+    for i in range(y1.shape[0]):
+        num += (f1[i] - k6[i]) ** 2
+        den += (y1[i] - ytmp[i]) ** 2
+    return h * math.sqrt(num / den) if den > 0.0 else 0.0

@@ -1,7 +1,8 @@
 """The integration loop: step control, stroboscopic samples, dense output, events.
 
 One compiled loop drives every method (:mod:`.dopri5`, :mod:`.rodas`,
-:mod:`.rk4`) over any system of :mod:`rotorrub.system`. Its contract:
+:mod:`.rk4`, and AUTO, which switches between DOPRI5 and RODAS on detected
+stiffness) over any system of :mod:`rotorrub.system`. Its contract:
 
 * **Sampling.** Time runs from ``t0`` over ``n_transient + n_periods``
   periods of length ``period``. Steps are shortened to land *exactly* on
@@ -54,11 +55,25 @@ from ..system import (
 from .dense import hermite, locate_zero
 from .dopri5 import dopri5_step
 from .rk4 import rk4_step
-from .rodas import rodas_step
+from .rodas import rodas_step, spectral_radius
 
 METHOD_DOPRI5 = 0
 METHOD_RODAS = 1
 METHOD_RK4 = 2
+METHOD_AUTO = 3
+
+# Stiffness switching (METHOD_AUTO). Both directions use the power-iteration
+# estimate rho of the Jacobian's spectral radius. DOPRI5 (stable up to
+# h |lambda| ~ 3.3) hands over to RODAS once h * rho > STIFF_LIMIT on the
+# checks (every STIFF_CHECK_EVERY accepted steps) covering SWITCH_COUNT steps
+# in a row; RODAS hands back after SWITCH_COUNT steps in a row with
+# h * rho < NONSTIFF_LIMIT, where DOPRI5's stable step is within the cost
+# ratio of a RODAS step (RODAS costs ~3 DOPRI5 steps).
+STIFF_LIMIT = 2.5
+NONSTIFF_LIMIT = 6.0
+SWITCH_COUNT = 16
+STIFF_CHECK_EVERY = 4
+
 
 C_METHOD = 0
 C_RTOL = 1
@@ -85,7 +100,9 @@ S_T_FAIL = 4
 S_T_END = 5
 S_EVENTS = 6
 S_H_LAST = 7
-N_STATS = 8
+S_SWITCHES = 8
+S_STIFF_STEPS = 9
+N_STATS = 10
 
 _vec = types.float64[::1]
 _mat = types.float64[:, ::1]
@@ -164,7 +181,11 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     rhs(t, y, p, f0)
     n_rhs = 1
     n_jac = 0
-    order = 3 if method == METHOD_RODAS else 4
+    stiff = method == METHOD_RODAS  # AUTO starts explicit
+    n_switch = 0
+    n_stiff_steps = 0
+    streak = 0
+    order = 3 if stiff else 4
     if method == METHOD_RK4:
         h = period / cfg[C_RK4_STEPS]
     elif cfg[C_H0] > 0.0:
@@ -203,7 +224,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
             rk4_step(rhs, p, t, y, f0, h_try, k2, k3, k4, ytmp, y1, f1)
             n_rhs += 4
             err = 0.0
-        elif method == METHOD_DOPRI5:
+        elif not stiff:
             err = dopri5_step(rhs, p, t, y, f0, h_try, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
             n_rhs += 6
         else:
@@ -238,7 +259,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
         if locate:
             g1 = event(t_new, y1, p)
             if h_event == 0.0 and g0 != 0.0 and (g0 > 0.0) != (g1 > 0.0):
-                theta = locate_zero(event, p, t, h_try, y, f0, y1, f1, g0, g1, ytmp)
+                theta = locate_zero(event, p, t, h_try, y, f0, y1, f1, g0, g1, k5)
                 if theta * h_try > ev_tol and (1.0 - theta) * h_try > ev_tol:
                     n_rej += 1
                     n_ev += 1
@@ -275,6 +296,28 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
             status = STATUS_BLOW_UP
             break
 
+        if method == METHOD_AUTO:
+            if stiff:
+                n_stiff_steps += 1
+                if h_try * spectral_radius(J, k1, k2) < NONSTIFF_LIMIT:
+                    streak += 1
+                else:
+                    streak = 0
+            elif n_acc % STIFF_CHECK_EVERY == 0:
+                # DOPRI5 is stable for h |lambda| up to ~3.3 on the negative
+                # real axis; near that bound it is stability-limited.
+                jac(t, y, p, J, dfdt)
+                n_jac += 1
+                if h_try * spectral_radius(J, k1, k2) > STIFF_LIMIT:
+                    streak += STIFF_CHECK_EVERY
+                else:
+                    streak = 0
+            if streak >= SWITCH_COUNT:
+                stiff = not stiff
+                streak = 0
+                n_switch += 1
+                expo = 1.0 / (4.0 if stiff else 5.0)
+
         if h_event > 0.0:
             h_event = 0.0  # the step size before the event stays the basis
         elif method != METHOD_RK4:
@@ -305,6 +348,8 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     stats[S_RHS] = n_rhs
     stats[S_JAC] = n_jac
     stats[S_EVENTS] = n_ev
+    stats[S_SWITCHES] = n_switch
+    stats[S_STIFF_STEPS] = n_stiff_steps if method == METHOD_AUTO else (n_acc if stiff else 0)
     stats[S_T_END] = t
     stats[S_T_FAIL] = t if status != STATUS_OK else math.nan
     return status

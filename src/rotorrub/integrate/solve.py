@@ -35,6 +35,8 @@ class Trajectory:
     n_rhs: int
     n_jac: int
     n_events: int
+    n_switches: int = 0
+    n_stiff_steps: int = 0
 
     @property
     def ok(self) -> bool:
@@ -99,4 +101,6 @@ def integrate(
         n_rhs=int(stats[d.S_RHS]),
         n_jac=int(stats[d.S_JAC]),
         n_events=int(stats[d.S_EVENTS]),
+        n_switches=int(stats[d.S_SWITCHES]),
+        n_stiff_steps=int(stats[d.S_STIFF_STEPS]),
     )

@@ -55,6 +55,21 @@ class Rodas(_Adaptive):
 
 
 @dataclass(frozen=True)
+class Auto(_Adaptive):
+    """Stiffness switching between DOPRI5 and RODAS (the default).
+
+    Starts explicit; hands over to RODAS when Hairer's stiffness test
+    (``h |lambda| > 3.25`` on 15 accepted steps in a row) says DOPRI5 is
+    stability-limited, and back when ``h rho(J) < 6`` on 15 RODAS steps in a
+    row (power-iteration estimate of the Jacobian's spectral radius). Both
+    methods share the step-size sequence, the error norm and the tolerances.
+    """
+
+    method_code = d.METHOD_AUTO
+    name = "auto"
+
+
+@dataclass(frozen=True)
 class RK4:
     """Classical fixed-step RK4, ``steps_per_period`` equal steps per sampling period.
 
@@ -72,9 +87,9 @@ class RK4:
             raise ValueError(f"steps_per_period must be >= 1, got {self.steps_per_period!r}")
 
 
-Solver = Dopri5 | Rodas | RK4
+Solver = Auto | Dopri5 | Rodas | RK4
 
-SOLVERS = {"dopri5": Dopri5, "rodas": Rodas, "rk4": RK4}
+SOLVERS = {"auto": Auto, "dopri5": Dopri5, "rodas": Rodas, "rk4": RK4}
 
 
 def make_solver(method: str, **options) -> Solver:

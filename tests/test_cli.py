@@ -1,0 +1,100 @@
+"""The command line: JSON contract, files written, one-line errors with exit code 2."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import rotorrub
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "rotorrub", *args], capture_output=True, text=True, timeout=300)
+
+
+def test_simulate_json_contract_and_files(tmp_path):
+    fig, nc = tmp_path / "fig.png", tmp_path / "run.nc"
+    res = run_cli("simulate", "--preset", "paper-rigid", "--speed", "255", "--transient", "30", "--periods", "4",
+                  "--out", str(fig), "--data", str(nc), "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)  # exactly one JSON object (json.loads rejects trailing text)
+    assert out["speed"] == 255.0 and out["stator"] == "rigid" and out["status"] == "ok"
+    assert out["states"] == ["x1", "dx1", "y1", "dy1", "x2", "dx2", "y2", "dy2"]
+    assert len(out["poincare"]) == 4 and all(len(v) == 8 for v in out["poincare"])
+    for key in ("rub_fraction", "max_relative_radius", "max_contact_force", "min_film_thickness"):
+        assert isinstance(out[key], float) and math.isfinite(out[key])
+    assert 0.0 <= out["rub_fraction"] <= 1.0
+    # Contact force is the rub law at the deepest penetration (MODEL.md section 3).
+    p = rotorrub.load_params("paper-rigid")
+    expected_force = p.ks1 * p.h * (out["max_relative_radius"] - 1) * math.hypot(1.0, p.f)
+    assert out["max_contact_force"] == pytest.approx(expected_force, rel=1e-12)
+    # The API gives the same Poincare points as the CLI (same defaults, same machine).
+    r = rotorrub.simulate(p, 255.0, transient=30, periods=4)
+    np.testing.assert_allclose(np.array(out["poincare"]), r.poincare, rtol=0, atol=1e-12)
+    assert fig.stat().st_size > 10_000 and fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    ds = xr.open_dataset(nc)
+    assert ds["poincare"].shape == (4, 8) and list(ds["state"].values) == out["states"]
+    assert json.loads(ds.attrs["parameters_json"])["m1"] == 32.0 and ds.attrs["rotorrub_version"] == rotorrub.__version__
+    ds.close()
+
+
+def test_dynamic_stator_states_and_bearing_failure_is_reported():
+    res = run_cli("simulate", "--preset", "paper-stator", "--speed", "100", "--set", "mu=1e-8", "--transient", "5",
+                  "--periods", "2", "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert out["states"][-4:] == ["xs", "dxs", "ys", "dys"] and out["stator"] == "dynamic"
+    # An oil film a billionth of the preset's cannot carry the journal: it falls onto the bearing wall.
+    assert out["status"] == "bearing-failure"
+    assert out["failed_at"] > 0 and "eccentricity" in out["message"]
+    assert len(out["poincare"]) < 2
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["--speed", "0"], "--speed"),
+        (["--speed", "-5"], "--speed"),
+        (["--speed", "abc"], "--speed"),
+        (["--speed", "300", "--set", "m1=-1"], "m1"),
+        (["--speed", "300", "--set", "h=0"], "h"),
+        (["--speed", "300", "--set", "c=0"], "c"),
+        (["--speed", "300", "--set", "c2=-3"], "c2"),
+        (["--speed", "300", "--set", "f=-0.2"], "f"),
+        (["--speed", "300", "--set", "k=soft"], "k"),
+        (["--speed", "300", "--set", "foo=1"], "foo"),
+        (["--speed", "300", "--set", "ks"], "KEY=VALUE"),
+        (["--speed", "300", "--preset", "nope"], "nope"),
+        (["--speed", "300", "--params", "/no/such/file.toml"], "not found"),
+        (["--speed", "300", "--periods", "0"], "--periods"),
+        (["--speed", "300", "--coord", "zz"], "zz"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(args, needle):
+    res = run_cli("simulate", *args)
+    assert res.returncode == 2, (res.returncode, res.stderr)
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0] and "Traceback" not in res.stderr, res.stderr
+    assert res.stdout == ""
+
+
+def test_malformed_toml_is_one_line(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("m1 = = 3\n")
+    res = run_cli("simulate", "--params", str(bad), "--speed", "300")
+    assert res.returncode == 2 and "malformed TOML" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
+def test_presets_and_show_preset():
+    res = run_cli("presets")
+    assert res.returncode == 0 and "paper-rigid" in res.stdout and "paper-stator" in res.stdout
+    res = run_cli("show-preset", "paper-stator")
+    assert res.returncode == 0 and 'stator = "dynamic"' in res.stdout
+    res = run_cli("show-preset", "nope")
+    assert res.returncode == 2 and "unknown preset" in res.stderr
