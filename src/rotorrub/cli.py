@@ -82,11 +82,12 @@ def cli() -> None:
 @click.option("--rtol", type=float, default=1e-7, show_default=True, help="Relative tolerance (adaptive methods).")
 @click.option("--atol", type=float, default=1e-9, show_default=True, help="Absolute tolerance on the dimensionless state.")
 @click.option("--rk4-steps", type=int, default=400, show_default=True, help="Steps per revolution for --method rk4.")
+@click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE", help="Initial state entry (default all zero: at rest, centred), repeatable: --initial x1=0.5 --initial dy1=-0.2 (lengths / h, derivatives d/dtau).")
 @click.option("--coord", default="x1", show_default=True, help="State plotted in the figure (x1, y1, x2, ...).")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure file (.png, .pdf, .svg).")
 @click.option("--data", type=click.Path(dir_okay=False), help="NetCDF file for the full result.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
-def simulate(preset, params_file, sets, speed, transient, periods, samples_per_period, method, rtol, atol, rk4_steps, coord, out, data, as_json):
+def simulate(preset, params_file, sets, speed, transient, periods, samples_per_period, method, rtol, atol, rk4_steps, initial, coord, out, data, as_json):
     """Simulate one shaft speed: figure, NetCDF data, JSON summary."""
     p = _params(preset, params_file, sets)
     if not speed > 0:
@@ -107,8 +108,9 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
         solver = solvers.RK4(steps_per_period=rk4_steps) if method == "rk4" else solvers.make_solver(method, rtol=rtol, atol=atol)
     except ValueError as exc:
         _fail(f"--method/--rtol/--atol/--rk4-steps: {exc}")
+    y0 = _initial_state(initial, names)
     try:
-        result = run_simulation(p, speed, transient=transient, periods=periods, samples_per_period=samples_per_period, solver=solver)
+        result = run_simulation(p, speed, transient=transient, periods=periods, samples_per_period=samples_per_period, solver=solver, y0=y0)
     except ParameterError as exc:
         _fail(str(exc))
     if out:
@@ -125,6 +127,26 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
         for label, path in (("figure", out), ("data", data)):
             if path:
                 click.echo(f"  {label}: {path}")
+
+
+def _initial_state(items: tuple[str, ...], names: tuple[str, ...]):
+    import numpy as np
+
+    y0 = np.zeros(len(names))
+    try:
+        values = parse_assignments(items)
+    except ParameterError as exc:
+        _fail(str(exc).replace("--set", "--initial").replace("ks=7.5e10", "x1=0.5"))
+    for key, raw in values.items():
+        if key not in names:
+            _fail(f"--initial: unknown state {key!r}; states are {', '.join(names)}")
+        try:
+            y0[names.index(key)] = float(raw)
+        except ValueError:
+            _fail(f"--initial {key}: {raw!r} is not a number")
+        if not np.isfinite(y0[names.index(key)]):
+            _fail(f"--initial {key}: must be finite")
+    return y0
 
 
 def _state_names(p):

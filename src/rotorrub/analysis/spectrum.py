@@ -34,7 +34,7 @@ def amplitude_spectrum(signal: np.ndarray, samples_per_period: int, speed: float
     if n < 4:
         raise ValueError("need at least 4 samples for a spectrum")
     x = x - x.mean()
-    window = np.hanning(n)
+    window = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(n) / n)  # periodic Hann: exact on bins
     amp = 2.0 * np.abs(np.fft.rfft(x * window)) / window.sum()
     order = np.fft.rfftfreq(n, d=1.0 / samples_per_period)
     return Spectrum(order=order, hz=order * speed / (2.0 * np.pi), amplitude=amp)
