@@ -13,7 +13,7 @@ try:
 except PackageNotFoundError:  # running from a source tree
     __version__ = "0.0.0+unknown"
 
-from .params import ParameterError, Params, load_params, preset_names  # noqa: E402
-from .simulate import SimulationResult, simulate  # noqa: E402
+from .params import ParameterError, Params, load_params, preset_names
+from .simulate import SimulationResult, simulate
 
 __all__ = ["ParameterError", "Params", "SimulationResult", "__version__", "load_params", "preset_names", "simulate"]

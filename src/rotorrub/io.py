@@ -24,7 +24,7 @@ def provenance_attrs(params, solver) -> dict:
     return attrs
 
 
-def simulation_dataset(result: "SimulationResult") -> xr.Dataset:
+def simulation_dataset(result: SimulationResult) -> xr.Dataset:
     """Dataset of one simulation.
 
     Variables: ``poincare`` (sample, state), ``time_series`` (time, state),

@@ -7,8 +7,8 @@ from typing import TYPE_CHECKING
 import matplotlib
 
 matplotlib.use("Agg")  # headless by default; callers may switch backends first
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
 if TYPE_CHECKING:
     from .simulate import SimulationResult
@@ -16,7 +16,7 @@ if TYPE_CHECKING:
 _TIME_SERIES_PERIODS = 20
 
 
-def plot_simulation(result: "SimulationResult", path=None, coordinate: str = "x1"):
+def plot_simulation(result: SimulationResult, path=None, coordinate: str = "x1"):
     """Time series, phase plane, spectrum, Poincare map (the paper's Figs 6-11), disk orbit, diagnostics.
 
     Returns the matplotlib Figure; writes it to ``path`` (PNG, PDF, SVG by suffix) if given.

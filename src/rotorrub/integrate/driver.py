@@ -24,6 +24,9 @@ stiffness) over any system of :mod:`rotorrub.system`. Its contract:
   right-hand side, and the method keeps its order. A zero within
   ``1e-9 * period`` of either end is accepted as is. Retaken steps are
   counted in ``stats[S_EVENTS]`` and their discarded trials as rejections.
+  A RODAS step that starts on such a zero takes its Jacobian 1e-7 (in units
+  of period / 2 pi) along the flow, i.e. on the side the step moves into:
+  the kink makes the Jacobian one-sided there, and RODAS needs the right one.
 * **Failures.** The loop stops, leaving ``stats[S_T_FAIL]`` at the time
   reached, with status 2 (blow-up) when an accepted state is non-finite or
   exceeds ``blowup`` in magnitude, 3 when the step falls below ``hmin``, 4
@@ -53,7 +56,7 @@ from ..system import (
     RhsType,
 )
 from .dense import hermite, locate_zero
-from .dopri5 import dopri5_step
+from .dopri5 import dopri5_step, stiffness_ratio
 from .rk4 import rk4_step
 from .rodas import rodas_step, spectral_radius
 
@@ -65,14 +68,16 @@ METHOD_AUTO = 3
 # Stiffness switching (METHOD_AUTO). Both directions use the power-iteration
 # estimate rho of the Jacobian's spectral radius. DOPRI5 (stable up to
 # h |lambda| ~ 3.3) hands over to RODAS once h * rho > STIFF_LIMIT on the
-# checks (every STIFF_CHECK_EVERY accepted steps) covering SWITCH_COUNT steps
-# in a row; RODAS hands back after SWITCH_COUNT steps in a row with
+# checks (every STIFF_CHECK_EVERY accepted steps, and only where Hairer's free
+# stage estimate of h |lambda| exceeds SUSPECT_LIMIT) covering SWITCH_COUNT
+# steps in a row; RODAS hands back after SWITCH_COUNT steps in a row with
 # h * rho < NONSTIFF_LIMIT, where DOPRI5's stable step is within the cost
 # ratio of a RODAS step (RODAS costs ~3 DOPRI5 steps).
 STIFF_LIMIT = 2.5
 NONSTIFF_LIMIT = 6.0
 SWITCH_COUNT = 16
 STIFF_CHECK_EVERY = 4
+SUSPECT_LIMIT = 1.0
 
 
 C_METHOD = 0
@@ -203,6 +208,8 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     n_rej = 0
     n_ev = 0
     jac_fresh = False  # J, dfdt belong to the current (t, y)
+    on_surface = False  # the current (t, y) was placed on an event's zero
+    jac_nudge = 1e-7 * period / (2.0 * math.pi)
     h_event = 0.0  # > 0: the next trial must end on a located zero
     last_rejected = False
     status = STATUS_OK
@@ -229,7 +236,15 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
             n_rhs += 6
         else:
             if not jac_fresh:
-                jac(t, y, p, J, dfdt)
+                if on_surface:
+                    # The step starts on a kink of f: take the one-sided
+                    # Jacobian of the side the flow enters (a hair along f0),
+                    # or RODAS, which needs the exact J, drops to order ~2.
+                    for i in range(n):
+                        ytmp[i] = y[i] + jac_nudge * f0[i]
+                    jac(t + jac_nudge, ytmp, p, J, dfdt)
+                else:
+                    jac(t, y, p, J, dfdt)
                 n_jac += 1
                 jac_fresh = True
             err = rodas_step(rhs, p, t, y, f0, h_try, J, dfdt, lu, piv, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
@@ -256,6 +271,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
             continue
 
         t_new = t_target if hit else t + h_try
+        ends_on_surface = h_event > 0.0
         if locate:
             g1 = event(t_new, y1, p)
             if h_event == 0.0 and g0 != 0.0 and (g0 > 0.0) != (g1 > 0.0):
@@ -265,6 +281,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                     n_ev += 1
                     h_event = theta * h_try
                     continue
+                ends_on_surface = theta * h_try > ev_tol  # the zero lies at the step's end
         else:
             g1 = 1.0
 
@@ -288,6 +305,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
         g0 = g1
         n_acc += 1
         jac_fresh = False
+        on_surface = ends_on_surface
         stats[S_H_LAST] = h_try
         if code != 0:
             status = code
@@ -303,9 +321,10 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                     streak += 1
                 else:
                     streak = 0
-            elif n_acc % STIFF_CHECK_EVERY == 0:
+            elif n_acc % STIFF_CHECK_EVERY == 0 and stiffness_ratio(h_try, y1, ytmp, f1, k6) > SUSPECT_LIMIT:
                 # DOPRI5 is stable for h |lambda| up to ~3.3 on the negative
-                # real axis; near that bound it is stability-limited.
+                # real axis; near that bound it is stability-limited. Hairer's
+                # free stage estimate flags the suspects, the Jacobian decides.
                 jac(t, y, p, J, dfdt)
                 n_jac += 1
                 if h_try * spectral_radius(J, k1, k2) > STIFF_LIMIT:

@@ -26,7 +26,6 @@ from ..params.nondim import (
     I_C1,
     I_C2,
     I_CS,
-    I_DYNAMIC,
     I_EMAX,
     I_FA,
     I_FB,
@@ -40,8 +39,8 @@ from ..params.nondim import (
     I_KRS,
     I_KS,
     I_PINNED,
+    coefficients,
 )
-from ..params.nondim import coefficients
 from ..params.schema import Params
 from ..system import EVENT_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, STATUS_BEARING_FAILURE, System
 from .oil_film import film_force, film_force_jac
@@ -207,10 +206,8 @@ def rotor_monitor(t, dt, y_old, y_new, p, acc, record):
     dx = y_new[0] - (y_new[8] if dynamic else 0.0)
     dy = y_new[2] - (y_new[10] if dynamic else 0.0)
     r = math.sqrt(dx * dx + dy * dy)
-    if r > acc[ACC_MAX_RADIUS]:
-        acc[ACC_MAX_RADIUS] = r
-    if ecc > acc[ACC_MAX_ECC]:
-        acc[ACC_MAX_ECC] = ecc
+    acc[ACC_MAX_RADIUS] = max(acc[ACC_MAX_RADIUS], r)
+    acc[ACC_MAX_ECC] = max(acc[ACC_MAX_ECC], ecc)
     # Steps end on the contact surface, so each step lies wholly on one side
     # of it and the gap at one end is ~0: the sum of both ends tells which.
     ox = y_old[0] - (y_old[8] if dynamic else 0.0)

@@ -8,9 +8,10 @@ preset with ``extends = "paper-rigid"`` and change only some keys.
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Iterable
 from importlib import resources
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 from .schema import ParameterError, Params, coerce, from_mapping
 

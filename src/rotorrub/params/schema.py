@@ -68,7 +68,7 @@ class Params:
         for fl in dataclasses.fields(self):
             _check(fl.name, getattr(self, fl.name), fl.metadata["rule"])
 
-    def replace(self, **overrides: Any) -> "Params":
+    def replace(self, **overrides: Any) -> Params:
         """A copy with some keys changed (validated like the original)."""
         return from_mapping({**self.to_dict(), **overrides}, source="overrides")
 
