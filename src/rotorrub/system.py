@@ -26,9 +26,10 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-import numba as nb
 import numpy as np
 from numba import types
+
+from ._jit import jit
 
 _vec = types.float64[::1]
 _mat = types.float64[:, ::1]
@@ -42,6 +43,9 @@ RhsType = types.FunctionType(RHS_SIG)
 JacType = types.FunctionType(JAC_SIG)
 EventType = types.FunctionType(EVENT_SIG)
 MonitorType = types.FunctionType(MONITOR_SIG)
+
+BUILTIN_NONE = 0  # a user system: called through function values
+BUILTIN_ROTOR = 1  # the rotor of rotorrub.models.rotor: called directly
 
 STATUS_OK = 0
 STATUS_BEARING_FAILURE = 1
@@ -57,13 +61,13 @@ STATUS_NAMES = {
 }
 
 
-@nb.njit(EVENT_SIG, cache=True)
+@jit(EVENT_SIG)
 def no_event(t, y, p):
     """Event function of a system without kinks (never changes sign)."""
     return 1.0
 
 
-@nb.njit(MONITOR_SIG, cache=True)
+@jit(MONITOR_SIG)
 def no_monitor(t, dt, y_old, y_new, p, acc, record):
     """Monitor that records nothing and never stops a run."""
     return 0
@@ -77,7 +81,9 @@ class System:
     ``n_acc`` the length of the monitor's accumulator vector and
     ``acc_init`` its starting values (for maxima, use 0 or -inf).
     ``period`` is the natural sampling interval in the time units of ``rhs``
-    (2 pi for a system forced at unit frequency).
+    (2 pi for a system forced at unit frequency). ``builtin`` marks the
+    package's own models, which the integrator calls directly (faster); it
+    must match the functions given.
     """
 
     rhs: Any
@@ -89,6 +95,7 @@ class System:
     acc_init: tuple[float, ...] = ()
     period: float = 2.0 * math.pi
     name: str = "system"
+    builtin: int = BUILTIN_NONE
 
     @property
     def n_states(self) -> int:

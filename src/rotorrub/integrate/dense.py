@@ -9,11 +9,13 @@ spectra and for placing step ends on a contact surface.
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
+from .._jit import jit
+from .calls import call_event
 
-@nb.njit(cache=True, inline="always")
+
+@jit(inline="always")
 def hermite(theta: float, h: float, y0: np.ndarray, f0: np.ndarray, y1: np.ndarray, f1: np.ndarray, out: np.ndarray) -> None:
     """Cubic Hermite interpolant at ``t0 + theta*h`` written into ``out``."""
     a = theta - 1.0
@@ -23,8 +25,8 @@ def hermite(theta: float, h: float, y0: np.ndarray, f0: np.ndarray, y1: np.ndarr
         out[i] = (1.0 - theta) * y0[i] + theta * y1[i] + theta * a * (b * dy + a * h * f0[i] + theta * h * f1[i])
 
 
-@nb.njit(cache=True)
-def locate_zero(event, p, t0, h, y0, f0, y1, f1, g0, g1, work):
+@jit
+def locate_zero(kind, event, p, t0, h, y0, f0, y1, f1, g0, g1, work):
     """``theta`` in (0, 1) where ``event`` vanishes on the interpolant.
 
     ``g0`` and ``g1`` are the event values at the step ends, of opposite signs.
@@ -42,7 +44,7 @@ def locate_zero(event, p, t0, h, y0, f0, y1, f1, g0, g1, work):
         if not (lo < theta < hi):
             theta = 0.5 * (lo + hi)
         hermite(theta, h, y0, f0, y1, f1, work)
-        g = event(t0 + theta * h, work, p)
+        g = call_event(kind, event, t0 + theta * h, work, p)
         if g == 0.0:
             return theta
         if (g > 0.0) == (ghi > 0.0):

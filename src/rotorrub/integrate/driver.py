@@ -41,10 +41,10 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
 from numba import types
 
+from .._jit import jit
 from ..system import (
     STATUS_BLOW_UP,
     STATUS_MAX_STEPS,
@@ -55,6 +55,7 @@ from ..system import (
     MonitorType,
     RhsType,
 )
+from .calls import call_event, call_jac, call_monitor, call_rhs
 from .dense import hermite, locate_zero
 from .dopri5 import dopri5_step, stiffness_ratio
 from .rk4 import rk4_step
@@ -95,7 +96,8 @@ C_MAX_STEPS = 11
 C_LOCATE = 12
 C_RK4_STEPS = 13
 C_BLOWUP = 14
-N_CFG = 15
+C_BUILTIN = 15
+N_CFG = 16
 
 S_ACCEPTED = 0
 S_REJECTED = 1
@@ -114,8 +116,8 @@ _mat = types.float64[:, ::1]
 RUN_SIG = types.int64(RhsType, JacType, EventType, MonitorType, _vec, _vec, _vec, _mat, _mat, _vec, _vec, _vec)
 
 
-@nb.njit(cache=True)
-def _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, ftmp, hmax):
+@jit
+def _initial_step(kind, rhs, p, t, y, f0, order, rtol, atol, ytmp, ftmp, hmax):
     """Hairer & Wanner's starting step (II.4, algorithm of DOPRI5)."""
     n = y.shape[0]
     d0 = 0.0
@@ -130,7 +132,7 @@ def _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, ftmp, hmax):
     h0 = min(h0, hmax)
     for i in range(n):
         ytmp[i] = y[i] + h0 * f0[i]
-    rhs(t + h0, ytmp, p, ftmp)
+    call_rhs(kind, rhs, t + h0, ytmp, p, ftmp)
     d2 = 0.0
     for i in range(n):
         sc = atol + rtol * abs(y[i])
@@ -141,7 +143,7 @@ def _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, ftmp, hmax):
     return min(100.0 * h0, h1, hmax)
 
 
-@nb.njit(RUN_SIG, cache=True)
+@jit(RUN_SIG)
 def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_final):
     """Integrate one trajectory (see module docstring); returns a status code."""
     n = y0.shape[0]
@@ -158,6 +160,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     max_steps = int(cfg[C_MAX_STEPS])
     locate = cfg[C_LOCATE] != 0.0 and method != METHOD_RK4
     blowup = cfg[C_BLOWUP]
+    kind = int(cfg[C_BUILTIN])
     k_end = n_trans + n_per
     dt_dense = period / n_dense_pp if n_dense_pp > 0 else 0.0
     n_dense = n_per * n_dense_pp
@@ -183,7 +186,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
         stats[i] = 0.0
 
     t = t0
-    rhs(t, y, p, f0)
+    call_rhs(kind, rhs, t, y, p, f0)
     n_rhs = 1
     n_jac = 0
     stiff = method == METHOD_RODAS  # AUTO starts explicit
@@ -196,11 +199,11 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     elif cfg[C_H0] > 0.0:
         h = min(cfg[C_H0], hmax)
     else:
-        h = _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, k1, hmax)
+        h = _initial_step(kind, rhs, p, t, y, f0, order, rtol, atol, ytmp, k1, hmax)
         n_rhs += 1
     expo = 1.0 / (order + 1)
 
-    g0 = event(t, y, p) if locate else 1.0
+    g0 = call_event(kind, event, t, y, p) if locate else 1.0
     k_next = 1  # index of the next period boundary to land on
     j_dense = 1  # index of the next dense sample
     recording = n_trans == 0
@@ -228,11 +231,11 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
             if hit:
                 h_try = t_target - t
         if method == METHOD_RK4:
-            rk4_step(rhs, p, t, y, f0, h_try, k2, k3, k4, ytmp, y1, f1)
+            rk4_step(kind, rhs, p, t, y, f0, h_try, k2, k3, k4, ytmp, y1, f1)
             n_rhs += 4
             err = 0.0
         elif not stiff:
-            err = dopri5_step(rhs, p, t, y, f0, h_try, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
+            err = dopri5_step(kind, rhs, p, t, y, f0, h_try, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
             n_rhs += 6
         else:
             if not jac_fresh:
@@ -242,12 +245,12 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                     # or RODAS, which needs the exact J, drops to order ~2.
                     for i in range(n):
                         ytmp[i] = y[i] + jac_nudge * f0[i]
-                    jac(t + jac_nudge, ytmp, p, J, dfdt)
+                    call_jac(kind, jac, t + jac_nudge, ytmp, p, J, dfdt)
                 else:
-                    jac(t, y, p, J, dfdt)
+                    call_jac(kind, jac, t, y, p, J, dfdt)
                 n_jac += 1
                 jac_fresh = True
-            err = rodas_step(rhs, p, t, y, f0, h_try, J, dfdt, lu, piv, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
+            err = rodas_step(kind, rhs, p, t, y, f0, h_try, J, dfdt, lu, piv, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
             n_rhs += 6
 
         if not math.isfinite(err):
@@ -273,9 +276,9 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
         t_new = t_target if hit else t + h_try
         ends_on_surface = h_event > 0.0
         if locate:
-            g1 = event(t_new, y1, p)
+            g1 = call_event(kind, event, t_new, y1, p)
             if h_event == 0.0 and g0 != 0.0 and (g0 > 0.0) != (g1 > 0.0):
-                theta = locate_zero(event, p, t, h_try, y, f0, y1, f1, g0, g1, k5)
+                theta = locate_zero(kind, event, p, t, h_try, y, f0, y1, f1, g0, g1, k5)
                 if theta * h_try > ev_tol and (1.0 - theta) * h_try > ev_tol:
                     n_rej += 1
                     n_ev += 1
@@ -294,7 +297,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                 theta = (td - t) / h_try
                 hermite(min(max(theta, 0.0), 1.0), h_try, y, f0, y1, f1, dense[j_dense - 1])
                 j_dense += 1
-        code = monitor(t, t_new - t, y, y1, p, acc, recording)
+        code = call_monitor(kind, monitor, t, t_new - t, y, y1, p, acc, recording)
         big = 0.0
         for i in range(n):
             big = max(big, abs(y1[i]))
@@ -325,7 +328,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                 # DOPRI5 is stable for h |lambda| up to ~3.3 on the negative
                 # real axis; near that bound it is stability-limited. Hairer's
                 # free stage estimate flags the suspects, the Jacobian decides.
-                jac(t, y, p, J, dfdt)
+                call_jac(kind, jac, t, y, p, J, dfdt)
                 n_jac += 1
                 if h_try * spectral_radius(J, k1, k2) > STIFF_LIMIT:
                     streak += STIFF_CHECK_EVERY

@@ -6,11 +6,12 @@ costs more than the arithmetic at these sizes.
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
+from .._jit import jit
 
-@nb.njit(cache=True)
+
+@jit
 def lu_factor(a: np.ndarray, piv: np.ndarray) -> bool:
     """In-place LU with partial pivoting; False if ``a`` is singular."""
     n = a.shape[0]
@@ -40,7 +41,7 @@ def lu_factor(a: np.ndarray, piv: np.ndarray) -> bool:
     return True
 
 
-@nb.njit(cache=True)
+@jit
 def lu_solve(lu: np.ndarray, piv: np.ndarray, b: np.ndarray) -> None:
     """Solve in place: ``b <- A^{-1} b`` with the factors from :func:`lu_factor`."""
     n = lu.shape[0]

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
+from .._jit import jit
 
 
-@nb.njit(cache=True, inline="always")
+@jit(inline="always")
 def error_norm(err, y0, y1, rtol, atol):
     """RMS of ``err_i / (atol + rtol * max(|y0_i|, |y1_i|))``; a step passes when <= 1."""
     s = 0.0

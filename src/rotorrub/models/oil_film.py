@@ -31,13 +31,14 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
+
+from .._jit import jit
 
 HALF_PI = 0.5 * math.pi
 
 
-@nb.njit(cache=True, inline="always")
+@jit(inline="always")
 def film_force(x: float, y: float, xd: float, yd: float) -> tuple[float, float]:
     """Dimensionless Capone short-bearing force ``(fx, fy)`` (see module docs)."""
     d = 1.0 - x * x - y * y
@@ -62,7 +63,7 @@ def film_force(x: float, y: float, xd: float, yd: float) -> tuple[float, float]:
     return fx, fy
 
 
-@nb.njit(cache=True)
+@jit
 def film_force_jac(x: float, y: float, xd: float, yd: float, jac: np.ndarray) -> tuple[float, float]:
     """Force ``(fx, fy)`` and its 2x4 Jacobian written into ``jac``.
 

@@ -19,9 +19,9 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
 
+from .._jit import jit
 from ..params.nondim import (
     I_C1,
     I_C2,
@@ -42,7 +42,7 @@ from ..params.nondim import (
     coefficients,
 )
 from ..params.schema import Params
-from ..system import EVENT_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, STATUS_BEARING_FAILURE, System
+from ..system import BUILTIN_ROTOR, EVENT_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, STATUS_BEARING_FAILURE, System
 from .oil_film import film_force, film_force_jac
 from .rub import contact_gap, rub_force, rub_force_jac
 
@@ -57,7 +57,7 @@ ACC_TIME = 3  # tau recorded
 N_ACC = 4
 
 
-@nb.njit(RHS_SIG, cache=True)
+@jit(RHS_SIG)
 def rotor_rhs(t, y, p, out):
     x1 = y[0]
     v1 = y[1]
@@ -109,7 +109,7 @@ def rotor_rhs(t, y, p, out):
         out[11] = -p[I_CS] * y[11] - p[I_KS] * ys - p[I_KRS] * fyr - g
 
 
-@nb.njit(JAC_SIG, cache=True)
+@jit(JAC_SIG)
 def rotor_jac(t, y, p, J, dfdt):
     n = y.shape[0]
     for i in range(n):
@@ -184,14 +184,14 @@ def rotor_jac(t, y, p, J, dfdt):
         J[11, 11] = -p[I_CS]
 
 
-@nb.njit(EVENT_SIG, cache=True)
+@jit(EVENT_SIG)
 def rotor_contact_event(t, y, p):
     if y.shape[0] == 12:
         return contact_gap(y[0] - y[8], y[2] - y[10])
     return contact_gap(y[0], y[2])
 
 
-@nb.njit(MONITOR_SIG, cache=True)
+@jit(MONITOR_SIG)
 def rotor_monitor(t, dt, y_old, y_new, p, acc, record):
     hc = p[I_HC]
     if p[I_PINNED] == 0.0:
@@ -234,4 +234,5 @@ def rotor_system(params: Params, speed: float) -> System:
         monitor=rotor_monitor,
         acc_init=(0.0,) * N_ACC,
         name=f"rotor ({params.stator} stator, {params.bearing} bearing) at {float(speed):g} rad/s",
+        builtin=BUILTIN_ROTOR,
     )

@@ -15,11 +15,12 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
 
+from .._jit import jit
 
-@nb.njit(cache=True, inline="always")
+
+@jit(inline="always")
 def rub_force(dx: float, dy: float, f: float) -> tuple[float, float]:
     """Contact force divided by ``ks1 * h`` on the disk (dimensionless)."""
     r2 = dx * dx + dy * dy
@@ -29,7 +30,7 @@ def rub_force(dx: float, dy: float, f: float) -> tuple[float, float]:
     return -pen * (dx - f * dy), -pen * (f * dx + dy)
 
 
-@nb.njit(cache=True, inline="always")
+@jit(inline="always")
 def rub_force_jac(dx: float, dy: float, f: float, jac: np.ndarray) -> None:
     """2x2 Jacobian of :func:`rub_force` with respect to ``(dx, dy)``.
 
@@ -56,7 +57,7 @@ def rub_force_jac(dx: float, dy: float, f: float, jac: np.ndarray) -> None:
     jac[1, 1] = -(dpy * ay + pen)
 
 
-@nb.njit(cache=True, inline="always")
+@jit(inline="always")
 def contact_gap(dx: float, dy: float) -> float:
     """Switching function ``r**2 - 1``: negative in the clearance, positive in contact."""
     return dx * dx + dy * dy - 1.0
