@@ -44,9 +44,6 @@ JacType = types.FunctionType(JAC_SIG)
 EventType = types.FunctionType(EVENT_SIG)
 MonitorType = types.FunctionType(MONITOR_SIG)
 
-BUILTIN_NONE = 0  # a user system: called through function values
-BUILTIN_ROTOR = 1  # the rotor of rotorrub.models.rotor: called directly
-
 STATUS_OK = 0
 STATUS_BEARING_FAILURE = 1
 STATUS_BLOW_UP = 2
@@ -81,9 +78,7 @@ class System:
     ``n_acc`` the length of the monitor's accumulator vector and
     ``acc_init`` its starting values (for maxima, use 0 or -inf).
     ``period`` is the natural sampling interval in the time units of ``rhs``
-    (2 pi for a system forced at unit frequency). ``builtin`` marks the
-    package's own models, which the integrator calls directly (faster); it
-    must match the functions given.
+    (2 pi for a system forced at unit frequency).
     """
 
     rhs: Any
@@ -95,7 +90,6 @@ class System:
     acc_init: tuple[float, ...] = ()
     period: float = 2.0 * math.pi
     name: str = "system"
-    builtin: int = BUILTIN_NONE
 
     @property
     def n_states(self) -> int:

@@ -12,7 +12,6 @@ from __future__ import annotations
 import numpy as np
 
 from .._jit import jit
-from .calls import call_event
 
 
 @jit(inline="always")
@@ -26,7 +25,7 @@ def hermite(theta: float, h: float, y0: np.ndarray, f0: np.ndarray, y1: np.ndarr
 
 
 @jit
-def locate_zero(kind, event, p, t0, h, y0, f0, y1, f1, g0, g1, work):
+def locate_zero(event, p, t0, h, y0, f0, y1, f1, g0, g1, work):
     """``theta`` in (0, 1) where ``event`` vanishes on the interpolant.
 
     ``g0`` and ``g1`` are the event values at the step ends, of opposite signs.
@@ -44,7 +43,7 @@ def locate_zero(kind, event, p, t0, h, y0, f0, y1, f1, g0, g1, work):
         if not (lo < theta < hi):
             theta = 0.5 * (lo + hi)
         hermite(theta, h, y0, f0, y1, f1, work)
-        g = call_event(kind, event, t0 + theta * h, work, p)
+        g = event(t0 + theta * h, work, p)
         if g == 0.0:
             return theta
         if (g > 0.0) == (ghi > 0.0):

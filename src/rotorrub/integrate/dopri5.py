@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 
 from .._jit import jit
-from .calls import call_rhs
 from .norms import error_norm
 
 ORDER_EMBEDDED = 4
@@ -25,8 +24,8 @@ A71, A73, A74, A75, A76 = 35 / 384, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84
 E1, E3, E4, E5, E6, E7 = 71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40
 
 
-@jit(inline="always")
-def dopri5_step(kind, rhs, p, t, y, f0, h, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol):
+@jit
+def dopri5_step(rhs, p, t, y, f0, h, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol):
     """One trial step from ``(t, y)``; writes ``y1``, ``f1``; returns the error norm.
 
     On return ``ytmp`` and ``k6`` hold the sixth stage (state and slope) for
@@ -34,22 +33,22 @@ def dopri5_step(kind, rhs, p, t, y, f0, h, k2, k3, k4, k5, k6, ytmp, y1, f1, rto
     n = y.shape[0]
     for i in range(n):
         ytmp[i] = y[i] + h * A21 * f0[i]
-    call_rhs(kind, rhs, t + C2 * h, ytmp, p, k2)
+    rhs(t + C2 * h, ytmp, p, k2)
     for i in range(n):
         ytmp[i] = y[i] + h * (A31 * f0[i] + A32 * k2[i])
-    call_rhs(kind, rhs, t + C3 * h, ytmp, p, k3)
+    rhs(t + C3 * h, ytmp, p, k3)
     for i in range(n):
         ytmp[i] = y[i] + h * (A41 * f0[i] + A42 * k2[i] + A43 * k3[i])
-    call_rhs(kind, rhs, t + C4 * h, ytmp, p, k4)
+    rhs(t + C4 * h, ytmp, p, k4)
     for i in range(n):
         ytmp[i] = y[i] + h * (A51 * f0[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
-    call_rhs(kind, rhs, t + C5 * h, ytmp, p, k5)
+    rhs(t + C5 * h, ytmp, p, k5)
     for i in range(n):
         ytmp[i] = y[i] + h * (A61 * f0[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
-    call_rhs(kind, rhs, t + h, ytmp, p, k6)
+    rhs(t + h, ytmp, p, k6)
     for i in range(n):
         y1[i] = y[i] + h * (A71 * f0[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i])
-    call_rhs(kind, rhs, t + h, y1, p, f1)
+    rhs(t + h, y1, p, f1)
     # k2 (not needed by the last stages) takes the error estimate, so that
     # ytmp keeps the sixth stage's state for stiffness detection.
     for i in range(n):

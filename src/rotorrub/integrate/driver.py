@@ -13,8 +13,11 @@ stiffness) over any system of :mod:`rotorrub.system`. Its contract:
   ``j = 1 ... n_periods * D``, ``t_rec = t0 + n_transient * period``.
 * **Step control** (adaptive methods). A trial step passes when the RMS of
   ``err_i / (atol + rtol * max(|y_i|, |y1_i|))`` is <= 1; the next step is
-  ``h * min(5, max(0.2, 0.9 * err**(-1/(q+1))))`` (no growth right after a
-  rejection), ``q`` the embedded order, and at most ``hmax``. A step whose
+  ``h * min(5, max(0.2, 0.9 * err**-(1/(q+1) - 0.75 b) * err_prev**b))``
+  (PI control with ``b = 0.04`` for DOPRI5 as in Hairer's code, ``b = 0``
+  for RODAS; no growth right after a rejection), ``q`` the embedded order,
+  and at most ``hmax``. A rejected step retries with
+  ``h * max(0.2, 0.9 * err**(-1/(q+1)))``. A step whose
   trial produced a non-finite value is rejected and quartered. RK4 takes
   ``rk4_steps`` equal steps per period and never rejects.
 * **Events.** With ``locate_events`` the sign of ``event(t, y)`` is compared
@@ -55,7 +58,6 @@ from ..system import (
     MonitorType,
     RhsType,
 )
-from .calls import call_event, call_jac, call_monitor, call_rhs
 from .dense import hermite, locate_zero
 from .dopri5 import dopri5_step, stiffness_ratio
 from .rk4 import rk4_step
@@ -78,7 +80,9 @@ STIFF_LIMIT = 2.5
 NONSTIFF_LIMIT = 6.0
 SWITCH_COUNT = 16
 STIFF_CHECK_EVERY = 4
-SUSPECT_LIMIT = 1.0
+SUSPECT_LIMIT = 2.0
+PI_BETA = 0.04  # DOPRI5's step-size controller (Hairer & Wanner); RODAS uses beta = 0
+FAC_MAX = 5.0
 
 
 C_METHOD = 0
@@ -96,8 +100,7 @@ C_MAX_STEPS = 11
 C_LOCATE = 12
 C_RK4_STEPS = 13
 C_BLOWUP = 14
-C_BUILTIN = 15
-N_CFG = 16
+N_CFG = 15
 
 S_ACCEPTED = 0
 S_REJECTED = 1
@@ -117,7 +120,7 @@ RUN_SIG = types.int64(RhsType, JacType, EventType, MonitorType, _vec, _vec, _vec
 
 
 @jit
-def _initial_step(kind, rhs, p, t, y, f0, order, rtol, atol, ytmp, ftmp, hmax):
+def _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, ftmp, hmax):
     """Hairer & Wanner's starting step (II.4, algorithm of DOPRI5)."""
     n = y.shape[0]
     d0 = 0.0
@@ -132,7 +135,7 @@ def _initial_step(kind, rhs, p, t, y, f0, order, rtol, atol, ytmp, ftmp, hmax):
     h0 = min(h0, hmax)
     for i in range(n):
         ytmp[i] = y[i] + h0 * f0[i]
-    call_rhs(kind, rhs, t + h0, ytmp, p, ftmp)
+    rhs(t + h0, ytmp, p, ftmp)
     d2 = 0.0
     for i in range(n):
         sc = atol + rtol * abs(y[i])
@@ -160,7 +163,6 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     max_steps = int(cfg[C_MAX_STEPS])
     locate = cfg[C_LOCATE] != 0.0 and method != METHOD_RK4
     blowup = cfg[C_BLOWUP]
-    kind = int(cfg[C_BUILTIN])
     k_end = n_trans + n_per
     dt_dense = period / n_dense_pp if n_dense_pp > 0 else 0.0
     n_dense = n_per * n_dense_pp
@@ -186,7 +188,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
         stats[i] = 0.0
 
     t = t0
-    call_rhs(kind, rhs, t, y, p, f0)
+    rhs(t, y, p, f0)
     n_rhs = 1
     n_jac = 0
     stiff = method == METHOD_RODAS  # AUTO starts explicit
@@ -199,11 +201,13 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     elif cfg[C_H0] > 0.0:
         h = min(cfg[C_H0], hmax)
     else:
-        h = _initial_step(kind, rhs, p, t, y, f0, order, rtol, atol, ytmp, k1, hmax)
+        h = _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, k1, hmax)
         n_rhs += 1
     expo = 1.0 / (order + 1)
+    beta = 0.0 if stiff else PI_BETA
+    err_old = 1e-4  # previous accepted error norm, for the PI controller
 
-    g0 = call_event(kind, event, t, y, p) if locate else 1.0
+    g0 = event(t, y, p) if locate else 1.0
     k_next = 1  # index of the next period boundary to land on
     j_dense = 1  # index of the next dense sample
     recording = n_trans == 0
@@ -231,11 +235,11 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
             if hit:
                 h_try = t_target - t
         if method == METHOD_RK4:
-            rk4_step(kind, rhs, p, t, y, f0, h_try, k2, k3, k4, ytmp, y1, f1)
+            rk4_step(rhs, p, t, y, f0, h_try, k2, k3, k4, ytmp, y1, f1)
             n_rhs += 4
             err = 0.0
         elif not stiff:
-            err = dopri5_step(kind, rhs, p, t, y, f0, h_try, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
+            err = dopri5_step(rhs, p, t, y, f0, h_try, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
             n_rhs += 6
         else:
             if not jac_fresh:
@@ -245,12 +249,12 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                     # or RODAS, which needs the exact J, drops to order ~2.
                     for i in range(n):
                         ytmp[i] = y[i] + jac_nudge * f0[i]
-                    call_jac(kind, jac, t + jac_nudge, ytmp, p, J, dfdt)
+                    jac(t + jac_nudge, ytmp, p, J, dfdt)
                 else:
-                    call_jac(kind, jac, t, y, p, J, dfdt)
+                    jac(t, y, p, J, dfdt)
                 n_jac += 1
                 jac_fresh = True
-            err = rodas_step(kind, rhs, p, t, y, f0, h_try, J, dfdt, lu, piv, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
+            err = rodas_step(rhs, p, t, y, f0, h_try, J, dfdt, lu, piv, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
             n_rhs += 6
 
         if not math.isfinite(err):
@@ -276,9 +280,9 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
         t_new = t_target if hit else t + h_try
         ends_on_surface = h_event > 0.0
         if locate:
-            g1 = call_event(kind, event, t_new, y1, p)
+            g1 = event(t_new, y1, p)
             if h_event == 0.0 and g0 != 0.0 and (g0 > 0.0) != (g1 > 0.0):
-                theta = locate_zero(kind, event, p, t, h_try, y, f0, y1, f1, g0, g1, k5)
+                theta = locate_zero(event, p, t, h_try, y, f0, y1, f1, g0, g1, k5)
                 if theta * h_try > ev_tol and (1.0 - theta) * h_try > ev_tol:
                     n_rej += 1
                     n_ev += 1
@@ -297,7 +301,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                 theta = (td - t) / h_try
                 hermite(min(max(theta, 0.0), 1.0), h_try, y, f0, y1, f1, dense[j_dense - 1])
                 j_dense += 1
-        code = call_monitor(kind, monitor, t, t_new - t, y, y1, p, acc, recording)
+        code = monitor(t, t_new - t, y, y1, p, acc, recording)
         big = 0.0
         for i in range(n):
             big = max(big, abs(y1[i]))
@@ -328,7 +332,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                 # DOPRI5 is stable for h |lambda| up to ~3.3 on the negative
                 # real axis; near that bound it is stability-limited. Hairer's
                 # free stage estimate flags the suspects, the Jacobian decides.
-                call_jac(kind, jac, t, y, p, J, dfdt)
+                jac(t, y, p, J, dfdt)
                 n_jac += 1
                 if h_try * spectral_radius(J, k1, k2) > STIFF_LIMIT:
                     streak += STIFF_CHECK_EVERY
@@ -339,18 +343,22 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                 streak = 0
                 n_switch += 1
                 expo = 1.0 / (4.0 if stiff else 5.0)
+                beta = 0.0 if stiff else PI_BETA
 
         if h_event > 0.0:
             h_event = 0.0  # the step size before the event stays the basis
         elif method != METHOD_RK4:
-            fac = 0.9 * err ** (-expo) if err > 0.0 else 5.0
-            fac = min(5.0, max(0.2, fac))
+            # PI control (Hairer's DOPRI5: exponents 1/(q+1) - 0.75 beta and beta);
+            # beta = 0 is the classical I controller.
+            fac = 0.9 * max(err, 1e-10) ** (-(expo - 0.75 * beta)) * err_old**beta
+            fac = min(FAC_MAX, max(0.2, fac))
             if last_rejected:
                 fac = min(1.0, fac)
             h_new = h_try * fac
             # A step shortened to land on a sample says nothing against the old size.
             h = max(h_new, h) if hit and h_try < h else h_new
             h = min(h, hmax)
+            err_old = max(err, 1e-4)
         last_rejected = False
 
         if hit:

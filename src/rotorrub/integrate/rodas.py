@@ -19,7 +19,6 @@ from __future__ import annotations
 import math
 
 from .._jit import jit
-from .calls import call_rhs
 from .linalg import lu_factor, lu_solve
 from .norms import error_norm
 
@@ -46,7 +45,7 @@ C61, C62, C63, C64, C65 = (
 
 
 @jit
-def rodas_step(kind, rhs, p, t, y, f0, h, J, dfdt, lu, piv, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol):
+def rodas_step(rhs, p, t, y, f0, h, J, dfdt, lu, piv, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol):
     """One trial step; ``J``, ``dfdt`` evaluated at ``(t, y)`` by the caller.
 
     Writes ``y1`` and ``f1``; returns the error norm, or ``inf`` if the
@@ -68,42 +67,42 @@ def rodas_step(kind, rhs, p, t, y, f0, h, J, dfdt, lu, piv, k1, k2, k3, k4, k5, 
 
     for i in range(n):
         ytmp[i] = y[i] + A21 * k1[i]
-    call_rhs(kind, rhs, t + C2 * h, ytmp, p, k2)
+    rhs(t + C2 * h, ytmp, p, k2)
     for i in range(n):
         k2[i] += h * D2 * dfdt[i] + C21 * k1[i] * inv_h
     lu_solve(lu, piv, k2)
 
     for i in range(n):
         ytmp[i] = y[i] + A31 * k1[i] + A32 * k2[i]
-    call_rhs(kind, rhs, t + C3 * h, ytmp, p, k3)
+    rhs(t + C3 * h, ytmp, p, k3)
     for i in range(n):
         k3[i] += h * D3 * dfdt[i] + (C31 * k1[i] + C32 * k2[i]) * inv_h
     lu_solve(lu, piv, k3)
 
     for i in range(n):
         ytmp[i] = y[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i]
-    call_rhs(kind, rhs, t + C4 * h, ytmp, p, k4)
+    rhs(t + C4 * h, ytmp, p, k4)
     for i in range(n):
         k4[i] += h * D4 * dfdt[i] + (C41 * k1[i] + C42 * k2[i] + C43 * k3[i]) * inv_h
     lu_solve(lu, piv, k4)
 
     for i in range(n):
         ytmp[i] = y[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]
-    call_rhs(kind, rhs, t + h, ytmp, p, k5)
+    rhs(t + h, ytmp, p, k5)
     for i in range(n):
         k5[i] += (C51 * k1[i] + C52 * k2[i] + C53 * k3[i] + C54 * k4[i]) * inv_h
     lu_solve(lu, piv, k5)
 
     for i in range(n):
         ytmp[i] += k5[i]
-    call_rhs(kind, rhs, t + h, ytmp, p, k6)
+    rhs(t + h, ytmp, p, k6)
     for i in range(n):
         k6[i] += (C61 * k1[i] + C62 * k2[i] + C63 * k3[i] + C64 * k4[i] + C65 * k5[i]) * inv_h
     lu_solve(lu, piv, k6)
 
     for i in range(n):
         y1[i] = ytmp[i] + k6[i]
-    call_rhs(kind, rhs, t + h, y1, p, f1)
+    rhs(t + h, y1, p, f1)
     return error_norm(k6, y, y1, rtol, atol)
 
 

@@ -63,40 +63,54 @@ def film_force(x: float, y: float, xd: float, yd: float) -> tuple[float, float]:
     return fx, fy
 
 
-@jit
-def film_force_jac(x: float, y: float, xd: float, yd: float, jac: np.ndarray) -> tuple[float, float]:
-    """Force ``(fx, fy)`` and its 2x4 Jacobian written into ``jac``.
+@jit(inline="always")
+def _directional(c, dx, dy, dxd, dyd):
+    """Derivative of (fx, fy) along the input direction (dx, dy, dxd, dyd); a leading "d" marks it.
 
-    ``jac[i, j]`` is the derivative of force component ``i`` (fx, fy) with
-    respect to ``(x, y, xd, yd)[j]``. Derived by forward-mode differentiation
-    of the same expression as :func:`film_force`, one input direction at a
-    time, so the two agree to rounding.
+    ``c`` holds the primal intermediates of :func:`film_force_and_jac`."""
+    x, y, u, v, rho, d, ca, sa, sd, a_, b_, w, at, g_, num, v_, one_b2, s_, pref, kx, ky = c
+    du = dx - 2.0 * dyd
+    dv = dy + 2.0 * dxd
+    dd = -2.0 * (x * dx + y * dy)
+    drho = (u * du + v * dv) / rho
+    dca = -(du * rho - u * drho) / (rho * rho)
+    dsa = -(dv * rho - v * drho) / (rho * rho)
+    dsd = dd / (2.0 * sd)
+    da = ca * dy + y * dca - sa * dx - x * dsa
+    db = ca * dx + x * dca + sa * dy + y * dsa
+    dw = (da * sd - a_ * dsd) / d
+    dg = -2.0 * dsd / d * at + (2.0 / sd) * dw / (1.0 + w * w)
+    dV = ((da * g_ + a_ * dg) * d - num * dd) / (d * d)
+    ds = db * (1.0 + b_ * b_) / (one_b2 * one_b2)
+    dpref = -(drho * d - rho * dd) / (d * d)
+    dkx = 3.0 * v_ * dx + 3.0 * x * dV - g_ * dsa - sa * dg - 2.0 * s_ * dca - 2.0 * ca * ds
+    dky = 3.0 * v_ * dy + 3.0 * y * dV + g_ * dca + ca * dg - 2.0 * s_ * dsa - 2.0 * sa * ds
+    return dpref * kx + pref * dkx, dpref * ky + pref * dky
+
+
+@jit
+def film_force_and_jac(x: float, y: float, xd: float, yd: float):
+    """``(fx, fy, J)`` with the 2x4 Jacobian as a flat tuple ``J = (dfx/dx, dfx/dy, dfx/dxd, dfx/dyd, dfy/dx, ...)``.
+
+    Forward-mode differentiation of the same expression as :func:`film_force`,
+    one input direction at a time, in scalar code (no allocation), so the
+    force and its Jacobian agree to rounding. NaN everywhere for x^2 + y^2 >= 1.
     """
+    nan = math.nan
     d = 1.0 - x * x - y * y
     if d <= 0.0:
-        for i in range(2):
-            for j in range(4):
-                jac[i, j] = math.nan
-        return math.nan, math.nan
+        return nan, nan, (nan, nan, nan, nan, nan, nan, nan, nan)
     u = x - 2.0 * yd
     v = y + 2.0 * xd
     rho = math.sqrt(u * u + v * v)
     if rho == 0.0:
         if x == 0.0 and y == 0.0:
             # Differentiable limit at the centre at rest: f = pi * (-(y + 2xd), x - 2yd).
-            jac[0, 0] = 0.0
-            jac[0, 1] = -math.pi
-            jac[0, 2] = -2.0 * math.pi
-            jac[0, 3] = 0.0
-            jac[1, 0] = math.pi
-            jac[1, 1] = 0.0
-            jac[1, 2] = 0.0
-            jac[1, 3] = -2.0 * math.pi
-            return 0.0, 0.0
+            pi = math.pi
+            return 0.0, 0.0, (0.0, -pi, -2.0 * pi, 0.0, pi, 0.0, 0.0, -2.0 * pi)
         # One-sided limit along v = 0, u -> 0+ (measure-zero set, see module docs).
         u = 1e-300
         rho = 1e-300
-
     ca = -u / rho
     sa = -v / rho
     sd = math.sqrt(d)
@@ -112,30 +126,23 @@ def film_force_jac(x: float, y: float, xd: float, yd: float, jac: np.ndarray) ->
     pref = -rho / d
     kx = 3.0 * x * v_ - sa * g_ - 2.0 * ca * s_
     ky = 3.0 * y * v_ + ca * g_ - 2.0 * sa * s_
+    c = (x, y, u, v, rho, d, ca, sa, sd, a_, b_, w, at, g_, num, v_, one_b2, s_, pref, kx, ky)
+    fx_x, fy_x = _directional(c, 1.0, 0.0, 0.0, 0.0)
+    fx_y, fy_y = _directional(c, 0.0, 1.0, 0.0, 0.0)
+    fx_xd, fy_xd = _directional(c, 0.0, 0.0, 1.0, 0.0)
+    fx_yd, fy_yd = _directional(c, 0.0, 0.0, 0.0, 1.0)
+    return pref * kx, pref * ky, (fx_x, fx_y, fx_xd, fx_yd, fy_x, fy_y, fy_xd, fy_yd)
 
-    # Forward mode, one seed direction j at a time; a leading "d" marks the
-    # derivative along that direction. Scalar code only: no allocation.
+
+@jit
+def film_force_jac(x: float, y: float, xd: float, yd: float, jac: np.ndarray) -> tuple[float, float]:
+    """Force ``(fx, fy)`` and its 2x4 Jacobian written into ``jac``.
+
+    ``jac[i, j]`` is the derivative of force component ``i`` (fx, fy) with
+    respect to ``(x, y, xd, yd)[j]`` (see :func:`film_force_and_jac`).
+    """
+    fx, fy, J = film_force_and_jac(x, y, xd, yd)
     for j in range(4):
-        dx = 1.0 if j == 0 else 0.0
-        dy = 1.0 if j == 1 else 0.0
-        dxd = 1.0 if j == 2 else 0.0
-        dyd = 1.0 if j == 3 else 0.0
-        du = dx - 2.0 * dyd
-        dv = dy + 2.0 * dxd
-        dd = -2.0 * (x * dx + y * dy)
-        drho = (u * du + v * dv) / rho
-        dca = -(du * rho - u * drho) / (rho * rho)
-        dsa = -(dv * rho - v * drho) / (rho * rho)
-        dsd = dd / (2.0 * sd)
-        da = ca * dy + y * dca - sa * dx - x * dsa
-        db = ca * dx + x * dca + sa * dy + y * dsa
-        dw = (da * sd - a_ * dsd) / d
-        dg = -2.0 * dsd / d * at + (2.0 / sd) * dw / (1.0 + w * w)
-        dV = ((da * g_ + a_ * dg) * d - num * dd) / (d * d)
-        ds = db * (1.0 + b_ * b_) / (one_b2 * one_b2)
-        dpref = -(drho * d - rho * dd) / (d * d)
-        dkx = 3.0 * v_ * dx + 3.0 * x * dV - g_ * dsa - sa * dg - 2.0 * s_ * dca - 2.0 * ca * ds
-        dky = 3.0 * v_ * dy + 3.0 * y * dV + g_ * dca + ca * dg - 2.0 * s_ * dsa - 2.0 * sa * ds
-        jac[0, j] = dpref * kx + pref * dkx
-        jac[1, j] = dpref * ky + pref * dky
-    return pref * kx, pref * ky
+        jac[0, j] = J[j]
+        jac[1, j] = J[4 + j]
+    return fx, fy

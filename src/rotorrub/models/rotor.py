@@ -42,8 +42,8 @@ from ..params.nondim import (
     coefficients,
 )
 from ..params.schema import Params
-from ..system import BUILTIN_ROTOR, EVENT_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, STATUS_BEARING_FAILURE, System
-from .oil_film import film_force, film_force_jac
+from ..system import EVENT_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, STATUS_BEARING_FAILURE, System
+from .oil_film import film_force, film_force_and_jac
 from .rub import contact_gap, rub_force, rub_force_jac
 
 STATE_NAMES_RIGID = ("x1", "dx1", "y1", "dy1", "x2", "dx2", "y2", "dy2")
@@ -123,19 +123,18 @@ def rotor_jac(t, y, p, J, dfdt):
     xs = y[8] if dynamic else 0.0
     ys = y[10] if dynamic else 0.0
 
-    jr = np.empty((2, 2))
-    rub_force_jac(x1 - xs, y1 - ys, p[I_FRIC], jr)
+    jxx, jxy, jyx, jyy = rub_force_jac(x1 - xs, y1 - ys, p[I_FRIC])
     kr1 = p[I_KR1]
     k1 = p[I_K1]
     c1 = p[I_C1]
 
     J[0, 1] = 1.0
-    J[1, 0] = -k1 + kr1 * jr[0, 0]
+    J[1, 0] = -k1 + kr1 * jxx
     J[1, 1] = -c1
-    J[1, 2] = kr1 * jr[0, 1]
+    J[1, 2] = kr1 * jxy
     J[2, 3] = 1.0
-    J[3, 0] = kr1 * jr[1, 0]
-    J[3, 2] = -k1 + kr1 * jr[1, 1]
+    J[3, 0] = kr1 * jyx
+    J[3, 2] = -k1 + kr1 * jyy
     J[3, 3] = -c1
     ct = math.cos(t)
     st = math.sin(t)
@@ -146,41 +145,40 @@ def rotor_jac(t, y, p, J, dfdt):
         J[1, 4] = k1
         J[3, 6] = k1
         hc = p[I_HC]
-        jf = np.empty((2, 4))
-        film_force_jac(y[4] * hc, y[6] * hc, y[5] * hc, y[7] * hc, jf)
+        _, _, jf = film_force_and_jac(y[4] * hc, y[6] * hc, y[5] * hc, y[7] * hc)
         a = p[I_FILM] * hc
         k2 = p[I_K2]
         c2 = p[I_C2]
         J[4, 5] = 1.0
         J[5, 0] = k2
-        J[5, 4] = -k2 + a * jf[0, 0]
-        J[5, 5] = -c2 + a * jf[0, 2]
-        J[5, 6] = a * jf[0, 1]
-        J[5, 7] = a * jf[0, 3]
+        J[5, 4] = -k2 + a * jf[0]
+        J[5, 5] = -c2 + a * jf[2]
+        J[5, 6] = a * jf[1]
+        J[5, 7] = a * jf[3]
         J[6, 7] = 1.0
         J[7, 2] = k2
-        J[7, 4] = a * jf[1, 0]
-        J[7, 5] = a * jf[1, 2]
-        J[7, 6] = -k2 + a * jf[1, 1]
-        J[7, 7] = -c2 + a * jf[1, 3]
+        J[7, 4] = a * jf[4]
+        J[7, 5] = a * jf[6]
+        J[7, 6] = -k2 + a * jf[5]
+        J[7, 7] = -c2 + a * jf[7]
 
     if dynamic:
         krs = p[I_KRS]
-        J[1, 8] = -kr1 * jr[0, 0]
-        J[1, 10] = -kr1 * jr[0, 1]
-        J[3, 8] = -kr1 * jr[1, 0]
-        J[3, 10] = -kr1 * jr[1, 1]
+        J[1, 8] = -kr1 * jxx
+        J[1, 10] = -kr1 * jxy
+        J[3, 8] = -kr1 * jyx
+        J[3, 10] = -kr1 * jyy
         J[8, 9] = 1.0
-        J[9, 0] = -krs * jr[0, 0]
-        J[9, 2] = -krs * jr[0, 1]
-        J[9, 8] = -p[I_KS] + krs * jr[0, 0]
+        J[9, 0] = -krs * jxx
+        J[9, 2] = -krs * jxy
+        J[9, 8] = -p[I_KS] + krs * jxx
         J[9, 9] = -p[I_CS]
-        J[9, 10] = krs * jr[0, 1]
+        J[9, 10] = krs * jxy
         J[10, 11] = 1.0
-        J[11, 0] = -krs * jr[1, 0]
-        J[11, 2] = -krs * jr[1, 1]
-        J[11, 8] = krs * jr[1, 0]
-        J[11, 10] = -p[I_KS] + krs * jr[1, 1]
+        J[11, 0] = -krs * jyx
+        J[11, 2] = -krs * jyy
+        J[11, 8] = krs * jyx
+        J[11, 10] = -p[I_KS] + krs * jyy
         J[11, 11] = -p[I_CS]
 
 
@@ -234,5 +232,4 @@ def rotor_system(params: Params, speed: float) -> System:
         monitor=rotor_monitor,
         acc_init=(0.0,) * N_ACC,
         name=f"rotor ({params.stator} stator, {params.bearing} bearing) at {float(speed):g} rad/s",
-        builtin=BUILTIN_ROTOR,
     )

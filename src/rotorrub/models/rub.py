@@ -15,8 +15,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from .._jit import jit
 
 
@@ -31,19 +29,15 @@ def rub_force(dx: float, dy: float, f: float) -> tuple[float, float]:
 
 
 @jit(inline="always")
-def rub_force_jac(dx: float, dy: float, f: float, jac: np.ndarray) -> None:
-    """2x2 Jacobian of :func:`rub_force` with respect to ``(dx, dy)``.
+def rub_force_jac(dx: float, dy: float, f: float) -> tuple[float, float, float, float]:
+    """Jacobian of :func:`rub_force` with respect to ``(dx, dy)``: ``(Jxx, Jxy, Jyx, Jyy)``.
 
     Zero inside the clearance; on contact it is the one-sided derivative
     from outside (the surface itself is a kink, which integrators locate).
     """
     r2 = dx * dx + dy * dy
     if r2 <= 1.0:
-        jac[0, 0] = 0.0
-        jac[0, 1] = 0.0
-        jac[1, 0] = 0.0
-        jac[1, 1] = 0.0
-        return
+        return 0.0, 0.0, 0.0, 0.0
     r = math.sqrt(r2)
     pen = 1.0 - 1.0 / r
     r3 = r2 * r
@@ -51,10 +45,7 @@ def rub_force_jac(dx: float, dy: float, f: float, jac: np.ndarray) -> None:
     dpy = dy / r3
     ax = dx - f * dy
     ay = f * dx + dy
-    jac[0, 0] = -(dpx * ax + pen)
-    jac[0, 1] = -(dpy * ax - pen * f)
-    jac[1, 0] = -(dpx * ay + pen * f)
-    jac[1, 1] = -(dpy * ay + pen)
+    return -(dpx * ax + pen), -(dpy * ax - pen * f), -(dpx * ay + pen * f), -(dpy * ay + pen)
 
 
 @jit(inline="always")
