@@ -203,16 +203,12 @@ def with_alarm(seconds, fn, *a, **kw):
 # The plain-Python reference rhs
 # --------------------------------------------------------------------------
 def import_reference_rhs():
+    """The independent plain-Python model the tests use (written from MODEL.md)."""
     path = ROOT / "tests" / "reference_model.py"
-    if path.is_file():
-        spec = importlib.util.spec_from_file_location("_reference_model", path)
-        mod = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(mod)
-        return mod.reference_rhs, "tests/reference_model.py: reference_rhs"
-    sys.path.insert(0, str(Path(__file__).parent))
-    from _plain_rhs import plain_rhs  # noqa: E402
-
-    return plain_rhs, "benchmarks/_plain_rhs.py (tests/reference_model.py not found)"
+    spec = importlib.util.spec_from_file_location("_reference_model", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod.reference_rhs, "tests/reference_model.py: reference_rhs"
 
 
 # --------------------------------------------------------------------------

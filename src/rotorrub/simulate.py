@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from .analysis.spectrum import Spectrum, amplitude_spectrum
-from .integrate import Solver, Trajectory, integrate
+from .integrate import Auto, Solver, Trajectory, integrate
 from .integrate.solvers import describe as describe_solver
 from .models.rotor import ACC_CONTACT_TIME, ACC_MAX_ECC, ACC_MAX_RADIUS, ACC_TIME, rotor_system
 from .params import Params
@@ -29,8 +29,6 @@ DEFAULT_SAMPLES_PER_PERIOD = 128
 
 def default_solver() -> Solver:
     """The method used when none is given (chosen from benchmarks/integrate.py)."""
-    from .integrate import Auto
-
     return Auto(rtol=1e-7, atol=1e-9)
 
 

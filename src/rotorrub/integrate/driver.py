@@ -14,8 +14,8 @@ stiffness) over any system of :mod:`rotorrub.system`. Its contract:
 * **Step control** (adaptive methods). A trial step passes when the RMS of
   ``err_i / (atol + rtol * max(|y_i|, |y1_i|))`` is <= 1; the next step is
   ``h * min(5, max(0.2, 0.9 * err**-(1/(q+1) - 0.75 b) * err_prev**b))``
-  (PI control with ``b = 0.04`` for DOPRI5 as in Hairer's code, ``b = 0``
-  for RODAS; no growth right after a rejection), ``q`` the embedded order,
+  (PI control with ``b = 0.04`` as in Hairer's DOPRI5; no growth right
+  after a rejection), ``q`` the embedded order,
   and at most ``hmax``. A rejected step retries with
   ``h * max(0.2, 0.9 * err**(-1/(q+1)))``. A step whose
   trial produced a non-finite value is rejected and quartered. RK4 takes
@@ -60,8 +60,9 @@ from ..system import (
 )
 from .dense import hermite, locate_zero
 from .dopri5 import dopri5_step, stiffness_ratio
+from .linalg import spectral_radius
 from .rk4 import rk4_step
-from .rodas import rodas_step, spectral_radius
+from .rodas import rodas_step
 
 METHOD_DOPRI5 = 0
 METHOD_RODAS = 1
@@ -81,7 +82,7 @@ NONSTIFF_LIMIT = 6.0
 SWITCH_COUNT = 16
 STIFF_CHECK_EVERY = 4
 SUSPECT_LIMIT = 2.0
-PI_BETA = 0.04  # DOPRI5's step-size controller (Hairer & Wanner); RODAS uses beta = 0
+PI_BETA = 0.04  # step-size controller of Hairer's DOPRI5 (used for both adaptive methods)
 FAC_MAX = 5.0
 
 
@@ -204,7 +205,6 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
         h = _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, k1, hmax)
         n_rhs += 1
     expo = 1.0 / (order + 1)
-    beta = 0.0 if stiff else PI_BETA
     err_old = 1e-4  # previous accepted error norm, for the PI controller
 
     g0 = event(t, y, p) if locate else 1.0
@@ -343,14 +343,12 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                 streak = 0
                 n_switch += 1
                 expo = 1.0 / (4.0 if stiff else 5.0)
-                beta = 0.0 if stiff else PI_BETA
 
         if h_event > 0.0:
             h_event = 0.0  # the step size before the event stays the basis
         elif method != METHOD_RK4:
-            # PI control (Hairer's DOPRI5: exponents 1/(q+1) - 0.75 beta and beta);
-            # beta = 0 is the classical I controller.
-            fac = 0.9 * max(err, 1e-10) ** (-(expo - 0.75 * beta)) * err_old**beta
+            # PI control (Hairer's DOPRI5: exponents 1/(q+1) - 0.75 beta and beta).
+            fac = 0.9 * max(err, 1e-10) ** (-(expo - 0.75 * PI_BETA)) * err_old**PI_BETA
             fac = min(FAC_MAX, max(0.2, fac))
             if last_rejected:
                 fac = min(1.0, fac)

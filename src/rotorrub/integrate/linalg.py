@@ -1,10 +1,12 @@
-"""Small dense LU factorisation for the Rosenbrock stages (n <= a few dozen).
+"""Small dense linear algebra for the Rosenbrock stages and stiffness detection (n <= a few dozen).
 
 Hand-written because LAPACK through numba allocates on every call, which
 costs more than the arithmetic at these sizes.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -61,3 +63,40 @@ def lu_solve(lu: np.ndarray, piv: np.ndarray, b: np.ndarray) -> None:
         for j in range(i + 1, n):
             s -= lu[i, j] * b[j]
         b[i] = s / lu[i, i]
+
+
+@jit
+def spectral_radius(J, v, w):
+    """Power-iteration estimate of the largest |eigenvalue| of ``J`` (``v``, ``w`` scratch).
+
+    Uses the growth over two products per iteration, which also settles for a
+    dominant complex pair. Good to a factor ~1.5, enough to choose a method.
+    """
+    n = J.shape[0]
+    for i in range(n):
+        v[i] = 1.0 + 0.1 * i
+    rho = 0.0
+    for _ in range(6):
+        nv = 0.0
+        for i in range(n):
+            nv += v[i] * v[i]
+        nv = math.sqrt(nv)
+        if nv == 0.0:
+            return 0.0
+        for i in range(n):
+            v[i] /= nv
+        for i in range(n):
+            s = 0.0
+            for j in range(n):
+                s += J[i, j] * v[j]
+            w[i] = s
+        for i in range(n):
+            s = 0.0
+            for j in range(n):
+                s += J[i, j] * w[j]
+            v[i] = s
+        nv2 = 0.0
+        for i in range(n):
+            nv2 += v[i] * v[i]
+        rho = math.sqrt(math.sqrt(nv2))
+    return rho

@@ -16,8 +16,6 @@ which starts the next step), one Jacobian, one LU and six solves.
 
 from __future__ import annotations
 
-import math
-
 from .._jit import jit
 from .linalg import lu_factor, lu_solve
 from .norms import error_norm
@@ -105,39 +103,3 @@ def rodas_step(rhs, p, t, y, f0, h, J, dfdt, lu, piv, k1, k2, k3, k4, k5, k6, yt
     rhs(t + h, y1, p, f1)
     return error_norm(k6, y, y1, rtol, atol)
 
-
-@jit
-def spectral_radius(J, v, w):
-    """Power-iteration estimate of the largest |eigenvalue| of ``J`` (``v``, ``w`` scratch).
-
-    Uses the growth over two products per iteration, which also settles for a
-    dominant complex pair. Good to a factor ~1.5, enough to choose a method.
-    """
-    n = J.shape[0]
-    for i in range(n):
-        v[i] = 1.0 + 0.1 * i
-    rho = 0.0
-    for _ in range(6):
-        nv = 0.0
-        for i in range(n):
-            nv += v[i] * v[i]
-        nv = math.sqrt(nv)
-        if nv == 0.0:
-            return 0.0
-        for i in range(n):
-            v[i] /= nv
-        for i in range(n):
-            s = 0.0
-            for j in range(n):
-                s += J[i, j] * v[j]
-            w[i] = s
-        for i in range(n):
-            s = 0.0
-            for j in range(n):
-                s += J[i, j] * w[j]
-            v[i] = s
-        nv2 = 0.0
-        for i in range(n):
-            nv2 += v[i] * v[i]
-        rho = math.sqrt(math.sqrt(nv2))
-    return rho

@@ -19,8 +19,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from .._jit import jit
 from ..params.nondim import (
     I_C1,
