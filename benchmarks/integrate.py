@@ -219,7 +219,7 @@ OUR_METHODS = [m for m in ("dopri5", "rodas", "auto") if m in S.SOLVERS]
 
 def default_solver():
     try:
-        from rotorrub.simulate import default_solver as ds
+        from rotorrub.simulation import default_solver as ds
 
         return ds()
     except Exception:  # noqa: BLE001 - the package may not define one
@@ -848,7 +848,7 @@ def main(argv=None) -> int:
           f" {platform.machine()}; our methods: {', '.join(OUR_METHODS)}, rk4")
     print(f"sources: {source_state()}")
     ds = default_solver()
-    print(f"package default solver (rotorrub.simulate.default_solver): {solver_label(ds) if ds else 'none defined'}")
+    print(f"package default solver (rotorrub.simulation.default_solver): {solver_label(ds) if ds else 'none defined'}")
     print(f"[{load()}]  (the machine is shared: timings include that load)")
     tw = warm(ref_rhs)
     print(f"numba warm-up (compile or load cache): {tw:.1f} s")

@@ -4,8 +4,13 @@ Layers, data flowing one way: ``params`` (TOML presets, SI units,
 validation, nondimensionalisation) -> ``models`` (compiled right-hand sides)
 -> ``integrate`` (compiled integrators) -> ``analysis`` and ``simulate``
 -> ``plots``, ``io`` -> ``cli``.
+
+The compiled layers load on first use (``rotorrub.simulate`` and friends), so
+that ``import rotorrub`` and the parameter layer stay instant and the command
+line can say when the compiler runs.
 """
 
+from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
 
 try:
@@ -13,7 +18,16 @@ try:
 except PackageNotFoundError:  # running from a source tree
     __version__ = "0.0.0+unknown"
 
-from .params import ParameterError, Params, load_params, preset_names
-from .simulate import SimulationResult, simulate
+from .params import ParameterError, Params, load_params, preset_names  # noqa: E402
+
+_LAZY = {"simulate": "rotorrub.simulation", "SimulationResult": "rotorrub.simulation"}
 
 __all__ = ["ParameterError", "Params", "SimulationResult", "__version__", "load_params", "preset_names", "simulate"]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        value = getattr(import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'rotorrub' has no attribute {name!r}")

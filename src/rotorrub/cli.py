@@ -40,7 +40,7 @@ def _kernels():
     watcher = threading.Thread(target=note, daemon=True)
     watcher.start()
     from .integrate import solvers  # triggers compilation or cache load
-    from .simulate import simulate as run_simulation
+    from .simulation import simulate as run_simulation
 
     done.set()
     elapsed = time.perf_counter() - start

@@ -12,7 +12,7 @@ from . import __version__
 from .integrate.solvers import describe as describe_solver
 
 if TYPE_CHECKING:
-    from .simulate import SimulationResult
+    from .simulation import SimulationResult
 
 
 def provenance_attrs(params, solver) -> dict:

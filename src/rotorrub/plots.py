@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 if TYPE_CHECKING:
-    from .simulate import SimulationResult
+    from .simulation import SimulationResult
 
 _TIME_SERIES_PERIODS = 20
 
