@@ -19,6 +19,7 @@ References used:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 from pathlib import Path
@@ -405,3 +406,22 @@ def test_classical_orders_on_a_smooth_problem(method, expected):
     assert errs.min() > 1e-13
     margin = 0.5 if method == "dopri5" else 0.3
     assert abs(observed_order(errs, np.array(steps)) - expected) < margin
+
+
+@pytest.mark.parametrize("preset, overrides", [("paper-rigid", {}), ("paper-stator", {}), ("paper-rigid", {"bearing": "rigid", "h": 0.01})])
+def test_reduced_second_order_solve_matches_full_lu(preset, overrides):
+    """RODAS's half-size linear solve for (position, velocity) pairs against the full n x n LU.
+
+    Same method, two independent linear-algebra paths: the trajectories must agree to
+    rounding amplified over a few periods (a wrong reduction changes the stages at O(1)).
+    """
+    p = load_params(preset, **overrides)
+    s = rotor_system(p, 150.0)
+    assert s.second_order
+    full = dataclasses.replace(s, second_order=False)
+    sol = Rodas(rtol=1e-10, atol=1e-12)
+    y0 = np.zeros(p.n_states)
+    a = integrate(s, y0, sol, transient=0, periods=4)
+    b = integrate(full, y0, sol, transient=0, periods=4)
+    assert a.status == b.status == "ok"
+    np.testing.assert_allclose(a.samples, b.samples, rtol=0, atol=1e-9)

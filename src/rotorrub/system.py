@@ -78,7 +78,10 @@ class System:
     ``n_acc`` the length of the monitor's accumulator vector and
     ``acc_init`` its starting values (for maxima, use 0 or -inf).
     ``period`` is the natural sampling interval in the time units of ``rhs``
-    (2 pi for a system forced at unit frequency).
+    (2 pi for a system forced at unit frequency). ``second_order`` declares
+    the state as interleaved pairs ``(q_i, v_i)`` with ``dq_i/dt = v_i`` (or
+    0 for a frozen coordinate) and nothing else in those rows; the implicit
+    method then solves a system of half the size.
     """
 
     rhs: Any
@@ -90,6 +93,7 @@ class System:
     acc_init: tuple[float, ...] = ()
     period: float = 2.0 * math.pi
     name: str = "system"
+    second_order: bool = False
 
     @property
     def n_states(self) -> int:

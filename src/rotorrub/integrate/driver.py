@@ -101,7 +101,8 @@ C_MAX_STEPS = 11
 C_LOCATE = 12
 C_RK4_STEPS = 13
 C_BLOWUP = 14
-N_CFG = 15
+C_SECOND_ORDER = 15
+N_CFG = 16
 
 S_ACCEPTED = 0
 S_REJECTED = 1
@@ -183,8 +184,11 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     k6 = np.empty(n)
     J = np.zeros((n, n))
     dfdt = np.zeros(n)
-    lu = np.empty((n, n))
-    piv = np.zeros(n, dtype=np.int64)
+    second_order = cfg[C_SECOND_ORDER] != 0.0 and n % 2 == 0
+    n_lu = n // 2 if second_order else n
+    lu = np.empty((n_lu, n_lu))
+    piv = np.zeros(n_lu, dtype=np.int64)
+    work = np.empty(n_lu)
     for i in range(N_STATS):
         stats[i] = 0.0
 
@@ -254,7 +258,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                     jac(t, y, p, J, dfdt)
                 n_jac += 1
                 jac_fresh = True
-            err = rodas_step(rhs, p, t, y, f0, h_try, J, dfdt, lu, piv, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
+            err = rodas_step(rhs, p, t, y, f0, h_try, J, dfdt, lu, piv, second_order, work, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
             n_rhs += 6
 
         if not math.isfinite(err):

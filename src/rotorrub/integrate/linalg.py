@@ -100,3 +100,47 @@ def spectral_radius(J, v, w):
             nv2 += v[i] * v[i]
         rho = math.sqrt(math.sqrt(nv2))
     return rho
+
+
+@jit
+def factor_iteration_matrix(J, gh, lu, piv, second_order):
+    """Factor ``A = I/gh - J`` (``gh = gamma * h``) into ``lu``, ``piv``; False if singular.
+
+    With ``second_order`` the state is interleaved pairs ``(q_i, v_i)`` whose
+    rows read ``dq_i/dt = d_i v_i`` (``d_i`` = 1, or 0 for a frozen
+    coordinate): then ``J = [[0, D], [K, C]]`` and the velocity half solves
+    ``(I/gh - C - gh K D) kv = bv + gh K bq`` with ``kq = gh (bq + D kv)``,
+    so ``lu`` is the (n/2 x n/2) matrix of that reduced system: an eighth of
+    the factorisation and a quarter of each solve.
+    """
+    m = lu.shape[0]
+    inv_gh = 1.0 / gh
+    if second_order:
+        for i in range(m):
+            for j in range(m):
+                lu[i, j] = -J[2 * i + 1, 2 * j + 1] - gh * J[2 * i + 1, 2 * j] * J[2 * j, 2 * j + 1]
+            lu[i, i] += inv_gh
+    else:
+        for i in range(m):
+            for j in range(m):
+                lu[i, j] = -J[i, j]
+            lu[i, i] += inv_gh
+    return lu_factor(lu, piv)
+
+
+@jit
+def solve_iteration_matrix(J, gh, lu, piv, b, second_order, work):
+    """Solve ``A x = b`` in place with the factors of :func:`factor_iteration_matrix`."""
+    if not second_order:
+        lu_solve(lu, piv, b)
+        return
+    m = lu.shape[0]
+    for i in range(m):
+        s = b[2 * i + 1]
+        for j in range(m):
+            s += gh * J[2 * i + 1, 2 * j] * b[2 * j]
+        work[i] = s
+    lu_solve(lu, piv, work[:m])
+    for i in range(m):
+        b[2 * i] = gh * (b[2 * i] + J[2 * i, 2 * i + 1] * work[i])
+        b[2 * i + 1] = work[i]

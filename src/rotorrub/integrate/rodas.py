@@ -17,7 +17,7 @@ which starts the next step), one Jacobian, one LU and six solves.
 from __future__ import annotations
 
 from .._jit import jit
-from .linalg import lu_factor, lu_solve
+from .linalg import factor_iteration_matrix, solve_iteration_matrix
 from .norms import error_norm
 
 ORDER_EMBEDDED = 3
@@ -43,60 +43,58 @@ C61, C62, C63, C64, C65 = (
 
 
 @jit
-def rodas_step(rhs, p, t, y, f0, h, J, dfdt, lu, piv, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol):
+def rodas_step(rhs, p, t, y, f0, h, J, dfdt, lu, piv, second_order, work, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol):
     """One trial step; ``J``, ``dfdt`` evaluated at ``(t, y)`` by the caller.
 
     Writes ``y1`` and ``f1``; returns the error norm, or ``inf`` if the
-    iteration matrix is singular (the caller shrinks the step).
+    iteration matrix is singular (the caller shrinks the step). With
+    ``second_order`` the linear algebra uses the reduced system of
+    :func:`.linalg.factor_iteration_matrix` (``lu`` is then n/2 x n/2).
     """
     n = y.shape[0]
-    inv_gh = 1.0 / (GAM * h)
-    for i in range(n):
-        for j in range(n):
-            lu[i, j] = -J[i, j]
-        lu[i, i] += inv_gh
-    if not lu_factor(lu, piv):
+    gh = GAM * h
+    if not factor_iteration_matrix(J, gh, lu, piv, second_order):
         return 1e300
     inv_h = 1.0 / h
 
     for i in range(n):
         k1[i] = f0[i] + h * D1 * dfdt[i]
-    lu_solve(lu, piv, k1)
+    solve_iteration_matrix(J, gh, lu, piv, k1, second_order, work)
 
     for i in range(n):
         ytmp[i] = y[i] + A21 * k1[i]
     rhs(t + C2 * h, ytmp, p, k2)
     for i in range(n):
         k2[i] += h * D2 * dfdt[i] + C21 * k1[i] * inv_h
-    lu_solve(lu, piv, k2)
+    solve_iteration_matrix(J, gh, lu, piv, k2, second_order, work)
 
     for i in range(n):
         ytmp[i] = y[i] + A31 * k1[i] + A32 * k2[i]
     rhs(t + C3 * h, ytmp, p, k3)
     for i in range(n):
         k3[i] += h * D3 * dfdt[i] + (C31 * k1[i] + C32 * k2[i]) * inv_h
-    lu_solve(lu, piv, k3)
+    solve_iteration_matrix(J, gh, lu, piv, k3, second_order, work)
 
     for i in range(n):
         ytmp[i] = y[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i]
     rhs(t + C4 * h, ytmp, p, k4)
     for i in range(n):
         k4[i] += h * D4 * dfdt[i] + (C41 * k1[i] + C42 * k2[i] + C43 * k3[i]) * inv_h
-    lu_solve(lu, piv, k4)
+    solve_iteration_matrix(J, gh, lu, piv, k4, second_order, work)
 
     for i in range(n):
         ytmp[i] = y[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]
     rhs(t + h, ytmp, p, k5)
     for i in range(n):
         k5[i] += (C51 * k1[i] + C52 * k2[i] + C53 * k3[i] + C54 * k4[i]) * inv_h
-    lu_solve(lu, piv, k5)
+    solve_iteration_matrix(J, gh, lu, piv, k5, second_order, work)
 
     for i in range(n):
         ytmp[i] += k5[i]
     rhs(t + h, ytmp, p, k6)
     for i in range(n):
         k6[i] += (C61 * k1[i] + C62 * k2[i] + C63 * k3[i] + C64 * k4[i] + C65 * k5[i]) * inv_h
-    lu_solve(lu, piv, k6)
+    solve_iteration_matrix(J, gh, lu, piv, k6, second_order, work)
 
     for i in range(n):
         y1[i] = ytmp[i] + k6[i]

@@ -72,6 +72,7 @@ def integrate(
     cfg = config_vector(
         solver, period=system.period, t0=t0, transient=transient, periods=periods, dense_per_period=dense_per_period
     )
+    cfg[d.C_SECOND_ORDER] = 1.0 if system.second_order else 0.0
     samples = np.full((periods, n), np.nan)
     dense = np.full((periods * dense_per_period, n), np.nan)
     acc = np.array(system.acc_init, dtype=np.float64)

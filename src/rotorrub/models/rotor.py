@@ -230,4 +230,5 @@ def rotor_system(params: Params, speed: float) -> System:
         monitor=rotor_monitor,
         acc_init=(0.0,) * N_ACC,
         name=f"rotor ({params.stator} stator, {params.bearing} bearing) at {float(speed):g} rad/s",
+        second_order=True,  # (position, d/dtau) pairs; a pinned journal has dq/dtau = 0
     )
