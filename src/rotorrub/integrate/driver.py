@@ -37,7 +37,7 @@ stiffness) over any system of :mod:`rotorrub.system`. Its contract:
   Samples not reached are left untouched (callers fill them with NaN).
 
 ``cfg`` and ``stats`` are float64 vectors with the layouts ``C_*`` and
-``S_*`` below; :mod:`.settings` builds ``cfg`` from a Python object.
+``S_*`` below; :func:`.solvers.config_vector` builds ``cfg`` from a solver object.
 """
 
 from __future__ import annotations
