@@ -134,9 +134,9 @@ def _initial_state(items: tuple[str, ...], names: tuple[str, ...]):
 
     y0 = np.zeros(len(names))
     try:
-        values = parse_assignments(items)
+        values = parse_assignments(items, option="--initial", example="x1=0.5")
     except ParameterError as exc:
-        _fail(str(exc).replace("--set", "--initial").replace("ks=7.5e10", "x1=0.5"))
+        _fail(str(exc))
     for key, raw in values.items():
         if key not in names:
             _fail(f"--initial: unknown state {key!r}; states are {', '.join(names)}")

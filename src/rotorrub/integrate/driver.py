@@ -111,10 +111,9 @@ S_JAC = 3
 S_T_FAIL = 4
 S_T_END = 5
 S_EVENTS = 6
-S_H_LAST = 7
-S_SWITCHES = 8
-S_STIFF_STEPS = 9
-N_STATS = 10
+S_SWITCHES = 7
+S_STIFF_STEPS = 8
+N_STATS = 9
 
 _vec = types.float64[::1]
 _mat = types.float64[:, ::1]
@@ -184,7 +183,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     k6 = np.empty(n)
     J = np.zeros((n, n))
     dfdt = np.zeros(n)
-    second_order = cfg[C_SECOND_ORDER] != 0.0 and n % 2 == 0
+    second_order = cfg[C_SECOND_ORDER] != 0.0
     n_lu = n // 2 if second_order else n
     lu = np.empty((n_lu, n_lu))
     piv = np.zeros(n_lu, dtype=np.int64)
@@ -307,17 +306,15 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                 j_dense += 1
         code = monitor(t, t_new - t, y, y1, p, acc, recording)
         big = 0.0
-        for i in range(n):
-            big = max(big, abs(y1[i]))
         t = t_new
         for i in range(n):
+            big = max(big, abs(y1[i]))
             y[i] = y1[i]
             f0[i] = f1[i]
         g0 = g1
         n_acc += 1
         jac_fresh = False
         on_surface = ends_on_surface
-        stats[S_H_LAST] = h_try
         if code != 0:
             status = code
             break
@@ -347,6 +344,8 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                 streak = 0
                 n_switch += 1
                 expo = 1.0 / (4.0 if stiff else 5.0)
+                # Switching to RODAS follows a check that just took J at (t, y).
+                jac_fresh = stiff and not on_surface
 
         if h_event > 0.0:
             h_event = 0.0  # the step size before the event stays the basis

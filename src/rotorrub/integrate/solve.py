@@ -65,6 +65,8 @@ def integrate(
         raise ValueError(f"initial state must have {n} entries ({', '.join(system.state_names)}), got shape {y0.shape}")
     if not np.all(np.isfinite(y0)):
         raise ValueError("initial state must be finite")
+    if system.second_order and n % 2:
+        raise ValueError(f"a second-order system has (position, velocity) pairs, but {system.name} has {n} states")
     transient = int(transient)
     periods = int(periods)
     if transient < 0 or periods < 1:

@@ -91,13 +91,13 @@ def load_params(source: str | Path = "paper-rigid", overrides: dict[str, Any] | 
     return from_mapping(values, source=str(source))
 
 
-def parse_assignments(items: Iterable[str]) -> dict[str, str]:
-    """``["ks=7.5e10", "mu=0.02"]`` -> ``{"ks": "7.5e10", "mu": "0.02"}``."""
+def parse_assignments(items: Iterable[str], option: str = "--set", example: str = "ks=7.5e10") -> dict[str, str]:
+    """``["ks=7.5e10", "mu=0.02"]`` -> ``{"ks": "7.5e10", "mu": "0.02"}``; errors name ``option``."""
     out: dict[str, str] = {}
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or not key.strip() or not value.strip():
-            raise ParameterError(f"--set {item!r}: expected KEY=VALUE, e.g. --set ks=7.5e10")
+            raise ParameterError(f"{option} {item!r}: expected KEY=VALUE, e.g. {option} {example}")
         out[key.strip()] = value.strip()
     return out
 
