@@ -32,7 +32,7 @@ from scipy.integrate import solve_ivp
 sys.path.insert(0, str(Path(__file__).parent))
 from reference_model import reference_rhs
 
-from rotorrub.integrate import RK4, Dopri5, Rodas, integrate
+from rotorrub.integrate import RK4, Auto, Dopri5, Rodas, integrate
 from rotorrub.models import rotor_system
 from rotorrub.params import load_params
 from rotorrub.system import JAC_SIG, RHS_SIG, System
@@ -383,6 +383,22 @@ def test_generic_system_matches_exact_solution(solver):
     np.testing.assert_allclose(tr.sample_t, T0 + period * np.arange(4, 9), rtol=1e-15)
     np.testing.assert_allclose(tr.samples, oscillator_exact(tr.sample_t, T0, X0, V0), rtol=0, atol=1e-8)
     np.testing.assert_allclose(tr.dense, oscillator_exact(tr.dense_t, T0, X0, V0), rtol=0, atol=1e-6)
+
+
+@pytest.mark.parametrize("solver", [Rodas(rtol=1e-9, atol=1e-11), Auto(rtol=1e-9, atol=1e-11)], ids=["rodas", "auto"])
+def test_system_without_jacobian_uses_finite_differences(solver):
+    """jac=None: the implicit method runs on a forward-difference Jacobian and stays accurate.
+
+    Reference: the same closed form; the analytic-Jacobian run takes about as many steps.
+    """
+    s = dataclasses.replace(oscillator_system(), jac=None)
+    tr = integrate(s, np.array([X0, V0]), solver, transient=3, periods=5, t0=T0)
+    assert tr.ok
+    np.testing.assert_allclose(tr.samples, oscillator_exact(tr.sample_t, T0, X0, V0), rtol=0, atol=1e-7)
+    ref = integrate(oscillator_system(), np.array([X0, V0]), solver, transient=3, periods=5, t0=T0)
+    assert tr.n_accepted <= 1.2 * ref.n_accepted + 5
+    if isinstance(solver, Rodas):
+        assert tr.n_rhs > ref.n_rhs  # the differences cost n + 2 evaluations per Jacobian
 
 
 @pytest.mark.parametrize("method, expected", [("rk4", 4.0), ("dopri5", 5.0), ("rodas", 4.0)])

@@ -3,6 +3,7 @@
 Layers, data flowing one way: ``params`` (TOML presets, SI units,
 validation, nondimensionalisation) -> ``models`` (compiled right-hand sides)
 -> ``integrate`` (compiled integrators) -> ``analysis`` and ``simulate``
+-> ``sweeps`` (bifurcation diagrams, maps; local processes or Dask)
 -> ``plots``, ``io`` -> ``cli``.
 
 The compiled layers load on first use (``rotorrub.simulate`` and friends), so
@@ -20,9 +21,9 @@ except PackageNotFoundError:  # running from a source tree
 
 from .params import ParameterError, Params, load_params, preset_names  # noqa: E402
 
-_LAZY = {"simulate": "rotorrub.simulation", "SimulationResult": "rotorrub.simulation"}
+_LAZY = {"simulate": "rotorrub.simulation", "SimulationResult": "rotorrub.simulation", "sweep": "rotorrub.sweeps"}
 
-__all__ = ["ParameterError", "Params", "SimulationResult", "__version__", "load_params", "preset_names", "simulate"]
+__all__ = ["ParameterError", "Params", "SimulationResult", "__version__", "load_params", "preset_names", "simulate", "sweep"]
 
 
 def __getattr__(name: str):

@@ -1,4 +1,4 @@
-"""Command line: ``rotorrub simulate | presets | show-preset``.
+"""Command line: ``rotorrub simulate | bifurcation | plot | presets | show-preset``.
 
 Every usage or parameter error is one line on stderr and exit code 2.
 """
@@ -66,6 +66,29 @@ def _param_options(f):
     return f
 
 
+def _solver_options(rtol: float, atol: float):
+    def add(f):
+        f = click.option("--rk4-steps", type=int, default=400, show_default=True, help="Steps per revolution for --method rk4.")(f)
+        f = click.option("--atol", type=float, default=atol, show_default=True, help="Absolute tolerance on the dimensionless state.")(f)
+        f = click.option("--rtol", type=float, default=rtol, show_default=True, help="Relative tolerance (adaptive methods).")(f)
+        f = click.option("--method", type=click.Choice(["auto", "dopri5", "rodas", "rk4"]), default="auto", show_default=True, help="Integration method.")(f)
+        return f
+
+    return add
+
+
+def _solver(solvers, method: str, rtol: float, atol: float, rk4_steps: int):
+    try:
+        return solvers.RK4(steps_per_period=rk4_steps) if method == "rk4" else solvers.make_solver(method, rtol=rtol, atol=atol)
+    except ValueError as exc:
+        _fail(f"--method/--rtol/--atol/--rk4-steps: {exc}")
+
+
+def _check_folder(label: str, path) -> None:
+    if path and not Path(path).resolve().parent.is_dir():
+        _fail(f"{label}: folder {str(Path(path).resolve().parent)!r} does not exist")
+
+
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="rotorrub")
 def cli() -> None:
@@ -78,10 +101,7 @@ def cli() -> None:
 @click.option("--transient", type=int, default=200, show_default=True, help="Revolutions discarded before sampling.")
 @click.option("--periods", type=int, default=100, show_default=True, help="Revolutions sampled (one Poincare point each).")
 @click.option("--samples-per-period", type=int, default=128, show_default=True, help="Dense samples per revolution.")
-@click.option("--method", type=click.Choice(["auto", "dopri5", "rodas", "rk4"]), default="auto", show_default=True, help="Integration method.")
-@click.option("--rtol", type=float, default=1e-7, show_default=True, help="Relative tolerance (adaptive methods).")
-@click.option("--atol", type=float, default=1e-9, show_default=True, help="Absolute tolerance on the dimensionless state.")
-@click.option("--rk4-steps", type=int, default=400, show_default=True, help="Steps per revolution for --method rk4.")
+@_solver_options(rtol=1e-7, atol=1e-9)
 @click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE", help="Initial state entry (default all zero: at rest, centred), repeatable: --initial x1=0.5 --initial dy1=-0.2 (lengths / h, derivatives d/dtau).")
 @click.option("--coord", default="x1", show_default=True, help="State plotted in the figure (x1, y1, x2, ...).")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure file (.png, .pdf, .svg).")
@@ -98,16 +118,12 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
         _fail(f"--periods: must be >= 1 revolution, got {periods}")
     if samples_per_period < 4:
         _fail(f"--samples-per-period: must be >= 4, got {samples_per_period}")
-    for label, path in (("--out", out), ("--data", data)):
-        if path and not Path(path).resolve().parent.is_dir():
-            _fail(f"{label}: folder {str(Path(path).resolve().parent)!r} does not exist")
+    _check_folder("--out", out)
+    _check_folder("--data", data)
     run_simulation, solvers = _kernels()
     if coord not in (names := _state_names(p)):
         _fail(f"--coord: unknown state {coord!r}; states are {', '.join(names)}")
-    try:
-        solver = solvers.RK4(steps_per_period=rk4_steps) if method == "rk4" else solvers.make_solver(method, rtol=rtol, atol=atol)
-    except ValueError as exc:
-        _fail(f"--method/--rtol/--atol/--rk4-steps: {exc}")
+    solver = _solver(solvers, method, rtol, atol, rk4_steps)
     y0 = _initial_state(initial, names)
     try:
         result = run_simulation(p, speed, transient=transient, periods=periods, samples_per_period=samples_per_period, solver=solver, y0=y0)
@@ -127,6 +143,177 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
         for label, path in (("figure", out), ("data", data)):
             if path:
                 click.echo(f"  {label}: {path}")
+
+
+def _axis(label: str, param: str | None, values: str | None, num: int | None, log: bool):
+    from .sweeps.grid import Axis, parse_span
+
+    if param is None:
+        return None
+    if values is None:
+        _fail(f"--{label}: give the values with --values{label[5:]} START:STOP --num{label[5:]} N (or START:STOP:STEP)")
+    try:
+        return Axis(param, parse_span(values, num, log, option=f"--values{label[5:]}"), log=log)
+    except ParameterError as exc:
+        _fail(str(exc))
+
+
+def _transient(text: str) -> str | int:
+    if text.strip().lower() == "auto":
+        return "auto"
+    try:
+        n = int(text)
+    except ValueError:
+        _fail(f"--transient: give a number of revolutions or 'auto', got {text!r}")
+    if n < 0:
+        _fail(f"--transient: must be >= 0 revolutions, got {n}")
+    return n
+
+
+@cli.command()
+@_param_options
+@click.option("--speeds", metavar="START:STOP:STEP", help="Sweep the shaft speed [rad/s]; STOP is included when on the grid.")
+@click.option("--param", metavar="KEY", help="Sweep this parameter instead (SI units), at a fixed --speed.")
+@click.option("--values", metavar="START:STOP", help="Range of --param (with --num; or START:STOP:STEP).")
+@click.option("--num", type=int, help="Number of --values points.")
+@click.option("--log", is_flag=True, help="Space --values logarithmically.")
+@click.option("--speed", type=float, help="Fixed shaft speed [rad/s] when speed is not swept.")
+@click.option("--param2", metavar="KEY", help="Second swept parameter: a two-parameter map.")
+@click.option("--values2", metavar="START:STOP", help="Range of --param2 (with --num2).")
+@click.option("--num2", type=int, help="Number of --values2 points.")
+@click.option("--log2", is_flag=True, help="Space --values2 logarithmically.")
+@click.option("--coord", default="x1", show_default=True, help="Poincare coordinate plotted (x1, y1, ...).")
+@click.option("--continuation", type=click.Choice(["fresh", "up", "down", "both"]), default="fresh", show_default=True,
+              help="fresh: every point from rest; up/down: from the previous point's final state (blocks); both: up and down overlaid.")
+@click.option("--transient", "transient_text", default="auto", show_default=True, help="Revolutions discarded: a number, or auto (until the Poincare points repeat).")
+@click.option("--max-transient", type=int, default=500, show_default=True, help="Most revolutions discarded by --transient auto.")
+@click.option("--settle-tol", type=float, default=1e-6, show_default=True, help="--transient auto: relative tolerance of the repeat test.")
+@click.option("--periods", type=int, default=100, show_default=True, help="Revolutions sampled per point (one Poincare point each).")
+@_solver_options(rtol=1e-6, atol=1e-8)
+@click.option("--block", type=int, help="Points per task and store chunk (default 8; 32 with continuation).")
+@click.option("--workers", type=int, help="Local worker processes (default: all cores).")
+@click.option("--scheduler", metavar="ADDRESS", help="Run on a Dask distributed scheduler, e.g. tcp://10.0.0.5:8786.")
+@click.option("--dask", "dask_mode", type=click.Choice(["local"]), help="Run on a Dask LocalCluster started here (--workers processes).")
+@click.option("--store", type=click.Path(file_okay=False), help="Zarr store written block by block (resumable).")
+@click.option("--resume", is_flag=True, help="Continue an interrupted run of the same command in --store.")
+@click.option("--overwrite", is_flag=True, help="Replace an existing --store.")
+@click.option("--out", type=click.Path(dir_okay=False), help="Figure: bifurcation diagram, or the map for two parameters.")
+@click.option("--amplitude", "amplitude_out", type=click.Path(dir_okay=False), help="Figure of the max/min disk orbit radius.")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON summary object on stdout.")
+@click.option("--quiet", is_flag=True, help="No progress bar.")
+def bifurcation(preset, params_file, sets, speeds, param, values, num, log, speed, param2, values2, num2, log2, coord,
+                continuation, transient_text, max_transient, settle_tol, periods, method, rtol, atol, rk4_steps, block,
+                workers, scheduler, dask_mode, store, resume, overwrite, out, amplitude_out, as_json, quiet):
+    """Bifurcation diagram over speed or any parameter; two parameters make a map."""
+    from .sweeps.grid import Axis, parse_range
+
+    p = _params(preset, params_file, sets)
+    if speeds and param:
+        _fail("give either --speeds or --param/--values, not both (for a map add --param2)")
+    if speeds:
+        try:
+            axis = Axis("speed", parse_range(speeds, "--speeds"))
+        except ParameterError as exc:
+            _fail(str(exc))
+    elif param:
+        axis = _axis("param", param, values, num, log)
+    else:
+        _fail("nothing to sweep: give --speeds START:STOP:STEP or --param KEY --values START:STOP --num N")
+    axis2 = _axis("param2", param2, values2, num2, log2)
+    transient = _transient(transient_text)
+    if max_transient < 0:
+        _fail(f"--max-transient: must be >= 0 revolutions, got {max_transient}")
+    if periods < 1:
+        _fail(f"--periods: must be >= 1 revolution, got {periods}")
+    if resume and not store:
+        _fail("--resume needs --store (the store to continue)")
+    if resume and overwrite:
+        _fail("give --resume or --overwrite, not both")
+    if scheduler and dask_mode:
+        _fail("give --scheduler or --dask local, not both")
+    if axis2 is not None and amplitude_out:
+        _fail("--amplitude: a response-amplitude figure needs a one-parameter sweep")
+    if coord not in (names := _state_names(p)):
+        _fail(f"--coord: unknown state {coord!r}; states are {', '.join(names)}")
+    for label, path in (("--out", out), ("--amplitude", amplitude_out), ("--store", store)):
+        _check_folder(label, path)
+    if workers is not None and workers < 1:
+        _fail(f"--workers: must be >= 1, got {workers}")
+    _, solvers = _kernels()
+    from .integrate.settle import Settle
+    from .sweeps import DaskCluster, LocalPool, Serial, SweepSpec, run_sweep
+
+    solver = _solver(solvers, method, rtol, atol, rk4_steps)
+    try:
+        settle = Settle(tol=settle_tol) if transient == "auto" else None
+    except ValueError as exc:
+        _fail(f"--settle-tol: {exc}")
+    try:
+        spec = SweepSpec(params=p, axis=axis, axis2=axis2, solver=solver, speed=speed, continuation=continuation,
+                         periods=periods, transient=max_transient if transient == "auto" else transient, settle=settle,
+                         block=block)
+    except ParameterError as exc:
+        _fail(str(exc))
+    try:
+        if scheduler or dask_mode:
+            executor = DaskCluster(scheduler, workers=workers)
+        else:
+            executor = Serial() if workers == 1 else LocalPool(workers)
+    except ParameterError as exc:
+        _fail(str(exc))
+    try:
+        run = run_sweep(spec, store, resume=resume, overwrite=overwrite, executor=executor, progress=not quiet)
+    except ParameterError as exc:
+        _fail(str(exc))
+    except KeyboardInterrupt:
+        where = f"; the finished blocks are in {store!r}: rerun the same command with --resume" if store else ""
+        click.echo(f"rotorrub: interrupted{where}", err=True)
+        raise SystemExit(130) from None
+    finally:
+        executor.close()
+    from .plots import plot_amplitude, plot_sweep
+
+    if out:
+        plot_sweep(run.dataset, out, coordinate=coord)
+    if amplitude_out:
+        plot_amplitude(run.dataset, amplitude_out)
+    summary = run.summary()
+    if as_json:
+        click.echo(json.dumps(summary, allow_nan=False))
+    else:
+        grid = " x ".join(f"{g['name']} {g['first']:g}..{g['last']:g} ({g['size']})" for g in summary["grid"])
+        counts = ", ".join(f"{k} {v}" for k, v in summary["status_counts"].items())
+        click.echo(f"{grid}: {summary['points']} points ({summary['computed_this_run']} computed in {summary['wall_s']:.1f} s): {counts}")
+        if summary["settled_early_share"] is not None:
+            click.echo(f"  transient settled early at {100 * summary['settled_early_share']:.0f} % of the points")
+        for label, path in (("store", store), ("figure", out), ("amplitude", amplitude_out)):
+            if path:
+                click.echo(f"  {label}: {path}")
+
+
+@cli.command()
+@click.argument("store", type=click.Path(file_okay=False))
+@click.option("--out", type=click.Path(dir_okay=False), required=True, help="Figure file (.png, .pdf, .svg).")
+@click.option("--kind", type=click.Choice(["auto", "bifurcation", "amplitude", "map"]), default="auto", show_default=True)
+@click.option("--coord", default="x1", show_default=True, help="Poincare coordinate of a bifurcation diagram.")
+def plot(store, out, kind, coord):
+    """Draw a figure from a sweep store (also a partial one)."""
+    _check_folder("--out", out)
+    if not Path(store).is_dir():
+        _fail(f"store {store!r} does not exist")
+    from .plots import plot_amplitude, plot_bifurcation, plot_map, plot_sweep
+    from .sweeps.store import open_dataset
+
+    try:
+        ds = open_dataset(store)
+        if "sweep_json" not in ds.attrs:
+            raise ValueError("not a rotorrub sweep store")
+        draw = {"auto": lambda: plot_sweep(ds, out, coord), "bifurcation": lambda: plot_bifurcation(ds, coord, out),
+                "amplitude": lambda: plot_amplitude(ds, out), "map": lambda: plot_map(ds, out)}[kind]
+        draw()
+    except (ValueError, KeyError, OSError) as exc:
+        _fail(f"{store}: {exc}")
+    click.echo(f"figure: {out}")
 
 
 def _initial_state(items: tuple[str, ...], names: tuple[str, ...]):

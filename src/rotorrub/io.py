@@ -60,6 +60,8 @@ def simulation_dataset(result: SimulationResult) -> xr.Dataset:
             "speed": result.speed,
             "speed_units": "rad/s",
             "transient_periods": result.transient,
+            "transient_periods_used": result.transient_used,
+            "settled_order": result.settled_order,
             "sampled_periods": result.periods,
             "samples_per_period": result.samples_per_period,
             "status": result.status,

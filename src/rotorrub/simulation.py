@@ -11,18 +11,28 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
+from .analysis.poincare import distinct_points
 from .analysis.spectrum import Spectrum, amplitude_spectrum
-from .integrate import Auto, Solver, Trajectory, integrate
+from .integrate import Auto, Settle, Solver, Trajectory, integrate
 from .integrate.solvers import describe as describe_solver
-from .models.rotor import ACC_CONTACT_TIME, ACC_MAX_ECC, ACC_MAX_RADIUS, ACC_TIME, rotor_system
+from .models.rotor import (
+    ACC_CONTACT_TIME,
+    ACC_MAX_AMPLITUDE,
+    ACC_MAX_ECC,
+    ACC_MAX_RADIUS,
+    ACC_MIN_AMPLITUDE,
+    ACC_TIME,
+    rotor_system,
+)
 from .params import Params
 from .params.schema import ParameterError
 
 DEFAULT_TRANSIENT = 200
+DEFAULT_MAX_TRANSIENT = 500  # the most ``transient="auto"`` discards
 DEFAULT_PERIODS = 100
 DEFAULT_SAMPLES_PER_PERIOD = 128
 
@@ -48,6 +58,17 @@ class SimulationResult:
     solver: Solver
     trajectory: Trajectory
     state_names: tuple[str, ...]
+    settle: Settle | None = None
+
+    @property
+    def transient_used(self) -> int:
+        """Revolutions actually discarded (fewer than ``transient`` when the transient settled)."""
+        return self.trajectory.transient
+
+    @property
+    def settled_order(self) -> int:
+        """Period n the transient settled on (0: it ran its full length, or no settling asked)."""
+        return self.trajectory.settled_order
 
     # ---- raw results -------------------------------------------------
     @property
@@ -57,7 +78,7 @@ class SimulationResult:
 
     @property
     def poincare(self) -> np.ndarray:
-        """Stroboscopic samples, shape (periods, states), at tau = 2 pi (transient + i), i = 1..periods."""
+        """Stroboscopic samples, shape (periods, states), at tau = 2 pi (transient_used + i), i = 1..periods."""
         return self.trajectory.samples
 
     @property
@@ -98,6 +119,14 @@ class SimulationResult:
         return float(self.trajectory.acc[ACC_MAX_RADIUS]) if self.trajectory.acc[ACC_TIME] > 0 else math.nan
 
     @property
+    def amplitude_range(self) -> tuple[float, float]:
+        """Smallest and largest disk orbit radius |(x1, y1)| / h over the sampled time (every accepted step)."""
+        acc = self.trajectory.acc
+        if acc[ACC_TIME] <= 0:
+            return (math.nan, math.nan)
+        return (float(acc[ACC_MIN_AMPLITUDE]), float(acc[ACC_MAX_AMPLITUDE]))
+
+    @property
     def max_contact_force(self) -> float:
         """Largest rub force magnitude [N]: ks1 h (r/h - 1) sqrt(1 + f^2) at the deepest contact."""
         p = self.params
@@ -131,14 +160,14 @@ class SimulationResult:
         return amplitude_spectrum(self.coordinate(coordinate), self.samples_per_period, self.speed)
 
     def distinct_poincare_points(self, rtol: float = 1e-4) -> int:
-        """Number of distinct points among the Poincare samples (x1, y1), relative to the orbit size."""
+        """Number of distinct Poincare points in the (x1, y1) plane, within ``rtol`` times the orbit size."""
         pts = self.poincare[:, [0, 2]]
-        pts = pts[np.all(np.isfinite(pts), axis=1)]
-        if len(pts) == 0:
+        if not np.any(np.isfinite(pts)):
             return 0
-        scale = max(float(np.ptp(self.coordinate("x1"))) if self.time_series.size else 0.0, 1e-12)
-        keys = {tuple(np.round(pt / (rtol * scale)).astype(np.int64)) for pt in pts}
-        return len(keys)
+        # Orbit size: the x1 excursion where a time series exists, else the points' own reach.
+        excursion = float(np.nanmax(np.ptp(self.coordinate("x1")))) if self.time_series.size else 0.0
+        scale = max(excursion, float(np.nanmax(np.abs(pts))), 1e-12)
+        return distinct_points(pts, rtol * scale)
 
     def summary(self) -> dict[str, Any]:
         """Plain-JSON summary (what ``rotorrub simulate --json`` prints)."""
@@ -148,10 +177,14 @@ class SimulationResult:
             "bearing": self.params.bearing,
             "states": list(self.state_names),
             "transient": self.transient,
+            "transient_used": self.transient_used,
+            "settled_order": self.settled_order,
             "periods": self.periods,
             "poincare": [[_json_float(v) for v in row] for row in self.poincare if np.all(np.isfinite(row))],
             "rub_fraction": _json_float(self.rub_fraction),
             "max_relative_radius": _json_float(self.max_relative_radius),
+            "min_amplitude": _json_float(self.amplitude_range[0]),
+            "max_amplitude": _json_float(self.amplitude_range[1]),
             "max_contact_force": _json_float(self.max_contact_force),
             "min_film_thickness": _json_float(self.min_film_thickness),
             "status": self.status,
@@ -209,19 +242,24 @@ def simulate(
     params: Params,
     speed: float,
     *,
-    transient: int = DEFAULT_TRANSIENT,
+    transient: int | Literal["auto"] = DEFAULT_TRANSIENT,
     periods: int = DEFAULT_PERIODS,
     samples_per_period: int = DEFAULT_SAMPLES_PER_PERIOD,
     solver: Solver | None = None,
     y0: np.ndarray | None = None,
+    settle: Settle | None = None,
 ) -> SimulationResult:
     """Integrate the rotor at ``speed`` [rad/s] and keep the sampled window.
 
     ``transient`` revolutions are discarded, then ``periods`` revolutions are
     recorded: one Poincare sample per revolution (at tau = 2 pi n exactly)
-    and ``samples_per_period`` dense samples per revolution. A physical
-    failure (bearing, blow-up) does not raise; it is in ``result.status``.
-    Raises :class:`~rotorrub.params.ParameterError` for unusable input.
+    and ``samples_per_period`` dense samples per revolution (0 for none).
+    ``transient="auto"`` discards until the Poincare samples repeat (the
+    :class:`~rotorrub.integrate.Settle` criterion, ``settle`` or its
+    defaults), at most 500 revolutions; with an integer ``transient`` and a
+    ``settle``, the integer is the maximum. A physical failure (bearing,
+    blow-up) does not raise; it is in ``result.status``. Raises
+    :class:`~rotorrub.params.ParameterError` for unusable input.
     """
     try:
         speed = float(speed)
@@ -229,9 +267,12 @@ def simulate(
         raise ParameterError(f"speed: {speed!r} is not a number; give the shaft speed in rad/s") from None
     if not (speed > 0.0 and math.isfinite(speed)):
         raise ParameterError(f"speed: must be > 0 rad/s, got {speed!r}")
-    for name, value, low in (("transient", transient, 0), ("periods", periods, 1), ("samples_per_period", samples_per_period, 4)):
+    if isinstance(transient, str) and transient == "auto":
+        transient, settle = DEFAULT_MAX_TRANSIENT, settle or Settle()
+    for name, value, low in (("transient", transient, 0), ("periods", periods, 1), ("samples_per_period", samples_per_period, 0)):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
-            raise ParameterError(f"{name}: must be an integer >= {low}, got {value!r}")
+            hint = " or 'auto'" if name == "transient" else ""
+            raise ParameterError(f"{name}: must be an integer >= {low}{hint}, got {value!r}")
     solver = solver or default_solver()
     system = rotor_system(params, speed)
     traj = integrate(
@@ -241,6 +282,7 @@ def simulate(
         transient=int(transient),
         periods=int(periods),
         dense_per_period=int(samples_per_period),
+        settle=settle,
     )
     return SimulationResult(
         params=params,
@@ -251,4 +293,5 @@ def simulate(
         solver=solver,
         trajectory=traj,
         state_names=system.state_names,
+        settle=settle,
     )

@@ -6,7 +6,9 @@ and a parameter vector ``p`` (float64):
 ``rhs(t, y, p, out)``
     writes ``dy/dt`` into ``out``.
 ``jac(t, y, p, J, dfdt)``
-    writes ``J[i, j] = d rhs_i / d y_j`` and ``dfdt[i] = d rhs_i / dt``.
+    writes ``J[i, j] = d rhs_i / d y_j`` and ``dfdt[i] = d rhs_i / dt``;
+    optional (``None``: the implicit method and the stiffness detection use
+    forward differences of ``rhs``, see :mod:`rotorrub.integrate.fdjac`).
 ``event(t, y, p) -> float``
     a switching function whose sign change marks a kink of ``rhs`` (for the
     rotor: disk-stator contact). Integrators end steps on its zeros.
@@ -56,12 +58,20 @@ STATUS_NAMES = {
     STATUS_STEP_UNDERFLOW: "step-underflow",
     STATUS_MAX_STEPS: "max-steps",
 }
+STATUS_CODES = {name: code for code, name in STATUS_NAMES.items()}
 
 
 @jit(EVENT_SIG)
 def no_event(t, y, p):
     """Event function of a system without kinks (never changes sign)."""
     return 1.0
+
+
+@jit(JAC_SIG)
+def no_jacobian(t, y, p, J, dfdt):
+    """Placeholder of a system without an analytic Jacobian (integrators then use finite differences)."""
+    J[:, :] = math.nan
+    dfdt[:] = math.nan
 
 
 @jit(MONITOR_SIG)
@@ -85,7 +95,7 @@ class System:
     """
 
     rhs: Any
-    jac: Any
+    jac: Any | None
     p: np.ndarray
     state_names: tuple[str, ...]
     event: Any = no_event

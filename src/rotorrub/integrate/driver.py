@@ -30,6 +30,14 @@ stiffness) over any system of :mod:`rotorrub.system`. Its contract:
   A RODAS step that starts on such a zero takes its Jacobian 1e-7 (in units
   of period / 2 pi) along the flow, i.e. on the side the step moves into:
   the kink makes the Jacobian one-sided there, and RODAS needs the right one.
+* **Settling transients.** With ``cfg[C_SETTLE_TOL] > 0`` the transient
+  count is a maximum: after each transient period the boundary states are
+  tested by :func:`.settle.settled_order`, and once they repeat with some
+  period ``n <= cfg[C_SETTLE_ORDER]`` (and at least ``cfg[C_SETTLE_MIN]``
+  periods have passed) recording starts at the next period. The periods
+  actually discarded are ``stats[S_TRANSIENT]``, ``n`` is
+  ``stats[S_SETTLED_ORDER]`` (0 if the maximum was reached), and
+  ``t_rec`` above moves accordingly.
 * **Failures.** The loop stops, leaving ``stats[S_T_FAIL]`` at the time
   reached, with status 2 (blow-up) when an accepted state is non-finite or
   exceeds ``blowup`` in magnitude, 3 when the step falls below ``hmin``, 4
@@ -60,9 +68,11 @@ from ..system import (
 )
 from .dense import hermite, locate_zero
 from .dopri5 import dopri5_step, stiffness_ratio
+from .fdjac import fd_jacobian
 from .linalg import spectral_radius
 from .rk4 import rk4_step
 from .rodas import rodas_step
+from .settle import history_length, settled_order
 
 METHOD_DOPRI5 = 0
 METHOD_RODAS = 1
@@ -102,7 +112,11 @@ C_LOCATE = 12
 C_RK4_STEPS = 13
 C_BLOWUP = 14
 C_SECOND_ORDER = 15
-N_CFG = 16
+C_SETTLE_TOL = 16  # 0: fixed transient; > 0: see .settle
+C_SETTLE_ORDER = 17
+C_SETTLE_MIN = 18
+C_FD_JAC = 19  # 1: the system has no Jacobian; use finite differences of rhs
+N_CFG = 20
 
 S_ACCEPTED = 0
 S_REJECTED = 1
@@ -113,7 +127,9 @@ S_T_END = 5
 S_EVENTS = 6
 S_SWITCHES = 7
 S_STIFF_STEPS = 8
-N_STATS = 9
+S_TRANSIENT = 9  # periods actually discarded
+S_SETTLED_ORDER = 10  # period n the transient settled on (0: it did not)
+N_STATS = 11
 
 _vec = types.float64[::1]
 _mat = types.float64[:, ::1]
@@ -169,6 +185,12 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     n_dense = n_per * n_dense_pp
     t_rec = t0 + n_trans * period
     ev_tol = 1e-9 * period
+    settle_tol = cfg[C_SETTLE_TOL]
+    settle_order = int(cfg[C_SETTLE_ORDER])
+    settle_min = int(cfg[C_SETTLE_MIN])
+    settling = settle_tol > 0.0 and n_trans > 0
+    hist = np.empty((history_length(settle_order) if settling else 1, n))
+    order_found = 0
 
     y = y0.copy()
     y1 = np.empty(n)
@@ -184,6 +206,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     J = np.zeros((n, n))
     dfdt = np.zeros(n)
     second_order = cfg[C_SECOND_ORDER] != 0.0
+    fd_jac = cfg[C_FD_JAC] != 0.0
     n_lu = n // 2 if second_order else n
     lu = np.empty((n_lu, n_lu))
     piv = np.zeros(n_lu, dtype=np.int64)
@@ -252,7 +275,14 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                     # or RODAS, which needs the exact J, drops to order ~2.
                     for i in range(n):
                         ytmp[i] = y[i] + jac_nudge * f0[i]
-                    jac(t + jac_nudge, ytmp, p, J, dfdt)
+                    for i in range(n):
+                        y1[i] = ytmp[i]
+                    if fd_jac:
+                        n_rhs += fd_jacobian(rhs, p, t + jac_nudge, y1, J, dfdt, f1, ytmp, k1)
+                    else:
+                        jac(t + jac_nudge, y1, p, J, dfdt)
+                elif fd_jac:
+                    n_rhs += fd_jacobian(rhs, p, t, y, J, dfdt, f1, ytmp, k1)
                 else:
                     jac(t, y, p, J, dfdt)
                 n_jac += 1
@@ -333,7 +363,10 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
                 # DOPRI5 is stable for h |lambda| up to ~3.3 on the negative
                 # real axis; near that bound it is stability-limited. Hairer's
                 # free stage estimate flags the suspects, the Jacobian decides.
-                jac(t, y, p, J, dfdt)
+                if fd_jac:
+                    n_rhs += fd_jacobian(rhs, p, t, y, J, dfdt, k6, ytmp, k1)
+                else:
+                    jac(t, y, p, J, dfdt)
                 n_jac += 1
                 if h_try * spectral_radius(J, k1, k2) > STIFF_LIMIT:
                     streak += STIFF_CHECK_EVERY
@@ -366,6 +399,17 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
             if k_next > n_trans:
                 for i in range(n):
                     samples[k_next - n_trans - 1, i] = y[i]
+            elif settling:
+                row = (k_next - 1) % hist.shape[0]
+                for i in range(n):
+                    hist[row, i] = y[i]
+                if settle_min <= k_next < n_trans:
+                    order_found = settled_order(hist, k_next, settle_order, settle_tol)
+                    if order_found > 0:
+                        n_trans = k_next
+                        k_end = n_trans + n_per
+                        t_rec = t0 + n_trans * period
+                        settling = False
             if k_next == n_trans:
                 recording = True
             k_next += 1
@@ -382,5 +426,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     stats[S_SWITCHES] = n_switch
     stats[S_STIFF_STEPS] = n_stiff_steps if method == METHOD_AUTO else (n_acc if stiff else 0)
     stats[S_T_END] = t
+    stats[S_TRANSIENT] = n_trans
+    stats[S_SETTLED_ORDER] = order_found
     stats[S_T_FAIL] = t if status != STATUS_OK else math.nan
     return status

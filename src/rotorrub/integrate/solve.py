@@ -6,8 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..system import STATUS_NAMES, System
+from ..system import STATUS_NAMES, System, no_jacobian
 from . import driver as d
+from .settle import Settle
 from .solvers import Solver, config_vector
 
 
@@ -19,6 +20,9 @@ class Trajectory:
     (NaN rows if the run stopped before); ``dense`` the interpolated states at
     ``dense_t`` (uniform, ``dense_per_period`` per period over the sampled
     window); ``acc`` the system monitor's accumulators over that window.
+    ``transient`` is the number of periods actually discarded (less than
+    asked for when a :class:`~.settle.Settle` criterion ended it early, then
+    ``settled_order`` is the period it settled on; otherwise 0).
     """
 
     samples: np.ndarray
@@ -37,6 +41,8 @@ class Trajectory:
     n_events: int
     n_switches: int = 0
     n_stiff_steps: int = 0
+    transient: int = 0
+    settled_order: int = 0
 
     @property
     def ok(self) -> bool:
@@ -52,12 +58,15 @@ def integrate(
     periods: int,
     dense_per_period: int = 0,
     t0: float = 0.0,
+    settle: Settle | None = None,
 ) -> Trajectory:
     """Integrate ``system`` from ``y0`` at ``t0`` for ``transient + periods`` periods.
 
-    See :mod:`.driver` for the numerical contract (landing on sample times,
-    events, failure codes). Never raises for a numerical failure: the
-    trajectory's ``status`` says what happened and when.
+    With ``settle``, ``transient`` is a maximum: the transient ends once the
+    period samples repeat (criterion in :mod:`.settle`). See :mod:`.driver`
+    for the numerical contract (landing on sample times, events, failure
+    codes). Never raises for a numerical failure: the trajectory's
+    ``status`` says what happened and when.
     """
     n = system.n_states
     y0 = np.ascontiguousarray(y0, dtype=np.float64)
@@ -75,6 +84,11 @@ def integrate(
         solver, period=system.period, t0=t0, transient=transient, periods=periods, dense_per_period=dense_per_period
     )
     cfg[d.C_SECOND_ORDER] = 1.0 if system.second_order else 0.0
+    cfg[d.C_FD_JAC] = 1.0 if system.jac is None else 0.0
+    if settle is not None:
+        cfg[d.C_SETTLE_TOL] = settle.tol
+        cfg[d.C_SETTLE_ORDER] = int(settle.max_order)
+        cfg[d.C_SETTLE_MIN] = int(settle.min_transient)
     samples = np.full((periods, n), np.nan)
     dense = np.full((periods * dense_per_period, n), np.nan)
     acc = np.array(system.acc_init, dtype=np.float64)
@@ -83,11 +97,12 @@ def integrate(
     stats = np.zeros(d.N_STATS)
     y_final = np.empty(n)
     code = d.run(
-        system.rhs, system.jac, system.event, system.monitor, y0, np.ascontiguousarray(system.p, dtype=np.float64),
+        system.rhs, no_jacobian if system.jac is None else system.jac, system.event, system.monitor, y0, np.ascontiguousarray(system.p, dtype=np.float64),
         cfg, samples, dense, acc, stats, y_final,
     )
     period = system.period
     status = STATUS_NAMES.get(int(code), f"code-{int(code)}")
+    transient = int(stats[d.S_TRANSIENT])
     t_rec = t0 + transient * period
     return Trajectory(
         samples=samples,
@@ -106,4 +121,6 @@ def integrate(
         n_events=int(stats[d.S_EVENTS]),
         n_switches=int(stats[d.S_SWITCHES]),
         n_stiff_steps=int(stats[d.S_STIFF_STEPS]),
+        transient=transient,
+        settled_order=int(stats[d.S_SETTLED_ORDER]),
     )

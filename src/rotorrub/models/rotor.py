@@ -52,7 +52,10 @@ ACC_MAX_RADIUS = 0  # max |disk - stator| / h
 ACC_MAX_ECC = 1  # max journal eccentricity ratio |journal| / c
 ACC_CONTACT_TIME = 2  # tau spent in contact
 ACC_TIME = 3  # tau recorded
-N_ACC = 4
+ACC_MIN_AMPLITUDE = 4  # min |disk| / h (disk orbit radius about the bearing axis)
+ACC_MAX_AMPLITUDE = 5  # max |disk| / h
+N_ACC = 6
+ACC_INIT = (0.0, 0.0, 0.0, 0.0, math.inf, 0.0)
 
 
 @jit(RHS_SIG)
@@ -204,6 +207,9 @@ def rotor_monitor(t, dt, y_old, y_new, p, acc, record):
     r = math.sqrt(dx * dx + dy * dy)
     acc[ACC_MAX_RADIUS] = max(acc[ACC_MAX_RADIUS], r)
     acc[ACC_MAX_ECC] = max(acc[ACC_MAX_ECC], ecc)
+    amplitude = math.sqrt(y_new[0] * y_new[0] + y_new[2] * y_new[2])
+    acc[ACC_MIN_AMPLITUDE] = min(acc[ACC_MIN_AMPLITUDE], amplitude)
+    acc[ACC_MAX_AMPLITUDE] = max(acc[ACC_MAX_AMPLITUDE], amplitude)
     # Steps end on the contact surface, so each step lies wholly on one side
     # of it and the gap at one end is ~0: the sum of both ends tells which.
     ox = y_old[0] - (y_old[8] if dynamic else 0.0)
@@ -228,7 +234,7 @@ def rotor_system(params: Params, speed: float) -> System:
         state_names=names,
         event=rotor_contact_event,
         monitor=rotor_monitor,
-        acc_init=(0.0,) * N_ACC,
+        acc_init=ACC_INIT,
         name=f"rotor ({params.stator} stator, {params.bearing} bearing) at {float(speed):g} rad/s",
         second_order=True,  # (position, d/dtau) pairs; a pinned journal has dq/dtau = 0
     )

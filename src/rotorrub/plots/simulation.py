@@ -1,17 +1,14 @@
-"""Figures in the style of the paper (dimensionless axes, small dots for maps)."""
+"""The single-speed figure: the paper's Figs 6-11 panels, the disk orbit, diagnostics."""
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-import matplotlib
-
-matplotlib.use("Agg")  # headless by default; callers may switch backends first
 import matplotlib.pyplot as plt
 import numpy as np
 
 if TYPE_CHECKING:
-    from .simulation import SimulationResult
+    from ..simulation import SimulationResult
 
 _TIME_SERIES_PERIODS = 20
 
@@ -68,7 +65,7 @@ def plot_simulation(result: SimulationResult, path=None, coordinate: str = "x1")
     lines = [
         f"speed            {result.speed:g} rad/s ({result.speed / (2 * np.pi):.2f} Hz)",
         f"stator / bearing {result.params.stator} / {result.params.bearing}",
-        f"transient        {result.transient} rev, sampled {result.periods} rev",
+        f"transient        {result.transient_used} rev" + (f" (settled, period {result.settled_order})" if result.settled_order else "") + f", sampled {result.periods} rev",
         f"status           {result.status}",
         f"distinct Poincare points  {result.distinct_poincare_points()}",
         f"rub fraction     {_fmt(s['rub_fraction'])}",

@@ -1,0 +1,10 @@
+"""Figures in the style of the paper (dimensionless axes, small dots for maps)."""
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless by default; callers may switch backends first
+
+from .simulation import plot_simulation  # noqa: E402
+from .sweep import plot_amplitude, plot_bifurcation, plot_map, plot_sweep  # noqa: E402
+
+__all__ = ["plot_amplitude", "plot_bifurcation", "plot_map", "plot_simulation", "plot_sweep"]

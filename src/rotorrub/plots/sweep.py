@@ -1,0 +1,137 @@
+"""Sweep figures: bifurcation diagrams (the paper's Figs 4, 5, 14, 15), response
+amplitude, and two-parameter maps. Each takes the Dataset of a sweep (lazy
+from a store is fine: only the plotted variables are read)."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import xarray as xr
+from matplotlib.colors import BoundaryNorm, ListedColormap
+
+_DIRECTION_STYLE = {"up": ("tab:blue", "speed up"), "down": ("tab:red", "speed down")}
+
+
+def _axes_of(ds: xr.Dataset) -> list[str]:
+    return [d for d in ds["status"].dims if d != "direction"]
+
+
+def _label(ds: xr.Dataset, name: str) -> str:
+    unit = ds[name].attrs.get("units", "")
+    text = "shaft speed  Omega" if name == "speed" else name
+    return f"{text} [{unit}]" if unit and unit != "-" else text
+
+
+def _title(ds: xr.Dataset) -> str:
+    stator = ds.attrs.get("param_stator", "?")
+    fixed = f" at {ds.attrs['speed']:g} rad/s" if "speed" in ds.attrs else ""
+    return f"{stator} stator{fixed}, {ds.attrs.get('continuation', 'fresh')} continuation"
+
+
+def _finish(fig, path):
+    if path is not None:
+        fig.savefig(path, dpi=150)
+    return fig
+
+
+def plot_bifurcation(ds: xr.Dataset, coordinate: str = "x1", path=None, ax=None):
+    """Poincare coordinate against the swept quantity, as small dots (dimensionless).
+
+    One dot per sampled revolution and grid point; with continuation
+    ``both`` the up and down sweeps are overlaid in two colours, so
+    coexisting attractors and jumps show. Failed points are marked on the
+    axis. Returns the Figure (saved to ``path`` if given).
+    """
+    axes = _axes_of(ds)
+    if len(axes) != 1:
+        raise ValueError("a bifurcation diagram needs a one-parameter sweep; use plot_map for a map")
+    name = axes[0]
+    if coordinate not in [str(s) for s in ds["state"].values]:
+        raise ValueError(f"unknown state {coordinate!r}; states are {', '.join(map(str, ds['state'].values))}")
+    fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(10, 5.5), constrained_layout=True)
+    x = np.asarray(ds[name].values)
+    points = ds["poincare"].sel(state=coordinate)
+    directions = [str(d) for d in ds["direction"].values] if "direction" in ds.dims else [None]
+    for d in directions:
+        y = np.asarray((points.sel(direction=d) if d else points).values)  # (n, samples)
+        colour, label = _DIRECTION_STYLE.get(d, ("k", None))
+        xx = np.repeat(x, y.shape[1])
+        ok = np.isfinite(y.ravel())
+        ax.scatter(xx[ok], y.ravel()[ok], s=0.15, c=colour, marker=".", linewidths=0, rasterized=True, label=label)
+        status = np.asarray((ds["status"].sel(direction=d) if d else ds["status"]).values)
+        bad = status > 0
+        if bad.any():
+            ax.plot(x[bad], np.full(bad.sum(), np.nanmin(y) if np.isfinite(y).any() else 0.0), "x", color="tab:orange",
+                    ms=3, label=f"failed ({int(bad.sum())})" if d in (None, "up") else None)
+    if ds[name].attrs.get("scale") == "log":
+        ax.set_xscale("log")
+    ax.set(xlabel=_label(ds, name), ylabel=f"{coordinate} / h  at tau = 2 pi n", title=f"Bifurcation diagram: {_title(ds)}")
+    ax.set_xlim(x[0], x[-1])
+    if directions != [None] or ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="upper left", markerscale=20, fontsize=8)
+    return _finish(fig, path)
+
+
+def plot_amplitude(ds: xr.Dataset, path=None, ax=None):
+    """Largest and smallest disk orbit radius |(x1, y1)| / h against the swept quantity."""
+    axes = _axes_of(ds)
+    if len(axes) != 1:
+        raise ValueError("a response-amplitude plot needs a one-parameter sweep")
+    name = axes[0]
+    fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(10, 4.5), constrained_layout=True)
+    x = np.asarray(ds[name].values)
+    directions = [str(d) for d in ds["direction"].values] if "direction" in ds.dims else [None]
+    for d in directions:
+        sel = (lambda v, d=d: v.sel(direction=d)) if d else (lambda v: v)
+        colour, label = _DIRECTION_STYLE.get(d, ("k", ""))
+        ax.plot(x, sel(ds["max_amplitude"]).values, "-", color=colour, lw=1, label=f"max {label}".strip())
+        ax.plot(x, sel(ds["min_amplitude"]).values, "--", color=colour, lw=1, label=f"min {label}".strip())
+    if ds.attrs.get("param_stator") == "rigid":
+        ax.axhline(1.0, color="tab:red", lw=0.8, ls=":", label="rub clearance r = h")
+    if ds[name].attrs.get("scale") == "log":
+        ax.set_xscale("log")
+    ax.set(xlabel=_label(ds, name), ylabel="disk orbit radius / h", title=f"Response amplitude: {_title(ds)}")
+    ax.set_xlim(x[0], x[-1])
+    ax.legend(fontsize=8)
+    return _finish(fig, path)
+
+
+def plot_map(ds: xr.Dataset, path=None, ax=None, direction: str = "up"):
+    """Two-parameter map coloured by the number of distinct Poincare points.
+
+    1 ... 16 are period-n orbits; "many" means more than 16 (quasi-periodic
+    or chaotic, or a long period); grey marks failed points.
+    """
+    axes = _axes_of(ds)
+    if len(axes) != 2:
+        raise ValueError("a map needs a two-parameter sweep (param2)")
+    a1, a2 = axes
+    n = ds["distinct_points"]
+    status = ds["status"]
+    if "direction" in ds.dims:
+        n, status = n.sel(direction=direction), status.sel(direction=direction)
+    grid = np.asarray(n.transpose(a2, a1).values, dtype=float)
+    failed = np.asarray(status.transpose(a2, a1).values) > 0
+    grid = np.where(grid > 16, 17, grid)
+    grid[failed] = 0
+    grid[np.asarray(status.transpose(a2, a1).values) < 0] = np.nan
+    colours = ["0.6"] + [plt.get_cmap("tab20")(i) for i in range(16)] + ["k"]
+    cmap = ListedColormap(colours)
+    norm = BoundaryNorm(np.arange(-0.5, 18.5), cmap.N)
+    fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(10, 6), constrained_layout=True)
+    mesh = ax.pcolormesh(ds[a1].values, ds[a2].values, grid, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+    bar = fig.colorbar(mesh, ax=ax, ticks=range(18))
+    bar.ax.set_yticklabels(["failed"] + [str(i) for i in range(1, 17)] + ["many"])
+    bar.set_label("distinct Poincare points (period n)")
+    for name, setter in ((a1, ax.set_xscale), (a2, ax.set_yscale)):
+        if ds[name].attrs.get("scale") == "log":
+            setter("log")
+    ax.set(xlabel=_label(ds, a1), ylabel=_label(ds, a2), title=f"Map: {_title(ds)}")
+    return _finish(fig, path)
+
+
+def plot_sweep(ds: xr.Dataset, path=None, coordinate: str = "x1"):
+    """The natural figure of a sweep: a map for two axes, else the bifurcation diagram."""
+    if len(_axes_of(ds)) == 2:
+        return plot_map(ds, path)
+    return plot_bifurcation(ds, coordinate, path)

@@ -1,0 +1,159 @@
+"""Where the blocks of a sweep run: in this process, a local process pool, or Dask.
+
+Every executor has one method, ``imap_unordered(fn, tasks)``: it yields
+``fn(task)`` for each task as it finishes, with at most ``2 * workers``
+tasks submitted ahead (so an interruption loses only those, and memory
+does not grow with the sweep). Results come back to the calling process,
+which alone writes the store, also under a remote Dask scheduler.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any
+
+from ..params import ParameterError
+
+
+def default_workers() -> int:
+    """The CPU cores this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+class Serial:
+    """Run every block here, one after the other (debugging, tiny sweeps)."""
+
+    workers = 1
+    name = "serial"
+
+    def imap_unordered(self, fn: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
+        for task in tasks:
+            yield fn(task)
+
+    def close(self) -> None:
+        pass
+
+
+class LocalPool:
+    """A pool of ``workers`` processes on this machine (default: all cores).
+
+    Workers are forked from a server that has already imported the compiled
+    kernels, so each starts in milliseconds. As with any Python process
+    pool, a script that starts a sweep must guard its top level with
+    ``if __name__ == "__main__":`` (the workers import the main module).
+    """
+
+    name = "processes"
+
+    def __init__(self, workers: int | None = None) -> None:
+        self.workers = default_workers() if workers is None else int(workers)
+        if self.workers < 1:
+            raise ParameterError(f"workers: must be >= 1, got {workers!r}")
+        self._pool: ProcessPoolExecutor | None = None
+
+    def _start(self) -> ProcessPoolExecutor:
+        if self._pool is None:
+            ctx = multiprocessing.get_context("forkserver")
+            ctx.set_forkserver_preload(["rotorrub.sweeps.worker"])
+            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+        return self._pool
+
+    def imap_unordered(self, fn: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
+        pool = self._start()
+        todo = iter(tasks)
+        running: set = set()
+        try:
+            while True:
+                while len(running) < 2 * self.workers:
+                    task = next(todo, None)
+                    if task is None:
+                        break
+                    running.add(pool.submit(fn, task))
+                if not running:
+                    return
+                done, running = wait(running, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    try:
+                        result = fut.result()
+                    except BrokenProcessPool:
+                        raise RuntimeError(
+                            "a sweep worker process died (killed, out of memory, or a script without "
+                            "an `if __name__ == \"__main__\":` guard); stored blocks are kept, rerun with resume"
+                        ) from None
+                    yield result
+        finally:
+            for fut in running:
+                fut.cancel()
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
+
+class DaskCluster:
+    """Dask ``distributed``: a running scheduler at ``address`` (``tcp://host:8786``),
+    or, with ``address=None``, a :class:`distributed.LocalCluster` of ``workers``
+    single-threaded worker processes started here and stopped by :meth:`close`.
+
+    Workers need rotorrub installed (the same version) to import the task function.
+    """
+
+    name = "dask"
+
+    def __init__(self, address: str | None = None, workers: int | None = None) -> None:
+        from distributed import Client, LocalCluster
+
+        self._cluster = None
+        try:
+            if address is None:
+                n = default_workers() if workers is None else int(workers)
+                self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+                self.client = Client(self._cluster)
+            else:
+                self.client = Client(address, timeout="10s")
+        except (OSError, TimeoutError) as exc:
+            raise ParameterError(f"--scheduler: cannot reach the Dask scheduler at {address!r} ({exc})") from None
+        self.workers = max(1, sum(self.client.nthreads().values()))
+
+    def imap_unordered(self, fn: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
+        from distributed import as_completed
+
+        todo = iter(tasks)
+        queue = as_completed()
+        outstanding: set = set()
+
+        def submit() -> None:
+            task = next(todo, None)
+            if task is not None:
+                fut = self.client.submit(fn, task, pure=False)
+                outstanding.add(fut)
+                queue.add(fut)
+
+        for _ in range(2 * self.workers):
+            submit()
+        try:
+            for fut in queue:
+                outstanding.discard(fut)
+                result = fut.result()
+                fut.release()
+                submit()
+                yield result
+        finally:
+            if outstanding:
+                self.client.cancel(list(outstanding))
+
+    def close(self) -> None:
+        self.client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+
+
+Executor = Serial | LocalPool | DaskCluster

@@ -1,0 +1,101 @@
+"""Sweep axes: which quantity is varied, over which values.
+
+An axis is the shaft ``speed`` [rad/s] or any numeric parameter key of
+:class:`~rotorrub.params.Params` (SI units), over strictly increasing values.
+The CLI spellings are ``START:STOP:STEP`` (STOP included when it falls on
+the grid) and ``START:STOP`` with a number of points, linear or logarithmic.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..params.schema import FIELDS, NUMERIC_KEYS, ParameterError
+
+MAX_POINTS = 10_000_000
+
+
+@dataclass(frozen=True)
+class Axis:
+    """A swept quantity: ``name`` (``"speed"`` or a parameter key) and its values (SI)."""
+
+    name: str
+    values: np.ndarray = field(repr=False)
+    log: bool = False
+
+    def __post_init__(self) -> None:
+        if self.name != "speed" and self.name not in NUMERIC_KEYS:
+            raise ParameterError(
+                f"unknown sweep parameter {self.name!r}; sweep 'speed' or one of {', '.join(NUMERIC_KEYS)}"
+            )
+        v = np.asarray(self.values, dtype=np.float64).ravel()
+        if v.size == 0:
+            raise ParameterError(f"{self.name}: the sweep has no values")
+        if not np.all(np.isfinite(v)):
+            raise ParameterError(f"{self.name}: sweep values must be finite numbers")
+        if v.size > 1 and not np.all(np.diff(v) > 0):
+            raise ParameterError(f"{self.name}: sweep values must be strictly increasing (give START < STOP)")
+        if self.name == "speed" and v[0] <= 0:
+            raise ParameterError(f"speed: sweep values must be > 0 rad/s, got {v[0]:g}")
+        object.__setattr__(self, "values", v)
+
+    @property
+    def size(self) -> int:
+        return int(self.values.size)
+
+    @property
+    def unit(self) -> str:
+        return "rad/s" if self.name == "speed" else FIELDS[self.name].metadata["unit"]
+
+    def describe(self) -> dict:
+        return {"name": self.name, "size": self.size, "first": float(self.values[0]), "last": float(self.values[-1]), "log": self.log, "unit": self.unit}
+
+
+def _number(text: str, option: str, what: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise ParameterError(f"{option}: {what} {text!r} is not a number") from None
+    if not math.isfinite(v):
+        raise ParameterError(f"{option}: {what} must be finite, got {text!r}")
+    return v
+
+
+def parse_range(text: str, option: str = "--speeds") -> np.ndarray:
+    """``"100:1000:1"`` -> 100, 101, ..., 1000 (STOP included when on the grid)."""
+    parts = str(text).split(":")
+    if len(parts) != 3:
+        raise ParameterError(f"{option}: expected START:STOP:STEP, e.g. {option} 100:1000:1, got {text!r}")
+    start, stop, step = (_number(p, option, w) for p, w in zip(parts, ("START", "STOP", "STEP"), strict=True))
+    if step <= 0:
+        raise ParameterError(f"{option}: STEP must be > 0, got {parts[2]!r}")
+    if stop < start:
+        raise ParameterError(f"{option}: the range runs backwards ({start:g} > {stop:g}); give START <= STOP")
+    count = math.floor((stop - start) / step * (1 + 1e-12) + 1e-9) + 1
+    if count > MAX_POINTS:
+        raise ParameterError(f"{option}: {count} points is more than {MAX_POINTS}; use a larger STEP")
+    return start + step * np.arange(count)
+
+
+def parse_span(text: str, num: int, log: bool = False, option: str = "--values") -> np.ndarray:
+    """``"1e6:1e10"`` with ``num`` points, evenly spaced (logarithmically with ``log``)."""
+    parts = str(text).split(":")
+    if len(parts) == 3:
+        if log:
+            raise ParameterError(f"{option}: a STEP cannot be combined with a log scale; give START:STOP and a number of points")
+        return parse_range(text, option)
+    if len(parts) != 2:
+        raise ParameterError(f"{option}: expected START:STOP (with a number of points) or START:STOP:STEP, got {text!r}")
+    start, stop = (_number(p, option, w) for p, w in zip(parts, ("START", "STOP"), strict=True))
+    if num is None or int(num) < 1:
+        raise ParameterError(f"{option}: give the number of points (>= 1), got {num!r}")
+    if stop < start or (stop == start and num > 1):
+        raise ParameterError(f"{option}: the range runs backwards or is empty ({start:g} to {stop:g}); give START < STOP")
+    if log:
+        if start <= 0:
+            raise ParameterError(f"{option}: a log scale needs START > 0, got {start:g}")
+        return np.geomspace(start, stop, int(num))
+    return np.linspace(start, stop, int(num))

@@ -1,0 +1,213 @@
+"""Running a sweep: plan -> executor -> store, with progress and resume."""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import xarray as xr
+
+from ..integrate.settle import Settle
+from ..integrate.solvers import Solver
+from ..models.rotor import STATE_NAMES_DYNAMIC, STATE_NAMES_RIGID
+from ..params import ParameterError, Params
+from ..integrate.solvers import Auto
+from . import store as st
+from .executors import Executor, LocalPool, Serial
+from .grid import Axis
+from .plan import DEFAULT_LEAD, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, SweepSpec
+from .worker import run_block
+
+
+@dataclass
+class SweepRun:
+    """What :func:`run_sweep` did: the Dataset, and counts for a summary."""
+
+    dataset: xr.Dataset
+    spec: SweepSpec
+    store: Any
+    computed_points: int
+    wall_s: float
+    status_counts: dict[str, int] = field(default_factory=dict)
+
+    def summary(self) -> dict:
+        """Plain-JSON summary (what ``rotorrub bifurcation --json`` prints)."""
+        ds = self.dataset
+        ok = np.asarray(ds["status"].values) == 0
+        settled = np.asarray(ds["settled_order"].values) > 0
+        return {
+            "store": None if not isinstance(self.store, (str, Path)) else str(self.store),
+            "grid": [ax.describe() for ax in self.spec.axes],
+            "speed": self.spec.speed,
+            "continuation": self.spec.continuation,
+            "points": self.spec.n_points,
+            "computed_this_run": self.computed_points,
+            "status_counts": self.status_counts,
+            "settled_early_share": float(settled[ok].mean()) if ok.any() and self.spec.settle is not None else None,
+            "wall_s": round(self.wall_s, 3),
+        }
+
+
+def sweep_solver() -> Solver:
+    """Default method of sweeps: ``auto`` at rtol 1e-6, atol 1e-8.
+
+    Ten times looser than :func:`rotorrub.simulation.default_solver` (a
+    third fewer steps, measured in benchmarks/sweep.py): period-n Poincare
+    points agree with rtol 1e-7 to ~1e-6 h, three orders below what a
+    bifurcation diagram resolves, and the noise floor stays below the
+    settle tolerance (1e-6), so transients still end early.
+    """
+    return Auto(rtol=1e-6, atol=1e-8)
+
+
+def state_names(params: Params) -> tuple[str, ...]:
+    return STATE_NAMES_DYNAMIC if params.stator == "dynamic" else STATE_NAMES_RIGID
+
+
+def run_sweep(
+    spec: SweepSpec,
+    store: Any = None,
+    *,
+    resume: bool = False,
+    overwrite: bool = False,
+    executor: Executor | None = None,
+    progress: bool = False,
+) -> SweepRun:
+    """Compute every block of ``spec`` not yet in ``store`` and return the Dataset.
+
+    ``store`` is a path to a Zarr directory, or ``None`` for an in-memory
+    store (the Dataset is then loaded). Each finished block is written at
+    once; an interruption (KeyboardInterrupt, kill) loses only the blocks
+    in flight, and ``resume=True`` computes only the missing ones.
+    """
+    import zarr
+
+    names = state_names(spec.params)
+    if store is None:
+        if resume:
+            raise ParameterError("--resume needs a --store to resume from")
+        store_obj: Any = zarr.storage.MemoryStore()
+        group = st.create(store_obj, spec, names)
+    else:
+        store_obj = Path(store)
+        group = st.open_for_resume(store_obj, spec) if resume else st.create(store_obj, spec, names, overwrite=overwrite)
+    todo = st.pending(group, spec)
+    done_points = spec.n_points - sum(_block_points(spec, key) for key in todo)
+    own_executor = executor is None
+    if executor is None:
+        executor = LocalPool() if len(todo) > 1 else Serial()
+    start = time.perf_counter()
+    computed = 0
+    bar = _progress(spec.n_points, done_points, progress)
+    try:
+        tasks = (spec.task(key) for key in todo)
+        for result in executor.imap_unordered(run_block, tasks):
+            st.write(group, spec, result)
+            n = len(result.indices)
+            computed += n
+            failed = int(np.sum(result.values["status"] > 0))
+            if bar is not None:
+                bar.update(n)
+                if failed:
+                    bar.set_postfix_str(f"{failed} failed in last block", refresh=False)
+    finally:
+        if bar is not None:
+            bar.close()
+        if own_executor:
+            executor.close()
+    wall = time.perf_counter() - start
+    ds = st.open_dataset(store_obj)
+    if store is None:
+        ds = ds.load()
+    return SweepRun(dataset=ds, spec=spec, store=store if store is not None else store_obj, computed_points=computed,
+                    wall_s=wall, status_counts=st.status_counts(group))
+
+
+def _block_points(spec: SweepSpec, key: tuple[int, int, int]) -> int:
+    i0, i1 = spec.block_range(key[0])
+    return i1 - i0
+
+
+def _progress(total: int, initial: int, enabled: bool):
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, unit="pt", file=sys.stderr, dynamic_ncols=True, smoothing=0.05, desc="sweep")
+
+
+def sweep(
+    params: Params,
+    name: str = "speed",
+    values: Any = None,
+    *,
+    speed: float | None = None,
+    param2: str | None = None,
+    values2: Any = None,
+    log: bool = False,
+    log2: bool = False,
+    continuation: Literal["fresh", "up", "down", "both"] = "fresh",
+    transient: int | Literal["auto"] = "auto",
+    max_transient: int = DEFAULT_MAX_TRANSIENT,
+    settle: Settle | None = None,
+    periods: int = DEFAULT_PERIODS,
+    solver: Solver | None = None,
+    block: int | None = None,
+    lead: int = DEFAULT_LEAD,
+    y0: Any = None,
+    store: str | Path | None = None,
+    resume: bool = False,
+    overwrite: bool = False,
+    executor: Executor | None = None,
+    progress: bool = False,
+) -> xr.Dataset:
+    """Sweep ``name`` (``"speed"`` [rad/s] or a parameter key, SI) over ``values``.
+
+    >>> ds = rotorrub.sweep(p, "speed", np.arange(100, 1001, 1.0), store="bif.zarr")
+    >>> ds.poincare.sel(state="x1")            # (speed, sample)
+
+    With ``param2``/``values2`` it is a two-parameter map (dims ``(name,
+    param2, sample, state)``). ``speed`` is the fixed shaft speed when
+    neither axis is speed. ``transient="auto"`` discards revolutions until the
+    Poincare samples repeat (:class:`~rotorrub.integrate.Settle`; ``settle``
+    overrides its tolerance), at most ``max_transient``; an integer is a
+    fixed count. ``periods`` revolutions are then sampled. Continuation:
+    ``fresh`` starts every point from ``y0`` (default: at rest, centred);
+    ``up``/``down`` follow the branch in blocks (see
+    :mod:`rotorrub.sweeps.plan` for the seams); ``both`` does both, along a
+    ``direction`` dimension. ``executor`` defaults to a process pool over
+    all cores (:class:`~rotorrub.sweeps.LocalPool`; also
+    :class:`~rotorrub.sweeps.Serial`, :class:`~rotorrub.sweeps.DaskCluster`).
+
+    Returns the Dataset (lazily read from ``store`` when one is given).
+    Failed points have NaN Poincare samples and their ``status`` code; they
+    do not stop the sweep. Raises :class:`~rotorrub.params.ParameterError`
+    for unusable input.
+    """
+    if values is None:
+        raise ParameterError(f"{name}: give the values to sweep")
+    if (param2 is None) != (values2 is None):
+        raise ParameterError("param2 and values2 go together")
+    if isinstance(transient, str):
+        if transient != "auto":
+            raise ParameterError(f"transient: give a number of revolutions or 'auto', got {transient!r}")
+        transient, settle = max_transient, settle or Settle()
+    spec = SweepSpec(
+        params=params,
+        axis=Axis(name, np.asarray(values, dtype=float), log=log),
+        axis2=None if param2 is None else Axis(param2, np.asarray(values2, dtype=float), log=log2),
+        solver=solver or sweep_solver(),
+        speed=None if speed is None else float(speed),
+        continuation=continuation,
+        periods=periods,
+        transient=transient,
+        settle=settle,
+        block=block,
+        lead=lead,
+        y0=None if y0 is None else tuple(np.asarray(y0, dtype=float)),
+    )
+    return run_sweep(spec, store, resume=resume, overwrite=overwrite, executor=executor, progress=progress).dataset

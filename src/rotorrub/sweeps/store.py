@@ -1,0 +1,183 @@
+"""The sweep's Zarr store: created whole, filled block by block, resumable.
+
+Layout (an xarray Dataset, ``xr.open_zarr(path)``): dimensions ``<axis>``
+(e.g. ``speed``), then ``<axis2>`` for a map and ``direction`` for
+continuation ``both``, then ``sample`` (the sampled revolutions) and
+``state``. Variable ``poincare`` has all of them; the per-point variables
+of :data:`.worker.POINT_VARIABLES` the first ones. One chunk is one block
+of the plan, so each finished block is one independent write. ``status``
+is written last and is -1 where a point has not been computed: a store
+interrupted at any moment (even by kill -9) shows exactly which blocks are
+complete, and resuming recomputes only the others. The attribute
+``sweep_json`` holds :meth:`.plan.SweepSpec.fingerprint`; a resume with
+other settings is refused, naming them.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+import zarr
+
+from ..io import provenance_attrs
+from ..params import ParameterError
+from ..system import STATUS_NAMES
+from .plan import SweepSpec, differences
+from .worker import POINT_VARIABLES, BlockResult
+
+NOT_COMPUTED = -1
+STATUS_LABELS = {NOT_COMPUTED: "not-computed", **STATUS_NAMES}
+
+_ATTRS: dict[str, dict[str, Any]] = {
+    "poincare": {"long_name": "state at tau = 2 pi n (Poincare map)", "units": "1"},
+    "rub_fraction": {"long_name": "fraction of the sampled time in disk-stator contact", "units": "1"},
+    "max_relative_radius": {"long_name": "max |disk - stator| / h", "units": "1"},
+    "max_contact_force": {"long_name": "peak rub force", "units": "N"},
+    "min_film_thickness": {"long_name": "minimum oil-film thickness", "units": "m"},
+    "min_amplitude": {"long_name": "min disk orbit radius |(x1, y1)| / h", "units": "1"},
+    "max_amplitude": {"long_name": "max disk orbit radius |(x1, y1)| / h", "units": "1"},
+    "distinct_points": {"long_name": "distinct Poincare points in (x1, y1), within 1e-3 of the orbit radius", "units": "1"},
+    "transient_used": {"long_name": "revolutions discarded before sampling", "units": "1"},
+    "settled_order": {"long_name": "period n the transient settled on (0: ran its full length)", "units": "1"},
+    "steps": {"long_name": "accepted integration steps", "units": "1"},
+    "status": {
+        "long_name": "integration status",
+        "flag_values": list(STATUS_LABELS),
+        "flag_meanings": " ".join(STATUS_LABELS.values()),
+    },
+}
+
+
+class StoreError(ParameterError):
+    """A store that cannot be used for this sweep (message is one line)."""
+
+
+def dims(spec: SweepSpec) -> tuple[str, ...]:
+    """Dimensions of the per-point variables."""
+    out = tuple(ax.name for ax in spec.axes)
+    return out + (("direction",) if spec.has_direction_dim else ())
+
+
+def _chunks(spec: SweepSpec) -> tuple[int, ...]:
+    return (spec.block,) + (1,) * (len(dims(spec)) - 1)
+
+
+def _template(spec: SweepSpec, state_names: tuple[str, ...]) -> xr.Dataset:
+    import dask.array as da
+
+    point_dims = dims(spec)
+    shape = tuple(ax.size for ax in spec.axes) + ((2,) if spec.has_direction_dim else ())
+    chunks = _chunks(spec)
+    full = (*shape, spec.periods, len(state_names))
+    data_vars = {
+        "poincare": (
+            (*point_dims, "sample", "state"),
+            da.full(full, np.nan, chunks=(*chunks, spec.periods, len(state_names))),
+            _ATTRS["poincare"],
+        )
+    }
+    for name, (dtype, fill) in POINT_VARIABLES.items():
+        data_vars[name] = (point_dims, np.full(shape, fill, dtype=dtype), _ATTRS[name])
+    coords: dict[str, Any] = {
+        ax.name: ((ax.name,), ax.values, {"units": ax.unit, "scale": "log" if ax.log else "linear"}) for ax in spec.axes
+    }
+    coords["sample"] = (("sample",), np.arange(1, spec.periods + 1), {"long_name": "sampled revolution"})
+    coords["state"] = (("state",), np.array(state_names, dtype=object), {"long_name": "lengths / h, derivatives d/dtau"})
+    if spec.has_direction_dim:
+        coords["direction"] = (("direction",), np.array(["up", "down"], dtype=object))
+    attrs = {
+        "title": "rotorrub sweep",
+        "sweep_json": spec.fingerprint_json(),
+        "swept": " x ".join(ax.name for ax in spec.axes),
+        "continuation": spec.continuation,
+        "block": int(spec.block),
+        "lead": int(spec.lead),
+        "length_scale": "lengths divided by the rub clearance h; derivatives d/dtau, tau = speed * t",
+        **provenance_attrs(spec.params, spec.solver),
+    }
+    if spec.speed is not None:
+        attrs["speed"] = float(spec.speed)
+        attrs["speed_units"] = "rad/s"
+    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+
+
+def create(store: Any, spec: SweepSpec, state_names: tuple[str, ...], *, overwrite: bool = False) -> zarr.Group:
+    """Write the empty store (metadata, coordinates, 'not computed' markers)."""
+    if isinstance(store, (str, Path)):
+        path = Path(store)
+        if path.exists() and not overwrite:
+            raise StoreError(f"store {str(path)!r} exists; pass --resume to continue it, or --overwrite to replace it")
+        if not path.resolve().parent.is_dir():
+            raise StoreError(f"store {str(path)!r}: folder {str(path.resolve().parent)!r} does not exist")
+        store = str(path)
+    encoding = {"poincare": {"chunks": (*_chunks(spec), spec.periods, len(state_names))}}
+    encoding.update({name: {"chunks": _chunks(spec)} for name in POINT_VARIABLES})
+    _template(spec, state_names).to_zarr(store, mode="w", compute=False, consolidated=False, encoding=encoding)
+    return zarr.open_group(store, mode="r+")
+
+
+def open_for_resume(store: Any, spec: SweepSpec) -> zarr.Group:
+    """Open an existing store for more writes, refusing one made with other settings."""
+    if isinstance(store, (str, Path)):
+        if not Path(store).exists():
+            raise StoreError(f"--resume: store {str(store)!r} does not exist; run without --resume to start it")
+        store = str(store)
+    try:
+        group = zarr.open_group(store, mode="r+")
+        stored = json.loads(group.attrs["sweep_json"])
+    except (KeyError, ValueError, FileNotFoundError, zarr.errors.GroupNotFoundError) as exc:
+        raise StoreError(f"store {store!r} is not a rotorrub sweep store ({type(exc).__name__})") from None
+    diff = differences(stored, spec.fingerprint())
+    if diff:
+        more = f" (and {len(diff) - 3} more)" if len(diff) > 3 else ""
+        raise StoreError(f"store {store!r} was made with other settings: {'; '.join(diff[:3])}{more}")
+    return group
+
+
+def pending(group: zarr.Group, spec: SweepSpec) -> list[tuple[int, int, int]]:
+    """Keys of the blocks with any point not yet computed."""
+    status = np.asarray(group["status"][...])
+    todo = []
+    for key in spec.keys():
+        if np.any(status[_select(spec, key)] == NOT_COMPUTED):
+            todo.append(key)
+    return todo
+
+
+def _select(spec: SweepSpec, key: tuple[int, int, int]) -> tuple:
+    b, j, d = key
+    i0, i1 = spec.block_range(b)
+    sel: tuple = (slice(i0, i1),)
+    if spec.axis2 is not None:
+        sel += (j,)
+    if spec.has_direction_dim:
+        sel += (d,)
+    return sel
+
+
+def write(group: zarr.Group, spec: SweepSpec, result: BlockResult) -> None:
+    """Store one finished block; ``status`` goes last so a torn write reads as not computed."""
+    i0, _ = spec.block_range(result.key[0])
+    order = np.argsort(np.asarray(result.indices) - i0)
+    sel = _select(spec, result.key)
+    group["poincare"][sel] = result.poincare[order]
+    for name in POINT_VARIABLES:
+        if name != "status":
+            group[name][sel] = result.values[name][order]
+    group["status"][sel] = result.values["status"][order]
+
+
+def open_dataset(store: Any) -> xr.Dataset:
+    """The store as a lazily loaded xarray Dataset."""
+    return xr.open_zarr(str(store) if isinstance(store, Path) else store, consolidated=False)
+
+
+def status_counts(group_or_ds: Any) -> dict[str, int]:
+    """Number of points per status label."""
+    status = np.asarray(group_or_ds["status"][...])
+    codes, counts = np.unique(status, return_counts=True)
+    return {STATUS_LABELS.get(int(c), f"code-{int(c)}"): int(n) for c, n in zip(codes, counts, strict=True)}

@@ -1,0 +1,88 @@
+"""Computing one block of a sweep (runs in a worker process or a Dask worker).
+
+Pure function of its :class:`~.plan.BlockTask`: the same task gives the same
+numbers on any machine with the same build, which is what makes resumed and
+distributed sweeps identical to serial ones.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..analysis.poincare import distinct_points
+from ..simulation import initial_state, simulate
+from ..system import STATUS_CODES
+from .plan import BlockTask
+
+DISTINCT_RTOL = 1e-3  # Poincare points closer than this times the orbit radius count as one
+
+# Per-point variables: name -> (dtype, fill value meaning "not computed").
+POINT_VARIABLES: dict[str, tuple[str, float]] = {
+    "rub_fraction": ("f8", math.nan),
+    "max_relative_radius": ("f8", math.nan),
+    "max_contact_force": ("f8", math.nan),
+    "min_film_thickness": ("f8", math.nan),
+    "min_amplitude": ("f8", math.nan),
+    "max_amplitude": ("f8", math.nan),
+    "distinct_points": ("i2", -1),
+    "transient_used": ("i4", -1),
+    "settled_order": ("i2", -1),
+    "steps": ("i8", -1),
+    "status": ("i1", -1),
+}
+
+
+@dataclass
+class BlockResult:
+    """Results of a task, stored points only, in the order of ``indices``."""
+
+    key: tuple[int, int, int]
+    indices: tuple[int, ...]
+    poincare: np.ndarray  # (points, periods, states)
+    values: dict[str, np.ndarray]  # POINT_VARIABLES, each (points,)
+
+
+def run_block(task: BlockTask) -> BlockResult:
+    """Integrate the task's points in order (continuing the state if asked)."""
+    n_store = len(task.indices)
+    first_params = task.points[0][0]
+    n_states = first_params.n_states
+    poincare = np.full((n_store, task.periods, n_states), np.nan)
+    values = {name: np.full(n_store, fill, dtype=dtype) for name, (dtype, fill) in POINT_VARIABLES.items()}
+    fresh = initial_state(first_params, None if task.y0 is None else np.asarray(task.y0))
+    y = fresh
+    for n, (params, speed) in enumerate(task.points):
+        r = simulate(
+            params,
+            speed,
+            transient=task.transient,
+            periods=task.periods,
+            samples_per_period=0,
+            solver=task.solver,
+            y0=y,
+            settle=task.settle,
+        )
+        if task.continued:
+            y = r.trajectory.y_final.copy() if r.status == "ok" else fresh
+        k = n - task.n_lead
+        if k < 0:
+            continue
+        poincare[k] = r.poincare
+        lo, hi = r.amplitude_range
+        values["rub_fraction"][k] = r.rub_fraction
+        values["max_relative_radius"][k] = r.max_relative_radius
+        values["max_contact_force"][k] = r.max_contact_force
+        values["min_film_thickness"][k] = r.min_film_thickness
+        values["min_amplitude"][k] = lo
+        values["max_amplitude"][k] = hi
+        values["distinct_points"][k] = (
+            distinct_points(r.poincare[:, [0, 2]], DISTINCT_RTOL * max(hi, 1e-12)) if r.status == "ok" else -1
+        )
+        values["transient_used"][k] = r.transient_used
+        values["settled_order"][k] = r.settled_order
+        values["steps"][k] = r.trajectory.n_accepted
+        values["status"][k] = STATUS_CODES[r.status]
+    return BlockResult(key=task.key, indices=task.indices, poincare=poincare, values=values)
