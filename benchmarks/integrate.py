@@ -720,7 +720,7 @@ def section3(cfg, r1, r2):
     for m in OUR_METHODS + ["rk4"]:
         cells = []
         logs = []
-        for W, d in r2.items():
+        for _W, d in r2.items():
             for lv in (1e-6, 1e-8):
                 bo = fastest(d["entries"], lv, family="ours")
                 e = fastest(d["entries"], lv, family="ours", method=m)

@@ -62,7 +62,9 @@ def scipy_piecewise(params, speed, y0, t_ends, rtol=1e-12, atol=1e-12):
     out, crossings = [], 0
     for t_end in t_ends:
         while t < t_end:
-            event = lambda t, y: gap(t, y)
+            def event(t, y):
+                return gap(t, y)
+
             event.terminal = True
             event.direction = 1.0 if inside else -1.0
             sol = solve_ivp(f, (t, t_end), y, method="DOP853", rtol=rtol, atol=atol, events=event)
@@ -351,8 +353,13 @@ def oscillator_exact(t, t0, x0, v0):
     """Closed form: steady response Re(X e^{i w t}) plus the decaying free motion from (t0, x0, v0)."""
     t = np.asarray(t, dtype=float)
     X = FORCE / (OMEGA0**2 - OMEGA**2 + 2j * ZETA * OMEGA0 * OMEGA)
-    xp = lambda s: (X * np.exp(1j * OMEGA * s)).real
-    vp = lambda s: (1j * OMEGA * X * np.exp(1j * OMEGA * s)).real
+
+    def xp(s):
+        return (X * np.exp(1j * OMEGA * s)).real
+
+    def vp(s):
+        return (1j * OMEGA * X * np.exp(1j * OMEGA * s)).real
+
     wd = OMEGA0 * math.sqrt(1.0 - ZETA**2)
     sig = ZETA * OMEGA0
     c1 = x0 - xp(t0)

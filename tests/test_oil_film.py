@@ -46,7 +46,7 @@ def reynolds_force(x: float, y: float, xd: float, yd: float) -> tuple[float, flo
     th0 = math.atan2(y + 2.0 * xd, x - 2.0 * yd) % (2.0 * math.pi)
     cuts = sorted({0.0, th0, (th0 + math.pi) % (2.0 * math.pi), 2.0 * math.pi})
     fx = fy = 0.0
-    for a, b in zip(cuts[:-1], cuts[1:]):
+    for a, b in zip(cuts[:-1], cuts[1:], strict=True):
         fx += quad(lambda t: pressure(t) * math.cos(t), a, b, epsabs=1e-13, epsrel=1e-12, limit=200)[0]
         fy += quad(lambda t: pressure(t) * math.sin(t), a, b, epsabs=1e-13, epsrel=1e-12, limit=200)[0]
     return -2.0 * fx, -2.0 * fy

@@ -103,7 +103,8 @@ def test_settled_order_on_a_ring_buffer_that_wrapped():
         hist[(j - 1) % size] = cycle[j % 3] * (1 + 1e-9 * (j % 2))
     assert settled_order(hist, count, 16, 1e-6) == 3
     assert settled_order(hist, count, 2, 1e-6) == 0  # period 3 is above max_order 2
-    assert settled_order(hist, count, 16, 1e-10) == 6  # the 1e-9 alternation resolved: 6 = lcm(3, 2)
+    assert settled_order(hist, count, 16, 1e-12) == 6  # the 1e-9 alternation resolved: 6 = lcm(3, 2)
+    assert settled_order(hist, count, 16, 1e-10) == 0  # period 3 within 100 tol: ambiguous, not claimed as 6
     assert settled_order(hist, 10, 16, 1e-6) == 0  # too few samples for a period-3 window
 
 

@@ -4,11 +4,49 @@
 waits for the compiler. ``error_model="numpy"``: division by zero gives
 inf/NaN (which the integrators detect and reject) instead of a Python
 exception check on every division, which costs speed in the hot loops.
+
+numba invalidates a cached kernel only when *its own* source file changes,
+not when a function it calls from another file does (the integration loop
+calls the settle test, the models, ...). So on import the package compares a
+digest of all its sources with the one the cache was built from, and drops
+the whole cache when they differ: after an upgrade or an edit, the first run
+recompiles instead of running stale machine code.
 """
 
 from __future__ import annotations
 
+import hashlib
+from pathlib import Path
+
 import numba as nb
+
+_ROOT = Path(__file__).resolve().parent
+
+
+def _source_digest() -> str:
+    h = hashlib.sha256(nb.__version__.encode())
+    for path in sorted(_ROOT.rglob("*.py")):
+        h.update(str(path.relative_to(_ROOT)).encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def _drop_stale_cache() -> None:
+    stamp = _ROOT / "__pycache__" / "numba-sources.sha256"
+    try:
+        digest = _source_digest()
+        if stamp.is_file() and stamp.read_text() == digest:
+            return
+        for pattern in ("*.nbi", "*.nbc"):
+            for f in _ROOT.rglob(f"__pycache__/{pattern}"):
+                f.unlink(missing_ok=True)
+        stamp.parent.mkdir(exist_ok=True)
+        stamp.write_text(digest)
+    except OSError:  # read-only install: numba then caches elsewhere, keyed by file stamps
+        pass
+
+
+_drop_stale_cache()
 
 
 def jit(*args, **options):

@@ -19,6 +19,12 @@ where ``S`` is the largest ``|P_j,i|`` over the ``w + n`` samples involved
 tolerance is relative to the attractor's size. ``k >= min_transient`` is
 also required. Every sample of the last ``w`` is compared with its
 ``n``-th predecessor, so ``w / n >= 2`` full cycles repeat within ``tol``.
+And every shorter period ``m < n`` must be clearly absent, its mismatch
+above ``100 tol``: otherwise the samples are still converging to the shorter
+period (a decaying spiral can pass the lag-2 test before the lag-1 test),
+and the loop waits. Near a period-doubling, where the two points of a
+period-2 orbit lie within ``100 tol S`` of each other, nothing is claimed
+and the transient runs its full length.
 
 What it does not promise: for an orbit contracting slowly, with Floquet
 multiplier modulus ``rho`` close to 1, the remaining distance to the orbit
@@ -57,6 +63,9 @@ class Settle:
             raise ValueError(f"settle min_transient must be >= 0, got {self.min_transient!r}")
 
 
+AMBIGUITY = 100.0  # a shorter period within this factor of the tolerance blocks a longer one
+
+
 @jit
 def history_length(max_order: int) -> int:
     """Samples kept by the loop: enough for ``w + n`` at ``n = max_order``."""
@@ -69,34 +78,46 @@ def window(order):
 
 
 @jit
+def lag_mismatch(hist, count, order):
+    """max_i |P_j,i - P_{j-order},i| / S over the window of ``order`` (inf if too few samples)."""
+    size = hist.shape[0]
+    n_states = hist.shape[1]
+    w = window(order)
+    if count < w + order or w + order > size:
+        return math.inf
+    scale = 0.0
+    for j in range(count - w - order + 1, count + 1):
+        row = (j - 1) % size
+        for i in range(n_states):
+            scale = max(scale, abs(hist[row, i]))
+    worst = 0.0
+    for j in range(count - w + 1, count + 1):
+        row = (j - 1) % size
+        back = (j - 1 - order) % size
+        for i in range(n_states):
+            diff = abs(hist[row, i] - hist[back, i])
+            if not diff <= worst:  # also catches NaN
+                worst = diff if diff == diff else math.inf
+    if worst == 0.0:
+        return 0.0
+    return worst / scale if scale > 0.0 else math.inf
+
+
+@jit
 def settled_order(hist, count, max_order, tol):
     """Smallest period ``n <= max_order`` on which the last samples repeat, or 0.
 
     ``hist`` is a ring buffer of the boundary states: sample ``j`` (1-based)
     is row ``(j - 1) % len(hist)``; ``count`` samples have been stored.
+    A period ``n`` is only claimed while every shorter period ``m < n`` is
+    clearly absent (mismatch > ``AMBIGUITY * tol``): a decaying spiral can
+    pass the lag-2 test a few periods before the lag-1 test it is really
+    converging to, and then the answer is "not yet", not "period 2".
     """
-    size = hist.shape[0]
-    n_states = hist.shape[1]
     for order in range(1, max_order + 1):
-        w = window(order)
-        if count < w + order or w + order > size:
-            continue
-        scale = 0.0
-        for j in range(count - w - order + 1, count + 1):
-            row = (j - 1) % size
-            for i in range(n_states):
-                scale = max(scale, abs(hist[row, i]))
-        limit = tol * scale
-        ok = True
-        for j in range(count - w + 1, count + 1):
-            row = (j - 1) % size
-            back = (j - 1 - order) % size
-            for i in range(n_states):
-                if not abs(hist[row, i] - hist[back, i]) <= limit:
-                    ok = False
-                    break
-            if not ok:
-                break
-        if ok:
+        r = lag_mismatch(hist, count, order)
+        if r <= tol:
             return order
+        if r <= AMBIGUITY * tol:
+            return 0
     return 0
