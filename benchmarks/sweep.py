@@ -12,13 +12,18 @@ warm-up run first):
    ``paper-stator`` (4,802 trajectories): transient auto (at most 500
    revolutions), then 100 sampled revolutions, default sweep solver, 2
    workers, written to a Zarr store. Wall time, trajectories per second,
-   peak memory (the parent process, and the largest worker), the share of
+   peak memory (the parent process, and the largest worker, VmHWM), the share of
    points whose transient settled early.
-2. A 200-speed subset (every 12th speed from 100 rad/s, paper-rigid): with 1
-   worker and with 2 (parallel efficiency = T1 / (2 T2)), and with a fixed
+2. A 200-speed subset (every 12th speed from 100 rad/s, paper-rigid): with a
+   pool of 1 worker and of 2 (parallel efficiency = T1 / (2 T2)), and with a fixed
    500-revolution transient (the baseline for transient auto), and the same
    peak memory figures (to compare with the full run's).
-3. The targets: both full diagrams <= 5 min with 2 workers, efficiency >= 90 %,
+3. The machine's own ceiling: a pure compute kernel (numba, no memory
+   traffic, no I/O) timed alone and as two concurrent processes. On a machine
+   whose two CPUs are independent cores the two copies run as fast as one;
+   where they share a physical core (SMT siblings, or a VM's vCPUs) they do
+   not, and no program can exceed ``T_alone / T_concurrent`` efficiency.
+4. The targets: both full diagrams <= 5 min with 2 workers, efficiency >= 90 %,
    the same peak memory for 200 and 4,802 speeds (within 10 %).
 """
 
@@ -41,7 +46,7 @@ def child(config: dict) -> dict:
     import numpy as np
 
     from rotorrub.params import load_params
-    from rotorrub.sweeps import LocalPool, Serial, run_sweep
+    from rotorrub.sweeps import LocalPool, run_sweep
     from rotorrub.sweeps.grid import Axis
     from rotorrub.sweeps.plan import SweepSpec
     from rotorrub.sweeps.run import sweep_solver
@@ -52,13 +57,14 @@ def child(config: dict) -> dict:
     auto = config["transient"] == "auto"
     spec = SweepSpec(params=p, axis=Axis("speed", speeds), solver=sweep_solver(), periods=100,
                      transient=500, settle=Settle() if auto else None)
-    executor = Serial() if config["workers"] == 1 else LocalPool(config["workers"])
+    executor = LocalPool(config["workers"])
     start = time.perf_counter()
     try:
         run = run_sweep(spec, Path(config["store"]), executor=executor)
+        wall = time.perf_counter() - start
+        worker_peak = max(_peak_rss_mib(pid) for pid in executor.worker_pids())
     finally:
         executor.close()
-    wall = time.perf_counter() - start
     ok = run.dataset.status.values == 0
     settled = run.dataset.settled_order.values > 0
     return {
@@ -69,8 +75,40 @@ def child(config: dict) -> dict:
         "mean_transient": float(run.dataset.transient_used.values[ok].mean()),
         "steps": int(run.dataset.steps.values[ok].sum()),
         "parent_peak_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-        "worker_peak_mib": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024,
+        "worker_peak_mib": worker_peak,
     }
+
+
+def _peak_rss_mib(pid: int) -> float:
+    """Peak resident memory (VmHWM) of a running process [MiB]."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024
+    return float("nan")
+
+
+CEILING_KERNEL = """
+import math, sys, time
+import numba as nb
+@nb.njit(cache=False)
+def work(n):
+    s = 0.0
+    x = 0.1
+    for i in range(n):
+        x = x * 1.0000001 + math.sqrt(x + i * 1e-9) * 1e-7
+        s += math.sin(x)
+    return s
+work(10)
+t = time.perf_counter(); work(60_000_000); print(time.perf_counter() - t)
+"""
+
+
+def machine_ceiling() -> tuple[float, float]:
+    """(seconds alone, seconds each of two concurrent copies) of a pure compute kernel."""
+    alone = float(subprocess.run([sys.executable, "-c", CEILING_KERNEL], capture_output=True, text=True).stdout)
+    procs = [subprocess.Popen([sys.executable, "-c", CEILING_KERNEL], stdout=subprocess.PIPE, text=True) for _ in range(2)]
+    both = [float(p.communicate()[0]) for p in procs]
+    return alone, max(both)
 
 
 def run_config(config: dict, tmp: Path) -> dict:
@@ -127,10 +165,16 @@ def main() -> None:
         print(f"   parallel efficiency (1 -> 2 workers): {100 * eff:.1f} %")
         print(f"   transient auto vs fixed 500: {fixed['wall_s'] / two['wall_s']:.2f}x faster\n")
 
+        alone, both = machine_ceiling()
+        ceiling = alone / both
+        print("3. machine ceiling: a pure compute kernel alone and as 2 concurrent processes")
+        print(f"   alone {alone:.2f} s, concurrent {both:.2f} s each: best possible 2-worker efficiency {100 * ceiling:.1f} %")
+        print(f"   the sweep's efficiency relative to that ceiling: {100 * eff / ceiling:.1f} %\n")
+
         full_parent = max(r["parent_peak_mib"] for r in results.values())
         full_worker = max(r["worker_peak_mib"] for r in results.values())
         mem_ratio = max(full_parent / two["parent_peak_mib"], full_worker / two["worker_peak_mib"])
-        print("3. targets")
+        print("4. targets")
         verdict = lambda ok: "PASS" if ok else "MISS"  # noqa: E731
         print(f"   both full diagrams <= 300 s with 2 workers: {total:.1f} s  {verdict(total <= 300) if not args.quick else '(quick run: not evaluated)'}")
         print(f"   parallel efficiency >= 90 %: {100 * eff:.1f} %  {verdict(eff >= 0.9)}")

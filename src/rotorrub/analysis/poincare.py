@@ -18,8 +18,13 @@ def distinct_points(points: np.ndarray, tol: float) -> int:
     if pts.ndim == 1:
         pts = pts[:, None]
     pts = pts[np.all(np.isfinite(pts), axis=1)]
-    reps: list[np.ndarray] = []
-    for pt in pts:
-        if not any(np.max(np.abs(pt - r)) <= tol for r in reps):
-            reps.append(pt)
-    return len(reps)
+    if len(pts) == 0:
+        return 0
+    near = np.abs(pts[:, None, :] - pts[None, :, :]).max(axis=2) <= tol  # (samples, samples)
+    covered = np.zeros(len(pts), dtype=bool)  # within tol of a representative found so far
+    count = 0
+    for i in range(len(pts)):
+        if not covered[i]:
+            count += 1
+            covered |= near[i]
+    return count

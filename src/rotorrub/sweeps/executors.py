@@ -92,6 +92,10 @@ class LocalPool:
             for fut in running:
                 fut.cancel()
 
+    def worker_pids(self) -> list[int]:
+        """Process ids of the running workers (for monitoring)."""
+        return [] if self._pool is None else list(self._pool._processes or {})
+
     def close(self) -> None:
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
