@@ -21,9 +21,26 @@ except PackageNotFoundError:  # running from a source tree
 
 from .params import ParameterError, Params, load_params, preset_names  # noqa: E402
 
-_LAZY = {"simulate": "rotorrub.simulation", "SimulationResult": "rotorrub.simulation", "sweep": "rotorrub.sweeps"}
+_LAZY = {
+    "simulate": "rotorrub.simulation",
+    "SimulationResult": "rotorrub.simulation",
+    "sweep": "rotorrub.sweeps",
+    "max_lyapunov": "rotorrub.analysis.lyapunov",
+    "rotor_lyapunov": "rotorrub.exponents",
+}
 
-__all__ = ["ParameterError", "Params", "SimulationResult", "__version__", "load_params", "preset_names", "simulate", "sweep"]
+__all__ = [
+    "ParameterError",
+    "Params",
+    "SimulationResult",
+    "__version__",
+    "load_params",
+    "max_lyapunov",
+    "preset_names",
+    "rotor_lyapunov",
+    "simulate",
+    "sweep",
+]
 
 
 def __getattr__(name: str):

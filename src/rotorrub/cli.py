@@ -1,4 +1,4 @@
-"""Command line: ``rotorrub simulate | bifurcation | plot | presets | show-preset``.
+"""Command line: ``rotorrub simulate | bifurcation | plot | lyapunov | presets | show-preset``.
 
 Every usage or parameter error is one line on stderr and exit code 2.
 """
@@ -314,6 +314,55 @@ def plot(store, out, kind, coord):
     except (ValueError, KeyError, OSError) as exc:
         _fail(f"{store}: {exc}")
     click.echo(f"figure: {out}")
+
+
+@cli.command()
+@_param_options
+@click.option("--speed", type=float, required=True, help="Shaft speed Omega [rad/s].")
+@click.option("--transient", type=int, default=500, show_default=True, help="Revolutions discarded before measuring.")
+@click.option("--periods", type=int, default=1000, show_default=True, help="Revolutions measured (renormalised once each).")
+@click.option("--method", "estimator", type=click.Choice(["tangent", "benettin"]), default="tangent", show_default=True,
+              help="tangent: variational equations with the analytic Jacobian; benettin: two nearby trajectories.")
+@click.option("--exponents", "n_exponents", type=int, default=1, show_default=True, help="Number of exponents (QR; tangent only).")
+@click.option("--rtol", type=float, default=1e-8, show_default=True, help="Relative tolerance of the integration.")
+@click.option("--out", type=click.Path(dir_okay=False), help="Figure of the running estimate (the paper's Figs 12-13).")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
+def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, n_exponents, rtol, out, as_json):
+    """Maximum Lyapunov exponent at one speed, per revolution and per second.
+
+    Defaults (500 revolutions discarded, 1000 measured) are long enough for
+    the paper's cases at 361 and 900 rad/s.
+    """
+    p = _params(preset, params_file, sets)
+    if not speed > 0:
+        _fail(f"--speed: must be > 0 rad/s, got {speed}")
+    if transient < 0:
+        _fail(f"--transient: must be >= 0 revolutions, got {transient}")
+    if periods < 20:
+        _fail(f"--periods: must be >= 20 revolutions (the uncertainty needs batches), got {periods}")
+    if not 1 <= n_exponents <= p.n_states:
+        _fail(f"--exponents: must lie in 1..{p.n_states}, got {n_exponents}")
+    if estimator == "benettin" and n_exponents > 1:
+        _fail("--exponents: the two-trajectory method gives only the largest; use --method tangent")
+    _check_folder("--out", out)
+    _, solvers = _kernels()
+    from .exponents import rotor_lyapunov
+
+    try:
+        solver = solvers.Auto(rtol=rtol, atol=rtol * 1e-2)
+        r = rotor_lyapunov(p, speed, transient=transient, periods=periods, n_exponents=n_exponents, method=estimator, solver=solver)
+    except (ParameterError, ValueError) as exc:
+        _fail(str(exc))
+    if out:
+        r.plot(out)
+    s = r.summary()
+    if as_json:
+        click.echo(json.dumps(s, allow_nan=False))
+    else:
+        click.echo(f"speed {speed:g} rad/s: MLE {_num(s['mle'])} +- {_num(s['uncertainty'])} per revolution "
+                   f"({_num(s['mle_per_second'])} per second), status {s['status']}")
+        if out:
+            click.echo(f"  figure: {out}")
 
 
 def _initial_state(items: tuple[str, ...], names: tuple[str, ...]):

@@ -104,6 +104,7 @@ class System:
     period: float = 2.0 * math.pi
     name: str = "system"
     second_order: bool = False
+    tangent: tuple | None = None  # cached (rhs, jac, event, monitor) of the tangent system, see analysis.tangent
 
     @property
     def n_states(self) -> int:

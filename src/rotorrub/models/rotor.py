@@ -226,6 +226,8 @@ def rotor_system(params: Params, speed: float) -> System:
     Time is ``tau = speed * t`` and the sampling period is one shaft
     revolution, ``2 pi``.
     """
+    from .rotor_tangent import KERNELS as tangent_kernels
+
     names = STATE_NAMES_DYNAMIC if params.stator == "dynamic" else STATE_NAMES_RIGID
     return System(
         rhs=rotor_rhs,
@@ -237,4 +239,5 @@ def rotor_system(params: Params, speed: float) -> System:
         acc_init=ACC_INIT,
         name=f"rotor ({params.stator} stator, {params.bearing} bearing) at {float(speed):g} rad/s",
         second_order=True,  # (position, d/dtau) pairs; a pinned journal has dq/dtau = 0
+        tangent=tangent_kernels,
     )

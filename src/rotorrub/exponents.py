@@ -1,0 +1,132 @@
+"""Lyapunov exponents of the rotor at one shaft speed (the paper's Figs 12-13).
+
+The generic estimators are in :mod:`rotorrub.analysis.lyapunov`; this module
+runs them on the rotor's compiled right-hand side and analytic Jacobian (oil
+film and rub included) and converts the units: the integrator's time is
+``tau = speed * t``, so an exponent ``l`` per unit tau is ``2 pi l`` per
+forcing period (revolution) and ``speed * l`` per second.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .analysis.lyapunov import LyapunovResult, lyapunov_system
+from .integrate import Solver
+from .integrate.solvers import Auto
+from .models.rotor import rotor_system
+from .params import ParameterError, Params
+from .simulation import initial_state
+
+DEFAULT_TRANSIENT = 500  # revolutions before measuring
+DEFAULT_PERIODS = 1000  # revolutions measured (renormalised once per revolution)
+
+
+@dataclass
+class RotorLyapunov:
+    """Exponent of the rotor at ``speed`` [rad/s]; ``mle`` and ``uncertainty`` per revolution."""
+
+    params: Params
+    speed: float
+    transient: int
+    periods: int
+    result: LyapunovResult
+
+    @property
+    def mle(self) -> float:
+        """Largest exponent per forcing period (per 2 pi of tau)."""
+        return 2.0 * math.pi * self.result.mle
+
+    @property
+    def uncertainty(self) -> float:
+        """Batch-means standard error of :attr:`mle`, per forcing period."""
+        return 2.0 * math.pi * self.result.uncertainty
+
+    @property
+    def mle_per_second(self) -> float:
+        return self.speed * self.result.mle
+
+    @property
+    def exponents(self) -> np.ndarray:
+        """All computed exponents, per forcing period, largest first."""
+        return 2.0 * math.pi * self.result.exponents
+
+    @property
+    def running(self) -> np.ndarray:
+        """Running estimate per forcing period after each measured revolution."""
+        return 2.0 * math.pi * self.result.running
+
+    @property
+    def status(self) -> str:
+        return self.result.status
+
+    def summary(self) -> dict:
+        def num(v):
+            return float(v) if math.isfinite(v) else None
+
+        out = {
+            "speed": self.speed,
+            "mle": num(self.mle),
+            "mle_per_second": num(self.mle_per_second),
+            "uncertainty": num(self.uncertainty),
+            "exponents": [num(v) for v in self.exponents],
+            "transient": self.transient,
+            "periods": self.periods,
+            "periods_measured": int(self.result.running.size),
+            "method": self.result.method,
+            "status": self.status,
+        }
+        if self.result.message:
+            out["message"] = self.result.message
+        return out
+
+    def plot(self, path=None):
+        from .plots import plot_lyapunov
+
+        return plot_lyapunov(self, path)
+
+
+def rotor_lyapunov(
+    params: Params,
+    speed: float,
+    *,
+    transient: int = DEFAULT_TRANSIENT,
+    periods: int = DEFAULT_PERIODS,
+    n_exponents: int = 1,
+    method: str = "tangent",
+    solver: Solver | None = None,
+    y0: np.ndarray | None = None,
+) -> RotorLyapunov:
+    """Largest Lyapunov exponent of the rotor at ``speed`` [rad/s].
+
+    ``transient`` revolutions from ``y0`` (default: at rest, centred) are
+    discarded, then the tangent equations (``method="tangent"``, the
+    default; ``"benettin"`` for two trajectories) are integrated for
+    ``periods`` revolutions and renormalised once per revolution. Defaults:
+    500 + 1000 revolutions, enough for the paper's cases at 361 and 900
+    rad/s (the running estimate is flat over the last half; the batch-means
+    uncertainty is reported). Solver default: ``auto`` at rtol 1e-8.
+    """
+    try:
+        speed = float(speed)
+    except (TypeError, ValueError):
+        raise ParameterError(f"speed: {speed!r} is not a number; give the shaft speed in rad/s") from None
+    if not (speed > 0 and math.isfinite(speed)):
+        raise ParameterError(f"speed: must be > 0 rad/s, got {speed!r}")
+    for label, v, low in (("transient", transient, 0), ("periods", periods, 20)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
+            raise ParameterError(f"{label}: must be an integer >= {low}, got {v!r}")
+    system = rotor_system(params, speed)
+    res = lyapunov_system(
+        system,
+        initial_state(params, y0),
+        intervals=int(periods),
+        transient_intervals=int(transient),
+        k=n_exponents,
+        method=method,
+        solver=solver or Auto(rtol=1e-8, atol=1e-10),
+    )
+    return RotorLyapunov(params=params, speed=speed, transient=int(transient), periods=int(periods), result=res)

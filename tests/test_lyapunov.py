@@ -1,0 +1,161 @@
+"""Lyapunov exponents: generic estimators against published and exact values, and on the rotor.
+
+References: Sprott, "Chaos and Time-Series Analysis" (2003), Table A: Lorenz
+(10, 28, 8/3) 0.9056 (spectrum 0.9056, 0, -14.5723), Rossler (0.2, 0.2, 5.7)
+0.0714, Henon (1.4, 0.3) 0.4192; the forced damped linear oscillator, whose
+exponents are exactly -zeta w (both: an underdamped pair); and, on the rotor,
+the agreement of the tangent-equation and two-trajectory estimates.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import rotorrub
+from rotorrub.analysis.lyapunov import batch_standard_error, max_lyapunov
+from rotorrub.params import ParameterError, load_params
+
+
+def lorenz(t, y, p):
+    return np.array([p[0] * (y[1] - y[0]), y[0] * (p[1] - y[2]) - y[1], y[0] * y[1] - p[2] * y[2]])
+
+
+def lorenz_jac(t, y, p):
+    return np.array([[-p[0], p[0], 0.0], [p[1] - y[2], -1.0, -y[0]], [y[1], y[0], -p[2]]])
+
+
+def rossler(t, y, p):
+    return np.array([-y[1] - y[2], y[0] + p[0] * y[1], p[1] + y[2] * (y[0] - p[2])])
+
+
+def henon(y, p):
+    return np.array([1.0 - p[0] * y[0] ** 2 + y[1], p[1] * y[0]])
+
+
+def henon_jac(y, p):
+    return np.array([[-2.0 * p[0] * y[0], 1.0], [p[1], 0.0]])
+
+
+def oscillator(t, y, p):
+    return np.array([y[1], -2.0 * p[0] * p[1] * y[1] - p[1] ** 2 * y[0] + np.cos(t)])
+
+
+LORENZ = {"y0": [1.0, 1.0, 1.0], "p": [10.0, 28.0, 8.0 / 3.0], "t_total": 1000.0, "transient": 50.0}
+
+
+@pytest.mark.parametrize("jac", [None, lorenz_jac], ids=["directional-differences", "analytic-jacobian"])
+def test_lorenz_matches_sprott(jac):
+    r = max_lyapunov(lorenz, jac=jac, **LORENZ)
+    assert r.mle == pytest.approx(0.9056, rel=0.02)
+    assert 0 < r.uncertainty < 0.02 and r.status == "ok"
+    assert r.running.size == 1000 and r.times[-1] == pytest.approx(1000.0)
+
+
+def test_lorenz_spectrum_by_qr():
+    r = max_lyapunov(lorenz, jac=lorenz_jac, n_exponents=3, **LORENZ)
+    l1, l2, l3 = r.exponents
+    assert l1 == pytest.approx(0.9056, rel=0.02)
+    assert abs(l2) < 0.02
+    assert l3 == pytest.approx(-14.5723, rel=0.01)
+    assert sum(r.exponents) == pytest.approx(-(10.0 + 1.0 + 8.0 / 3.0), rel=1e-3)  # trace of J: volume contraction
+
+
+def test_benettin_cross_check_on_lorenz():
+    r = max_lyapunov(lorenz, method="benettin", **LORENZ)
+    assert r.mle == pytest.approx(0.9056, rel=0.03)
+
+
+def test_rossler_matches_sprott():
+    r = max_lyapunov(rossler, [1.0, 1.0, 0.0], [0.2, 0.2, 5.7], 5000.0, transient=100.0, interval=5.0)
+    assert r.mle == pytest.approx(0.0714, rel=0.05)
+
+
+@pytest.mark.parametrize("jac", [None, henon_jac], ids=["differences", "analytic"])
+def test_henon_map_matches_sprott(jac):
+    r = max_lyapunov(henon, [0.1, 0.1], [1.4, 0.3], 100_000, transient=100, discrete=True, jac=jac)
+    assert r.mle == pytest.approx(0.4192, rel=0.02)
+    r2 = max_lyapunov(henon, [0.1, 0.1], [1.4, 0.3], 20_000, transient=100, discrete=True, jac=jac, n_exponents=2)
+    assert sum(r2.exponents) == pytest.approx(math.log(0.3), rel=1e-6)  # |det J| = b
+
+
+@pytest.mark.parametrize("method", ["tangent", "benettin"])
+def test_forced_damped_oscillator_is_exactly_minus_zeta_omega(method):
+    """The tangent norm in (x, v) wobbles within a cycle by a bounded factor (about w), so
+    the estimate over a time T is exact up to log(w) / T."""
+    zeta, w = 0.1, 1.5
+    T = 2000.0
+    r = max_lyapunov(oscillator, [0.3, 0.0], [zeta, w], T, transient=10.0, interval=2 * np.pi, method=method)
+    assert r.mle == pytest.approx(-zeta * w, abs=math.log(w) / T)
+
+
+def test_bad_input_is_one_clear_error():
+    with pytest.raises(ParameterError, match="shape"):
+        max_lyapunov(lambda t, y, p: np.array([y[0]]), [1.0, 2.0], [], 10.0)
+    with pytest.raises(ParameterError, match="finite"):
+        max_lyapunov(lorenz, [1.0, np.nan, 1.0], [10.0, 28.0, 8 / 3], 10.0)
+    with pytest.raises(ParameterError, match="exceed the transient"):
+        max_lyapunov(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3], 10.0, transient=20.0)
+    with pytest.raises(ParameterError, match="raised"):
+        max_lyapunov(lambda t, y, p: y[5], [1.0, 2.0], [], 10.0)
+
+
+def test_batch_standard_error_of_white_noise():
+    rng = np.random.default_rng(3)
+    x = rng.standard_normal(100_000)
+    assert batch_standard_error(x) == pytest.approx(1 / math.sqrt(x.size), rel=0.5)
+
+
+# ------------------------------------------------------------------ the rotor
+@pytest.mark.parametrize("speed, sign, periods", [(361.0, -1, 200), (900.0, +1, 500)])
+def test_rotor_tangent_and_benettin_agree(speed, sign, periods):
+    """The paper's two cases: 361 rad/s (periodic: negative) and 900 rad/s (positive with our presets)."""
+    p = load_params("paper-rigid")
+    a = rotorrub.rotor_lyapunov(p, speed, transient=200, periods=periods)
+    b = rotorrub.rotor_lyapunov(p, speed, transient=200, periods=periods, method="benettin")
+    assert a.status == b.status == "ok"
+    assert a.mle == pytest.approx(b.mle, abs=3 * math.hypot(a.uncertainty, b.uncertainty) + 1e-3)
+    assert sign * a.mle > 3 * a.uncertainty  # significantly negative / positive
+    assert a.mle_per_second == pytest.approx(a.mle * speed / (2 * math.pi))
+
+
+def test_rotor_periodic_exponent_against_floquet_multiplier():
+    """Period-1 orbit: the largest exponent per revolution is log |largest Floquet multiplier|,
+    measured independently by finite differences of the stroboscopic map about the fixed point."""
+    from rotorrub.integrate import Auto, integrate
+    from rotorrub.models import rotor_system
+
+    p = load_params("paper-rigid")
+    speed = 361.0
+    s = rotor_system(p, speed)
+    solver = Auto(rtol=1e-10, atol=1e-12)
+    y_star = integrate(s, np.zeros(8), solver, transient=300, periods=1).y_final
+    M = np.empty((8, 8))
+    for j in range(8):
+        e = np.zeros(8)
+        e[j] = 1e-6
+        a = integrate(s, y_star + e, solver, transient=0, periods=1, t0=2 * np.pi * 301).y_final
+        b = integrate(s, y_star - e, solver, transient=0, periods=1, t0=2 * np.pi * 301).y_final
+        M[:, j] = (a - b) / 2e-6
+    floquet = math.log(max(abs(np.linalg.eigvals(M))))
+    r = rotorrub.rotor_lyapunov(p, speed, transient=300, periods=300)
+    assert r.mle == pytest.approx(floquet, abs=max(3 * r.uncertainty, 0.01 * abs(floquet)))
+
+
+def test_cli_lyapunov_json(tmp_path):
+    out = tmp_path / "mle.png"
+    res = subprocess.run([sys.executable, "-m", "rotorrub", "lyapunov", "--preset", "paper-rigid", "--speed", "900",
+                          "--transient", "100", "--periods", "100", "--out", str(out), "--json"],
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    d = json.loads(res.stdout)
+    assert set(["speed", "mle", "mle_per_second", "uncertainty"]) <= set(d)
+    assert d["speed"] == 900.0 and d["mle_per_second"] == pytest.approx(d["mle"] * 900 / (2 * math.pi))
+    assert out.stat().st_size > 10_000
+    bad = subprocess.run([sys.executable, "-m", "rotorrub", "lyapunov", "--speed", "-3"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "speed" in bad.stderr and "Traceback" not in bad.stderr
