@@ -159,3 +159,36 @@ def test_cli_lyapunov_json(tmp_path):
     assert out.stat().st_size > 10_000
     bad = subprocess.run([sys.executable, "-m", "rotorrub", "lyapunov", "--speed", "-3"], capture_output=True, text=True)
     assert bad.returncode == 2 and "speed" in bad.stderr and "Traceback" not in bad.stderr
+
+
+# ------------------------------------------------------------------ Poincare sections of autonomous flows
+def vanderpol(t, y, p):
+    return np.array([y[1], p[0] * (1 - y[0] ** 2) * y[1] - y[0]])
+
+
+def test_section_of_a_limit_cycle_is_one_point_on_the_plane():
+    """Van der Pol (mu = 1): the limit cycle crosses x = 0 upwards at one point, the same every cycle,
+    and the crossings are one period apart (T = 6.6633, the known period for mu = 1)."""
+    from rotorrub.analysis.poincare import distinct_points
+    from rotorrub.analysis.section import poincare_section
+
+    P = poincare_section(vanderpol, [0.5, 0.0], [1.0], normal=[1.0, 0.0], direction=1, n_points=20, transient=50.0)
+    assert P.shape == (20, 2)
+    assert np.abs(P[:, 0]).max() < 1e-8
+    assert distinct_points(P, 1e-7) == 1
+    assert P[0, 1] > 0  # dx/dt = y: an upward crossing of x = 0 has y > 0
+
+
+def test_rossler_and_lorenz_sections_lie_on_their_planes():
+    from rotorrub.analysis.section import poincare_section
+
+    R = poincare_section(rossler, [1.0, 1.0, 0.0], [0.2, 0.2, 5.7], normal=[1, 0, 0], direction=1, n_points=200, transient=100.0)
+    assert R.shape == (200, 3) and np.abs(R[:, 0]).max() < 1e-8
+    assert (R[:, 1] < 0).all()  # dx/dt = -y - z > 0 on the upward crossing, z ~ 0 there
+    L = poincare_section(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3], normal=[0, 0, 1], offset=27.0, direction=-1,
+                         n_points=300, transient=20.0)
+    assert L.shape == (300, 3) and np.abs(L[:, 2] - 27.0).max() < 1e-6
+    # downward crossings of z = 27: dz/dt = x y - 8/3 * 27 < 0
+    assert (L[:, 0] * L[:, 1] - 8.0 / 3.0 * 27.0 < 0).all()
+    with pytest.raises(ParameterError, match="normal"):
+        poincare_section(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3], normal=[0, 0], n_points=3)

@@ -24,10 +24,13 @@ _ROOT = Path(__file__).resolve().parent
 
 
 def _source_digest() -> str:
+    """Digest of the sources that define compiled kernels (the files that use ``jit``)."""
     h = hashlib.sha256(nb.__version__.encode())
     for path in sorted(_ROOT.rglob("*.py")):
-        h.update(str(path.relative_to(_ROOT)).encode())
-        h.update(path.read_bytes())
+        text = path.read_bytes()
+        if b"jit" in text:
+            h.update(str(path.relative_to(_ROOT)).encode())
+            h.update(text)
     return h.hexdigest()
 
 

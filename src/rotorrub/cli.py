@@ -170,41 +170,46 @@ def _transient(text: str) -> str | int:
     return n
 
 
-@cli.command()
-@_param_options
-@click.option("--speeds", metavar="START:STOP:STEP", help="Sweep the shaft speed [rad/s]; STOP is included when on the grid.")
-@click.option("--param", metavar="KEY", help="Sweep this parameter instead (SI units), at a fixed --speed.")
-@click.option("--values", metavar="START:STOP", help="Range of --param (with --num; or START:STOP:STEP).")
-@click.option("--num", type=int, help="Number of --values points.")
-@click.option("--log", is_flag=True, help="Space --values logarithmically.")
-@click.option("--speed", type=float, help="Fixed shaft speed [rad/s] when speed is not swept.")
-@click.option("--param2", metavar="KEY", help="Second swept parameter: a two-parameter map.")
-@click.option("--values2", metavar="START:STOP", help="Range of --param2 (with --num2).")
-@click.option("--num2", type=int, help="Number of --values2 points.")
-@click.option("--log2", is_flag=True, help="Space --values2 logarithmically.")
-@click.option("--coord", default="x1", show_default=True, help="Poincare coordinate plotted (x1, y1, ...).")
-@click.option("--continuation", type=click.Choice(["fresh", "up", "down", "both"]), default="fresh", show_default=True,
-              help="fresh: every point from rest; up/down: from the previous point's final state (blocks); both: up and down overlaid.")
-@click.option("--transient", "transient_text", default="auto", show_default=True, help="Revolutions discarded: a number, or auto (until the Poincare points repeat).")
-@click.option("--max-transient", type=int, default=500, show_default=True, help="Most revolutions discarded by --transient auto.")
-@click.option("--settle-tol", type=float, default=1e-6, show_default=True, help="--transient auto: relative tolerance of the repeat test.")
-@click.option("--periods", type=int, default=100, show_default=True, help="Revolutions sampled per point (one Poincare point each).")
-@_solver_options(rtol=1e-6, atol=1e-8)
-@click.option("--block", type=int, help="Points per task and store chunk (default 8; 32 with continuation).")
-@click.option("--workers", type=int, help="Local worker processes (default: all cores).")
-@click.option("--scheduler", metavar="ADDRESS", help="Run on a Dask distributed scheduler, e.g. tcp://10.0.0.5:8786.")
-@click.option("--dask", "dask_mode", type=click.Choice(["local"]), help="Run on a Dask LocalCluster started here (--workers processes).")
-@click.option("--store", type=click.Path(file_okay=False), help="Zarr store written block by block (resumable).")
-@click.option("--resume", is_flag=True, help="Continue an interrupted run of the same command in --store.")
-@click.option("--overwrite", is_flag=True, help="Replace an existing --store.")
-@click.option("--out", type=click.Path(dir_okay=False), help="Figure: bifurcation diagram, or the map for two parameters.")
-@click.option("--amplitude", "amplitude_out", type=click.Path(dir_okay=False), help="Figure of the max/min disk orbit radius.")
-@click.option("--json", "as_json", is_flag=True, help="Print one JSON summary object on stdout.")
-@click.option("--quiet", is_flag=True, help="No progress bar.")
-def bifurcation(preset, params_file, sets, speeds, param, values, num, log, speed, param2, values2, num2, log2, coord,
-                continuation, transient_text, max_transient, settle_tol, periods, method, rtol, atol, rk4_steps, block,
-                workers, scheduler, dask_mode, store, resume, overwrite, out, amplitude_out, as_json, quiet):
-    """Bifurcation diagram over speed or any parameter; two parameters make a map."""
+def _sweep_options(f):
+    """Options shared by `bifurcation` and `classify`."""
+    options = [
+        click.option("--speeds", metavar="START:STOP:STEP", help="Sweep the shaft speed [rad/s]; STOP is included when on the grid."),
+        click.option("--param", metavar="KEY", help="Sweep this parameter instead (SI units), at a fixed --speed."),
+        click.option("--values", metavar="START:STOP", help="Range of --param (with --num; or START:STOP:STEP)."),
+        click.option("--num", type=int, help="Number of --values points."),
+        click.option("--log", is_flag=True, help="Space --values logarithmically."),
+        click.option("--speed", type=float, help="Fixed shaft speed [rad/s] when speed is not swept."),
+        click.option("--param2", metavar="KEY", help="Second swept parameter: a two-parameter map."),
+        click.option("--values2", metavar="START:STOP", help="Range of --param2 (with --num2)."),
+        click.option("--num2", type=int, help="Number of --values2 points."),
+        click.option("--log2", is_flag=True, help="Space --values2 logarithmically."),
+        click.option("--continuation", type=click.Choice(["fresh", "up", "down", "both"]), default="fresh", show_default=True,
+                     help="fresh: every point from rest; up/down: from the previous point's final state (blocks); both: up and down overlaid."),
+        click.option("--transient", "transient_text", default="auto", show_default=True, help="Revolutions discarded: a number, or auto (until the Poincare points repeat)."),
+        click.option("--max-transient", type=int, default=500, show_default=True, help="Most revolutions discarded by --transient auto."),
+        click.option("--settle-tol", type=float, default=1e-6, show_default=True, help="--transient auto: relative tolerance of the repeat test."),
+        click.option("--periods", type=int, default=100, show_default=True, help="Revolutions sampled per point (one Poincare point each)."),
+        _solver_options(rtol=1e-6, atol=1e-8),
+        click.option("--block", type=int, help="Points per task and store chunk (default 8; 32 with continuation)."),
+        click.option("--workers", type=int, help="Local worker processes (default: all cores)."),
+        click.option("--scheduler", metavar="ADDRESS", help="Run on a Dask distributed scheduler, e.g. tcp://10.0.0.5:8786."),
+        click.option("--dask", "dask_mode", type=click.Choice(["local"]), help="Run on a Dask LocalCluster started here (--workers processes)."),
+        click.option("--store", type=click.Path(file_okay=False), help="Zarr store written block by block (resumable)."),
+        click.option("--resume", is_flag=True, help="Continue an interrupted run of the same command in --store."),
+        click.option("--overwrite", is_flag=True, help="Replace an existing --store."),
+        click.option("--json", "as_json", is_flag=True, help="Print one JSON summary object on stdout."),
+        click.option("--quiet", is_flag=True, help="No progress bar."),
+    ]
+    for option in reversed(options):
+        f = option(f)
+    return _param_options(f)
+
+
+def _run_sweep_cli(preset, params_file, sets, speeds, param, values, num, log, speed, param2, values2, num2, log2,
+                   continuation, transient_text, max_transient, settle_tol, periods, method, rtol, atol, rk4_steps, block,
+                   workers, scheduler, dask_mode, store, resume, overwrite, quiet, lyapunov_periods=0, coord="x1",
+                   amplitude_out=None, out=None, one_axis=False):
+    """Validate the sweep options, run the sweep, return the SweepRun (exit 2 on bad input)."""
     from .sweeps.grid import Axis, parse_range
 
     p = _params(preset, params_file, sets)
@@ -231,6 +236,8 @@ def bifurcation(preset, params_file, sets, speeds, param, values, num, log, spee
         _fail("give --resume or --overwrite, not both")
     if scheduler and dask_mode:
         _fail("give --scheduler or --dask local, not both")
+    if one_axis and axis2 is not None:
+        _fail("classify needs a one-parameter sweep (no --param2)")
     if axis2 is not None and amplitude_out:
         _fail("--amplitude: a response-amplitude figure needs a one-parameter sweep")
     if coord not in (names := _state_names(p)):
@@ -251,7 +258,7 @@ def bifurcation(preset, params_file, sets, speeds, param, values, num, log, spee
     try:
         spec = SweepSpec(params=p, axis=axis, axis2=axis2, solver=solver, speed=speed, continuation=continuation,
                          periods=periods, transient=max_transient if transient == "auto" else transient, settle=settle,
-                         block=block)
+                         block=block, lyapunov_periods=lyapunov_periods)
     except ParameterError as exc:
         _fail(str(exc))
     try:
@@ -271,7 +278,20 @@ def bifurcation(preset, params_file, sets, speeds, param, values, num, log, spee
         raise SystemExit(130) from None
     finally:
         executor.close()
+    return run
+
+
+@cli.command()
+@_sweep_options
+@click.option("--coord", default="x1", show_default=True, help="Poincare coordinate plotted (x1, y1, ...).")
+@click.option("--out", type=click.Path(dir_okay=False), help="Figure: bifurcation diagram, or the map for two parameters.")
+@click.option("--amplitude", "amplitude_out", type=click.Path(dir_okay=False), help="Figure of the max/min disk orbit radius.")
+def bifurcation(coord, out, amplitude_out, as_json, **options):
+    """Bifurcation diagram over speed or any parameter; two parameters make a map."""
+    run = _run_sweep_cli(coord=coord, out=out, amplitude_out=amplitude_out, **options)
+    store = options["store"]
     from .plots import plot_amplitude, plot_sweep
+
 
     if out:
         plot_sweep(run.dataset, out, coordinate=coord)
@@ -289,6 +309,37 @@ def bifurcation(preset, params_file, sets, speeds, param, values, num, log, spee
         for label, path in (("store", store), ("figure", out), ("amplitude", amplitude_out)):
             if path:
                 click.echo(f"  {label}: {path}")
+
+
+
+
+@cli.command()
+@_sweep_options
+@click.option("--lyapunov-periods", type=int, default=300, show_default=True,
+              help="Revolutions of the Lyapunov estimate at each non-periodic point.")
+@click.option("--out", type=click.Path(dir_okay=False), help="Bifurcation figure coloured by regime.")
+def classify(lyapunov_periods, out, as_json, **options):
+    """Classify the motion over a speed range: period-n, quasi-periodic, chaotic, unsettled.
+
+    Prints the regime ranges in the paper's way, with the rub type and the
+    whirl direction; with --json a list of per-point records.
+    """
+    if lyapunov_periods < 20:
+        _fail(f"--lyapunov-periods: must be >= 20 revolutions, got {lyapunov_periods}")
+    run = _run_sweep_cli(lyapunov_periods=lyapunov_periods, out=out, one_axis=True, **options)
+    from .sweeps.regimes import regime_records, regime_table
+
+    records = regime_records(run.dataset)
+    if out:
+        from .plots import plot_bifurcation
+
+        plot_bifurcation(run.dataset, "x1", out, by_regime=True)
+    if as_json:
+        click.echo(json.dumps(records, allow_nan=False))
+        return
+    name = run.spec.axis.name
+    for line in regime_table(records, name, run.spec.axis.unit):
+        click.echo(line)
 
 
 @cli.command()

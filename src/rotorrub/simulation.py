@@ -33,6 +33,7 @@ from .params.schema import ParameterError
 
 DEFAULT_TRANSIENT = 200
 DEFAULT_MAX_TRANSIENT = 500  # the most ``transient="auto"`` discards
+FULL_RUB_FRACTION = 0.999  # contact this share of the time or more is a full (annular) rub
 DEFAULT_PERIODS = 100
 DEFAULT_SAMPLES_PER_PERIOD = 128
 
@@ -141,6 +142,38 @@ class SimulationResult:
         return self.params.c * (1.0 - float(self.trajectory.acc[ACC_MAX_ECC]))
 
     @property
+    def rub_type(self) -> str | None:
+        """``none`` (no contact), ``full`` (in contact >= 99.9 % of the time: annular rub), or ``partial``."""
+        frac = self.rub_fraction
+        if not math.isfinite(frac):
+            return None
+        if frac == 0.0:
+            return "none"
+        return "full" if frac >= FULL_RUB_FRACTION else "partial"
+
+    @property
+    def whirl(self) -> str | None:
+        """Whirl direction of the disk about the stator centre: ``forward`` (with the shaft's
+        rotation, +x towards +y), ``backward``, or None where undefined (the orbit does not
+        wind round the centre: fewer than 0.1 turns per revolution on average, or no time series)."""
+        w = self.winding
+        if not math.isfinite(w) or abs(w) < 0.1:
+            return None
+        return "forward" if w > 0 else "backward"
+
+    @property
+    def winding(self) -> float:
+        """Mean turns of the disk about the stator centre per shaft revolution (signed; from the time series)."""
+        ts = self.time_series
+        if ts.shape[0] < 4 or not np.all(np.isfinite(ts[:, [0, 2]])):
+            return math.nan
+        dyn = self.params.stator == "dynamic"
+        dx = ts[:, 0] - (ts[:, 8] if dyn else 0.0)
+        dy = ts[:, 2] - (ts[:, 10] if dyn else 0.0)
+        angle = np.unwrap(np.arctan2(dy, dx))
+        return float((angle[-1] - angle[0]) / (2 * math.pi) / (ts.shape[0] / self.samples_per_period))
+
+    @property
     def message(self) -> str | None:
         """Human-readable reason when the run did not finish normally."""
         t = self.trajectory
@@ -187,6 +220,8 @@ class SimulationResult:
             "max_amplitude": _json_float(self.amplitude_range[1]),
             "max_contact_force": _json_float(self.max_contact_force),
             "min_film_thickness": _json_float(self.min_film_thickness),
+            "rub": self.rub_type,
+            "whirl": self.whirl,
             "status": self.status,
             "solver": describe_solver(self.solver),
             "steps": {

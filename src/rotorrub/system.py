@@ -51,12 +51,14 @@ STATUS_BEARING_FAILURE = 1
 STATUS_BLOW_UP = 2
 STATUS_STEP_UNDERFLOW = 3
 STATUS_MAX_STEPS = 4
+STATUS_DONE = 5  # a monitor asked to stop because it has what it needs (not a failure)
 STATUS_NAMES = {
     STATUS_OK: "ok",
     STATUS_BEARING_FAILURE: "bearing-failure",
     STATUS_BLOW_UP: "blow-up",
     STATUS_STEP_UNDERFLOW: "step-underflow",
     STATUS_MAX_STEPS: "max-steps",
+    STATUS_DONE: "done",
 }
 STATUS_CODES = {name: code for code, name in STATUS_NAMES.items()}
 

@@ -58,6 +58,7 @@ class LyapunovResult:
     method: str
     status: str = "ok"
     message: str | None = None
+    samples: np.ndarray | None = None  # state at each interval end (the stroboscopic samples), flows only
 
     def summary(self) -> dict:
         return {
@@ -149,12 +150,14 @@ def lyapunov_system(
         aug = tangent_system(system, k)
         q, _ = np.linalg.qr(rng.standard_normal((n, k)))
         rates = np.empty((intervals, k))
+        samples = np.full((intervals, n), np.nan)
         for m in range(intervals):
             Y = np.concatenate([y, q.T.ravel()])
             tr = integrate(aug, Y, solver, transient=0, periods=1, t0=t)
             if not tr.ok:
                 return _finish(rates[:m], system.period, method, tr.status, f"stopped at t = {tr.t_fail:.6g}")
             y = tr.y_final[:n].copy()
+            samples[m] = y
             v = tr.y_final[n:].reshape(k, n).T
             q, r = np.linalg.qr(v)
             diag = np.diag(r)
@@ -162,7 +165,9 @@ def lyapunov_system(
             rates[m] = np.log(np.abs(diag)) / system.period
             t += system.period
         order = np.argsort(-rates.mean(axis=0))
-        return _finish(rates[:, order], system.period, method)
+        out = _finish(rates[:, order], system.period, method)
+        out.samples = samples
+        return out
     if method == "benettin":
         direction = rng.standard_normal(n)
         direction /= np.linalg.norm(direction)

@@ -34,13 +34,18 @@ def _finish(fig, path):
     return fig
 
 
-def plot_bifurcation(ds: xr.Dataset, coordinate: str = "x1", path=None, ax=None):
+REGIME_COLOURS = {"period-n": "k", "quasi-periodic": "tab:green", "chaotic": "tab:red", "unsettled": "tab:orange",
+                  "failed": "0.6", "non-periodic": "tab:purple"}
+
+
+def plot_bifurcation(ds: xr.Dataset, coordinate: str = "x1", path=None, ax=None, by_regime: bool = False):
     """Poincare coordinate against the swept quantity, as small dots (dimensionless).
 
     One dot per sampled revolution and grid point; with continuation
     ``both`` the up and down sweeps are overlaid in two colours, so
-    coexisting attractors and jumps show. Failed points are marked on the
-    axis. Returns the Figure (saved to ``path`` if given).
+    coexisting attractors and jumps show; with ``by_regime`` the dots are
+    coloured by the classified motion instead. Failed points are marked on
+    the axis. Returns the Figure (saved to ``path`` if given).
     """
     axes = _axes_of(ds)
     if len(axes) != 1:
@@ -57,7 +62,19 @@ def plot_bifurcation(ds: xr.Dataset, coordinate: str = "x1", path=None, ax=None)
         colour, label = _DIRECTION_STYLE.get(d, ("k", None))
         xx = np.repeat(x, y.shape[1])
         ok = np.isfinite(y.ravel())
-        ax.scatter(xx[ok], y.ravel()[ok], s=0.15, c=colour, marker=".", linewidths=0, rasterized=True, label=label)
+        size = float(np.clip(300.0 / max(x.size, 1), 0.15, 2.0))
+        if by_regime and "regime" in ds:
+            from ..analysis.classify import REGIMES
+
+            codes = np.asarray((ds["regime"].sel(direction=d) if d else ds["regime"]).values)
+            per_dot = np.repeat(codes, y.shape[1])
+            for code, regime in enumerate(REGIMES):
+                m = ok & (per_dot == code)
+                if m.any():
+                    ax.scatter(xx[m], y.ravel()[m], s=size, c=REGIME_COLOURS[regime], marker=".", linewidths=0,
+                               rasterized=True, label=regime)
+        else:
+            ax.scatter(xx[ok], y.ravel()[ok], s=size, c=colour, marker=".", linewidths=0, rasterized=True, label=label)
         status = np.asarray((ds["status"].sel(direction=d) if d else ds["status"]).values)
         bad = status > 0
         if bad.any():

@@ -62,6 +62,7 @@ class BlockTask:
     settle: Settle | None
     periods: int
     solver: Solver
+    lyapunov_periods: int = 0
 
 
 @dataclass(frozen=True)
@@ -73,7 +74,10 @@ class SweepSpec:
     given; ``settle=None`` means a fixed count). ``block`` is the number of
     first-axis points per task and per store chunk (default 8 for
     ``fresh``, 32 for continuation), ``lead`` the warm-up points of a
-    continued block (see the module docstring).
+    continued block (see the module docstring). ``lyapunov_periods > 0``
+    classifies every point (:mod:`rotorrub.analysis.classify`), computing the
+    largest Lyapunov exponent over that many revolutions where the Poincare
+    samples are not periodic.
     """
 
     params: Params
@@ -88,6 +92,7 @@ class SweepSpec:
     block: int | None = None
     lead: int = DEFAULT_LEAD
     y0: tuple[float, ...] | None = None
+    lyapunov_periods: int = 0
 
     def __post_init__(self) -> None:
         if self.continuation not in CONTINUATIONS:
@@ -102,7 +107,8 @@ class SweepSpec:
                 raise ParameterError(f"speed: sweeping {names[0]!r} needs a fixed shaft speed (--speed, rad/s)")
             if not (self.speed > 0 and math.isfinite(self.speed)):
                 raise ParameterError(f"speed: must be > 0 rad/s, got {self.speed!r}")
-        for label, value, low in (("periods", self.periods, 1), ("transient", self.transient, 0), ("lead", self.lead, 0)):
+        for label, value, low in (("periods", self.periods, 1), ("transient", self.transient, 0), ("lead", self.lead, 0),
+                                  ("lyapunov_periods", self.lyapunov_periods, 0)):
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
                 raise ParameterError(f"{label}: must be an integer >= {low}, got {value!r}")
         if self.block is None:
@@ -180,6 +186,7 @@ class SweepSpec:
             settle=self.settle,
             periods=int(self.periods),
             solver=self.solver,
+            lyapunov_periods=int(self.lyapunov_periods),
         )
 
     # ---- identity ------------------------------------------------------
@@ -199,6 +206,7 @@ class SweepSpec:
             "block": int(self.block),
             "lead": int(self.lead),
             "y0": None if self.y0 is None else list(self.y0),
+            "lyapunov_periods": int(self.lyapunov_periods),
         }
 
     def fingerprint_json(self) -> str:

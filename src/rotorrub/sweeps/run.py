@@ -164,6 +164,7 @@ def sweep(
     overwrite: bool = False,
     executor: Executor | None = None,
     progress: bool = False,
+    lyapunov_periods: int = 0,
 ) -> xr.Dataset:
     """Sweep ``name`` (``"speed"`` [rad/s] or a parameter key, SI) over ``values``.
 
@@ -182,6 +183,11 @@ def sweep(
     ``direction`` dimension. ``executor`` defaults to a process pool over
     all cores (:class:`~rotorrub.sweeps.LocalPool`; also
     :class:`~rotorrub.sweeps.Serial`, :class:`~rotorrub.sweeps.DaskCluster`).
+
+    ``lyapunov_periods > 0`` also classifies each point: the largest
+    Lyapunov exponent over that many revolutions where the Poincare samples
+    are not periodic, then ``regime`` (:mod:`rotorrub.analysis.classify`);
+    period, rub type, whirl and the 0-1 test are always recorded.
 
     Returns the Dataset (lazily read from ``store`` when one is given).
     Failed points have NaN Poincare samples and their ``status`` code; they
@@ -209,5 +215,6 @@ def sweep(
         block=block,
         lead=lead,
         y0=None if y0 is None else tuple(np.asarray(y0, dtype=float)),
+        lyapunov_periods=lyapunov_periods,
     )
     return run_sweep(spec, store, resume=resume, overwrite=overwrite, executor=executor, progress=progress).dataset

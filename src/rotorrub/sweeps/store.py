@@ -29,6 +29,7 @@ from ..io import provenance_attrs
 from ..params import ParameterError
 from ..system import STATUS_NAMES
 from .plan import SweepSpec, differences
+from ..analysis.classify import REGIMES
 from .worker import POINT_VARIABLES, BlockResult
 
 NOT_COMPUTED = -1
@@ -46,6 +47,19 @@ _ATTRS: dict[str, dict[str, Any]] = {
     "transient_used": {"long_name": "revolutions discarded before sampling", "units": "1"},
     "settled_order": {"long_name": "period n the transient settled on (0: ran its full length)", "units": "1"},
     "steps": {"long_name": "accepted integration steps", "units": "1"},
+    "period": {"long_name": "period n of the Poincare samples (0: none up to 16)", "units": "1"},
+    "regime": {
+        "long_name": "motion (rotorrub.analysis.classify)",
+        "flag_values": [-1, *range(len(REGIMES))],
+        "flag_meanings": " ".join(["not-computed", *REGIMES]),
+    },
+    "mle": {"long_name": "largest Lyapunov exponent per revolution (non-periodic points)", "units": "1/revolution"},
+    "uncertainty": {"long_name": "batch-means standard error of mle", "units": "1/revolution"},
+    "zero_one": {"long_name": "0-1 test for chaos K of x1 at tau = 2 pi n", "units": "1"},
+    "rub": {"long_name": "rub type", "flag_values": [-1, 0, 1, 2], "flag_meanings": "not-computed none partial full"},
+    "whirl": {"long_name": "whirl direction of the disk about the stator centre",
+              "flag_values": [-2, -1, 0, 1], "flag_meanings": "not-computed backward undefined forward"},
+    "final_state": {"long_name": "state at the end of the point's run", "units": "1"},
     "status": {
         "long_name": "integration status",
         "flag_values": list(STATUS_LABELS),
@@ -82,6 +96,7 @@ def _template(spec: SweepSpec, state_names: tuple[str, ...]) -> xr.Dataset:
             _ATTRS["poincare"],
         )
     }
+    data_vars["final_state"] = ((*point_dims, "state"), np.full((*shape, len(state_names)), np.nan), _ATTRS["final_state"])
     for name, (dtype, fill) in POINT_VARIABLES.items():
         data_vars[name] = (point_dims, np.full(shape, fill, dtype=dtype), _ATTRS[name])
     coords: dict[str, Any] = {
@@ -118,6 +133,7 @@ def create(store: Any, spec: SweepSpec, state_names: tuple[str, ...], *, overwri
         store = str(path)
     encoding = {"poincare": {"chunks": (*_chunks(spec), spec.periods, len(state_names))}}
     encoding.update({name: {"chunks": _chunks(spec)} for name in POINT_VARIABLES})
+    encoding["final_state"] = {"chunks": (*_chunks(spec), len(state_names))}
     _template(spec, state_names).to_zarr(store, mode="w", compute=False, consolidated=False, encoding=encoding)
     return zarr.open_group(store, mode="r+")
 
@@ -170,7 +186,7 @@ def write(group: zarr.Group, spec: SweepSpec, result: BlockResult) -> None:
     i0, _ = spec.block_range(result.key[0])
     order = np.argsort(np.asarray(result.indices) - i0)
     sel = _select(spec, result.key)
-    data = {"poincare": result.poincare[order]}
+    data = {"poincare": result.poincare[order], "final_state": result.final_state[order]}
     data.update({name: result.values[name][order] for name in POINT_VARIABLES if name != "status"})
     sync(_write_all([(group[name].async_array, value) for name, value in data.items()], sel))
     group["status"][sel] = result.values["status"][order]

@@ -12,10 +12,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..analysis.classify import REGIME_CODES, classify_motion, zero_one_test
 from ..analysis.poincare import distinct_points
 from ..simulation import initial_state, simulate
 from ..system import STATUS_CODES
 from .plan import BlockTask
+
+DENSE_PER_PERIOD = 16  # enough to follow the whirl angle (rub type and whirl direction)
+RUB_CODES = {"none": 0, "partial": 1, "full": 2}
+WHIRL_CODES = {"backward": -1, None: 0, "forward": 1}
 
 DISTINCT_RTOL = 1e-3  # Poincare points closer than this times the orbit radius count as one
 
@@ -31,6 +36,13 @@ POINT_VARIABLES: dict[str, tuple[str, float]] = {
     "transient_used": ("i4", -1),
     "settled_order": ("i2", -1),
     "steps": ("i8", -1),
+    "period": ("i2", -1),
+    "regime": ("i1", -1),
+    "mle": ("f8", math.nan),
+    "uncertainty": ("f8", math.nan),
+    "zero_one": ("f8", math.nan),
+    "rub": ("i1", -1),
+    "whirl": ("i1", -2),
     "status": ("i1", -1),
 }
 
@@ -42,6 +54,7 @@ class BlockResult:
     key: tuple[int, int, int]
     indices: tuple[int, ...]
     poincare: np.ndarray  # (points, periods, states)
+    final_state: np.ndarray  # (points, states): where each point's run ended
     values: dict[str, np.ndarray]  # POINT_VARIABLES, each (points,)
 
 
@@ -51,6 +64,7 @@ def run_block(task: BlockTask) -> BlockResult:
     first_params = task.points[0][0]
     n_states = first_params.n_states
     poincare = np.full((n_store, task.periods, n_states), np.nan)
+    final = np.full((n_store, n_states), np.nan)
     values = {name: np.full(n_store, fill, dtype=dtype) for name, (dtype, fill) in POINT_VARIABLES.items()}
     fresh = initial_state(first_params, None if task.y0 is None else np.asarray(task.y0))
     y = fresh
@@ -60,7 +74,7 @@ def run_block(task: BlockTask) -> BlockResult:
             speed,
             transient=task.transient,
             periods=task.periods,
-            samples_per_period=0,
+            samples_per_period=DENSE_PER_PERIOD,
             solver=task.solver,
             y0=y,
             settle=task.settle,
@@ -85,4 +99,30 @@ def run_block(task: BlockTask) -> BlockResult:
         values["settled_order"][k] = r.settled_order
         values["steps"][k] = r.trajectory.n_accepted
         values["status"][k] = STATUS_CODES[r.status]
-    return BlockResult(key=task.key, indices=task.indices, poincare=poincare, values=values)
+        final[k] = r.trajectory.y_final
+        if r.status == "ok":
+            _classify(task, params, speed, r, values, k)
+        else:
+            values["regime"][k] = REGIME_CODES["failed"]
+    return BlockResult(key=task.key, indices=task.indices, poincare=poincare, final_state=final, values=values)
+
+
+def _classify(task: BlockTask, params, speed: float, r, values: dict, k: int) -> None:
+    """Period, rub type, whirl, 0-1 test; the Lyapunov exponent where the point is not periodic."""
+    values["rub"][k] = RUB_CODES[r.rub_type]
+    values["whirl"][k] = WHIRL_CODES[r.whirl]
+    x1 = r.poincare[:, 0]
+    regime, period = classify_motion(r.poincare)
+    if regime != "period-n" and task.lyapunov_periods > 0:
+        from ..exponents import rotor_lyapunov
+
+        ly = rotor_lyapunov(params, speed, transient=0, periods=task.lyapunov_periods, y0=r.trajectory.y_final,
+                            solver=task.solver)
+        if ly.status == "ok":
+            values["mle"][k] = ly.mle
+            values["uncertainty"][k] = ly.uncertainty
+            x1 = np.concatenate([x1, ly.result.samples[:, 0]])
+            regime, period = classify_motion(r.poincare, ly.mle, ly.uncertainty)
+    values["regime"][k] = REGIME_CODES[regime]
+    values["period"][k] = period
+    values["zero_one"][k] = zero_one_test(x1)

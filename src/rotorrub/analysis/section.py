@@ -1,0 +1,107 @@
+"""Poincare sections by hyperplane crossing, for autonomous flows (Lorenz, Rossler, ...).
+
+Forced systems use the stroboscopic map (samples at t = t0 + n T, which the
+integrator lands on exactly); autonomous ones need a surface. Here the
+surface is the hyperplane ``normal . y = offset``, crossed in ``direction``
+(+1: ``normal . y`` increasing, -1: decreasing, 0: both). The plane is the
+integrator's event function, so every step that crosses it is retaken to
+end on the crossing (zero located on the step's interpolant to 1e-13 of the
+step, then integrated to by the method itself): the recorded states lie on
+the plane to the integrator's local error, not to an interpolation error.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numba as nb
+import numpy as np
+
+from ..integrate import Solver, integrate
+from ..integrate.solvers import Dopri5
+from ..params import ParameterError
+from ..system import EVENT_SIG, MONITOR_SIG, STATUS_DONE, System
+from .tangent import system_from_function
+
+
+def section_system(system: System, normal, offset: float, direction: int, n_points: int, tol: float) -> System:
+    """``system`` with the plane as its event and a monitor that records crossings.
+
+    ``acc[0]`` counts the crossings, ``acc[1 + n i : 1 + n (i + 1)]`` holds
+    the i-th; the run stops (status ``done``) when ``n_points`` are stored.
+    A step ending within ``tol`` of the plane, coming from the side the
+    ``direction`` leaves, is a crossing.
+    """
+    n = system.n_states
+    normal = np.ascontiguousarray(np.asarray(normal, dtype=float).ravel())
+    if normal.shape != (n,) or not np.all(np.isfinite(normal)) or not np.any(normal):
+        raise ParameterError(f"normal: expected {n} finite numbers, not all zero")
+    if direction not in (-1, 0, 1):
+        raise ParameterError(f"direction: must be -1, 0 or +1, got {direction!r}")
+    offset = float(offset)
+    sign = float(direction)
+
+    @nb.njit(EVENT_SIG)
+    def plane(t, y, p):
+        s = -offset
+        for i in range(n):
+            s += normal[i] * y[i]
+        return s
+
+    @nb.njit(MONITOR_SIG)
+    def record(t, dt, y_old, y_new, p, acc, rec):
+        g_old = plane(t, y_old, p)
+        g_new = plane(t + dt, y_new, p)
+        came_from = g_old < -tol if sign > 0 else (g_old > tol if sign < 0 else abs(g_old) > tol)
+        if came_from and abs(g_new) <= tol:
+            k = int(acc[0])
+            for i in range(n):
+                acc[1 + n * k + i] = y_new[i]
+            acc[0] = k + 1
+            if k + 1 >= n_points:
+                return STATUS_DONE
+        return 0
+
+    return System(rhs=system.rhs, jac=system.jac, p=system.p, state_names=system.state_names, event=plane,
+                  monitor=record, acc_init=(0.0,) * (1 + n * n_points), period=system.period, name=f"{system.name} section")
+
+
+def poincare_section(
+    f: Callable,
+    y0,
+    p=(),
+    *,
+    normal,
+    offset: float = 0.0,
+    direction: int = 1,
+    n_points: int = 200,
+    transient: float = 0.0,
+    t_max: float = 1e5,
+    jac: Callable | None = None,
+    solver: Solver | None = None,
+) -> np.ndarray:
+    """States where the flow of ``f(t, y, p)`` crosses ``normal . y = offset``; shape (points, states).
+
+    ``transient`` time units are integrated first; then crossings are
+    recorded until ``n_points`` or ``t_max`` (fewer rows if the flow stops
+    crossing). Default solver: DOPRI5 at rtol 1e-10, atol 1e-12.
+    """
+    if int(n_points) < 1:
+        raise ParameterError(f"n_points: must be >= 1, got {n_points!r}")
+    if not (t_max > 0 and math.isfinite(t_max)) or transient < 0:
+        raise ParameterError("t_max must be a positive number and transient >= 0")
+    solver = solver or Dopri5(rtol=1e-10, atol=1e-12)
+    system, y = system_from_function(f, y0, p, jac=jac, period=float(t_max))
+    if transient > 0:
+        pre = integrate(System(rhs=system.rhs, jac=system.jac, p=system.p, state_names=system.state_names,
+                               period=float(transient)), y, solver, transient=0, periods=1)
+        if not pre.ok:
+            raise ParameterError(f"the transient failed ({pre.status} at t = {pre.t_fail:.6g})")
+        y = pre.y_final
+    tol = 1e3 * max(solver.atol, solver.rtol * float(np.abs(y).max() + 1.0)) if hasattr(solver, "rtol") else 1e-8
+    sec = section_system(system, normal, offset, direction, int(n_points), tol)
+    tr = integrate(sec, y, solver, transient=0, periods=1, t0=float(transient))
+    count = int(tr.acc[0])
+    n = system.n_states
+    return tr.acc[1 : 1 + n * count].reshape(count, n).copy()
