@@ -347,7 +347,8 @@ def classify(lyapunov_periods, out, as_json, **options):
 @click.option("--out", type=click.Path(dir_okay=False), required=True, help="Figure file (.png, .pdf, .svg).")
 @click.option("--kind", type=click.Choice(["auto", "bifurcation", "amplitude", "map"]), default="auto", show_default=True)
 @click.option("--coord", default="x1", show_default=True, help="Poincare coordinate of a bifurcation diagram.")
-def plot(store, out, kind, coord):
+@click.option("--by-regime", is_flag=True, help="Colour a bifurcation diagram by the classified regime.")
+def plot(store, out, kind, coord, by_regime):
     """Draw a figure from a sweep store (also a partial one)."""
     _check_folder("--out", out)
     if not Path(store).is_dir():
@@ -359,7 +360,8 @@ def plot(store, out, kind, coord):
         ds = open_dataset(store)
         if "sweep_json" not in ds.attrs:
             raise ValueError("not a rotorrub sweep store")
-        draw = {"auto": lambda: plot_sweep(ds, out, coord), "bifurcation": lambda: plot_bifurcation(ds, coord, out),
+        draw = {"auto": lambda: plot_sweep(ds, out, coord, by_regime=by_regime),
+                "bifurcation": lambda: plot_bifurcation(ds, coord, out, by_regime=by_regime),
                 "amplitude": lambda: plot_amplitude(ds, out), "map": lambda: plot_map(ds, out)}[kind]
         draw()
     except (ValueError, KeyError, OSError) as exc:

@@ -171,7 +171,7 @@ class SimulationResult:
         dx = ts[:, 0] - (ts[:, 8] if dyn else 0.0)
         dy = ts[:, 2] - (ts[:, 10] if dyn else 0.0)
         angle = np.unwrap(np.arctan2(dy, dx))
-        return float((angle[-1] - angle[0]) / (2 * math.pi) / (ts.shape[0] / self.samples_per_period))
+        return float((angle[-1] - angle[0]) / (2 * math.pi) / ((ts.shape[0] - 1) / self.samples_per_period))
 
     @property
     def message(self) -> str | None:

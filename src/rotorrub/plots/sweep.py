@@ -147,8 +147,8 @@ def plot_map(ds: xr.Dataset, path=None, ax=None, direction: str = "up"):
     return _finish(fig, path)
 
 
-def plot_sweep(ds: xr.Dataset, path=None, coordinate: str = "x1"):
+def plot_sweep(ds: xr.Dataset, path=None, coordinate: str = "x1", by_regime: bool = False):
     """The natural figure of a sweep: a map for two axes, else the bifurcation diagram."""
     if len(_axes_of(ds)) == 2:
         return plot_map(ds, path)
-    return plot_bifurcation(ds, coordinate, path)
+    return plot_bifurcation(ds, coordinate, path, by_regime=by_regime)

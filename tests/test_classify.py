@@ -1,0 +1,106 @@
+"""Motion classification: period detection, the 0-1 test, the rules, rub type and whirl.
+
+References: synthetic sequences of known period; the logistic map at r = 4
+(chaotic, K -> 1) and a quasi-periodic rotation (regular, K -> 0), the
+published behaviour of the 0-1 test (Gottwald & Melbourne 2009); the linear
+Jeffcott rotor, whose unbalance response is a synchronous forward whirl
+(one turn per revolution) without rub.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from rotorrub.analysis.classify import classify_motion, poincare_period, zero_one_test
+from rotorrub.integrate import Auto
+from rotorrub.params import load_params
+from rotorrub.simulation import simulate
+from rotorrub.sweeps import Serial, sweep
+from rotorrub.sweeps.regimes import regime_records, regime_table
+
+
+def cycle(n, reps=40, noise=0.0, seed=0):
+    rng = np.random.default_rng(seed)
+    base = rng.standard_normal((n, 3))
+    return np.tile(base, (reps, 1)) + noise * rng.standard_normal((n * reps, 3))
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 7, 16])
+def test_period_of_exact_cycles(n):
+    assert poincare_period(cycle(n)) == n
+
+
+def test_period_within_tolerance_and_not_beyond():
+    assert poincare_period(cycle(4, noise=1e-5)) == 4
+    assert poincare_period(cycle(4, noise=1e-2)) == 0
+    assert poincare_period(cycle(17)) == 0  # above max_period
+    theta = 2 * np.pi * (np.sqrt(5) - 1) / 2 * np.arange(200)
+    assert poincare_period(np.c_[np.cos(theta), np.sin(theta)]) == 0  # quasi-periodic rotation
+
+
+def test_zero_one_test_separates_chaos_from_regular_motion():
+    x = np.empty(2000)
+    x[0] = 0.3
+    for i in range(1, x.size):
+        x[i] = 4.0 * x[i - 1] * (1.0 - x[i - 1])
+    assert zero_one_test(x) > 0.9
+    theta = 2 * np.pi * (np.sqrt(5) - 1) / 2 * np.arange(2000)
+    assert abs(zero_one_test(np.cos(theta) + 0.3 * np.cos(2 * theta))) < 0.2
+    assert math.isnan(zero_one_test(np.ones(100)))
+
+
+def test_rules():
+    assert classify_motion(cycle(3)) == ("period-n", 3)
+    qp = np.random.default_rng(1).standard_normal((100, 2))
+    assert classify_motion(qp) == ("non-periodic", 0)
+    assert classify_motion(qp, mle=0.3, uncertainty=0.02) == ("chaotic", 0)
+    assert classify_motion(qp, mle=0.01, uncertainty=0.02) == ("quasi-periodic", 0)
+    assert classify_motion(qp, mle=-0.5, uncertainty=0.02) == ("unsettled", 0)
+    assert classify_motion(qp, mle=0.004, uncertainty=0.0) == ("quasi-periodic", 0)  # the floor
+
+
+def test_jeffcott_whirls_forward_once_per_revolution_without_rub():
+    p = load_params("paper-rigid", bearing="rigid", h=0.01)
+    r = simulate(p, 500.0, transient=300, periods=20, samples_per_period=32, solver=Auto(rtol=1e-9, atol=1e-12))
+    assert r.winding == pytest.approx(1.0, abs=1e-3)
+    assert r.whirl == "forward" and r.rub_type == "none"
+
+
+def test_rub_types_of_the_preset():
+    p = load_params("paper-rigid")
+    assert simulate(p, 500.0, transient=100, periods=20, samples_per_period=32).rub_type == "full"
+    assert simulate(p, 300.0, transient=100, periods=20, samples_per_period=32).rub_type == "partial"
+
+
+def test_sweep_classifies_and_tabulates():
+    p = load_params("paper-rigid")
+    ds = sweep(p, "speed", [300.0, 310.0, 880.0], transient=100, periods=40, lyapunov_periods=100, executor=Serial())
+    recs = regime_records(ds)
+    assert [r["regime"] for r in recs[:2]] == ["period-n", "period-n"] and recs[0]["period"] == 1
+    assert recs[0]["mle"] is None  # periodic points need no exponent
+    assert recs[2]["regime"] in ("chaotic", "quasi-periodic", "unsettled") and recs[2]["mle"] is not None
+    table = regime_table(recs)
+    assert table[0].startswith("300.0-310.0 rad/s  period-1  partial rub  forward whirl")
+
+
+def test_cli_classify_json_and_table():
+    cmd = [sys.executable, "-m", "rotorrub", "classify", "--speeds", "300:320:10", "--transient", "60", "--periods", "30",
+           "--lyapunov-periods", "40", "--workers", "1", "--quiet"]
+    res = subprocess.run(cmd + ["--json"], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    recs = json.loads(res.stdout)
+    assert len(recs) == 3
+    assert set(recs[0]) == {"speed", "regime", "period", "mle", "uncertainty", "zero_one", "rub", "whirl", "status"}
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    assert res.returncode == 0
+    assert re.match(r"^300\.0-320\.0 rad/s  period-1  \w+ rub  forward whirl$", res.stdout.splitlines()[0])
+    bad = subprocess.run(cmd[:4] + ["--speeds", "1:2:1", "--param2", "ks", "--values2", "1:2", "--num2", "2"],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "one-parameter" in bad.stderr
