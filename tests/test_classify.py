@@ -104,3 +104,20 @@ def test_cli_classify_json_and_table():
     bad = subprocess.run(cmd[:4] + ["--speeds", "1:2:1", "--param2", "ks", "--values2", "1:2", "--num2", "2"],
                          capture_output=True, text=True)
     assert bad.returncode == 2 and "one-parameter" in bad.stderr
+
+
+def test_classify_reuses_a_bifurcation_store_and_matches_a_fresh_classification(tmp_path):
+    """classify --store on a bifurcation store keeps its Poincare data and computes only the exponents;
+    the records equal those of a classification from scratch (same numbers: the exponent starts from the
+    stored final state, which is where the direct run starts it too)."""
+    common = ["--speeds", "880:890:5", "--transient", "40", "--periods", "30", "--workers", "1", "--quiet"]
+    run = lambda *a: subprocess.run([sys.executable, "-m", "rotorrub", *a], capture_output=True, text=True)  # noqa: E731
+    bif = tmp_path / "bif.zarr"
+    assert run("bifurcation", *common, "--store", str(bif)).returncode == 0
+    adopted = run("classify", *common, "--lyapunov-periods", "40", "--store", str(bif), "--json")
+    assert adopted.returncode == 0, adopted.stderr
+    fresh = run("classify", *common, "--lyapunov-periods", "40", "--store", str(tmp_path / "new.zarr"), "--json")
+    assert json.loads(adopted.stdout) == json.loads(fresh.stdout)
+    assert all(r["mle"] is not None for r in json.loads(adopted.stdout) if r["regime"] != "period-n")
+    other = run("classify", *common, "--lyapunov-periods", "50", "--store", str(bif))
+    assert other.returncode == 2 and "lyapunov_periods" in other.stderr

@@ -208,8 +208,12 @@ def _sweep_options(f):
 def _run_sweep_cli(preset, params_file, sets, speeds, param, values, num, log, speed, param2, values2, num2, log2,
                    continuation, transient_text, max_transient, settle_tol, periods, method, rtol, atol, rk4_steps, block,
                    workers, scheduler, dask_mode, store, resume, overwrite, quiet, lyapunov_periods=0, coord="x1",
-                   amplitude_out=None, out=None, one_axis=False):
-    """Validate the sweep options, run the sweep, return the SweepRun (exit 2 on bad input)."""
+                   amplitude_out=None, out=None, one_axis=False, adopt=False):
+    """Validate the sweep options, run the sweep, return the SweepRun (exit 2 on bad input).
+
+    ``adopt``: an existing --store (a bifurcation or classify store of the same
+    settings) is continued without --resume, keeping its Poincare data.
+    """
     from .sweeps.grid import Axis, parse_range
 
     p = _params(preset, params_file, sets)
@@ -232,6 +236,8 @@ def _run_sweep_cli(preset, params_file, sets, speeds, param, values, num, log, s
         _fail(f"--periods: must be >= 1 revolution, got {periods}")
     if resume and not store:
         _fail("--resume needs --store (the store to continue)")
+    if adopt and store and Path(store).exists() and not overwrite:
+        resume = True
     if resume and overwrite:
         _fail("give --resume or --overwrite, not both")
     if scheduler and dask_mode:
@@ -269,7 +275,8 @@ def _run_sweep_cli(preset, params_file, sets, speeds, param, values, num, log, s
     except ParameterError as exc:
         _fail(str(exc))
     try:
-        run = run_sweep(spec, store, resume=resume, overwrite=overwrite, executor=executor, progress=not quiet)
+        run = run_sweep(spec, store, resume=resume, overwrite=overwrite, executor=executor, progress=not quiet,
+                        adopt_bifurcation=adopt)
     except ParameterError as exc:
         _fail(str(exc))
     except KeyboardInterrupt:
@@ -322,11 +329,14 @@ def classify(lyapunov_periods, out, as_json, **options):
     """Classify the motion over a speed range: period-n, quasi-periodic, chaotic, unsettled.
 
     Prints the regime ranges in the paper's way, with the rub type and the
-    whirl direction; with --json a list of per-point records.
+    whirl direction; with --json a list of per-point records. An existing
+    --store of `bifurcation` with the same grid and settings is reused: its
+    Poincare samples stay, and only the non-periodic points get a Lyapunov
+    exponent (started where their runs ended). Interrupted, it continues.
     """
     if lyapunov_periods < 20:
         _fail(f"--lyapunov-periods: must be >= 20 revolutions, got {lyapunov_periods}")
-    run = _run_sweep_cli(lyapunov_periods=lyapunov_periods, out=out, one_axis=True, **options)
+    run = _run_sweep_cli(lyapunov_periods=lyapunov_periods, out=out, one_axis=True, adopt=True, **options)
     from .sweeps.regimes import regime_records, regime_table
 
     records = regime_records(run.dataset)

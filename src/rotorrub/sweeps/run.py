@@ -20,7 +20,7 @@ from . import store as st
 from .executors import Executor, LocalPool, Serial
 from .grid import Axis
 from .plan import DEFAULT_LEAD, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, SweepSpec
-from .worker import run_block
+from .worker import ClassifyTask, run_block, run_classify
 
 
 @dataclass
@@ -76,6 +76,7 @@ def run_sweep(
     overwrite: bool = False,
     executor: Executor | None = None,
     progress: bool = False,
+    adopt_bifurcation: bool = False,
 ) -> SweepRun:
     """Compute every block of ``spec`` not yet in ``store`` and return the Dataset.
 
@@ -83,6 +84,10 @@ def run_sweep(
     store (the Dataset is then loaded). Each finished block is written at
     once; an interruption (KeyboardInterrupt, kill) loses only the blocks
     in flight, and ``resume=True`` computes only the missing ones.
+    With ``adopt_bifurcation`` (and ``resume``), a classifying sweep takes
+    over a bifurcation store of the same settings: its Poincare samples
+    are kept, and only the exponents of the non-periodic points are
+    computed, from where their runs ended.
     """
     import zarr
 
@@ -94,7 +99,8 @@ def run_sweep(
         group = st.create(store_obj, spec, names)
     else:
         store_obj = Path(store)
-        group = st.open_for_resume(store_obj, spec) if resume else st.create(store_obj, spec, names, overwrite=overwrite)
+        group = (st.open_for_resume(store_obj, spec, adopt_bifurcation=adopt_bifurcation) if resume
+                 else st.create(store_obj, spec, names, overwrite=overwrite))
     todo = st.pending(group, spec)
     done_points = spec.n_points - sum(_block_points(spec, key) for key in todo)
     own_executor = executor is None
@@ -114,6 +120,8 @@ def run_sweep(
                 bar.update(n)
                 if failed:
                     bar.set_postfix_str(f"{failed} failed in last block", refresh=False)
+        if spec.lyapunov_periods > 0:
+            computed += _classify_stored(group, spec, executor, bar)
     finally:
         if bar is not None:
             bar.close()
@@ -125,6 +133,31 @@ def run_sweep(
         ds = ds.load()
     return SweepRun(dataset=ds, spec=spec, store=store if store is not None else store_obj, computed_points=computed,
                     wall_s=wall, status_counts=st.status_counts(group))
+
+
+def _classify_stored(group, spec: SweepSpec, executor: Executor, bar) -> int:
+    """Exponents for stored points left 'non-periodic' (an adopted bifurcation store)."""
+    todo = st.unclassified(group, spec)
+    if not todo:
+        return 0
+    if bar is not None:
+        bar.reset(total=sum(len(v) for v in todo.values()))
+        bar.set_description("classify")
+
+    def tasks():
+        for key, indices in todo.items():
+            poincare, final = st.read_points(group, spec, key, indices)
+            yield ClassifyTask(key=key, indices=tuple(indices), points=tuple(spec.point(i, key[1]) for i in indices),
+                               poincare=poincare, final_state=final, lyapunov_periods=spec.lyapunov_periods,
+                               solver=spec.solver)
+
+    n = 0
+    for task, values in executor.imap_unordered(run_classify, tasks()):
+        st.write_classification(group, spec, task.key, list(task.indices), values)
+        n += len(task.indices)
+        if bar is not None:
+            bar.update(len(task.indices))
+    return n
 
 
 def _block_points(spec: SweepSpec, key: tuple[int, int, int]) -> int:

@@ -138,8 +138,14 @@ def create(store: Any, spec: SweepSpec, state_names: tuple[str, ...], *, overwri
     return zarr.open_group(store, mode="r+")
 
 
-def open_for_resume(store: Any, spec: SweepSpec) -> zarr.Group:
-    """Open an existing store for more writes, refusing one made with other settings."""
+def open_for_resume(store: Any, spec: SweepSpec, *, adopt_bifurcation: bool = False) -> zarr.Group:
+    """Open an existing store for more writes, refusing one made with other settings.
+
+    With ``adopt_bifurcation``, a store made without Lyapunov exponents
+    (``lyapunov_periods = 0``, a ``bifurcation`` store) but otherwise with
+    the same settings is taken over for classification: its record says so
+    from now on, and :func:`unclassified` lists the points still to decide.
+    """
     if isinstance(store, (str, Path)):
         if not Path(store).exists():
             raise StoreError(f"--resume: store {str(store)!r} does not exist; run without --resume to start it")
@@ -149,7 +155,12 @@ def open_for_resume(store: Any, spec: SweepSpec) -> zarr.Group:
         stored = json.loads(group.attrs["sweep_json"])
     except (KeyError, ValueError, FileNotFoundError, zarr.errors.GroupNotFoundError) as exc:
         raise StoreError(f"store {store!r} is not a rotorrub sweep store ({type(exc).__name__})") from None
-    diff = differences(stored, spec.fingerprint())
+    wanted = spec.fingerprint()
+    if adopt_bifurcation and stored.get("lyapunov_periods", 0) == 0 and wanted["lyapunov_periods"] > 0:
+        stored = {**stored, "lyapunov_periods": wanted["lyapunov_periods"]}
+        if not differences(stored, wanted):
+            group.attrs["sweep_json"] = spec.fingerprint_json()
+    diff = differences(stored, wanted)
     if diff:
         more = f" (and {len(diff) - 3} more)" if len(diff) > 3 else ""
         raise StoreError(f"store {store!r} was made with other settings: {'; '.join(diff[:3])}{more}")
@@ -164,6 +175,41 @@ def pending(group: zarr.Group, spec: SweepSpec) -> list[tuple[int, int, int]]:
         if np.any(status[_select(spec, key)] == NOT_COMPUTED):
             todo.append(key)
     return todo
+
+
+def unclassified(group: zarr.Group, spec: SweepSpec) -> dict[tuple[int, int, int], list[int]]:
+    """Per block, the first-axis indices of computed points whose regime still needs an exponent."""
+    status = np.asarray(group["status"][...])
+    regime = np.asarray(group["regime"][...])
+    out = {}
+    for key in spec.keys():
+        sel = _select(spec, key)
+        todo = np.nonzero((status[sel] == 0) & (regime[sel] == REGIMES.index("non-periodic")))[0]
+        if todo.size:
+            out[key] = [spec.block_range(key[0])[0] + int(i) for i in todo]
+    return out
+
+
+def read_points(group: zarr.Group, spec: SweepSpec, key: tuple[int, int, int], indices: list[int]):
+    """Poincare samples and final states of some points of one block (stored order)."""
+    sel = _select(spec, key)
+    i0 = spec.block_range(key[0])[0]
+    rows = [i - i0 for i in indices]
+    poincare = np.asarray(group["poincare"][sel])[rows]
+    final = np.asarray(group["final_state"][sel])[rows]
+    return poincare, final
+
+
+def write_classification(group: zarr.Group, spec: SweepSpec, key: tuple[int, int, int], indices: list[int],
+                         values: dict[str, np.ndarray]) -> None:
+    """Store the exponent and regime of some points of one block (``regime`` last)."""
+    sel = _select(spec, key)
+    i0 = spec.block_range(key[0])[0]
+    rows = [i - i0 for i in indices]
+    for name in ("mle", "uncertainty", "zero_one", "period", "regime"):
+        current = np.asarray(group[name][sel])
+        current[rows] = values[name]
+        group[name][sel] = current
 
 
 def _select(spec: SweepSpec, key: tuple[int, int, int]) -> tuple:

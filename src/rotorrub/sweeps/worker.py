@@ -12,6 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..integrate import Solver
+from ..params import Params
+
 from ..analysis.classify import REGIME_CODES, classify_motion, zero_one_test
 from ..analysis.poincare import distinct_points
 from ..simulation import initial_state, simulate
@@ -105,6 +108,41 @@ def run_block(task: BlockTask) -> BlockResult:
         else:
             values["regime"][k] = REGIME_CODES["failed"]
     return BlockResult(key=task.key, indices=task.indices, poincare=poincare, final_state=final, values=values)
+
+
+@dataclass(frozen=True)
+class ClassifyTask:
+    """Points of one stored block that need a Lyapunov exponent to be classified."""
+
+    key: tuple[int, int, int]
+    indices: tuple[int, ...]
+    points: tuple[tuple[Params, float], ...]
+    poincare: np.ndarray  # (points, periods, states)
+    final_state: np.ndarray  # (points, states)
+    lyapunov_periods: int
+    solver: Solver
+
+
+def run_classify(task: ClassifyTask) -> tuple[ClassifyTask, dict[str, np.ndarray]]:
+    """Exponent, regime and 0-1 test of stored points, continuing from their final states."""
+    from ..exponents import rotor_lyapunov
+
+    n = len(task.indices)
+    out = {"mle": np.full(n, math.nan), "uncertainty": np.full(n, math.nan), "zero_one": np.full(n, math.nan),
+           "period": np.zeros(n, dtype="i2"), "regime": np.full(n, REGIME_CODES["unsettled"], dtype="i1")}
+    for k, ((params, speed), pts, y) in enumerate(zip(task.points, task.poincare, task.final_state, strict=True)):
+        ly = rotor_lyapunov(params, speed, transient=0, periods=task.lyapunov_periods, y0=y, solver=task.solver)
+        x1 = pts[:, 0]
+        if ly.status == "ok":
+            out["mle"][k], out["uncertainty"][k] = ly.mle, ly.uncertainty
+            regime, period = classify_motion(pts, ly.mle, ly.uncertainty)
+            x1 = np.concatenate([x1, ly.result.samples[:, 0]])
+        else:
+            regime, period = "failed", 0
+        out["regime"][k] = REGIME_CODES[regime]
+        out["period"][k] = period
+        out["zero_one"][k] = zero_one_test(x1)
+    return task, out
 
 
 def _classify(task: BlockTask, params, speed: float, r, values: dict, k: int) -> None:
