@@ -259,6 +259,11 @@ def test_two_parameter_map_dims():
     assert ds.poincare.dims == ("speed", "ks", "sample", "state")
     assert ds.ks.attrs["scale"] == "log" and ds.ks.attrs["units"] == "N/m"
     assert (ds.status.values == 0).all() and ds.poincare.shape[-1] == 12
+    from rotorrub.plots import plot_map
+
+    for by_regime in (False, True):
+        mesh = plot_map(ds, by_regime=by_regime).axes[0].collections[0]
+        assert mesh.get_array().size == 4  # one cell per (speed, ks)
 
 
 # ------------------------------------------------------------------ CLI

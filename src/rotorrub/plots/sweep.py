@@ -113,16 +113,19 @@ def plot_amplitude(ds: xr.Dataset, path=None, ax=None):
     return _finish(fig, path)
 
 
-def plot_map(ds: xr.Dataset, path=None, ax=None, direction: str = "up"):
+def plot_map(ds: xr.Dataset, path=None, ax=None, direction: str = "up", by_regime: bool = False):
     """Two-parameter map coloured by the number of distinct Poincare points.
 
     1 ... 16 are period-n orbits; "many" means more than 16 (quasi-periodic
-    or chaotic, or a long period); grey marks failed points.
+    or chaotic, or a long period); grey marks failed points. With
+    ``by_regime`` it is coloured by the classified motion instead.
     """
     axes = _axes_of(ds)
     if len(axes) != 2:
         raise ValueError("a map needs a two-parameter sweep (param2)")
     a1, a2 = axes
+    if by_regime:
+        return _regime_map(ds, a1, a2, path, ax, direction)
     n = ds["distinct_points"]
     status = ds["status"]
     if "direction" in ds.dims:
@@ -147,8 +150,27 @@ def plot_map(ds: xr.Dataset, path=None, ax=None, direction: str = "up"):
     return _finish(fig, path)
 
 
+def _regime_map(ds, a1, a2, path, ax, direction):
+    from ..analysis.classify import REGIMES
+
+    regime = ds["regime"].sel(direction=direction) if "direction" in ds.dims else ds["regime"]
+    grid = np.asarray(regime.transpose(a2, a1).values, dtype=float)
+    grid[grid < 0] = np.nan
+    cmap = ListedColormap([REGIME_COLOURS[r] for r in REGIMES])
+    norm = BoundaryNorm(np.arange(-0.5, len(REGIMES) + 0.5), cmap.N)
+    fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(10, 6), constrained_layout=True)
+    mesh = ax.pcolormesh(ds[a1].values, ds[a2].values, grid, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+    bar = fig.colorbar(mesh, ax=ax, ticks=range(len(REGIMES)))
+    bar.ax.set_yticklabels(list(REGIMES))
+    for name, setter in ((a1, ax.set_xscale), (a2, ax.set_yscale)):
+        if ds[name].attrs.get("scale") == "log":
+            setter("log")
+    ax.set(xlabel=_label(ds, a1), ylabel=_label(ds, a2), title=f"Regimes: {_title(ds)}")
+    return _finish(fig, path)
+
+
 def plot_sweep(ds: xr.Dataset, path=None, coordinate: str = "x1", by_regime: bool = False):
     """The natural figure of a sweep: a map for two axes, else the bifurcation diagram."""
     if len(_axes_of(ds)) == 2:
-        return plot_map(ds, path)
+        return plot_map(ds, path, by_regime=by_regime)
     return plot_bifurcation(ds, coordinate, path, by_regime=by_regime)
