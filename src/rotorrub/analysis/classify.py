@@ -66,20 +66,21 @@ def zero_one_test(x: np.ndarray, n_c: int = 100, seed: int = 0) -> float:
     rng = np.random.default_rng(seed)
     cs = rng.uniform(math.pi / 5, 4 * math.pi / 5, n_c)
     ncut = N // 10
-    j = np.arange(1, N + 1)
+    phase = np.outer(cs, np.arange(1, N + 1))  # (c, samples)
+    p = np.cumsum(x * np.cos(phase), axis=1)
+    q = np.cumsum(x * np.sin(phase), axis=1)
     ns = np.arange(1, ncut + 1)
-    ks = []
-    var = float(np.mean(x * x))
-    for c in cs:
-        p = np.cumsum(x * np.cos(j * c))
-        q = np.cumsum(x * np.sin(j * c))
-        M = np.array([np.mean((p[n:] - p[:-n]) ** 2 + (q[n:] - q[:-n]) ** 2) for n in ns])
-        # subtract the oscillatory term so the correlation sees the growth only
-        D = M - var * (1 - np.cos(ns * c)) / (1 - math.cos(c))
-        if np.std(D) == 0:
-            continue
-        ks.append(np.corrcoef(ns, D)[0, 1])
-    return float(np.median(ks)) if ks else math.nan
+    M = np.stack([np.mean((p[:, n:] - p[:, :-n]) ** 2 + (q[:, n:] - q[:, :-n]) ** 2, axis=1) for n in ns], axis=1)
+    # subtract the oscillatory term so the correlation sees the growth only
+    D = M - np.mean(x * x) * (1 - np.cos(np.outer(cs, ns))) / (1 - np.cos(cs))[:, None]
+    dn = ns - ns.mean()
+    dD = D - D.mean(axis=1, keepdims=True)
+    norm = np.sqrt((dn * dn).sum() * (dD * dD).sum(axis=1))
+    ok = norm > 0
+    if not ok.any():
+        return math.nan
+    K = (dD[ok] @ dn) / norm[ok]
+    return float(np.median(K))
 
 
 def classify_motion(points: np.ndarray, mle: float = math.nan, uncertainty: float = math.nan,
