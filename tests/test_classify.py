@@ -58,12 +58,29 @@ def test_zero_one_test_separates_chaos_from_regular_motion():
 
 def test_rules():
     assert classify_motion(cycle(3)) == ("period-n", 3)
-    qp = np.random.default_rng(1).standard_normal((100, 2))
-    assert classify_motion(qp) == ("non-periodic", 0)
-    assert classify_motion(qp, mle=0.3, uncertainty=0.02) == ("chaotic", 0)
-    assert classify_motion(qp, mle=0.01, uncertainty=0.02) == ("quasi-periodic", 0)
-    assert classify_motion(qp, mle=-0.5, uncertainty=0.02) == ("unsettled", 0)
-    assert classify_motion(qp, mle=0.004, uncertainty=0.0) == ("quasi-periodic", 0)  # the floor
+    theta = 2 * np.pi * (np.sqrt(5) - 1) / 2 * np.arange(200)
+    torus = np.c_[np.cos(theta), np.sin(theta), 0.3 * np.cos(2 * theta)]  # a closed curve, visited quasi-periodically
+    cloud = np.random.default_rng(1).standard_normal((200, 2))  # an area
+    assert classify_motion(torus) == ("non-periodic", 0)
+    assert classify_motion(cloud, mle=0.3, uncertainty=0.02) == ("chaotic", 0)
+    assert classify_motion(torus, mle=0.01, uncertainty=0.02) == ("quasi-periodic", 0)
+    assert classify_motion(torus, mle=0.004, uncertainty=0.0) == ("quasi-periodic", 0)  # the floor
+    assert classify_motion(torus, mle=-0.5, uncertainty=0.02) == ("unsettled", 0)  # still contracting
+    assert classify_motion(cloud, mle=0.01, uncertainty=0.02) == ("unsettled", 0)  # exponent zero, but not on a curve
+
+
+def test_section_dimension_tells_a_curve_from_an_area():
+    from rotorrub.analysis.classify import section_dimension
+
+    theta = 2 * np.pi * (np.sqrt(5) - 1) / 2 * np.arange(400)
+    assert section_dimension(np.c_[np.cos(theta), np.sin(theta)]) == pytest.approx(1.0, abs=0.2)
+    assert section_dimension(np.random.default_rng(0).random((400, 2))) == pytest.approx(2.0, abs=0.25)
+    y, pts = np.array([0.1, 0.1]), []
+    for i in range(1400):  # Henon attractor: correlation dimension 1.2 (Grassberger & Procaccia 1983: 1.21)
+        y = np.array([1 - 1.4 * y[0] ** 2 + y[1], 0.3 * y[0]])
+        if i >= 1000:
+            pts.append(y)
+    assert section_dimension(np.array(pts)) == pytest.approx(1.21, abs=0.15)
 
 
 def test_jeffcott_whirls_forward_once_per_revolution_without_rub():

@@ -10,10 +10,13 @@ The rules, in order:
 2. Otherwise, with a Lyapunov exponent ``mle`` and its uncertainty ``u``
    (both per sampling period): **chaotic** if ``mle > max(3 u, floor)``;
    **quasi-periodic** if ``|mle| <= max(3 u, floor)`` (zero within its
-   uncertainty; ``floor = 0.005`` per period absorbs a vanishing ``u``);
-   **unsettled** if ``mle < -max(3 u, floor)``: the motion contracts, so
-   it is heading for an orbit the transient was too short to reach (or a
-   period above ``max_period``). We say so rather than guess.
+   uncertainty; ``floor = 0.005`` per period absorbs a vanishing ``u``)
+   *and* the Poincare points lie on a curve (:func:`section_dimension`
+   below 1.5: a torus cuts the section in a closed curve);
+   **unsettled** otherwise: the exponent is significantly negative (the
+   motion contracts towards an orbit the transient was too short to reach,
+   or of a period above ``max_period``), or it is zero while the points
+   fill an area. We say so rather than guess.
 3. Without an exponent, a non-periodic point is **non-periodic** (not
    classified further).
 
@@ -33,6 +36,7 @@ REGIME_CODES = {name: code for code, name in enumerate(REGIMES)}
 PERIOD_TOL = 1e-3
 MAX_PERIOD = 16
 MLE_FLOOR = 0.005
+CURVE_DIMENSION = 1.5  # section points below this dimension lie on a curve
 
 
 def poincare_period(points: np.ndarray, tol: float = PERIOD_TOL, max_period: int = MAX_PERIOD) -> int:
@@ -48,6 +52,32 @@ def poincare_period(points: np.ndarray, tol: float = PERIOD_TOL, max_period: int
         if np.abs(pts[n:] - pts[:-n]).max() <= limit:
             return n
     return 0
+
+
+def section_dimension(points: np.ndarray, q1: float = 0.02, q2: float = 0.1) -> float:
+    """Correlation dimension of a set of section points (1: a curve, 2: a filled area).
+
+    The fraction ``C(r)`` of point pairs closer than ``r`` scales as
+    ``r**D`` at small ``r`` (Grassberger-Procaccia). With ``r1``, ``r2`` the
+    pair distances at the fractions ``q1``, ``q2``,
+    ``D = log(q2 / q1) / log(r2 / r1)``. Each coordinate is scaled by its
+    spread first. NaN for fewer than 40 points. At a few hundred points it
+    is rough (about +-0.2), which is enough to tell a curve from an area.
+    """
+    pts = np.asarray(points, dtype=float)
+    pts = pts[np.all(np.isfinite(pts), axis=1)]
+    if pts.shape[0] < 40:
+        return math.nan
+    spread = pts.std(axis=0)
+    pts = pts[:, spread > 0] / spread[spread > 0]
+    if pts.shape[1] == 0:
+        return 0.0
+    i, j = np.triu_indices(pts.shape[0], k=1)
+    d = np.sqrt(((pts[i] - pts[j]) ** 2).sum(axis=1))
+    r1, r2 = np.quantile(d, [q1, q2])
+    if not (r1 > 0 and r2 > r1):
+        return math.nan
+    return float(math.log(q2 / q1) / math.log(r2 / r1))
 
 
 def zero_one_test(x: np.ndarray, n_c: int = 100, seed: int = 0) -> float:
@@ -94,6 +124,6 @@ def classify_motion(points: np.ndarray, mle: float = math.nan, uncertainty: floa
     margin = max(3.0 * uncertainty if math.isfinite(uncertainty) else 0.0, MLE_FLOOR)
     if mle > margin:
         return "chaotic", 0
-    if mle >= -margin:
+    if mle >= -margin and section_dimension(points) < CURVE_DIMENSION:
         return "quasi-periodic", 0
     return "unsettled", 0

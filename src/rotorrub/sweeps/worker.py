@@ -135,8 +135,9 @@ def run_classify(task: ClassifyTask) -> tuple[ClassifyTask, dict[str, np.ndarray
         x1 = pts[:, 0]
         if ly.status == "ok":
             out["mle"][k], out["uncertainty"][k] = ly.mle, ly.uncertainty
-            regime, period = classify_motion(pts, ly.mle, ly.uncertainty)
-            x1 = np.concatenate([x1, ly.result.samples[:, 0]])
+            longer = np.concatenate([pts, ly.result.samples])
+            regime, period = classify_motion(longer, ly.mle, ly.uncertainty)
+            x1 = longer[:, 0]
         else:
             regime, period = "failed", 0
         out["regime"][k] = REGIME_CODES[regime]
@@ -159,8 +160,9 @@ def _classify(task: BlockTask, params, speed: float, r, values: dict, k: int) ->
         if ly.status == "ok":
             values["mle"][k] = ly.mle
             values["uncertainty"][k] = ly.uncertainty
-            x1 = np.concatenate([x1, ly.result.samples[:, 0]])
-            regime, period = classify_motion(r.poincare, ly.mle, ly.uncertainty)
+            longer = np.concatenate([r.poincare, ly.result.samples])  # more section points for the curve test
+            x1 = longer[:, 0]
+            regime, period = classify_motion(longer, ly.mle, ly.uncertainty)
     values["regime"][k] = REGIME_CODES[regime]
     values["period"][k] = period
     values["zero_one"][k] = zero_one_test(x1)
