@@ -350,3 +350,32 @@ def test_plots_draw_every_finite_point():
     with pytest.raises(ValueError, match="two-parameter"):
         plot_map(ds)
     assert math.isfinite(float(ds.max_amplitude.max()))
+
+
+def test_ctrl_c_exits_130_with_one_line_and_keeps_the_finished_blocks(tmp_path):
+    """Ctrl-C reaches the whole process group (parent and pool workers), as in a terminal."""
+    store = tmp_path / "c.zarr"
+    cmd = [sys.executable, "-m", "rotorrub", "bifurcation", "--speeds", "300:700:1", "--transient", "20", "--periods", "10",
+           "--block", "4", "--workers", "2", "--store", str(store), "--quiet"]
+
+    def own_group():
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        os.setsid()
+
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=own_group)
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        time.sleep(0.3)
+        try:
+            if (xr.open_zarr(store, consolidated=False).status.values >= 0).sum() >= 8:
+                break
+        except Exception:  # not created yet
+            continue
+    if proc.poll() is not None:
+        pytest.skip("the sweep finished before it could be interrupted")
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert err.strip().splitlines() == [f"rotorrub: interrupted; the finished blocks are in {str(store)!r}: rerun the same command with --resume"]
+    status = xr.open_zarr(store, consolidated=False).status.values
+    assert (status >= 0).sum() >= 8 and (status >= 0).sum() % 4 == 0
