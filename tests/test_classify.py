@@ -138,3 +138,31 @@ def test_classify_reuses_a_bifurcation_store_and_matches_a_fresh_classification(
     assert all(r["mle"] is not None for r in json.loads(adopted.stdout) if r["regime"] != "period-n")
     other = run("classify", *common, "--lyapunov-periods", "50", "--store", str(bif))
     assert other.returncode == 2 and "lyapunov_periods" in other.stderr
+
+
+def test_chaos_free_sentence_on_a_synthetic_map():
+    import xarray as xr
+
+    from rotorrub.analysis.classify import REGIMES
+    from rotorrub.sweeps.regimes import chaos_by_value, chaos_free_sentence
+
+    P, C = REGIMES.index("period-n"), REGIMES.index("chaotic")
+    regime = np.array([[P, P, P, C], [P, P, P, P], [P, P, P, P], [C, P, P, P]], dtype="i1").T  # (speed, ks)
+    ds = xr.Dataset({"regime": (("speed", "ks"), regime), "status": (("speed", "ks"), np.zeros((4, 4), "i1"))},
+                    coords={"speed": ("speed", [100.0, 200, 300, 400], {"units": "rad/s"}),
+                            "ks": ("ks", [1e6, 1e7, 1e8, 1e9], {"units": "N/m"})})
+    assert [c["chaotic"] for c in chaos_by_value(ds)] == [1, 0, 0, 1]
+    assert chaos_free_sentence(ds) == "The range 100-400 rad/s is free of chaos (on this grid) for ks = 1e+07 to 1e+08 N/m."
+
+
+def test_cli_design_answers_the_designer(tmp_path):
+    out = tmp_path / "map.png"
+    res = subprocess.run([sys.executable, "-m", "rotorrub", "design", "--preset", "paper-stator", "--speeds", "300:310:10",
+                          "--values", "1e7:1e9", "--num", "2", "--log", "--transient", "40", "--periods", "20",
+                          "--lyapunov-periods", "30", "--workers", "1", "--quiet", "--json", "--out", str(out)],
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    d = json.loads(res.stdout)
+    assert [round(c["ks"]) for c in d["by_value"]] == [10_000_000, 1_000_000_000]
+    assert d["answer"].startswith("The range 300-310 rad/s is free of chaos") or d["answer"].startswith("No ks")
+    assert out.stat().st_size > 10_000

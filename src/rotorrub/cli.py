@@ -1,4 +1,4 @@
-"""Command line: ``rotorrub simulate | bifurcation | plot | lyapunov | presets | show-preset``.
+"""Command line: ``rotorrub simulate | bifurcation | classify | design | plot | lyapunov | presets | show-preset``.
 
 Every usage or parameter error is one line on stderr and exit code 2.
 """
@@ -426,6 +426,56 @@ def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, n_
                    f"({_num(s['mle_per_second'])} per second), status {s['status']}")
         if out:
             click.echo(f"  figure: {out}")
+
+
+@cli.command()
+@_param_options
+@click.option("--speeds", metavar="START:STOP:STEP", required=True, help="Speed range [rad/s].")
+@click.option("--param", metavar="KEY", default="ks", show_default=True, help="The design parameter (SI units).")
+@click.option("--values", metavar="START:STOP", required=True, help="Its range (with --num; or START:STOP:STEP).")
+@click.option("--num", type=int, help="Number of --values points.")
+@click.option("--log", is_flag=True, help="Space --values logarithmically.")
+@click.option("--transient", "transient_text", default="auto", show_default=True, help="Revolutions discarded: a number, or auto.")
+@click.option("--max-transient", type=int, default=500, show_default=True, help="Most revolutions discarded by --transient auto.")
+@click.option("--periods", type=int, default=100, show_default=True, help="Revolutions sampled per point.")
+@click.option("--lyapunov-periods", type=int, default=300, show_default=True, help="Revolutions of the Lyapunov estimate at non-periodic points.")
+@_solver_options(rtol=1e-6, atol=1e-8)
+@click.option("--workers", type=int, help="Local worker processes (default: all cores).")
+@click.option("--scheduler", metavar="ADDRESS", help="Run on a Dask distributed scheduler.")
+@click.option("--dask", "dask_mode", type=click.Choice(["local"]), help="Run on a Dask LocalCluster started here.")
+@click.option("--store", type=click.Path(file_okay=False), help="Zarr store (resumable; continued when it exists).")
+@click.option("--overwrite", is_flag=True, help="Replace an existing --store.")
+@click.option("--out", type=click.Path(dir_okay=False), help="Regime map figure.")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object: per value, the chaotic count, and the sentence.")
+@click.option("--quiet", is_flag=True, help="No progress bar.")
+def design(preset, params_file, sets, speeds, param, values, num, log, transient_text, max_transient, periods,
+           lyapunov_periods, method, rtol, atol, rk4_steps, workers, scheduler, dask_mode, store, overwrite, out,
+           as_json, quiet):
+    """Which value of a design parameter (default the stator stiffness ks) keeps a speed range free of chaos?
+
+    Classifies every (speed, value) point of the map and says for which
+    values no speed is chaotic.
+    """
+    if lyapunov_periods < 20:
+        _fail(f"--lyapunov-periods: must be >= 20 revolutions, got {lyapunov_periods}")
+    _check_folder("--out", out)
+    run = _run_sweep_cli(preset, params_file, sets, speeds, None, None, None, False, None, param, values, num, log,
+                         "fresh", transient_text, max_transient, 1e-6, periods, method, rtol, atol, rk4_steps, None,
+                         workers, scheduler, dask_mode, store, False, overwrite, quiet, lyapunov_periods=lyapunov_periods,
+                         adopt=True)
+    from .plots import plot_map
+    from .sweeps.regimes import chaos_by_value, chaos_free_sentence
+
+    if out:
+        plot_map(run.dataset, out, by_regime=True)
+    sentence = chaos_free_sentence(run.dataset)
+    if as_json:
+        click.echo(json.dumps({"by_value": chaos_by_value(run.dataset), "answer": sentence}, allow_nan=False))
+    else:
+        for c in chaos_by_value(run.dataset):
+            click.echo(f"{param} = {c[param]:.4g}: {c['chaotic']} chaotic of {c['points']} speeds"
+                       + (f" ({c['unsettled']} unsettled)" if c["unsettled"] else ""))
+        click.echo(sentence)
 
 
 def _initial_state(items: tuple[str, ...], names: tuple[str, ...]):

@@ -68,3 +68,49 @@ def regime_table(records: list[dict], name: str = "speed", unit: str = "rad/s") 
             lines.append(f"{span} {unit}  {_label(records[start])}")
             start = i
     return lines
+
+
+def chaos_by_value(ds: xr.Dataset) -> list[dict]:
+    """For a (speed x key) map: per value of the key, the counts of chaotic, unsettled and failed speeds."""
+    axes = [d for d in ds["status"].dims if d != "direction"]
+    if len(axes) != 2:
+        raise ValueError("needs a two-parameter map")
+    first, key = axes
+    regime = np.asarray(ds["regime"].transpose(key, first).values)
+    out = []
+    for j, value in enumerate(np.asarray(ds[key].values)):
+        row = regime[j]
+        out.append({
+            key: float(value),
+            "chaotic": int((row == REGIMES.index("chaotic")).sum()),
+            "unsettled": int((row == REGIMES.index("unsettled")).sum()),
+            "failed": int((row == REGIMES.index("failed")).sum()),
+            "points": int(row.size),
+        })
+    return out
+
+
+def chaos_free_sentence(ds: xr.Dataset) -> str:
+    """One sentence: for which values of the key the whole speed range is free of chaos."""
+    axes = [d for d in ds["status"].dims if d != "direction"]
+    first, key = axes
+    counts = chaos_by_value(ds)
+    lo, hi = float(ds[first].values[0]), float(ds[first].values[-1])
+    unit = ds[key].attrs.get("units", "")
+    free = [c for c in counts if c["chaotic"] == 0]
+    span = f"{lo:g}-{hi:g} {ds[first].attrs.get('units', '')}".strip()
+    if not free:
+        return f"No {key} in the map keeps {span} free of chaos."
+    runs, cur = [], [free[0]]
+    index = {c[key]: i for i, c in enumerate(counts)}
+    for c in free[1:]:
+        if index[c[key]] == index[cur[-1][key]] + 1:
+            cur.append(c)
+        else:
+            runs.append(cur)
+            cur = [c]
+    runs.append(cur)
+    parts = [f"{r[0][key]:.3g}" if len(r) == 1 else f"{r[0][key]:.3g} to {r[-1][key]:.3g}" for r in runs]
+    doubt = sum(c["unsettled"] + c["failed"] for c in free)
+    caveat = f" ({doubt} points there are unsettled or failed, so not decided)" if doubt else ""
+    return f"The range {span} is free of chaos (on this grid) for {key} = {', '.join(parts)} {unit}{caveat}."
