@@ -84,6 +84,16 @@ def _solver(solvers, method: str, rtol: float, atol: float, rk4_steps: int):
         _fail(f"--method/--rtol/--atol/--rk4-steps: {exc}")
 
 
+def _check_run(speed: float, transient: int, periods: int, min_periods: int, why: str = "") -> None:
+    """The checks every single-speed command shares."""
+    if not speed > 0:
+        _fail(f"--speed: must be > 0 rad/s, got {speed}")
+    if transient < 0:
+        _fail(f"--transient: must be >= 0 revolutions, got {transient}")
+    if periods < min_periods:
+        _fail(f"--periods: must be >= {min_periods} revolution{'s' if min_periods > 1 else ''}{why}, got {periods}")
+
+
 def _check_folder(label: str, path) -> None:
     if path and not Path(path).resolve().parent.is_dir():
         _fail(f"{label}: folder {str(Path(path).resolve().parent)!r} does not exist")
@@ -110,12 +120,7 @@ def cli() -> None:
 def simulate(preset, params_file, sets, speed, transient, periods, samples_per_period, method, rtol, atol, rk4_steps, initial, coord, out, data, as_json):
     """Simulate one shaft speed: figure, NetCDF data, JSON summary."""
     p = _params(preset, params_file, sets)
-    if not speed > 0:
-        _fail(f"--speed: must be > 0 rad/s, got {speed}")
-    if transient < 0:
-        _fail(f"--transient: must be >= 0 revolutions, got {transient}")
-    if periods < 1:
-        _fail(f"--periods: must be >= 1 revolution, got {periods}")
+    _check_run(speed, transient, periods, 1)
     if samples_per_period < 4:
         _fail(f"--samples-per-period: must be >= 4, got {samples_per_period}")
     _check_folder("--out", out)
@@ -397,12 +402,7 @@ def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, n_
     the paper's cases at 361 and 900 rad/s.
     """
     p = _params(preset, params_file, sets)
-    if not speed > 0:
-        _fail(f"--speed: must be > 0 rad/s, got {speed}")
-    if transient < 0:
-        _fail(f"--transient: must be >= 0 revolutions, got {transient}")
-    if periods < 20:
-        _fail(f"--periods: must be >= 20 revolutions (the uncertainty needs batches), got {periods}")
+    _check_run(speed, transient, periods, 20, " (the uncertainty needs batches)")
     if not 1 <= n_exponents <= p.n_states:
         _fail(f"--exponents: must lie in 1..{p.n_states}, got {n_exponents}")
     if estimator == "benettin" and n_exponents > 1:
