@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import signal
 import sys
+import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -112,7 +116,8 @@ def run_sweep(
     try:
         tasks = (spec.task(key) for key in todo)
         for result in executor.imap_unordered(run_block, tasks):
-            st.write(group, spec, result)
+            with _deferred_interrupt():
+                st.write(group, spec, result)
             n = len(result.indices)
             computed += n
             failed = int(np.sum(result.values["status"] > 0))
@@ -153,11 +158,33 @@ def _classify_stored(group, spec: SweepSpec, executor: Executor, bar) -> int:
 
     n = 0
     for task, values in executor.imap_unordered(run_classify, tasks()):
-        st.write_classification(group, spec, task.key, list(task.indices), values)
+        with _deferred_interrupt():
+            st.write_classification(group, spec, task.key, list(task.indices), values)
         n += len(task.indices)
         if bar is not None:
             bar.update(len(task.indices))
     return n
+
+
+@contextmanager
+def _deferred_interrupt() -> Iterator[None]:
+    """Hold a Ctrl-C until the block being written is complete (then raise it).
+
+    The store stays consistent either way (``status`` goes last), but an
+    interrupt inside zarr's event loop leaves its tasks pending and Python
+    prints a page of warnings at exit instead of our one line.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    received: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if received:
+            raise KeyboardInterrupt
 
 
 def _block_points(spec: SweepSpec, key: tuple[int, int, int]) -> int:
