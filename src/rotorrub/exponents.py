@@ -19,7 +19,7 @@ from .integrate import Solver
 from .integrate.solvers import Auto
 from .models.rotor import rotor_system
 from .params import ParameterError, Params
-from .simulation import initial_state
+from .simulation import check_speed, initial_state
 
 DEFAULT_TRANSIENT = 500  # revolutions before measuring
 DEFAULT_PERIODS = 1000  # revolutions measured (renormalised once per revolution)
@@ -110,12 +110,7 @@ def rotor_lyapunov(
     rad/s (the running estimate is flat over the last half; the batch-means
     uncertainty is reported). Solver default: ``auto`` at rtol 1e-8.
     """
-    try:
-        speed = float(speed)
-    except (TypeError, ValueError):
-        raise ParameterError(f"speed: {speed!r} is not a number; give the shaft speed in rad/s") from None
-    if not (speed > 0 and math.isfinite(speed)):
-        raise ParameterError(f"speed: must be > 0 rad/s, got {speed!r}")
+    speed = check_speed(speed)
     for label, v, low in (("transient", transient, 0), ("periods", periods, 20)):
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
             raise ParameterError(f"{label}: must be an integer >= {low}, got {v!r}")

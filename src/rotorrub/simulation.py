@@ -260,6 +260,17 @@ def _json_float(v: float | None) -> float | None:
     return v if math.isfinite(v) else None
 
 
+def check_speed(speed) -> float:
+    """The shaft speed as a float [rad/s], or a ParameterError naming the field."""
+    try:
+        speed = float(speed)
+    except (TypeError, ValueError):
+        raise ParameterError(f"speed: {speed!r} is not a number; give the shaft speed in rad/s") from None
+    if not (speed > 0.0 and math.isfinite(speed)):
+        raise ParameterError(f"speed: must be > 0 rad/s, got {speed!r}")
+    return speed
+
+
 def initial_state(params: Params, y0: np.ndarray | None = None) -> np.ndarray:
     """Default: everything at rest at its centre (zeros). A pinned journal is held at zero."""
     n = params.n_states
@@ -296,12 +307,7 @@ def simulate(
     blow-up) does not raise; it is in ``result.status``. Raises
     :class:`~rotorrub.params.ParameterError` for unusable input.
     """
-    try:
-        speed = float(speed)
-    except (TypeError, ValueError):
-        raise ParameterError(f"speed: {speed!r} is not a number; give the shaft speed in rad/s") from None
-    if not (speed > 0.0 and math.isfinite(speed)):
-        raise ParameterError(f"speed: must be > 0 rad/s, got {speed!r}")
+    speed = check_speed(speed)
     if isinstance(transient, str) and transient == "auto":
         transient, settle = DEFAULT_MAX_TRANSIENT, settle or Settle()
     for name, value, low in (("transient", transient, 0), ("periods", periods, 1), ("samples_per_period", samples_per_period, 0)):
