@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -123,19 +124,31 @@ def _template(spec: SweepSpec, state_names: tuple[str, ...]) -> xr.Dataset:
 
 
 def create(store: Any, spec: SweepSpec, state_names: tuple[str, ...], *, overwrite: bool = False) -> zarr.Group:
-    """Write the empty store (metadata, coordinates, 'not computed' markers)."""
-    if isinstance(store, (str, Path)):
-        path = Path(store)
-        if path.exists() and not overwrite:
-            raise StoreError(f"store {str(path)!r} exists; pass --resume to continue it, or --overwrite to replace it")
-        if not path.resolve().parent.is_dir():
-            raise StoreError(f"store {str(path)!r}: folder {str(path.resolve().parent)!r} does not exist")
-        store = str(path)
+    """Write the empty store (metadata, coordinates, 'not computed' markers).
+
+    A directory store is written under a temporary name and renamed into
+    place, so a store that exists is always complete: zarr reads unwritten
+    integer chunks as 0, which for ``status`` would mean "ok".
+    """
     encoding = {"poincare": {"chunks": (*_chunks(spec), spec.periods, len(state_names))}}
     encoding.update({name: {"chunks": _chunks(spec)} for name in POINT_VARIABLES})
     encoding["final_state"] = {"chunks": (*_chunks(spec), len(state_names))}
-    _template(spec, state_names).to_zarr(store, mode="w", compute=False, consolidated=False, encoding=encoding)
-    return zarr.open_group(store, mode="r+")
+    template = _template(spec, state_names)
+    if not isinstance(store, (str, Path)):
+        template.to_zarr(store, mode="w", compute=False, consolidated=False, encoding=encoding)
+        return zarr.open_group(store, mode="r+")
+    path = Path(store)
+    if path.exists() and not overwrite:
+        raise StoreError(f"store {str(path)!r} exists; pass --resume to continue it, or --overwrite to replace it")
+    if not path.resolve().parent.is_dir():
+        raise StoreError(f"store {str(path)!r}: folder {str(path.resolve().parent)!r} does not exist")
+    partial = path.with_name(path.name + ".creating")
+    shutil.rmtree(partial, ignore_errors=True)
+    template.to_zarr(str(partial), mode="w", compute=False, consolidated=False, encoding=encoding)
+    if path.exists():
+        shutil.rmtree(path)
+    partial.rename(path)
+    return zarr.open_group(str(path), mode="r+")
 
 
 def open_for_resume(store: Any, spec: SweepSpec, *, adopt_bifurcation: bool = False) -> zarr.Group:
