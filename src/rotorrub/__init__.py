@@ -27,6 +27,7 @@ _LAZY = {
     "sweep": "rotorrub.sweeps",
     "max_lyapunov": "rotorrub.analysis.lyapunov",
     "rotor_lyapunov": "rotorrub.exponents",
+    "reproduce": "rotorrub.reproduce",
 }
 
 __all__ = [
@@ -37,6 +38,7 @@ __all__ = [
     "load_params",
     "max_lyapunov",
     "preset_names",
+    "reproduce",
     "rotor_lyapunov",
     "simulate",
     "sweep",

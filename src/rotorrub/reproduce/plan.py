@@ -1,0 +1,105 @@
+"""What ``rotorrub reproduce`` computes: the paper's figures, and the settings of a full or a quick run."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..params import preset_names
+
+
+@dataclass(frozen=True)
+class SweepFigure:
+    """A bifurcation diagram of the paper: ``coord`` against speed over ``lo``-``hi`` rad/s."""
+
+    number: int
+    model: str  # "rigid", "stator" or "stiff" (stator model with ks = STIFF_KS)
+    coord: str
+    lo: float
+    hi: float
+    caption: str
+
+
+@dataclass(frozen=True)
+class SpeedFigure:
+    """A single-speed figure: time series, phase plane, spectrum, Poincare map (or the MLE)."""
+
+    number: int
+    model: str
+    speed: float  # rad/s
+    kind: str  # "response" or "lyapunov"
+    coord: str
+    caption: str
+
+
+STIFF_KS = 7.5e10  # N/m, Fig. 19 (MODEL.md section 6: the text's 7.5e6 is a slip)
+
+FIGURES: tuple[SweepFigure | SpeedFigure, ...] = (
+    SweepFigure(4, "rigid", "x1", 100.0, 1000.0, "Bifurcation diagram of the rotor-bearing system with the initial deflection, considering nonlinear oil film pressure (rigid stator), x1 against shaft speed, 100-1000 rad/s"),
+    SweepFigure(5, "rigid", "x1", 1000.0, 2500.0, "Bifurcation diagram, rigid stator (continued), 1000-2500 rad/s"),
+    *(SpeedFigure(n, "rigid", s, "response", "x1", f"Time series, phase plane, power spectrum and Poincare map at {s:g} rad/s (rigid stator)")
+      for n, s in ((6, 255.0), (7, 280.0), (8, 361.0), (9, 700.0), (10, 900.0), (11, 2400.0))),
+    SpeedFigure(12, "rigid", 361.0, "lyapunov", "x1", "Maximum Lyapunov exponent at 361 rad/s (rigid stator)"),
+    SpeedFigure(13, "rigid", 900.0, "lyapunov", "x1", "Maximum Lyapunov exponent at 900 rad/s (rigid stator)"),
+    SweepFigure(14, "stator", "y1", 100.0, 1000.0, "Bifurcation diagram of the rotor-bearing-stator system with the initial deflection, taking into account nonlinear oil film pressure (stator dynamics), y1 against shaft speed, 100-1000 rad/s"),
+    SweepFigure(15, "stator", "y1", 1000.0, 2500.0, "Bifurcation diagram, stator dynamics (continued), 1000-2500 rad/s"),
+    *(SpeedFigure(n, "stator", s, "response", "y1", f"Time series, phase plane, power spectrum and Poincare map at {s:g} rad/s (stator dynamics)")
+      for n, s in ((16, 170.0), (17, 1100.0), (18, 1450.0))),
+    SweepFigure(19, "stiff", "x1", 100.0, 1000.0, f"Bifurcation diagram of the rotor-disk-bearing-stator system with stator dynamics for ks = {STIFF_KS:.2g} N/m (to compare with Fig. 4)"),
+)
+
+
+@dataclass(frozen=True)
+class ReproducePlan:
+    """Grids and lengths of a run (speeds in rad/s, lengths in shaft revolutions).
+
+    ``quick`` uses coarser grids and shorter runs, documented in the
+    report: its regime table scores far fewer speeds, and its Lyapunov
+    estimates carry larger uncertainties.
+    """
+
+    quick: bool
+    rigid_preset: str
+    stator_preset: str
+    speed_step: float  # both models' bifurcation sweeps, 100-2500 rad/s
+    stiff_step: float  # Fig. 19, 100-1000 rad/s
+    assumed_step: float  # the uncalibrated presets, for comparison (0: skipped)
+    max_transient: int  # transient auto, at most this
+    periods: int  # sampled per point
+    lyapunov_periods: int  # at non-periodic points
+    response_transient: int  # Figs 6-11, 16-18
+    response_periods: int
+    mle_transient: int  # Figs 12-13
+    mle_periods: int
+    design_speed_step: float  # the speed x ks map
+    design_ks: tuple[float, ...]  # N/m
+    robust_per_range: int  # speeds per chaotic/QP range rechecked
+    robust_max: int  # at most this many speeds per model
+    robust_rtol: tuple[float, float]  # the two tolerances (auto)
+    robust_rk4: tuple[int, int]  # the two RK4 step counts per revolution
+
+    @property
+    def name(self) -> str:
+        return "quick" if self.quick else "full"
+
+
+def calibrated_or(base: str) -> str:
+    """The calibrated preset when it ships (``rotorrub calibrate`` made it), else ``base``."""
+    name = f"{base}-calibrated"
+    return name if name in preset_names() else base
+
+
+def make_plan(quick: bool = False, rigid_preset: str | None = None, stator_preset: str | None = None) -> ReproducePlan:
+    rigid = rigid_preset or calibrated_or("paper-rigid")
+    stator = stator_preset or calibrated_or("paper-stator")
+    ks_full = tuple(10.0 ** (6 + 0.5 * i) for i in range(9))  # 1e6 .. 1e10, two per decade
+    if quick:
+        return ReproducePlan(True, rigid, stator, speed_step=20.0, stiff_step=50.0, assumed_step=50.0,
+                             max_transient=150, periods=50, lyapunov_periods=100, response_transient=150,
+                             response_periods=60, mle_transient=100, mle_periods=200, design_speed_step=300.0,
+                             design_ks=(1e6, 1e7, 1e8, 1e9, 1e10), robust_per_range=1, robust_max=2,
+                             robust_rtol=(1e-6, 1e-8), robust_rk4=(1000, 2000))
+    return ReproducePlan(False, rigid, stator, speed_step=1.0, stiff_step=5.0, assumed_step=10.0,
+                         max_transient=500, periods=100, lyapunov_periods=300, response_transient=500,
+                         response_periods=100, mle_transient=500, mle_periods=1000, design_speed_step=50.0,
+                         design_ks=ks_full, robust_per_range=2, robust_max=60,
+                         robust_rtol=(1e-6, 1e-8), robust_rk4=(1000, 2000))

@@ -1,0 +1,335 @@
+"""``rotorrub reproduce``: every figure of the paper, the scores against its claims, and the report.
+
+Everything computed is kept: sweeps as Zarr stores under ``OUT/data``
+(resumed when a run is repeated or interrupted), the numbers the report
+quotes in ``OUT/findings.json``, figures as ``OUT/figNN.png``. The report
+(:mod:`.report`) is rendered from ``findings.json`` alone.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import time
+from collections import Counter
+from itertools import groupby
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from .. import __version__
+from ..params import load_params
+from .claims import CLAIMS, RIGID_CLAIMS, STATOR_CLAIMS, our_label, rub_onset, score
+from .plan import FIGURES, STIFF_KS, ReproducePlan, SpeedFigure, SweepFigure
+
+FINDINGS = "findings.json"
+NON_PERIODIC = ("chaotic", "quasi-periodic")
+REPORT_DPI = 110  # committed with the report (docs/reproduction): readable, and a few MB in all
+
+
+def _grid(lo: float, hi: float, step: float) -> np.ndarray:
+    n = int(math.floor((hi - lo) / step + 1e-9))
+    return np.round(lo + step * np.arange(n + 1), 9)
+
+
+def _category(regime: str | None) -> str:
+    return "periodic" if regime == "period-n" else (regime or "not computed")
+
+
+class Reproduction:
+    """One run into ``out``; :meth:`run` computes what is missing, then writes the report."""
+
+    def __init__(self, plan: ReproducePlan, out: str | Path, workers: int | None = None,
+                 say: Callable[[str], None] | None = None, progress: bool = False) -> None:
+        self.plan = plan
+        self.out = Path(out)
+        self.data = self.out / "data"
+        self.data.mkdir(parents=True, exist_ok=True)
+        self.say = say or (lambda text: None)
+        self.progress = progress
+        self.workers = workers
+        self.pool = None
+        self.findings: dict[str, Any] = {}
+        self.sweeps: dict[str, Any] = {}
+        self.rigid = load_params(plan.rigid_preset)
+        self.stator = load_params(plan.stator_preset)
+
+    # --- computing ---------------------------------------------------------------------------------
+
+    def _sweep(self, name: str, params, values, *, solver=None, param2=None, values2=None, log2=False):
+        from ..sweeps import StoreError, sweep
+
+        path = self.data / f"{self.plan.name}-{name}.zarr"
+        kw = dict(transient="auto", max_transient=self.plan.max_transient, periods=self.plan.periods,
+                  lyapunov_periods=self.plan.lyapunov_periods, solver=solver, param2=param2, values2=values2,
+                  log2=log2, executor=self.pool, progress=self.progress, store=path)
+        t = time.perf_counter()
+        try:
+            ds = sweep(params, "speed", values, resume=path.exists(), **kw)
+        except StoreError:  # settings changed since that store was made: start it again
+            self.say(f"  {path.name} was made with other settings; recomputing it")
+            shutil.rmtree(path)
+            ds = sweep(params, "speed", values, **kw)
+        self.findings.setdefault("timings", {})[name] = round(time.perf_counter() - t, 1)
+        self.sweeps[name] = ds
+        return ds
+
+    def run(self) -> dict[str, Any]:
+        from ..sweeps import LocalPool
+
+        start = time.perf_counter()
+        p = self.plan
+        self.findings.update(version=__version__, plan={k: v for k, v in p.__dict__.items()},
+                             params={"rigid": self.rigid.to_dict(), "stator": self.stator.to_dict()})
+        self.pool = LocalPool(self.workers)
+        try:
+            self.say(f"bifurcation sweeps ({p.name}: every {p.speed_step:g} rad/s, 100-2500 rad/s, both models)")
+            self._sweep("rigid", self.rigid, _grid(100, 2500, p.speed_step))
+            self._sweep("stator", self.stator, _grid(100, 2500, p.speed_step))
+            self.say(f"Fig. 19: stiff stator ks = {STIFF_KS:.2g} N/m, every {p.stiff_step:g} rad/s")
+            self._sweep("stiff", self.stator.replace(ks=STIFF_KS), _grid(100, 1000, p.stiff_step))
+            if p.assumed_step > 0:
+                self.say(f"the uncalibrated presets, every {p.assumed_step:g} rad/s")
+                self._sweep("assumed-rigid", load_params("paper-rigid"), _grid(100, 2500, p.assumed_step))
+                self._sweep("assumed-stator", load_params("paper-stator"), _grid(100, 2500, p.assumed_step))
+            self.say(f"design map: speed x ks, {len(p.design_ks)} stiffnesses")
+            self._sweep("design", self.stator, _grid(100, 2500, p.design_speed_step), param2="ks",
+                        values2=np.asarray(p.design_ks), log2=True)
+            if p.assumed_step > 0:  # the uncalibrated machine has chaos to remove: the same map for it
+                self._sweep("design-assumed", load_params("paper-stator"), _grid(100, 2500, p.design_speed_step),
+                            param2="ks", values2=np.asarray(p.design_ks), log2=True)
+            self._score()
+            self.say("numerical robustness of the chaotic and quasi-periodic ranges")
+            self._robustness()
+        finally:
+            self.pool.close()
+        self.say("figures")
+        self._figures()
+        self._central_claim()
+        self.findings["wall_s"] = round(time.perf_counter() - start, 1)
+        self.findings = _json_clean(self.findings)
+        (self.out / FINDINGS).write_text(json.dumps(self.findings, indent=1, allow_nan=False))
+        from .report import write_report
+
+        write_report(self.out, self.findings)
+        return self.findings
+
+    # --- scoring -----------------------------------------------------------------------------------
+
+    def _records(self, name: str) -> list[dict]:
+        from ..sweeps.regimes import regime_records
+
+        return regime_records(self.sweeps[name])
+
+    def _score(self) -> None:
+        from ..sweeps.regimes import regime_table
+
+        tables: dict[str, Any] = {}
+        pairs = [("rigid", "rigid", RIGID_CLAIMS), ("stator", "dynamic", STATOR_CLAIMS)]
+        if self.plan.assumed_step > 0:
+            pairs += [("assumed-rigid", "rigid", RIGID_CLAIMS), ("assumed-stator", "dynamic", STATOR_CLAIMS)]
+        for name, _, claims in pairs:
+            rec = self._records(name)
+            rows, agree, scored = score(claims, [r["speed"] for r in rec], [r["regime"] for r in rec],
+                                        [r["period"] for r in rec])
+            tables[name] = {
+                "rows": [{"range": r.claim.span, "paper": r.claim.label, "scored": r.scored, "agree": r.agree,
+                          "found": dict(sorted(r.found.items(), key=lambda kv: -kv[1]))} for r in rows],
+                "agree": agree, "scored": scored,
+                "ours": regime_table(rec),
+                "counts": dict(Counter(our_label(r["regime"], r["period"]) for r in rec).most_common()),
+            }
+            ds = self.sweeps[name]
+            radius = np.where(np.asarray(ds["status"].values) == 0, np.asarray(ds["max_relative_radius"].values), np.nan)
+            speeds = np.asarray(ds["speed"].values)
+            tables[name]["rub_onset"] = rub_onset(speeds, radius)
+            tables[name]["rub_at_lowest"] = bool(radius[0] > 1.0)
+            tables[name]["chaos_free_stator"] = None
+        stator_rec = self._records("stator")
+        tables["stator"]["chaotic_speeds"] = [r["speed"] for r in stator_rec if r["regime"] == "chaotic"]
+        self.findings["scores"] = tables
+        stiff, rigid = self._records("stiff"), {r["speed"]: r for r in self._records("rigid")}
+        same = [(r, rigid[r["speed"]]) for r in stiff if r["speed"] in rigid]
+        common = [a["speed"] for a, _ in same]
+        x_stiff = np.asarray(self.sweeps["stiff"]["poincare"].sel(state="x1", speed=common).values)
+        x_rigid = np.asarray(self.sweeps["rigid"]["poincare"].sel(state="x1", speed=common).values)
+        periodic_1 = [i for i, (a, b) in enumerate(same) if a["regime"] == b["regime"] == "period-n" and a["period"] == b["period"] == 1]
+        diff = float(np.nanmax(np.abs(x_stiff[periodic_1] - x_rigid[periodic_1]))) if periodic_1 else None
+        self.findings["fig19"] = {
+            "speeds": len(same),
+            "same_label": sum(our_label(a["regime"], a["period"]) == our_label(b["regime"], b["period"]) for a, b in same),
+            "same_category": sum(_category(a["regime"]) == _category(b["regime"]) for a, b in same),
+            "period1_speeds": len(periodic_1),
+            "period1_max_x1_difference": diff,
+        }
+        from ..sweeps.regimes import chaos_by_value, chaos_free_sentence
+
+        for key, name in (("design", "design"), ("design_assumed", "design-assumed")):
+            if name not in self.sweeps:
+                continue
+            design = self.sweeps[name]
+            rows = chaos_by_value(design)
+            for row in rows:
+                row["sag_over_h"] = self.stator.ms * self.stator.g / row["ks"] / self.stator.h
+            self.findings[key] = {"rows": rows, "answer": chaos_free_sentence(design)}
+
+    # --- robustness ----------------------------------------------------------------------------------
+
+    def _ranges(self, name: str, with_paper: bool) -> list[tuple[float, float, str]]:
+        """Chaotic/QP ranges (lo, hi, who): stated by the paper, and runs of one such regime in our sweep ``name``."""
+        out = []
+        if with_paper:
+            claims = CLAIMS["rigid" if "rigid" in name else "dynamic"]
+            out += [(c.lo, c.hi, f"paper: {c.label}") for c in claims
+                    if any(lbl in NON_PERIODIC for lbl in c.label.split("/"))]
+        for regime, group in groupby(self._records(name), key=lambda r: r["regime"]):
+            if regime in NON_PERIODIC:
+                run = list(group)
+                out.append((run[0]["speed"], run[-1]["speed"], f"ours: {regime}"))
+        return out
+
+    def _robust_speeds(self, name: str, with_paper: bool, chaotic_only: bool) -> list[tuple[float, str]]:
+        """Speeds inside each range: the paper's first, then our chaotic runs, then our others, longest first."""
+        ranges = self._ranges(name, with_paper)
+        order = {"paper": 0, "ours: chaotic": 1, "ours: quasi-periodic": 2}
+        ranges = [r for r in ranges if not (chaotic_only and r[2] == "ours: quasi-periodic")]
+        ranges.sort(key=lambda r: (order[r[2].split(":")[0] if r[2].startswith("paper") else r[2]], r[0] - r[1], r[0]))
+        picked: dict[float, str] = {}
+        k = self.plan.robust_per_range
+        for lo, hi, who in ranges:
+            for j in range(k):
+                s = float(round(lo + (hi - lo) * (j + 1) / (k + 1)))
+                if len(picked) < self.plan.robust_max and s not in picked:
+                    picked[s] = f"{who} {lo:g}-{hi:g}"
+        return sorted(picked.items())
+
+    def _robustness(self) -> None:
+        from ..integrate.solvers import RK4, Auto
+
+        p = self.plan
+        configs = [(f"auto rtol {p.robust_rtol[0]:.0e}", Auto(rtol=p.robust_rtol[0], atol=p.robust_rtol[0] * 1e-2)),
+                   (f"auto rtol {p.robust_rtol[1]:.0e}", Auto(rtol=p.robust_rtol[1], atol=p.robust_rtol[1] * 1e-2)),
+                   (f"RK4 {p.robust_rk4[0]}/rev", RK4(steps_per_period=p.robust_rk4[0])),
+                   (f"RK4 {p.robust_rk4[1]}/rev", RK4(steps_per_period=p.robust_rk4[1]))]
+        out: dict[str, Any] = {"configs": [c[0] for c in configs], "points": []}
+        models = [("rigid", self.rigid, True, False), ("stator", self.stator, True, False)]
+        if p.assumed_step > 0:  # the uncalibrated presets: their chaos only
+            models += [("assumed-rigid", load_params("paper-rigid"), False, True),
+                       ("assumed-stator", load_params("paper-stator"), False, True)]
+        for model, params, with_paper, chaotic_only in models:
+            chosen = self._robust_speeds(model, with_paper, chaotic_only)
+            if not chosen:
+                continue
+            speeds = np.asarray([s for s, _ in chosen])
+            labels = {}
+            for i, (cname, solver) in enumerate(configs):
+                self._sweep(f"robust-{model}-{i}", params, speeds, solver=solver)
+                labels[cname] = [our_label(r["regime"], r["period"]) for r in self._records(f"robust-{model}-{i}")]
+            for k, (s, why) in enumerate(chosen):
+                row = {"model": model, "speed": s, "range": why, "labels": [labels[c][k] for c, _ in configs]}
+                row["verdict"] = robustness_verdict(row["labels"])
+                out["points"].append(row)
+        self.findings["robustness"] = out
+
+    # --- figures -------------------------------------------------------------------------------------
+
+    def _figures(self) -> None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from ..exponents import rotor_lyapunov
+        from ..plots import plot_bifurcation, plot_map
+        from ..simulation import simulate
+
+        p = self.plan
+        figs: list[dict] = []
+        params = {"rigid": self.rigid, "stator": self.stator}
+        for f in FIGURES:
+            path = self.out / f"fig{f.number:02d}.png"
+            entry: dict[str, Any] = {"number": f.number, "file": path.name, "caption": f.caption}
+            if isinstance(f, SweepFigure):
+                ds = self.sweeps[f.model].sel(speed=slice(f.lo, f.hi))
+                fig = plot_bifurcation(ds, f.coord, None, by_regime=True)
+                fig.axes[0].set_title(f"Fig. {f.number}: {fig.axes[0].get_title()}, {f.lo:g}-{f.hi:g} rad/s")
+                fig.savefig(path, dpi=REPORT_DPI)
+                plt.close(fig)
+            elif isinstance(f, SpeedFigure) and f.kind == "response":
+                r = simulate(params[f.model], f.speed, transient=p.response_transient, periods=p.response_periods)
+                fig = r.plot(None, f.coord)
+                fig.suptitle(f"Fig. {f.number}: {f.caption}")
+                fig.savefig(path, dpi=REPORT_DPI)
+                plt.close(fig)
+                s = r.summary()
+                entry["result"] = {k: s.get(k) for k in ("status", "rub_fraction", "max_relative_radius",
+                                                          "max_contact_force", "min_film_thickness")}
+                entry["result"]["distinct_poincare_points"] = r.distinct_poincare_points(1e-3)
+            else:
+                ly = rotor_lyapunov(params[f.model], f.speed, transient=p.mle_transient, periods=p.mle_periods)
+                fig = ly.plot(None)
+                fig.axes[0].set_title(f"Fig. {f.number}: {fig.axes[0].get_title()}")
+                fig.savefig(path, dpi=REPORT_DPI)
+                plt.close(fig)
+                entry["result"] = {"mle": ly.mle, "uncertainty": ly.uncertainty, "mle_per_second": ly.mle_per_second,
+                                   "status": ly.status}
+            figs.append(entry)
+        for name, which in (("design", f"`{p.stator_preset}`"), ("design-assumed", "the uncalibrated `paper-stator`")):
+            if name not in self.sweeps:
+                continue
+            extra = self.out / f"{name.replace('design', 'design-map')}.png"
+            fig = plot_map(self.sweeps[name], None, by_regime=True)
+            fig.savefig(extra, dpi=REPORT_DPI)
+            plt.close(fig)
+            figs.append({"number": None, "file": extra.name,
+                         "caption": f"Design map: regime over shaft speed and stator stiffness ks, {which}"})
+        self.findings["figures"] = _json_clean(figs)
+
+    # --- the central claim ---------------------------------------------------------------------------
+
+    def _central_claim(self) -> None:
+        pairs = [("central", "rigid", "stator")]
+        if self.plan.assumed_step > 0:
+            pairs.append(("central_assumed", "assumed-rigid", "assumed-stator"))
+        for key, rigid_name, stator_name in pairs:
+            rigid = {r["speed"]: r for r in self._records(rigid_name)}
+            both = [(rigid[r["speed"]], r) for r in self._records(stator_name) if r["speed"] in rigid and r["speed"] >= 150]
+            chaotic_rigid = [(a, b) for a, b in both if a["regime"] == "chaotic"]
+            self.findings[key] = {
+                "speeds": len(both),
+                "rigid_chaotic": len(chaotic_rigid),
+                "stator_chaotic": sum(b["regime"] == "chaotic" for _, b in both),
+                "rigid_non_periodic": sum(a["regime"] in NON_PERIODIC for a, _ in both),
+                "stator_non_periodic": sum(b["regime"] in NON_PERIODIC for _, b in both),
+                "where_rigid_chaotic_stator_is": dict(Counter(_category(b["regime"]) for _, b in chaotic_rigid).most_common()),
+            }
+
+
+def robustness_verdict(labels: list[str]) -> str:
+    """Verdict on one speed's labels under (coarse tol, fine tol, coarse RK4, fine RK4).
+
+    "survives": the same chaotic or quasi-periodic label under all four;
+    "numerical artifact": chaotic or quasi-periodic with a coarse setting,
+    periodic under both refinements; "<kind> under every method" when all
+    agree on another kind; "method-dependent" otherwise.
+    """
+    kinds = ["periodic" if lbl.startswith("period-") else lbl for lbl in labels]
+    if len(set(kinds)) == 1:
+        return "survives" if kinds[0] in NON_PERIODIC else f"{kinds[0]} under every method"
+    if (kinds[0] in NON_PERIODIC or kinds[2] in NON_PERIODIC) and kinds[1] == kinds[3] == "periodic":
+        return "numerical artifact (vanishes under refinement)"
+    return "method-dependent"
+
+
+def _json_clean(obj):
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _json_clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json_clean(v) for v in obj]
+    if isinstance(obj, np.generic):
+        return _json_clean(obj.item())
+    return obj
