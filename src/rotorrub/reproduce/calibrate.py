@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from ..params import ParameterError, load_params
+from ..sweeps.grid import grid_range
 from .claims import RIGID_CLAIMS, STATOR_CLAIMS, rub_mismatch, rub_onset, score
 
 RESULT_FILE = "calibration.json"
@@ -99,11 +100,6 @@ class Candidate:
         return f"c={self.c:.6g},mu={self.mu:.6g}"
 
 
-def _speeds(lo: float, hi: float, step: float) -> np.ndarray:
-    n = int(math.floor((hi - lo) / step + 1e-9))
-    return lo + step * np.arange(n + 1)
-
-
 def _regimes(ds) -> tuple[list, list]:
     from ..sweeps.regimes import regime_records
 
@@ -145,7 +141,7 @@ class Calibration:
 
     def rub_stage(self, cand: Candidate) -> None:
         t = time.perf_counter()
-        speeds = _speeds(100.0, 400.0, self.plan.rub_step)
+        speeds = grid_range(100.0, 400.0, self.plan.rub_step)
         ds = self._sweep(self.plan.rigid_preset, cand, speeds, transient="auto", max_transient=self.plan.rub_transient,
                          periods=30)
         radius = np.asarray(ds["max_relative_radius"].values)
@@ -162,7 +158,7 @@ class Calibration:
                       lyapunov_periods=self.plan.lyapunov_periods)
         for model, preset, lo, step, claims in (("rigid", self.plan.rigid_preset, 100.0, self.plan.rigid_step, RIGID_CLAIMS),
                                                 ("stator", self.plan.stator_preset, 150.0, self.plan.stator_step, STATOR_CLAIMS)):
-            speeds = _speeds(lo, 2500.0, step)
+            speeds = grid_range(lo, 2500.0, step)
             regimes, periods = _regimes(self._sweep(preset, cand, speeds, **common))
             _, agree, scored = score(claims, speeds, regimes, periods)
             setattr(cand, f"{model}_agreement", agree / scored)

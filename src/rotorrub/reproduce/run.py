@@ -21,17 +21,13 @@ import numpy as np
 
 from .. import __version__
 from ..params import load_params
+from ..sweeps.grid import grid_range
 from .claims import CLAIMS, RIGID_CLAIMS, STATOR_CLAIMS, our_label, rub_onset, score
 from .plan import FIGURES, STIFF_KS, ReproducePlan, SpeedFigure, SweepFigure
 
 FINDINGS = "findings.json"
 NON_PERIODIC = ("chaotic", "quasi-periodic")
 REPORT_DPI = 110  # committed with the report (docs/reproduction): readable, and a few MB in all
-
-
-def _grid(lo: float, hi: float, step: float) -> np.ndarray:
-    n = int(math.floor((hi - lo) / step + 1e-9))
-    return np.round(lo + step * np.arange(n + 1), 9)
 
 
 def _category(regime: str | None) -> str:
@@ -55,6 +51,13 @@ class Reproduction:
         self.sweeps: dict[str, Any] = {}
         self.rigid = load_params(plan.rigid_preset)
         self.stator = load_params(plan.stator_preset)
+        # Sweeps resumed from an earlier run add their time to what that run recorded.
+        self.earlier: dict[str, float] = {}
+        previous = self.out / FINDINGS
+        if previous.exists():
+            doc = json.loads(previous.read_text())
+            if doc.get("plan", {}).get("quick") == plan.quick:
+                self.earlier = doc.get("timings", {})
 
     # --- computing ---------------------------------------------------------------------------------
 
@@ -66,13 +69,15 @@ class Reproduction:
                   lyapunov_periods=self.plan.lyapunov_periods, solver=solver, param2=param2, values2=values2,
                   log2=log2, executor=self.pool, progress=self.progress, store=path)
         t = time.perf_counter()
+        before = self.earlier.get(name, 0.0) if path.exists() else 0.0
         try:
             ds = sweep(params, "speed", values, resume=path.exists(), **kw)
         except StoreError:  # settings changed since that store was made: start it again
             self.say(f"  {path.name} was made with other settings; recomputing it")
             shutil.rmtree(path)
+            before, t = 0.0, time.perf_counter()
             ds = sweep(params, "speed", values, **kw)
-        self.findings.setdefault("timings", {})[name] = round(time.perf_counter() - t, 1)
+        self.findings.setdefault("timings", {})[name] = round(before + time.perf_counter() - t, 1)
         self.sweeps[name] = ds
         return ds
 
@@ -86,19 +91,19 @@ class Reproduction:
         self.pool = LocalPool(self.workers)
         try:
             self.say(f"bifurcation sweeps ({p.name}: every {p.speed_step:g} rad/s, 100-2500 rad/s, both models)")
-            self._sweep("rigid", self.rigid, _grid(100, 2500, p.speed_step))
-            self._sweep("stator", self.stator, _grid(100, 2500, p.speed_step))
+            self._sweep("rigid", self.rigid, grid_range(100, 2500, p.speed_step))
+            self._sweep("stator", self.stator, grid_range(100, 2500, p.speed_step))
             self.say(f"Fig. 19: stiff stator ks = {STIFF_KS:.2g} N/m, every {p.stiff_step:g} rad/s")
-            self._sweep("stiff", self.stator.replace(ks=STIFF_KS), _grid(100, 1000, p.stiff_step))
+            self._sweep("stiff", self.stator.replace(ks=STIFF_KS), grid_range(100, 1000, p.stiff_step))
             if p.assumed_step > 0:
                 self.say(f"the uncalibrated presets, every {p.assumed_step:g} rad/s")
-                self._sweep("assumed-rigid", load_params("paper-rigid"), _grid(100, 2500, p.assumed_step))
-                self._sweep("assumed-stator", load_params("paper-stator"), _grid(100, 2500, p.assumed_step))
+                self._sweep("assumed-rigid", load_params("paper-rigid"), grid_range(100, 2500, p.assumed_step))
+                self._sweep("assumed-stator", load_params("paper-stator"), grid_range(100, 2500, p.assumed_step))
             self.say(f"design map: speed x ks, {len(p.design_ks)} stiffnesses")
-            self._sweep("design", self.stator, _grid(100, 2500, p.design_speed_step), param2="ks",
+            self._sweep("design", self.stator, grid_range(100, 2500, p.design_speed_step), param2="ks",
                         values2=np.asarray(p.design_ks), log2=True)
             if p.assumed_step > 0:  # the uncalibrated machine has chaos to remove: the same map for it
-                self._sweep("design-assumed", load_params("paper-stator"), _grid(100, 2500, p.design_speed_step),
+                self._sweep("design-assumed", load_params("paper-stator"), grid_range(100, 2500, p.design_speed_step),
                             param2="ks", values2=np.asarray(p.design_ks), log2=True)
             self._score()
             self.say("numerical robustness of the chaotic and quasi-periodic ranges")

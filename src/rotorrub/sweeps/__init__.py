@@ -9,7 +9,7 @@ kernels; the rest load on first use.
 
 from importlib import import_module
 
-from .grid import Axis, parse_range, parse_span
+from .grid import Axis, grid_range, parse_range, parse_span
 
 _LAZY = {
     "CONTINUATIONS": "plan",
@@ -26,7 +26,7 @@ _LAZY = {
     "sweep": "run",
 }
 
-__all__ = ["Axis", "parse_range", "parse_span", *_LAZY]
+__all__ = ["Axis", "grid_range", "parse_range", "parse_span", *_LAZY]
 
 
 def __getattr__(name: str):

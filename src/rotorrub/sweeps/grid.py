@@ -74,10 +74,19 @@ def parse_range(text: str, option: str = "--speeds") -> np.ndarray:
         raise ParameterError(f"{option}: STEP must be > 0, got {parts[2]!r}")
     if stop < start:
         raise ParameterError(f"{option}: the range runs backwards ({start:g} > {stop:g}); give START <= STOP")
-    count = math.floor((stop - start) / step * (1 + 1e-12) + 1e-9) + 1
+    count = _count(start, stop, step)
     if count > MAX_POINTS:
         raise ParameterError(f"{option}: {count} points is more than {MAX_POINTS}; use a larger STEP")
     return start + step * np.arange(count)
+
+
+def _count(start: float, stop: float, step: float) -> int:
+    return math.floor((stop - start) / step * (1 + 1e-12) + 1e-9) + 1
+
+
+def grid_range(start: float, stop: float, step: float) -> np.ndarray:
+    """``start, start + step, ...`` up to ``stop``, which is included when it falls on the grid."""
+    return start + step * np.arange(_count(start, stop, step))
 
 
 def parse_span(text: str, num: int, log: bool = False, option: str = "--values") -> np.ndarray:
