@@ -9,6 +9,8 @@ import json
 import sys
 import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import click
@@ -22,6 +24,18 @@ class UserError(click.ClickException):
 
 def _fail(message: str) -> None:
     raise UserError(message)
+
+
+@contextmanager
+def _one_line_errors(interrupted_hint: str = "") -> Iterator[None]:
+    """Bad input -> one line and exit 2; Ctrl-C -> one line (with ``interrupted_hint``) and exit 130."""
+    try:
+        yield
+    except ParameterError as exc:
+        _fail(str(exc))
+    except KeyboardInterrupt:
+        click.echo(f"rotorrub: interrupted{interrupted_hint}", err=True)
+        raise SystemExit(130) from None
 
 
 def _kernels():
@@ -279,15 +293,11 @@ def _run_sweep_cli(preset, params_file, sets, speeds, param, values, num, log, s
             executor = Serial() if workers == 1 else LocalPool(workers)
     except ParameterError as exc:
         _fail(str(exc))
+    where = f"; the finished blocks are in {store!r}: rerun the same command with --resume" if store else ""
     try:
-        run = run_sweep(spec, store, resume=resume, overwrite=overwrite, executor=executor, progress=not quiet,
-                        adopt_bifurcation=adopt)
-    except ParameterError as exc:
-        _fail(str(exc))
-    except KeyboardInterrupt:
-        where = f"; the finished blocks are in {store!r}: rerun the same command with --resume" if store else ""
-        click.echo(f"rotorrub: interrupted{where}", err=True)
-        raise SystemExit(130) from None
+        with _one_line_errors(where):
+            run = run_sweep(spec, store, resume=resume, overwrite=overwrite, executor=executor, progress=not quiet,
+                            adopt_bifurcation=adopt)
     finally:
         executor.close()
     return run
@@ -525,13 +535,9 @@ def calibrate(out, c_text, mu_text, top, rigid_step, stator_step, workers, prese
 
     pool = LocalPool(workers)
     try:
-        ranked = Calibration(plan, out, executor=pool, progress=lambda t: click.echo(t, err=True)).run()
-    except ParameterError as exc:
-        _fail(str(exc))
-    except KeyboardInterrupt:
-        click.echo(f"rotorrub: interrupted; the finished candidates are in {str(Path(out) / 'calibration.json')!r}: "
-                   "rerun the same command to continue", err=True)
-        raise SystemExit(130) from None
+        with _one_line_errors(f"; the finished candidates are in {str(Path(out) / 'calibration.json')!r}: "
+                              "rerun the same command to continue"):
+            ranked = Calibration(plan, out, executor=pool, progress=lambda t: click.echo(t, err=True)).run()
     finally:
         pool.close()
     best = ranked[0]
@@ -574,18 +580,12 @@ def reproduce(out, quick, workers, rigid_preset, stator_preset, quiet):
     for label, name in (("--rigid-preset", rigid_preset), ("--stator-preset", stator_preset)):
         if name is not None and name not in preset_names() and not Path(name).is_file():
             _fail(f"{label}: unknown preset {name!r}; available presets: {', '.join(preset_names())}")
-    try:
+    with _one_line_errors(f"; the finished sweeps are in {str(Path(out) / 'data')!r}: rerun the same command to continue"):
         plan = make_plan(quick, rigid_preset, stator_preset)
         _kernels()
         start = time.perf_counter()
         run = Reproduction(plan, out, workers=workers, say=lambda t: click.echo(t, err=True), progress=not quiet)
         run.run()
-    except ParameterError as exc:
-        _fail(str(exc))
-    except KeyboardInterrupt:
-        click.echo(f"rotorrub: interrupted; the finished sweeps are in {str(Path(out) / 'data')!r}: "
-                   "rerun the same command to continue", err=True)
-        raise SystemExit(130) from None
     click.echo(f"report: {Path(out) / 'REPORT.md'} and {Path(out) / 'index.html'} "
                f"({len(run.findings['figures'])} figures) in {(time.perf_counter() - start) / 60:.1f} min")
 
