@@ -151,7 +151,6 @@ class Reproduction:
             speeds = np.asarray(ds["speed"].values)
             tables[name]["rub_onset"] = rub_onset(speeds, radius)
             tables[name]["rub_at_lowest"] = bool(radius[0] > 1.0)
-            tables[name]["chaos_free_stator"] = None
         stator_rec = self._records("stator")
         tables["stator"]["chaotic_speeds"] = [r["speed"] for r in stator_rec if r["regime"] == "chaotic"]
         self.findings["scores"] = tables
