@@ -163,7 +163,7 @@ def _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, ftmp, hmax):
     return min(100.0 * h0, h1, hmax)
 
 
-@jit(RUN_SIG)
+@jit(RUN_SIG, allocates=True)
 def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_final):
     """Integrate one trajectory (see module docstring); returns a status code."""
     n = y0.shape[0]

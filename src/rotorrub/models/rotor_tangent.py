@@ -15,7 +15,7 @@ from ..system import EVENT_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG
 from .rotor import rotor_contact_event, rotor_jac, rotor_monitor, rotor_rhs
 
 
-@jit(RHS_SIG)
+@jit(RHS_SIG, allocates=True)
 def rotor_tangent_rhs(t, Y, p, out):
     n = int(p[p.shape[0] - 1])
     k = Y.shape[0] // n - 1
@@ -29,7 +29,7 @@ def rotor_tangent_rhs(t, Y, p, out):
     tangent_products(J, Y, n, k, out)
 
 
-@jit(JAC_SIG)
+@jit(JAC_SIG, allocates=True)
 def rotor_tangent_jac(t, Y, p, JJ, dfdt_all):
     n = int(p[p.shape[0] - 1])
     k = Y.shape[0] // n - 1
@@ -39,12 +39,12 @@ def rotor_tangent_jac(t, Y, p, JJ, dfdt_all):
     block_diagonal(J, dfdt, n, k, JJ, dfdt_all)
 
 
-@jit(EVENT_SIG)
+@jit(EVENT_SIG, allocates=True)
 def rotor_tangent_event(t, Y, p):
     return rotor_contact_event(t, Y[: int(p[p.shape[0] - 1])].copy(), p)
 
 
-@jit(MONITOR_SIG)
+@jit(MONITOR_SIG, allocates=True)
 def rotor_tangent_monitor(t, dt, Y_old, Y_new, p, acc, record):
     n = int(p[p.shape[0] - 1])
     return rotor_monitor(t, dt, Y_old[:n].copy(), Y_new[:n].copy(), p, acc, record)
