@@ -70,8 +70,10 @@ def jit(*args, allocates: bool = False, **options):
     cost more than the step's arithmetic at these sizes (measured: 0.67 ->
     0.51 us per step). A kernel that creates an array without
     ``allocates=True`` fails to compile, so the choice cannot be wrong silently.
+    ``fastmath=...`` replaces the package's flags (a kernel whose rounding
+    must not be reassociated, see :mod:`rotorrub.models.trig`).
     """
-    flags = dict(cache=True, error_model="numpy", fastmath=FASTMATH, _nrt=allocates)
+    flags = dict(cache=True, error_model="numpy", fastmath=options.pop("fastmath", FASTMATH), _nrt=allocates)
     if len(args) == 1 and callable(args[0]) and not options:
         return nb.njit(**flags)(args[0])
     return nb.njit(*args, **flags, **options)

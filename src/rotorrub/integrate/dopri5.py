@@ -24,7 +24,7 @@ A71, A73, A74, A75, A76 = 35 / 384, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84
 E1, E3, E4, E5, E6, E7 = 71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40
 
 
-@jit
+@jit(inline="always")
 def dopri5_step(rhs, p, t, y, f0, h, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol):
     """One trial step from ``(t, y)``; writes ``y1``, ``f1``; returns the error norm.
 
@@ -56,7 +56,7 @@ def dopri5_step(rhs, p, t, y, f0, h, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, ato
     return error_norm(k2, y, y1, rtol, atol)
 
 
-@jit
+@jit(inline="always")
 def stiffness_ratio(h, y1, ytmp, f1, k6):
     """Hairer's estimate of ``h * |lambda|`` from the last two stages (both at t + h).
 

@@ -94,6 +94,7 @@ STIFF_CHECK_EVERY = 4
 SUSPECT_LIMIT = 2.0
 PI_BETA = 0.04  # step-size controller of Hairer's DOPRI5 (used for both adaptive methods)
 FAC_MAX = 5.0
+LOG_ERR_FLOOR = math.log(1e-4)  # the previous error enters the PI controller as at least 1e-4
 
 
 C_METHOD = 0
@@ -163,10 +164,20 @@ def _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, ftmp, hmax):
     return min(100.0 * h0, h1, hmax)
 
 
-@jit(RUN_SIG, allocates=True)
-def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_final):
-    """Integrate one trajectory (see module docstring); returns a status code."""
-    n = y0.shape[0]
+# Rows of the work array `vecs` of :func:`run`.
+V_Y, V_Y1, V_F0, V_F1, V_YTMP, V_K1, V_K2, V_K3, V_K4, V_K5, V_K6, V_DFDT = range(12)
+N_VECS = 12
+
+
+@jit
+def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, J, lu, piv, work, hist):
+    """The loop of :func:`run` on the work arrays ``run`` allocated.
+
+    The step functions (``inline="always"``) are compiled into it: each takes
+    a dozen arrays, and calling one cost ~50 ns a step, a tenth of a DOPRI5
+    step (measured).
+    """
+    n = vecs.shape[1]
     method = int(cfg[C_METHOD])
     rtol = cfg[C_RTOL]
     atol = cfg[C_ATOL]
@@ -189,28 +200,22 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     settle_order = int(cfg[C_SETTLE_ORDER])
     settle_min = int(cfg[C_SETTLE_MIN])
     settling = settle_tol > 0.0 and n_trans > 0
-    hist = np.empty((history_length(settle_order) if settling else 1, n))
     order_found = 0
 
-    y = y0.copy()
-    y1 = np.empty(n)
-    f0 = np.empty(n)
-    f1 = np.empty(n)
-    ytmp = np.empty(n)
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    k5 = np.empty(n)
-    k6 = np.empty(n)
-    J = np.zeros((n, n))
-    dfdt = np.zeros(n)
+    y = vecs[V_Y]
+    y1 = vecs[V_Y1]
+    f0 = vecs[V_F0]
+    f1 = vecs[V_F1]
+    ytmp = vecs[V_YTMP]
+    k1 = vecs[V_K1]
+    k2 = vecs[V_K2]
+    k3 = vecs[V_K3]
+    k4 = vecs[V_K4]
+    k5 = vecs[V_K5]
+    k6 = vecs[V_K6]
+    dfdt = vecs[V_DFDT]
     second_order = cfg[C_SECOND_ORDER] != 0.0
     fd_jac = cfg[C_FD_JAC] != 0.0
-    n_lu = n // 2 if second_order else n
-    lu = np.empty((n_lu, n_lu))
-    piv = np.zeros(n_lu, dtype=np.int64)
-    work = np.empty(n_lu)
     for i in range(N_STATS):
         stats[i] = 0.0
 
@@ -231,7 +236,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
         h = _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, k1, hmax)
         n_rhs += 1
     expo = 1.0 / (order + 1)
-    err_old = 1e-4  # previous accepted error norm, for the PI controller
+    log_err_old = LOG_ERR_FLOOR  # log of the previous accepted error norm, for the PI controller
 
     g0 = event(t, y, p) if locate else 1.0
     k_next = 1  # index of the next period boundary to land on
@@ -384,15 +389,17 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
             h_event = 0.0  # the step size before the event stays the basis
         elif method != METHOD_RK4:
             # PI control (Hairer's DOPRI5: exponents 1/(q+1) - 0.75 beta and beta).
-            fac = 0.9 * max(err, 1e-10) ** (-(expo - 0.75 * PI_BETA)) * err_old**PI_BETA
-            fac = min(FAC_MAX, max(0.2, fac))
+            # err**-(expo - 0.75 b) * err_old**b through one log and one exp (two pow calls cost more).
+            log_err = math.log(max(err, 1e-10))
+            grow = 0.9 * math.exp(-(expo - 0.75 * PI_BETA) * log_err + PI_BETA * log_err_old)
+            grow = min(FAC_MAX, max(0.2, grow))
             if last_rejected:
-                fac = min(1.0, fac)
-            h_new = h_try * fac
+                grow = min(1.0, grow)
+            h_new = h_try * grow
             # A step shortened to land on a sample says nothing against the old size.
             h = max(h_new, h) if hit and h_try < h else h_new
             h = min(h, hmax)
-            err_old = max(err, 1e-4)
+            log_err_old = max(log_err, LOG_ERR_FLOOR)
         last_rejected = False
 
         if hit:
@@ -430,3 +437,24 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     stats[S_SETTLED_ORDER] = order_found
     stats[S_T_FAIL] = t if status != STATUS_OK else math.nan
     return status
+
+
+@jit(RUN_SIG, allocates=True)
+def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_final):
+    """Integrate one trajectory (see module docstring); returns a status code.
+
+    Allocates the work arrays and hands them to :func:`_loop`, which is
+    compiled without reference counting and has the step functions inlined.
+    """
+    n = y0.shape[0]
+    settling = cfg[C_SETTLE_TOL] > 0.0 and int(cfg[C_N_TRANSIENT]) > 0
+    hist = np.empty((history_length(int(cfg[C_SETTLE_ORDER])) if settling else 1, n))
+    vecs = np.zeros((N_VECS, n))
+    for i in range(n):
+        vecs[V_Y, i] = y0[i]
+    J = np.zeros((n, n))
+    n_lu = n // 2 if cfg[C_SECOND_ORDER] != 0.0 else n
+    lu = np.zeros((n_lu, n_lu))
+    piv = np.zeros(n_lu, dtype=np.int64)
+    work = np.empty(n_lu)
+    return _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, J, lu, piv, work, hist)

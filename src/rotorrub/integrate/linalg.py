@@ -13,10 +13,8 @@ import numpy as np
 from .._jit import jit
 
 
-@jit
-def lu_factor(a: np.ndarray, piv: np.ndarray) -> bool:
-    """In-place LU with partial pivoting; False if ``a`` is singular."""
-    n = a.shape[0]
+@jit(inline="always")
+def _lu_factor(a, piv, n):
     for k in range(n):
         p = k
         big = abs(a[k, k])
@@ -40,13 +38,12 @@ def lu_factor(a: np.ndarray, piv: np.ndarray) -> bool:
             if lik != 0.0:
                 for j in range(k + 1, n):
                     a[i, j] -= lik * a[k, j]
+        a[k, k] = inv
     return True
 
 
-@jit
-def lu_solve(lu: np.ndarray, piv: np.ndarray, b: np.ndarray) -> None:
-    """Solve in place: ``b <- A^{-1} b`` with the factors from :func:`lu_factor`."""
-    n = lu.shape[0]
+@jit(inline="always")
+def _lu_solve(lu, piv, b, n):
     for k in range(n):
         p = piv[k]
         if p != k:
@@ -62,7 +59,43 @@ def lu_solve(lu: np.ndarray, piv: np.ndarray, b: np.ndarray) -> None:
         s = b[i]
         for j in range(i + 1, n):
             s -= lu[i, j] * b[j]
-        b[i] = s / lu[i, i]
+        b[i] = s * lu[i, i]
+
+
+# The public kernels call a sized body with a constant size where the size
+# is one of the rotor's (m = 4: rigid stator, 6: stator dynamics; n/2 for a
+# second-order system): with a constant trip count the compiler unrolls these
+# short loops completely, which makes them several times faster than the
+# general loops (measured at m = 4).
+
+@jit
+def lu_factor(a: np.ndarray, piv: np.ndarray) -> bool:
+    """In-place LU with partial pivoting; False if ``a`` is singular.
+
+    On return ``a`` holds the unit lower factor L below the diagonal, the
+    upper factor U above it, and ``1 / U[i, i]`` on the diagonal, so that
+    :func:`lu_solve` multiplies where back substitution would divide (its
+    divisions form a dependency chain; a Rosenbrock step makes six solves
+    in a row).
+    """
+    n = a.shape[0]
+    if n == 4:
+        return _lu_factor(a, piv, 4)
+    if n == 6:
+        return _lu_factor(a, piv, 6)
+    return _lu_factor(a, piv, n)
+
+
+@jit
+def lu_solve(lu: np.ndarray, piv: np.ndarray, b: np.ndarray) -> None:
+    """Solve in place: ``b <- A^{-1} b`` with the factors from :func:`lu_factor`."""
+    n = lu.shape[0]
+    if n == 4:
+        _lu_solve(lu, piv, b, 4)
+    elif n == 6:
+        _lu_solve(lu, piv, b, 6)
+    else:
+        _lu_solve(lu, piv, b, n)
 
 
 @jit
@@ -102,6 +135,38 @@ def spectral_radius(J, v, w):
     return rho
 
 
+@jit(inline="always")
+def _factor(J, gh, lu, piv, second_order, m):
+    inv_gh = 1.0 / gh
+    if second_order:
+        for i in range(m):
+            for j in range(m):
+                lu[i, j] = -J[2 * i + 1, 2 * j + 1] - gh * J[2 * i + 1, 2 * j] * J[2 * j, 2 * j + 1]
+            lu[i, i] += inv_gh
+    else:
+        for i in range(m):
+            for j in range(m):
+                lu[i, j] = -J[i, j]
+            lu[i, i] += inv_gh
+    return _lu_factor(lu, piv, m)
+
+
+@jit(inline="always")
+def _solve(J, gh, lu, piv, b, second_order, work, m):
+    if not second_order:
+        _lu_solve(lu, piv, b, m)
+        return
+    for i in range(m):
+        s = b[2 * i + 1]
+        for j in range(m):
+            s += gh * J[2 * i + 1, 2 * j] * b[2 * j]
+        work[i] = s
+    _lu_solve(lu, piv, work, m)
+    for i in range(m):
+        b[2 * i] = gh * (b[2 * i] + J[2 * i, 2 * i + 1] * work[i])
+        b[2 * i + 1] = work[i]
+
+
 @jit
 def factor_iteration_matrix(J, gh, lu, piv, second_order):
     """Factor ``A = I/gh - J`` (``gh = gamma * h``) into ``lu``, ``piv``; False if singular.
@@ -114,33 +179,20 @@ def factor_iteration_matrix(J, gh, lu, piv, second_order):
     the factorisation and a quarter of each solve.
     """
     m = lu.shape[0]
-    inv_gh = 1.0 / gh
-    if second_order:
-        for i in range(m):
-            for j in range(m):
-                lu[i, j] = -J[2 * i + 1, 2 * j + 1] - gh * J[2 * i + 1, 2 * j] * J[2 * j, 2 * j + 1]
-            lu[i, i] += inv_gh
-    else:
-        for i in range(m):
-            for j in range(m):
-                lu[i, j] = -J[i, j]
-            lu[i, i] += inv_gh
-    return lu_factor(lu, piv)
+    if m == 4:
+        return _factor(J, gh, lu, piv, second_order, 4)
+    if m == 6:
+        return _factor(J, gh, lu, piv, second_order, 6)
+    return _factor(J, gh, lu, piv, second_order, m)
 
 
 @jit
 def solve_iteration_matrix(J, gh, lu, piv, b, second_order, work):
     """Solve ``A x = b`` in place with the factors of :func:`factor_iteration_matrix`."""
-    if not second_order:
-        lu_solve(lu, piv, b)
-        return
     m = lu.shape[0]
-    for i in range(m):
-        s = b[2 * i + 1]
-        for j in range(m):
-            s += gh * J[2 * i + 1, 2 * j] * b[2 * j]
-        work[i] = s
-    lu_solve(lu, piv, work[:m])
-    for i in range(m):
-        b[2 * i] = gh * (b[2 * i] + J[2 * i, 2 * i + 1] * work[i])
-        b[2 * i + 1] = work[i]
+    if m == 4:
+        _solve(J, gh, lu, piv, b, second_order, work, 4)
+    elif m == 6:
+        _solve(J, gh, lu, piv, b, second_order, work, 6)
+    else:
+        _solve(J, gh, lu, piv, b, second_order, work, m)

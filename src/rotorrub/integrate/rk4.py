@@ -8,7 +8,7 @@ from __future__ import annotations
 from .._jit import jit
 
 
-@jit
+@jit(inline="always")
 def rk4_step(rhs, p, t, y, f0, h, k2, k3, k4, ytmp, y1, f1):
     """One step from ``(t, y)`` with ``f0 = f(t, y)``; writes ``y1`` and ``f1 = f(t+h, y1)``."""
     n = y.shape[0]

@@ -42,7 +42,7 @@ C61, C62, C63, C64, C65 = (
 )
 
 
-@jit
+@jit(inline="always")
 def rodas_step(rhs, p, t, y, f0, h, J, dfdt, lu, piv, second_order, work, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol):
     """One trial step; ``J``, ``dfdt`` evaluated at ``(t, y)`` by the caller.
 

@@ -49,15 +49,18 @@ def film_force(x: float, y: float, xd: float, yd: float) -> tuple[float, float]:
     rho = math.sqrt(u * u + v * v)
     if rho == 0.0:
         return 0.0, 0.0
-    ca = -u / rho
-    sa = -v / rho
-    sd = math.sqrt(d)
+    # Three divisions instead of seven: their latency, not the arithmetic, bounds this function.
+    inv_rho = 1.0 / rho
+    ca = -u * inv_rho
+    sa = -v * inv_rho
+    inv_sd = 1.0 / math.sqrt(d)
+    inv_d = inv_sd * inv_sd
     a_ = y * ca - x * sa
     b_ = x * ca + y * sa
-    g_ = 2.0 / sd * (HALF_PI + math.atan(a_ / sd))
-    v_ = (2.0 + a_ * g_) / d
+    g_ = 2.0 * inv_sd * (HALF_PI + math.atan(a_ * inv_sd))
+    v_ = (2.0 + a_ * g_) * inv_d
     s_ = b_ / (1.0 - b_ * b_)
-    pref = -rho / d
+    pref = -rho * inv_d
     fx = pref * (3.0 * x * v_ - sa * g_ - 2.0 * ca * s_)
     fy = pref * (3.0 * y * v_ + ca * g_ - 2.0 * sa * s_)
     return fx, fy

@@ -43,6 +43,7 @@ from ..params.schema import Params
 from ..system import EVENT_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, STATUS_BEARING_FAILURE, System
 from .oil_film import film_force, film_force_and_jac
 from .rub import contact_gap, rub_force, rub_force_jac
+from .trig import sincos
 
 STATE_NAMES_RIGID = ("x1", "dx1", "y1", "dy1", "x2", "dx2", "y2", "dy2")
 STATE_NAMES_DYNAMIC = STATE_NAMES_RIGID + ("xs", "dxs", "ys", "dys")
@@ -79,8 +80,7 @@ def rotor_rhs(t, y, p, out):
         xs = 0.0
         ys = 0.0
     fxr, fyr = rub_force(x1 - xs, y1 - ys, p[I_FRIC])
-    ct = math.cos(t)
-    st = math.sin(t)
+    st, ct = sincos(t)
     g = p[I_G]
 
     out[0] = v1
@@ -137,8 +137,7 @@ def rotor_jac(t, y, p, J, dfdt):
     J[3, 0] = kr1 * jyx
     J[3, 2] = -k1 + kr1 * jyy
     J[3, 3] = -c1
-    ct = math.cos(t)
-    st = math.sin(t)
+    st, ct = sincos(t)
     dfdt[1] = -p[I_FA] * st + p[I_FB] * ct
     dfdt[3] = p[I_FA] * ct + p[I_FB] * st
 
