@@ -12,6 +12,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
+import threading
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -40,6 +41,9 @@ class Serial:
     workers = 1
     name = "serial"
 
+    def warm_up(self) -> None:
+        pass
+
     def imap_unordered(self, fn: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
         for task in tasks:
             yield fn(task)
@@ -64,6 +68,7 @@ class LocalPool:
         if self.workers < 1:
             raise ParameterError(f"workers: must be >= 1, got {workers!r}")
         self._pool: ProcessPoolExecutor | None = None
+        self._warming: threading.Thread | None = None
 
     def _start(self) -> ProcessPoolExecutor:
         if self._pool is None:
@@ -72,8 +77,31 @@ class LocalPool:
             self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx, initializer=_ignore_interrupts)
         return self._pool
 
+    def warm_up(self) -> None:
+        """Start the worker processes in the background and return at once.
+
+        The server the workers fork from imports the kernels first (about a
+        second, during which starting a worker blocks); begun here, that
+        overlaps the caller's own set-up (creating the store) instead of
+        following it.
+        """
+        if self._pool is None and self._warming is None:
+            def start() -> None:
+                pool = self._start()
+                for _ in range(self.workers):
+                    pool.submit(os.getpid)
+
+            self._warming = threading.Thread(target=start, name="rotorrub-pool-start", daemon=True)
+            self._warming.start()
+
+    def _ready(self) -> ProcessPoolExecutor:
+        if self._warming is not None:
+            self._warming.join()
+            self._warming = None
+        return self._start()
+
     def imap_unordered(self, fn: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
-        pool = self._start()
+        pool = self._ready()
         todo = iter(tasks)
         running: set = set()
         try:
@@ -104,6 +132,9 @@ class LocalPool:
         return [] if self._pool is None else list(self._pool._processes or {})
 
     def close(self) -> None:
+        if self._warming is not None:
+            self._warming.join()
+            self._warming = None
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
@@ -133,6 +164,9 @@ class DaskCluster:
         except (OSError, TimeoutError) as exc:
             raise ParameterError(f"--scheduler: cannot reach the Dask scheduler at {address!r} ({exc})") from None
         self.workers = max(1, sum(self.client.nthreads().values()))
+
+    def warm_up(self) -> None:
+        pass  # the cluster is up once the client is
 
     def imap_unordered(self, fn: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
         from distributed import as_completed

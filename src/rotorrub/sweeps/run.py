@@ -96,28 +96,38 @@ def run_sweep(
     import zarr
 
     names = state_names(spec.params)
-    if store is None:
-        if resume:
-            raise ParameterError("--resume needs a --store to resume from")
-        store_obj: Any = zarr.storage.MemoryStore()
-        group = st.create(store_obj, spec, names)
-    else:
-        store_obj = Path(store)
-        group = (st.open_for_resume(store_obj, spec, adopt_bifurcation=adopt_bifurcation) if resume
-                 else st.create(store_obj, spec, names, overwrite=overwrite))
+    if store is None and resume:
+        raise ParameterError("--resume needs a --store to resume from")
+    own_executor = executor is None
+    if own_executor and not resume:
+        executor = LocalPool() if len(spec.keys()) > 1 else Serial()
+    if executor is not None and not resume:
+        executor.warm_up()  # the workers start while the store is written
+    try:
+        if store is None:
+            store_obj: Any = zarr.storage.MemoryStore()
+            group = st.create(store_obj, spec, names)
+        else:
+            store_obj = Path(store)
+            group = (st.open_for_resume(store_obj, spec, adopt_bifurcation=adopt_bifurcation) if resume
+                     else st.create(store_obj, spec, names, overwrite=overwrite))
+    except BaseException:
+        if own_executor and executor is not None:
+            executor.close()
+        raise
     todo = st.pending(group, spec)
     done_points = spec.n_points - sum(_block_points(spec, key) for key in todo)
-    own_executor = executor is None
     if executor is None:
         executor = LocalPool() if len(todo) > 1 else Serial()
     start = time.perf_counter()
     computed = 0
     bar = _progress(spec.n_points, done_points, progress)
+    writer = st.BlockWriter(group, spec)
     try:
         tasks = (spec.task(key) for key in todo)
         for result in executor.imap_unordered(run_block, tasks):
             with _deferred_interrupt():
-                st.write(group, spec, result)
+                writer.write(result)
             n = len(result.indices)
             computed += n
             failed = int(np.sum(result.values["status"] > 0))

@@ -84,19 +84,10 @@ def _chunks(spec: SweepSpec) -> tuple[int, ...]:
 
 
 def _template(spec: SweepSpec, state_names: tuple[str, ...]) -> xr.Dataset:
-    import dask.array as da
-
+    """The store's small variables, coordinates and attributes (``poincare`` is added by :func:`_add_poincare`)."""
     point_dims = dims(spec)
     shape = tuple(ax.size for ax in spec.axes) + ((2,) if spec.has_direction_dim else ())
-    chunks = _chunks(spec)
-    full = (*shape, spec.periods, len(state_names))
-    data_vars = {
-        "poincare": (
-            (*point_dims, "sample", "state"),
-            da.full(full, np.nan, chunks=(*chunks, spec.periods, len(state_names))),
-            _ATTRS["poincare"],
-        )
-    }
+    data_vars = {}
     data_vars["final_state"] = ((*point_dims, "state"), np.full((*shape, len(state_names)), np.nan), _ATTRS["final_state"])
     for name, (dtype, fill) in POINT_VARIABLES.items():
         data_vars[name] = (point_dims, np.full(shape, fill, dtype=dtype), _ATTRS[name])
@@ -123,6 +114,29 @@ def _template(spec: SweepSpec, state_names: tuple[str, ...]) -> xr.Dataset:
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
 
 
+def _add_poincare(group: zarr.Group, spec: SweepSpec, state_names: tuple[str, ...]) -> None:
+    """Create the (large) ``poincare`` array empty, in the encoding xarray gave its float sibling ``final_state``.
+
+    Through zarr directly because xarray can only declare an array without
+    writing it from a dask array, and importing dask and building its graph
+    took 2.4 s of the parent's CPU at the start of every sweep (measured),
+    while the workers waited.
+    """
+    sibling = group["final_state"]
+    group.create_array(
+        "poincare",
+        shape=(*sibling.shape[:-1], spec.periods, len(state_names)),
+        chunks=(*_chunks(spec), spec.periods, len(state_names)),
+        dtype=sibling.dtype,
+        fill_value=sibling.fill_value,
+        serializer=sibling.serializer,
+        compressors=sibling.compressors,
+        filters=sibling.filters,
+        dimension_names=(*dims(spec), "sample", "state"),
+        attributes={**_ATTRS["poincare"], **{k: v for k, v in sibling.attrs.items() if k == "_FillValue"}},
+    )
+
+
 def create(store: Any, spec: SweepSpec, state_names: tuple[str, ...], *, overwrite: bool = False) -> zarr.Group:
     """Write the empty store (metadata, coordinates, 'not computed' markers).
 
@@ -130,13 +144,14 @@ def create(store: Any, spec: SweepSpec, state_names: tuple[str, ...], *, overwri
     place, so a store that exists is always complete: zarr reads unwritten
     integer chunks as 0, which for ``status`` would mean "ok".
     """
-    encoding = {"poincare": {"chunks": (*_chunks(spec), spec.periods, len(state_names))}}
-    encoding.update({name: {"chunks": _chunks(spec)} for name in POINT_VARIABLES})
+    encoding = {name: {"chunks": _chunks(spec)} for name in POINT_VARIABLES}
     encoding["final_state"] = {"chunks": (*_chunks(spec), len(state_names))}
     template = _template(spec, state_names)
     if not isinstance(store, (str, Path)):
-        template.to_zarr(store, mode="w", compute=False, consolidated=False, encoding=encoding)
-        return zarr.open_group(store, mode="r+")
+        template.to_zarr(store, mode="w", consolidated=False, encoding=encoding)
+        group = zarr.open_group(store, mode="r+")
+        _add_poincare(group, spec, state_names)
+        return group
     path = Path(store)
     if path.exists() and not overwrite:
         raise StoreError(f"store {str(path)!r} exists; pass --resume to continue it, or --overwrite to replace it")
@@ -144,7 +159,8 @@ def create(store: Any, spec: SweepSpec, state_names: tuple[str, ...], *, overwri
         raise StoreError(f"store {str(path)!r}: folder {str(path.resolve().parent)!r} does not exist")
     partial = path.with_name(path.name + ".creating")
     shutil.rmtree(partial, ignore_errors=True)
-    template.to_zarr(str(partial), mode="w", compute=False, consolidated=False, encoding=encoding)
+    template.to_zarr(str(partial), mode="w", consolidated=False, encoding=encoding)
+    _add_poincare(zarr.open_group(str(partial), mode="r+"), spec, state_names)
     if path.exists():
         shutil.rmtree(path)
     partial.rename(path)
@@ -236,19 +252,28 @@ def _select(spec: SweepSpec, key: tuple[int, int, int]) -> tuple:
     return sel
 
 
-def write(group: zarr.Group, spec: SweepSpec, result: BlockResult) -> None:
-    """Store one finished block; ``status`` goes last so a torn write reads as not computed.
+class BlockWriter:
+    """Stores finished blocks; ``status`` goes last so a torn write reads as not computed.
 
-    The arrays of a block are written concurrently (one event-loop round
-    trip instead of one per array: a quarter of the time).
+    Opens the arrays once (looking one up reads its metadata from disk: half
+    the cost of a block's write, measured) and writes the arrays of a block
+    concurrently (one event-loop round trip instead of one per array).
     """
-    i0, _ = spec.block_range(result.key[0])
-    order = np.argsort(np.asarray(result.indices) - i0)
-    sel = _select(spec, result.key)
-    data = {"poincare": result.poincare[order], "final_state": result.final_state[order]}
-    data.update({name: result.values[name][order] for name in POINT_VARIABLES if name != "status"})
-    sync(_write_all([(group[name].async_array, value) for name, value in data.items()], sel))
-    group["status"][sel] = result.values["status"][order]
+
+    def __init__(self, group: zarr.Group, spec: SweepSpec) -> None:
+        self.spec = spec
+        names = ["poincare", "final_state", *(name for name in POINT_VARIABLES if name != "status")]
+        self._arrays = {name: group[name].async_array for name in names}
+        self._status = group["status"]
+
+    def write(self, result: BlockResult) -> None:
+        i0, _ = self.spec.block_range(result.key[0])
+        order = np.argsort(np.asarray(result.indices) - i0)
+        sel = _select(self.spec, result.key)
+        data = {"poincare": result.poincare[order], "final_state": result.final_state[order]}
+        data.update({name: result.values[name][order] for name in POINT_VARIABLES if name != "status"})
+        sync(_write_all([(self._arrays[name], value) for name, value in data.items()], sel))
+        self._status[sel] = result.values["status"][order]
 
 
 async def _write_all(pairs: list, sel: tuple) -> None:
