@@ -341,11 +341,12 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
                 j_dense += 1
         code = monitor(t, t_new - t, y, y1, p, acc, recording)
         big = 0.0
-        t = t_new
         for i in range(n):
             big = max(big, abs(y1[i]))
-            y[i] = y1[i]
-            f0[i] = f1[i]
+        t = t_new
+        # The new state becomes the current one by swapping buffers, not copying.
+        y, y1 = y1, y
+        f0, f1 = f1, f0
         g0 = g1
         n_acc += 1
         jac_fresh = False
@@ -364,7 +365,7 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
                     streak += 1
                 else:
                     streak = 0
-            elif n_acc % STIFF_CHECK_EVERY == 0 and stiffness_ratio(h_try, y1, ytmp, f1, k6) > SUSPECT_LIMIT:
+            elif n_acc % STIFF_CHECK_EVERY == 0 and stiffness_ratio(h_try, y, ytmp, f0, k6) > SUSPECT_LIMIT:
                 # DOPRI5 is stable for h |lambda| up to ~3.3 on the negative
                 # real axis; near that bound it is stability-limited. Hairer's
                 # free stage estimate flags the suspects, the Jacobian decides.
