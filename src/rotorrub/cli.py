@@ -514,7 +514,7 @@ def calibrate(out, c_text, mu_text, top, rigid_step, stator_step, workers, prese
     Stage 1 scores every (c, mu) by the rub onset (the paper: none up to
     226.5 rad/s, rub from 226.6); stage 2 classifies both models over the
     paper's speed ranges for the best --top and scores the regimes against
-    the paper's statements. About 15 minutes with the defaults on 2 cores;
+    the paper's statements. About 3 minutes with the defaults on 2 cores;
     see rotorrub.reproduce.calibrate for the objective.
     """
     from dataclasses import asdict
