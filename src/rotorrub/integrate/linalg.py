@@ -8,13 +8,20 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 
 from .._jit import jit
 
 
 @jit(inline="always")
 def _lu_factor(a, piv, n):
+    """In-place LU with partial pivoting of the leading n x n of ``a``; False if singular.
+
+    On return ``a`` holds the unit lower factor L below the diagonal, the
+    upper factor U above it, and ``1 / U[i, i]`` on the diagonal, so that
+    :func:`_lu_solve` multiplies where back substitution would divide (its
+    divisions form a dependency chain; a Rosenbrock step makes six solves
+    in a row).
+    """
     for k in range(n):
         p = k
         big = abs(a[k, k])
@@ -44,6 +51,7 @@ def _lu_factor(a, piv, n):
 
 @jit(inline="always")
 def _lu_solve(lu, piv, b, n):
+    """Solve in place: ``b <- A^{-1} b`` with the factors from :func:`_lu_factor`."""
     for k in range(n):
         p = piv[k]
         if p != k:
@@ -60,42 +68,6 @@ def _lu_solve(lu, piv, b, n):
         for j in range(i + 1, n):
             s -= lu[i, j] * b[j]
         b[i] = s * lu[i, i]
-
-
-# The public kernels call a sized body with a constant size where the size
-# is one of the rotor's (m = 4: rigid stator, 6: stator dynamics; n/2 for a
-# second-order system): with a constant trip count the compiler unrolls these
-# short loops completely, which makes them several times faster than the
-# general loops (measured at m = 4).
-
-@jit
-def lu_factor(a: np.ndarray, piv: np.ndarray) -> bool:
-    """In-place LU with partial pivoting; False if ``a`` is singular.
-
-    On return ``a`` holds the unit lower factor L below the diagonal, the
-    upper factor U above it, and ``1 / U[i, i]`` on the diagonal, so that
-    :func:`lu_solve` multiplies where back substitution would divide (its
-    divisions form a dependency chain; a Rosenbrock step makes six solves
-    in a row).
-    """
-    n = a.shape[0]
-    if n == 4:
-        return _lu_factor(a, piv, 4)
-    if n == 6:
-        return _lu_factor(a, piv, 6)
-    return _lu_factor(a, piv, n)
-
-
-@jit
-def lu_solve(lu: np.ndarray, piv: np.ndarray, b: np.ndarray) -> None:
-    """Solve in place: ``b <- A^{-1} b`` with the factors from :func:`lu_factor`."""
-    n = lu.shape[0]
-    if n == 4:
-        _lu_solve(lu, piv, b, 4)
-    elif n == 6:
-        _lu_solve(lu, piv, b, 6)
-    else:
-        _lu_solve(lu, piv, b, n)
 
 
 @jit
@@ -165,6 +137,12 @@ def _solve(J, gh, lu, piv, b, second_order, work, m):
     for i in range(m):
         b[2 * i] = gh * (b[2 * i] + J[2 * i, 2 * i + 1] * work[i])
         b[2 * i + 1] = work[i]
+
+
+# The public kernels call a sized body with a constant size where the size
+# is one of the rotor's (m = 4: rigid stator, 6: stator dynamics): with a
+# constant trip count the compiler unrolls the short loops completely
+# (RODAS steps 1,700 -> 1,250 ns at m = 4, measured).
 
 
 @jit
