@@ -49,7 +49,7 @@ def film_force(x: float, y: float, xd: float, yd: float) -> tuple[float, float]:
     rho = math.sqrt(u * u + v * v)
     if rho == 0.0:
         return 0.0, 0.0
-    # Three divisions instead of seven: their latency, not the arithmetic, bounds this function.
+    # Reciprocals of rho and sqrt(d) taken once (1/d is the square of the latter).
     inv_rho = 1.0 / rho
     ca = -u * inv_rho
     sa = -v * inv_rho

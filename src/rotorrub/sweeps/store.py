@@ -87,8 +87,9 @@ def _template(spec: SweepSpec, state_names: tuple[str, ...]) -> xr.Dataset:
     """The store's small variables, coordinates and attributes (``poincare`` is added by :func:`_add_poincare`)."""
     point_dims = dims(spec)
     shape = tuple(ax.size for ax in spec.axes) + ((2,) if spec.has_direction_dim else ())
-    data_vars = {}
-    data_vars["final_state"] = ((*point_dims, "state"), np.full((*shape, len(state_names)), np.nan), _ATTRS["final_state"])
+    data_vars = {
+        "final_state": ((*point_dims, "state"), np.full((*shape, len(state_names)), np.nan), _ATTRS["final_state"]),
+    }
     for name, (dtype, fill) in POINT_VARIABLES.items():
         data_vars[name] = (point_dims, np.full(shape, fill, dtype=dtype), _ATTRS[name])
     coords: dict[str, Any] = {
