@@ -214,7 +214,7 @@ def import_reference_rhs():
 # --------------------------------------------------------------------------
 # Our integrators
 # --------------------------------------------------------------------------
-OUR_METHODS = [m for m in ("dopri5", "rodas", "auto") if m in S.SOLVERS]
+OUR_METHODS = [m for m in ("dopri5", "dop853", "rodas", "auto") if m in S.SOLVERS]
 
 
 def default_solver():
@@ -673,8 +673,8 @@ def section3(cfg, r1, r2):
            "err scipy", "verdict (both speed-ups >= 300x, error no worse)"], rows, left=2)
     print("    errors: max over the period ends of the window, against the rtol 1e-12 reference")
     print()
-    print(f"T2. Fastest entry reaching each error level ({N_WP} periods from rest, rigid); 'ours' = dopri5/rodas/"
-          "auto/rk4 at any setting")
+    print(f"T2. Fastest entry reaching each error level ({N_WP} periods from rest, rigid); 'ours' = "
+          f"{'/'.join(OUR_METHODS + ['rk4'])} at any setting")
     for W, d in r2.items():
         ents = d["entries"]
         xc = d["xcheck"]

@@ -32,7 +32,7 @@ from scipy.integrate import solve_ivp
 sys.path.insert(0, str(Path(__file__).parent))
 from reference_model import reference_rhs
 
-from rotorrub.integrate import RK4, Auto, Dopri5, Rodas, integrate
+from rotorrub.integrate import RK4, Auto, Dop853, Dopri5, Rodas, integrate
 from rotorrub.models import rotor_system
 from rotorrub.params import load_params
 from rotorrub.system import JAC_SIG, RHS_SIG, System
@@ -114,8 +114,8 @@ def case700_pinned():
 # ------------------------------------------------------- (a) against scipy
 
 
-@pytest.mark.parametrize("solver", [Dopri5(rtol=1e-10, atol=1e-12), Rodas(rtol=1e-10, atol=1e-12)],
-                         ids=["dopri5", "rodas"])
+@pytest.mark.parametrize("solver", [Dopri5(rtol=1e-10, atol=1e-12), Dop853(rtol=1e-10, atol=1e-12),
+                                    Rodas(rtol=1e-10, atol=1e-12)], ids=["dopri5", "dop853", "rodas"])
 def test_compiled_methods_match_scipy_dop853(case255, solver):
     """State after 1, 2, 3 periods with contact equals scipy DOP853 (rtol = atol = 1e-13) within 1e-9.
 
@@ -166,6 +166,47 @@ def test_dopri5_with_event_location_keeps_order_5(case700_pinned):
     errs, steps = uniform_step_study(s, y0, ref[-1], capped(Dopri5, True), N_LOCATED)
     assert errs.min() > 1e-12  # above the reference's own error
     assert abs(observed_order(errs, steps) - 5.0) < 0.5
+
+
+def test_dop853_with_event_location_keeps_its_high_order(case700_pinned):
+    """DOP853 with step ends on the contact surface: observed order > 7 on the rubbing orbit.
+
+    The surface is located on the cubic Hermite interpolant, whose O(h^4) error in the crossing
+    time leaves a straddle of O(h^4) and a local error of O(h^8). Measured 8.6 (N = 20..66
+    steps per period, errors 4e-8..3e-12); without location the error stays above 1e-7.
+    """
+    p, y0, ref = case700_pinned
+    s = rotor_system(p, 700.0)
+    N = np.geomspace(20, 66, 7)
+    errs, steps = uniform_step_study(s, y0, ref[-1], capped(Dop853, True), N)
+    assert errs.min() > 1e-12  # above the reference's own error
+    assert observed_order(errs, steps) > 7.0
+    raw, _ = uniform_step_study(s, y0, ref[-1], capped(Dop853, False), N)
+    assert raw.min() > 1e-8 > errs[-3:].max()
+
+
+def test_dop853_takes_the_steps_of_scipys_dop853():
+    """Same method, same error estimate, same exponent: about as many evaluations as scipy's DOP853.
+
+    A forced Van der Pol oscillator (smooth, no events), 20 periods, rtol 1e-6 / 1e-8 / 1e-10,
+    atol 1e-3 rtol. The controllers differ only in their bounds (growth <= 5 here, <= 10 in
+    scipy), so the counts agree closely (measured: +1.9 %, +0.3 %, -0.1 %), and the errors against
+    a tight reference are of the same size.
+    """
+    def f(t, y):
+        return [y[1], (1 - y[0] ** 2) * y[1] - y[0] + 0.3 * math.cos(t)]
+
+    s = System(rhs=vdp_rhs, jac=None, p=np.zeros(1), state_names=("x", "v"), name="forced Van der Pol")
+    y0 = np.array([2.0, 0.0])
+    t_end = 20 * TWO_PI
+    ref = solve_ivp(f, (0, t_end), y0, method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
+    for rtol in (1e-6, 1e-8, 1e-10):
+        sp = solve_ivp(f, (0, t_end), y0, method="DOP853", rtol=rtol, atol=1e-3 * rtol)
+        tr = integrate(s, y0, Dop853(rtol=rtol, atol=1e-3 * rtol), transient=0, periods=20)
+        assert tr.ok
+        assert abs(tr.n_rhs / sp.nfev - 1.0) < 0.05
+        err, err_sp = np.max(np.abs(tr.y_final - ref)), np.max(np.abs(sp.y[:, -1] - ref))
+        assert err < 5.0 * err_sp + 1e-12
 
 
 @pytest.mark.parametrize("method", ["dopri5", "rodas", "rk4"])
@@ -344,6 +385,12 @@ def oscillator_jac(t, y, p, J, dfdt):
     dfdt[1] = -p[2] * p[3] * math.sin(p[3] * t)
 
 
+@nb.njit(RHS_SIG, cache=True)
+def vdp_rhs(t, y, p, out):
+    out[0] = y[1]
+    out[1] = (1.0 - y[0] * y[0]) * y[1] - y[0] + 0.3 * math.cos(t)
+
+
 def oscillator_system():
     return System(rhs=oscillator_rhs, jac=oscillator_jac, p=np.array([ZETA, OMEGA0, FORCE, OMEGA]),
                   state_names=("x", "v"), period=TWO_PI / OMEGA, name="forced damped oscillator")
@@ -376,12 +423,15 @@ def oscillator_exact(t, t0, x0, v0):
 X0, V0, T0 = 0.2, -0.1, 0.4
 
 
-@pytest.mark.parametrize("solver", [Dopri5(rtol=1e-10, atol=1e-12), Rodas(rtol=1e-10, atol=1e-12)],
-                         ids=["dopri5", "rodas"])
+@pytest.mark.parametrize("solver", [Dopri5(rtol=1e-10, atol=1e-12), Dop853(rtol=1e-10, atol=1e-12),
+                                    Rodas(rtol=1e-10, atol=1e-12)], ids=["dopri5", "dop853", "rodas"])
 def test_generic_system_matches_exact_solution(solver):
     """A user-compiled System (not the rotor): samples at t0 + n T and dense output are exact.
 
     Reference: closed-form solution of the forced damped oscillator, period 2 pi / w, t0 = 0.4.
+    Dense output is the cubic Hermite interpolant of the step ends for every method, so its error
+    is the interpolant's, about h^4 max|y^(4)| / 384: within 1e-6 for DOPRI5 and RODAS, 1e-4 for
+    DOP853, whose steps at rtol 1e-10 are still a quarter period long here (measured 4e-5).
     """
     s = oscillator_system()
     tr = integrate(s, np.array([X0, V0]), solver, transient=3, periods=5, dense_per_period=10, t0=T0)
@@ -389,7 +439,8 @@ def test_generic_system_matches_exact_solution(solver):
     period = TWO_PI / OMEGA
     np.testing.assert_allclose(tr.sample_t, T0 + period * np.arange(4, 9), rtol=1e-15)
     np.testing.assert_allclose(tr.samples, oscillator_exact(tr.sample_t, T0, X0, V0), rtol=0, atol=1e-8)
-    np.testing.assert_allclose(tr.dense, oscillator_exact(tr.dense_t, T0, X0, V0), rtol=0, atol=1e-6)
+    dense_atol = 1e-4 if isinstance(solver, Dop853) else 1e-6
+    np.testing.assert_allclose(tr.dense, oscillator_exact(tr.dense_t, T0, X0, V0), rtol=0, atol=dense_atol)
 
 
 @pytest.mark.parametrize("solver", [Rodas(rtol=1e-9, atol=1e-11), Auto(rtol=1e-9, atol=1e-11)], ids=["rodas", "auto"])
@@ -408,18 +459,19 @@ def test_system_without_jacobian_uses_finite_differences(solver):
         assert tr.n_rhs > ref.n_rhs  # the differences cost n + 2 evaluations per Jacobian
 
 
-@pytest.mark.parametrize("method, expected", [("rk4", 4.0), ("dopri5", 5.0), ("rodas", 4.0)])
+@pytest.mark.parametrize("method, expected", [("rk4", 4.0), ("dopri5", 5.0), ("dop853", 8.0), ("rodas", 4.0)])
 def test_classical_orders_on_a_smooth_problem(method, expected):
-    """No kink: every method shows its classical order (RK4 4, DOPRI5 5, RODAS 4 with df/dt).
+    """No kink: every method shows its classical order (RK4 4, DOPRI5 5, DOP853 8, RODAS 4 with df/dt).
 
-    Reference: the closed form; observed order from uniform steps 20..160 per period,
-    asserted within 0.3 of the classical order (0.5 for DOPRI5, whose local slopes scatter more
-    on such problems: 4.7-5.3). Measured: RK4 3.94, DOPRI5 4.95, RODAS 4.00.
+    Reference: the closed form; observed order from uniform steps 20..160 per period (8..32 for
+    DOP853, which reaches 4e-13 at 32), asserted within 0.3 of the classical order (0.5 for
+    DOPRI5 and DOP853, whose local slopes scatter more on such problems: 4.7-5.3). Measured:
+    RK4 3.94, DOPRI5 4.95, DOP853 8.23, RODAS 4.00.
     """
     s = oscillator_system()
     make = {"rk4": lambda N: RK4(steps_per_period=N), "dopri5": capped(Dopri5, False),
-            "rodas": capped(Rodas, False)}[method]
-    N = np.array([20, 28, 40, 57, 80, 113, 160])
+            "dop853": capped(Dop853, False), "rodas": capped(Rodas, False)}[method]
+    N = np.array([8, 10, 12, 16, 20, 24, 32] if method == "dop853" else [20, 28, 40, 57, 80, 113, 160])
     errs, steps = [], []
     for n in N:
         tr = integrate(s, np.array([X0, V0]), make(int(n)), transient=0, periods=3, t0=T0)
@@ -427,7 +479,7 @@ def test_classical_orders_on_a_smooth_problem(method, expected):
         steps.append(tr.n_accepted)
     errs = np.array(errs)
     assert errs.min() > 1e-13
-    margin = 0.5 if method == "dopri5" else 0.3
+    margin = 0.5 if method in ("dopri5", "dop853") else 0.3
     assert abs(observed_order(errs, np.array(steps)) - expected) < margin
 
 

@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
+from rotorrub.integrate.control import exp2_approx, log2_approx, pi_factor
 from rotorrub.integrate.linalg import factor_iteration_matrix, solve_iteration_matrix
-from rotorrub.models.trig import sincos
+from rotorrub.models.trig import atan_ratio, sincos
 
 
 def _second_order_jacobian(rng, m):
@@ -69,3 +70,37 @@ def test_sincos_within_one_ulp_of_the_library():
         worst = max(worst, abs(s - math.sin(t)), abs(c - math.cos(t)))
     assert worst <= 2.3e-16  # one ulp of a value of size <= 1
     assert math.isnan(sincos(math.nan)[0]) and math.isnan(sincos(math.inf)[1])
+
+
+def test_atan_ratio_within_two_ulp_of_the_library():
+    """atan(num / den) from the reduction on numerator and denominator (den > 0), all five branches."""
+    rng = np.random.default_rng(1)
+    den = 10.0 ** rng.uniform(-3, 3, 40000)
+    q = np.concatenate([
+        rng.standard_normal(10000) * 3.0,
+        np.tan(rng.uniform(-1.5707, 1.5707, 10000)),
+        10.0 ** rng.uniform(-12, 12, 10000) * rng.choice([-1.0, 1.0], 10000),
+        np.repeat([7 / 16, 11 / 16, 19 / 16, 39 / 16], 2500) * (1.0 + rng.uniform(-1e-9, 1e-9, 10000)),  # seams
+    ])
+    worst = 0.0
+    for n_, d_ in zip(q * den, den):
+        exact = math.atan(n_ / d_)
+        worst = max(worst, abs(atan_ratio(float(n_), float(d_)) - exact) / abs(exact))
+    assert worst <= 4.5e-16  # two ulp
+    assert atan_ratio(0.0, 1.0) == 0.0 and atan_ratio(-0.0, 2.0) == 0.0
+    assert atan_ratio(1e300, 1e-300) == pytest.approx(math.pi / 2, rel=1e-16)
+
+
+def test_step_size_factor_powers():
+    """The controller's log2 / exp2 stand-ins meet their stated bounds, and the PI factor is within 1e-6."""
+    rng = np.random.default_rng(2)
+    xs = 10.0 ** rng.uniform(-20.0, 3.0, 20000)
+    assert max(abs(log2_approx(float(x)) - math.log2(x)) for x in xs) <= 4e-7
+    ys = np.concatenate([rng.uniform(-70.0, 10.0, 20000), np.arange(-60.0, 10.0)])  # and integers
+    assert max(abs(exp2_approx(float(y)) / 2.0**y - 1.0) for y in ys) <= 3e-9
+    k_i, k_p = 0.2 - 0.75 * 0.04, 0.04
+    for err in 10.0 ** rng.uniform(-10.0, 0.0, 2000):
+        for err_prev in (1e-4, 0.3, 1.0):
+            exact = 0.9 * err**-k_i * err_prev**k_p
+            got = pi_factor(math.log2(err), math.log2(err_prev), k_i, k_p)
+            assert got == pytest.approx(exact, rel=1e-6)

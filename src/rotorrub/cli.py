@@ -85,7 +85,7 @@ def _solver_options(rtol: float, atol: float):
         f = click.option("--rk4-steps", type=int, default=400, show_default=True, help="Steps per revolution for --method rk4.")(f)
         f = click.option("--atol", type=float, default=atol, show_default=True, help="Absolute tolerance on the dimensionless state.")(f)
         f = click.option("--rtol", type=float, default=rtol, show_default=True, help="Relative tolerance (adaptive methods).")(f)
-        f = click.option("--method", type=click.Choice(["auto", "dopri5", "rodas", "rk4"]), default="auto", show_default=True, help="Integration method.")(f)
+        f = click.option("--method", type=click.Choice(["auto", "dopri5", "dop853", "rodas", "rk4"]), default="auto", show_default=True, help="Integration method.")(f)
         return f
 
     return add

@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 
 from .._jit import jit
-from .norms import error_norm
 
 ORDER_EMBEDDED = 4
 
@@ -26,34 +25,51 @@ E1, E3, E4, E5, E6, E7 = 71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200, 22
 
 @jit(inline="always")
 def dopri5_step(rhs, p, t, y, f0, h, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol):
-    """One trial step from ``(t, y)``; writes ``y1``, ``f1``; returns the error norm.
+    """One trial step from ``(t, y)``; writes ``y1``, ``f1``; returns the error's mean square (see :mod:`.norms`).
 
     On return ``ytmp`` and ``k6`` hold the sixth stage (state and slope) for
-    :func:`stiffness_ratio`."""
+    :func:`stiffness_ratio`.
+
+    Each stage state is written with the newest slope added last, so that
+    only one multiply-add waits for the right-hand side just evaluated; and
+    the reciprocal error scales are taken before the last evaluation, which
+    they do not depend on. The stages are a chain of dependent evaluations:
+    what is not on it runs in their shadow.
+    """
     n = y.shape[0]
+    a21 = h * A21
+    a31, a32 = h * A31, h * A32
+    a41, a42, a43 = h * A41, h * A42, h * A43
+    a51, a52, a53, a54 = h * A51, h * A52, h * A53, h * A54
+    a61, a62, a63, a64, a65 = h * A61, h * A62, h * A63, h * A64, h * A65
+    a71, a73, a74, a75, a76 = h * A71, h * A73, h * A74, h * A75, h * A76
+    e1, e3, e4, e5, e6, e7 = h * E1, h * E3, h * E4, h * E5, h * E6, h * E7
     for i in range(n):
-        ytmp[i] = y[i] + h * A21 * f0[i]
+        ytmp[i] = y[i] + a21 * f0[i]
     rhs(t + C2 * h, ytmp, p, k2)
     for i in range(n):
-        ytmp[i] = y[i] + h * (A31 * f0[i] + A32 * k2[i])
+        ytmp[i] = (y[i] + a31 * f0[i]) + a32 * k2[i]
     rhs(t + C3 * h, ytmp, p, k3)
     for i in range(n):
-        ytmp[i] = y[i] + h * (A41 * f0[i] + A42 * k2[i] + A43 * k3[i])
+        ytmp[i] = (y[i] + a41 * f0[i] + a42 * k2[i]) + a43 * k3[i]
     rhs(t + C4 * h, ytmp, p, k4)
     for i in range(n):
-        ytmp[i] = y[i] + h * (A51 * f0[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
+        ytmp[i] = (y[i] + a51 * f0[i] + a52 * k2[i] + a53 * k3[i]) + a54 * k4[i]
     rhs(t + C5 * h, ytmp, p, k5)
     for i in range(n):
-        ytmp[i] = y[i] + h * (A61 * f0[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
+        ytmp[i] = (y[i] + a61 * f0[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i]) + a65 * k5[i]
     rhs(t + h, ytmp, p, k6)
     for i in range(n):
-        y1[i] = y[i] + h * (A71 * f0[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i])
-    rhs(t + h, y1, p, f1)
-    # k2 (not needed by the last stages) takes the error estimate, so that
-    # ytmp keeps the sixth stage's state for stiffness detection.
+        y1[i] = (y[i] + a71 * f0[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i]) + a76 * k6[i]
+    # k2 (not needed by the last stages) takes the reciprocal scales, then the error.
     for i in range(n):
-        k2[i] = h * (E1 * f0[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * f1[i])
-    return error_norm(k2, y, y1, rtol, atol)
+        k2[i] = 1.0 / (atol + rtol * max(abs(y[i]), abs(y1[i])))
+    rhs(t + h, y1, p, f1)
+    s = 0.0
+    for i in range(n):
+        r = ((e1 * f0[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i]) + e7 * f1[i]) * k2[i]
+        s += r * r
+    return s / n
 
 
 @jit(inline="always")

@@ -1,7 +1,7 @@
 """The integration loop: step control, stroboscopic samples, dense output, events.
 
-One compiled loop drives every method (:mod:`.dopri5`, :mod:`.rodas`,
-:mod:`.rk4`, and AUTO, which switches between DOPRI5 and RODAS on detected
+One compiled loop drives every method (:mod:`.dopri5`, :mod:`.dop853`,
+:mod:`.rodas`, :mod:`.rk4`, and AUTO, which switches between DOPRI5 and RODAS on detected
 stiffness) over any system of :mod:`rotorrub.system`. Its contract:
 
 * **Sampling.** Time runs from ``t0`` over ``n_transient + n_periods``
@@ -14,9 +14,11 @@ stiffness) over any system of :mod:`rotorrub.system`. Its contract:
 * **Step control** (adaptive methods). A trial step passes when the RMS of
   ``err_i / (atol + rtol * max(|y_i|, |y1_i|))`` is <= 1; the next step is
   ``h * min(5, max(0.2, 0.9 * err**-(1/(q+1) - 0.75 b) * err_prev**b))``
-  (PI control with ``b = 0.04`` as in Hairer's DOPRI5; no growth right
-  after a rejection), ``q`` the embedded order,
-  and at most ``hmax``. A rejected step retries with
+  (PI control with ``b = 0.04`` as in Hairer's DOPRI5, for RODAS too;
+  ``b = 0``, plain I control, for DOP853 as in Hairer's code and scipy's;
+  no growth right after a rejection; the powers within 1e-6, see
+  :mod:`.control`), ``q`` the embedded order (4 DOPRI5, 3 RODAS, 7
+  DOP853), and at most ``hmax``. A rejected step retries with
   ``h * max(0.2, 0.9 * err**(-1/(q+1)))``. A step whose
   trial produced a non-finite value is rejected and quartered. RK4 takes
   ``rk4_steps`` equal steps per period and never rejects.
@@ -66,7 +68,11 @@ from ..system import (
     MonitorType,
     RhsType,
 )
+from .control import log2_approx, pi_factor
 from .dense import hermite, locate_zero
+from .dop853 import ORDER_EMBEDDED as DOP853_ORDER
+from .dop853 import N_STAGES as DOP853_STAGES
+from .dop853 import dop853_step
 from .dopri5 import dopri5_step, stiffness_ratio
 from .fdjac import fd_jacobian
 from .linalg import spectral_radius
@@ -78,6 +84,7 @@ METHOD_DOPRI5 = 0
 METHOD_RODAS = 1
 METHOD_RK4 = 2
 METHOD_AUTO = 3
+METHOD_DOP853 = 4
 
 # Stiffness switching (METHOD_AUTO). Both directions use the power-iteration
 # estimate rho of the Jacobian's spectral radius. DOPRI5 (stable up to
@@ -92,9 +99,10 @@ NONSTIFF_LIMIT = 6.0
 SWITCH_COUNT = 16
 STIFF_CHECK_EVERY = 4
 SUSPECT_LIMIT = 2.0
-PI_BETA = 0.04  # step-size controller of Hairer's DOPRI5 (used for both adaptive methods)
+PI_BETA = 0.04  # step-size controller of Hairer's DOPRI5 (also used for RODAS)
+PI_BETA_DOP853 = 0.0  # Hairer's default for DOP853: plain (I) control
 FAC_MAX = 5.0
-LOG_ERR_FLOOR = math.log(1e-4)  # the previous error enters the PI controller as at least 1e-4
+LOG2_ERR_FLOOR = math.log2(1e-4)  # the previous error enters the PI controller as at least 1e-4
 
 
 C_METHOD = 0
@@ -170,7 +178,7 @@ N_VECS = 12
 
 
 @jit
-def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, J, lu, piv, work, hist):
+def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, stages, J, lu, piv, work, hist):
     """The loop of :func:`run` on the work arrays ``run`` allocated.
 
     The step functions (``inline="always"``) are compiled into it: each takes
@@ -227,7 +235,8 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
     n_switch = 0
     n_stiff_steps = 0
     streak = 0
-    order = 3 if stiff else 4
+    order = DOP853_ORDER if method == METHOD_DOP853 else (3 if stiff else 4)
+    beta = PI_BETA_DOP853 if method == METHOD_DOP853 else PI_BETA
     if method == METHOD_RK4:
         h = period / cfg[C_RK4_STEPS]
     elif cfg[C_H0] > 0.0:
@@ -236,7 +245,7 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
         h = _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, k1, hmax)
         n_rhs += 1
     expo = 1.0 / (order + 1)
-    log_err_old = LOG_ERR_FLOOR  # log of the previous accepted error norm, for the PI controller
+    log2_err_old = LOG2_ERR_FLOOR  # log2 of the previous accepted error norm, for the PI controller
 
     g0 = event(t, y, p) if locate else 1.0
     k_next = 1  # index of the next period boundary to land on
@@ -268,9 +277,12 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
         if method == METHOD_RK4:
             rk4_step(rhs, p, t, y, f0, h_try, k2, k3, k4, ytmp, y1, f1)
             n_rhs += 4
-            err = 0.0
+            err2 = 0.0
+        elif method == METHOD_DOP853:
+            err2 = dop853_step(rhs, p, t, y, f0, h_try, stages, ytmp, y1, f1, rtol, atol)
+            n_rhs += DOP853_STAGES
         elif not stiff:
-            err = dopri5_step(rhs, p, t, y, f0, h_try, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
+            err2 = dopri5_step(rhs, p, t, y, f0, h_try, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
             n_rhs += 6
         else:
             if not jac_fresh:
@@ -292,10 +304,10 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
                     jac(t, y, p, J, dfdt)
                 n_jac += 1
                 jac_fresh = True
-            err = rodas_step(rhs, p, t, y, f0, h_try, J, dfdt, lu, piv, second_order, work, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
+            err2 = rodas_step(rhs, p, t, y, f0, h_try, J, dfdt, lu, piv, second_order, work, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
             n_rhs += 6
 
-        if not math.isfinite(err):
+        if not math.isfinite(err2):
             n_rej += 1
             h_event = 0.0
             h = 0.25 * h_try
@@ -305,10 +317,10 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
                 break
             continue
 
-        if err > 1.0:
+        if err2 > 1.0:
             n_rej += 1
             h_event = 0.0
-            h = h_try * max(0.2, 0.9 * err ** (-expo))
+            h = h_try * max(0.2, 0.9 * err2 ** (-0.5 * expo))
             last_rejected = True
             if h < hmin:
                 status = STATUS_STEP_UNDERFLOW
@@ -390,9 +402,8 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
             h_event = 0.0  # the step size before the event stays the basis
         elif method != METHOD_RK4:
             # PI control (Hairer's DOPRI5: exponents 1/(q+1) - 0.75 beta and beta).
-            # err**-(expo - 0.75 b) * err_old**b through one log and one exp (two pow calls cost more).
-            log_err = math.log(max(err, 1e-10))
-            grow = 0.9 * math.exp(-(expo - 0.75 * PI_BETA) * log_err + PI_BETA * log_err_old)
+            log2_err = 0.5 * log2_approx(max(err2, 1e-20))
+            grow = pi_factor(log2_err, log2_err_old, expo - 0.75 * beta, beta)
             grow = min(FAC_MAX, max(0.2, grow))
             if last_rejected:
                 grow = min(1.0, grow)
@@ -400,7 +411,7 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
             # A step shortened to land on a sample says nothing against the old size.
             h = max(h_new, h) if hit and h_try < h else h_new
             h = min(h, hmax)
-            log_err_old = max(log_err, LOG_ERR_FLOOR)
+            log2_err_old = max(log2_err, LOG2_ERR_FLOOR)
         last_rejected = False
 
         if hit:
@@ -458,4 +469,5 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     lu = np.zeros((n_lu, n_lu))
     piv = np.zeros(n_lu, dtype=np.int64)
     work = np.empty(n_lu)
-    return _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, J, lu, piv, work, hist)
+    stages = np.zeros((DOP853_STAGES if int(cfg[C_METHOD]) == METHOD_DOP853 else 1, n))
+    return _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, stages, J, lu, piv, work, hist)

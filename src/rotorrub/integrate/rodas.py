@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from .._jit import jit
 from .linalg import factor_iteration_matrix, solve_iteration_matrix
-from .norms import error_norm
+from .norms import error_norm2
 
 ORDER_EMBEDDED = 3
 
@@ -46,7 +46,7 @@ C61, C62, C63, C64, C65 = (
 def rodas_step(rhs, p, t, y, f0, h, J, dfdt, lu, piv, second_order, work, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol):
     """One trial step; ``J``, ``dfdt`` evaluated at ``(t, y)`` by the caller.
 
-    Writes ``y1`` and ``f1``; returns the error norm, or ``inf`` if the
+    Writes ``y1`` and ``f1``; returns the error's mean square (see :mod:`.norms`), or ``inf`` if the
     iteration matrix is singular (the caller shrinks the step). With
     ``second_order`` the linear algebra uses the reduced system of
     :func:`.linalg.factor_iteration_matrix` (``lu`` is then n/2 x n/2).
@@ -99,5 +99,5 @@ def rodas_step(rhs, p, t, y, f0, h, J, dfdt, lu, piv, second_order, work, k1, k2
     for i in range(n):
         y1[i] = ytmp[i] + k6[i]
     rhs(t + h, y1, p, f1)
-    return error_norm(k6, y, y1, rtol, atol)
+    return error_norm2(k6, y, y1, rtol, atol)
 

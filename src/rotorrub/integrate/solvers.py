@@ -47,6 +47,19 @@ class Dopri5(_Adaptive):
 
 
 @dataclass(frozen=True)
+class Dop853(_Adaptive):
+    """Explicit Dormand-Prince 8(5,3) (Hairer's DOP853), twelve evaluations a step.
+
+    Fewer evaluations than DOPRI5 where the state is smooth and the tolerance
+    tight (rtol <= 1e-7 or so); stability-limited at low speed like DOPRI5.
+    Dense output and event location use the same cubic Hermite interpolant as
+    the other methods, so time series between steps are of order 3."""
+
+    method_code = d.METHOD_DOP853
+    name = "dop853"
+
+
+@dataclass(frozen=True)
 class Rodas(_Adaptive):
     """Stiffly accurate Rosenbrock RODAS 4(3) with the analytic Jacobian (L-stable)."""
 
@@ -58,11 +71,13 @@ class Rodas(_Adaptive):
 class Auto(_Adaptive):
     """Stiffness switching between DOPRI5 and RODAS (the default).
 
-    Starts explicit; hands over to RODAS when Hairer's stiffness test
-    (``h |lambda| > 3.25`` on 15 accepted steps in a row) says DOPRI5 is
-    stability-limited, and back when ``h rho(J) < 6`` on 15 RODAS steps in a
-    row (power-iteration estimate of the Jacobian's spectral radius). Both
-    methods share the step-size sequence, the error norm and the tolerances.
+    Starts explicit. Every 4th accepted DOPRI5 step whose free stage estimate
+    of ``h |lambda|`` exceeds 2 is checked with the Jacobian: once ``h rho(J) >
+    2.5`` (DOPRI5 is stable up to ~3.3) on checks covering 16 steps in a row,
+    RODAS takes over; it hands back after 16 RODAS steps in a row with ``h
+    rho(J) < 6`` (``rho``: power-iteration estimate of the Jacobian's spectral
+    radius; constants in :mod:`.driver`). Both methods share the step-size
+    sequence, the error norm and the tolerances.
     """
 
     method_code = d.METHOD_AUTO
@@ -87,9 +102,9 @@ class RK4:
             raise ValueError(f"steps_per_period must be >= 1, got {self.steps_per_period!r}")
 
 
-Solver = Auto | Dopri5 | Rodas | RK4
+Solver = Auto | Dopri5 | Dop853 | Rodas | RK4
 
-SOLVERS = {"auto": Auto, "dopri5": Dopri5, "rodas": Rodas, "rk4": RK4}
+SOLVERS = {"auto": Auto, "dopri5": Dopri5, "dop853": Dop853, "rodas": Rodas, "rk4": RK4}
 
 
 def make_solver(method: str, **options) -> Solver:

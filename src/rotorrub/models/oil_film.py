@@ -34,35 +34,47 @@ import math
 import numpy as np
 
 from .._jit import jit
+from .trig import atan_ratio
 
 HALF_PI = 0.5 * math.pi
 
 
 @jit(inline="always")
 def film_force(x: float, y: float, xd: float, yd: float) -> tuple[float, float]:
-    """Dimensionless Capone short-bearing force ``(fx, fy)`` (see module docs)."""
+    """Dimensionless Capone short-bearing force ``(fx, fy)`` (see module docs).
+
+    The closed form rearranged so that its critical path is short: with
+    ``N = x v - y u``, ``M = x u + y v`` (so ``a_ = N / rho``, ``b_ = -M / rho``),
+    ``S = rho sqrt(d)`` and ``E = rho^2 - M^2 = S^2 + N^2`` (Lagrange's
+    identity; > 0),
+
+        fx = rho/d (2 u M / E - 6 x / d) - (pi/2 + atan(N/S)) 2/(d sqrt d) (3 x N / d + v)
+        fy = rho/d (2 v M / E - 6 y / d) - (pi/2 + atan(N/S)) 2/(d sqrt d) (3 y N / d - u)
+
+    which is :func:`film_force_and_jac`'s expression (``pref (3 x V - sa G -
+    2 ca s)``...) multiplied out. Everything but the angle term is computed
+    while the atan runs, and the atan's argument needs no division of its own.
+    """
     d = 1.0 - x * x - y * y
     if d <= 0.0:
         return math.nan, math.nan
     u = x - 2.0 * yd
     v = y + 2.0 * xd
-    rho = math.sqrt(u * u + v * v)
-    if rho == 0.0:
+    rho2 = u * u + v * v
+    if rho2 == 0.0:
         return 0.0, 0.0
-    # Reciprocals of rho and sqrt(d) taken once (1/d is the square of the latter).
-    inv_rho = 1.0 / rho
-    ca = -u * inv_rho
-    sa = -v * inv_rho
-    inv_sd = 1.0 / math.sqrt(d)
-    inv_d = inv_sd * inv_sd
-    a_ = y * ca - x * sa
-    b_ = x * ca + y * sa
-    g_ = 2.0 * inv_sd * (HALF_PI + math.atan(a_ * inv_sd))
-    v_ = (2.0 + a_ * g_) * inv_d
-    s_ = b_ / (1.0 - b_ * b_)
-    pref = -rho * inv_d
-    fx = pref * (3.0 * x * v_ - sa * g_ - 2.0 * ca * s_)
-    fy = pref * (3.0 * y * v_ + ca * g_ - 2.0 * sa * s_)
+    rho = math.sqrt(rho2)
+    sd = math.sqrt(d)
+    n_ = x * v - y * u
+    m_ = x * u + y * v
+    at = HALF_PI + atan_ratio(n_, rho * sd)
+    inv_d = 1.0 / d
+    q = 2.0 * m_ / (rho2 * d + n_ * n_)
+    r = rho * inv_d
+    c = 2.0 * inv_d / sd
+    nd = 3.0 * n_ * inv_d
+    fx = r * (u * q - 6.0 * x * inv_d) - at * (c * (x * nd + v))
+    fy = r * (v * q - 6.0 * y * inv_d) - at * (c * (y * nd - u))
     return fx, fy
 
 

@@ -59,7 +59,7 @@ N_ACC = 6
 ACC_INIT = (0.0, 0.0, 0.0, 0.0, math.inf, 0.0)
 
 
-@jit(RHS_SIG)
+@jit(RHS_SIG, fastmath={"contract", "arcp", "nsz", "afn"})
 def rotor_rhs(t, y, p, out):
     x1 = y[0]
     v1 = y[1]

@@ -47,3 +47,54 @@ def sincos(t: float) -> tuple[float, float]:
     if q == 2:
         return -s, -c
     return -c, s
+
+
+# fdlibm s_atan.c: atan(t) = t - t z P(z) on |t| <= 7/16, z = t^2, with P's coefficients
+_AT = (
+    3.33333333333329318027e-01, -1.99999999998764832476e-01, 1.42857142725034663711e-01,
+    -1.11111104054623557880e-01, 9.09088713343650656196e-02, -7.69187620504482999495e-02,
+    6.66107313738753120669e-02, -5.83357013379057348645e-02, 4.97687799461593236017e-02,
+    -3.65315727442169155270e-02, 1.62858201153657823623e-02,
+)  # fmt: skip
+_A0, _A1, _A2, _A3, _A4, _A5, _A6, _A7, _A8, _A9, _A10 = _AT
+_ATAN_HALF = 4.63647609000806093515e-01  # atan(1/2)
+_ATAN_ONE = 7.85398163397448278999e-01  # atan(1)
+_ATAN_3HALF = 9.82793723247329054082e-01  # atan(3/2)
+_HALF_PI = 1.57079632679489655800e00
+
+
+@jit(inline="always")
+def atan_ratio(num: float, den: float) -> float:
+    """``atan(num / den)`` for ``den > 0``, finite ``num``: within 2 ulp of the library's.
+
+    fdlibm's reduction to ``|t| <= 7/16`` around 0, 1/2, 1, 3/2 and infinity,
+    written on numerator and denominator: each branch divides once, straight
+    from ``num`` and ``den``, so the quotient is never formed first. The
+    polynomial is evaluated in Estrin's scheme (depth 5 instead of fdlibm's
+    Horner depth 11). This is the tail of the film force's critical path
+    (sqrt -> divide -> atan), which bounds the right-hand side's latency.
+    """
+    b = abs(num)
+    if b < 0.4375 * den:
+        t = b / den
+        hi = 0.0
+    elif b < 0.6875 * den:
+        t = (2.0 * b - den) / (2.0 * den + b)
+        hi = _ATAN_HALF
+    elif b < 1.1875 * den:
+        t = (b - den) / (b + den)
+        hi = _ATAN_ONE
+    elif b < 2.4375 * den:
+        t = (b - 1.5 * den) / (den + 1.5 * b)
+        hi = _ATAN_3HALF
+    else:
+        t = -den / b
+        hi = _HALF_PI
+    z = t * t
+    w = z * z
+    w2 = w * w
+    p = (_A0 + _A1 * z) + w * (_A2 + _A3 * z) + w2 * ((_A4 + _A5 * z) + w * (_A6 + _A7 * z)) + (w2 * w2) * (
+        (_A8 + _A9 * z) + w * _A10
+    )
+    r = hi + (t - (t * z) * p)
+    return math.copysign(r, num)
