@@ -189,9 +189,10 @@ def test_dop853_takes_the_steps_of_scipys_dop853():
     """Same method, same error estimate, same exponent: about as many evaluations as scipy's DOP853.
 
     A forced Van der Pol oscillator (smooth, no events), 20 periods, rtol 1e-6 / 1e-8 / 1e-10,
-    atol 1e-3 rtol. The controllers differ only in their bounds (growth <= 5 here, <= 10 in
-    scipy), so the counts agree closely (measured: +1.9 %, +0.3 %, -0.1 %), and the errors against
-    a tight reference are of the same size.
+    atol 1e-3 rtol, with plain I control (``pi_beta=0``, scipy's and the default of Hairer's
+    code). The controllers then differ only in their bounds (growth <= 5 here, <= 10 in scipy),
+    so the counts agree closely (measured: +1.9 %, +0.3 %, -0.1 %), and the errors against a
+    tight reference are of the same size.
     """
     def f(t, y):
         return [y[1], (1 - y[0] ** 2) * y[1] - y[0] + 0.3 * math.cos(t)]
@@ -202,7 +203,7 @@ def test_dop853_takes_the_steps_of_scipys_dop853():
     ref = solve_ivp(f, (0, t_end), y0, method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
     for rtol in (1e-6, 1e-8, 1e-10):
         sp = solve_ivp(f, (0, t_end), y0, method="DOP853", rtol=rtol, atol=1e-3 * rtol)
-        tr = integrate(s, y0, Dop853(rtol=rtol, atol=1e-3 * rtol), transient=0, periods=20)
+        tr = integrate(s, y0, Dop853(rtol=rtol, atol=1e-3 * rtol, pi_beta=0.0), transient=0, periods=20)
         assert tr.ok
         assert abs(tr.n_rhs / sp.nfev - 1.0) < 0.05
         err, err_sp = np.max(np.abs(tr.y_final - ref)), np.max(np.abs(sp.y[:, -1] - ref))
@@ -500,3 +501,28 @@ def test_reduced_second_order_solve_matches_full_lu(preset, overrides):
     b = integrate(full, y0, sol, transient=0, periods=4)
     assert a.status == b.status == "ok"
     np.testing.assert_allclose(a.samples, b.samples, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("explicit", ["dop853", "dopri5"])
+def test_auto_hands_the_stiff_film_to_rodas(explicit):
+    """AUTO at 100 rad/s (stiff oil film) runs a large share of its steps with RODAS and stays accurate;
+    at 1500 rad/s (film not stiff) it never leaves the explicit method.
+
+    Reference: RODAS at rtol 1e-11 over the same 5 periods from rest. Measured (rtol 1e-7):
+    DOP853 part 51 % RODAS steps, 11 switches, error 4e-8; DOPRI5 part 40 %, 9 switches, 5e-8.
+    """
+    p = load_params("paper-rigid")
+    y0 = np.zeros(8)
+    ref = integrate(rotor_system(p, 100.0), y0, Rodas(rtol=1e-11, atol=1e-13), transient=0, periods=5)
+    low = integrate(rotor_system(p, 100.0), y0, Auto(rtol=1e-7, atol=1e-9, explicit=explicit), transient=0, periods=5)
+    assert low.ok and low.n_switches >= 2 and low.n_stiff_steps > 0.25 * low.n_accepted
+    np.testing.assert_allclose(low.samples, ref.samples, rtol=0, atol=1e-6)
+    high = integrate(rotor_system(p, 1500.0), y0, Auto(rtol=1e-7, atol=1e-9, explicit=explicit), transient=0, periods=5)
+    assert high.ok and high.n_switches == 0 and high.n_stiff_steps == 0
+
+
+def test_auto_explicit_choice_is_checked():
+    with pytest.raises(ValueError, match="explicit"):
+        Auto(explicit="rk45")
+    with pytest.raises(ValueError, match="pi_beta"):
+        Dop853(pi_beta=-0.1)

@@ -116,12 +116,12 @@ class SimulationResult:
 
     @property
     def max_relative_radius(self) -> float:
-        """Largest |disk - stator| / h over the sampled time (every accepted step)."""
+        """Largest |disk - stator| / h over the sampled time (every step, on its interpolant)."""
         return float(self.trajectory.acc[ACC_MAX_RADIUS]) if self.trajectory.acc[ACC_TIME] > 0 else math.nan
 
     @property
     def amplitude_range(self) -> tuple[float, float]:
-        """Smallest and largest disk orbit radius |(x1, y1)| / h over the sampled time (every accepted step)."""
+        """Smallest and largest disk orbit radius |(x1, y1)| / h over the sampled time (every step, on its interpolant)."""
         acc = self.trajectory.acc
         if acc[ACC_TIME] <= 0:
             return (math.nan, math.nan)

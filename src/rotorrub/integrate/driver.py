@@ -2,7 +2,7 @@
 
 One compiled loop drives every method (:mod:`.dopri5`, :mod:`.dop853`,
 :mod:`.rodas`, :mod:`.rk4`, and AUTO, which switches between DOPRI5 and RODAS on detected
-stiffness) over any system of :mod:`rotorrub.system`. Its contract:
+stiffness, DOP853 or DOPRI5 for the explicit part) over any system of :mod:`rotorrub.system`. Its contract:
 
 * **Sampling.** Time runs from ``t0`` over ``n_transient + n_periods``
   periods of length ``period``. Steps are shortened to land *exactly* on
@@ -13,12 +13,12 @@ stiffness) over any system of :mod:`rotorrub.system`. Its contract:
   ``j = 1 ... n_periods * D``, ``t_rec = t0 + n_transient * period``.
 * **Step control** (adaptive methods). A trial step passes when the RMS of
   ``err_i / (atol + rtol * max(|y_i|, |y1_i|))`` is <= 1; the next step is
-  ``h * min(5, max(0.2, 0.9 * err**-(1/(q+1) - 0.75 b) * err_prev**b))``
-  (PI control with ``b = 0.04`` as in Hairer's DOPRI5, for RODAS too;
-  ``b = 0``, plain I control, for DOP853 as in Hairer's code and scipy's;
-  no growth right after a rejection; the powers within 1e-6, see
-  :mod:`.control`), ``q`` the embedded order (4 DOPRI5, 3 RODAS, 7
-  DOP853), and at most ``hmax``. A rejected step retries with
+  ``h * min(5, max(0.2, 0.9 * err**-(1/(q+1) - c b) * err_prev**b))``
+  (PI control as in Hairer's codes: ``b = 0.04, c = 0.75`` for DOPRI5 and
+  RODAS, ``b = 0.08, c = 0.2`` for DOP853, see ``PI_BETA_DOP853``;
+  ``cfg[C_BETA] >= 0`` replaces ``b``; no growth right after a rejection;
+  the powers within 1e-6, see :mod:`.control`), ``q`` the embedded order
+  (4 DOPRI5, 3 RODAS, 7 DOP853), and at most ``hmax``. A rejected step retries with
   ``h * max(0.2, 0.9 * err**(-1/(q+1)))``. A step whose
   trial produced a non-finite value is rejected and quartered. RK4 takes
   ``rk4_steps`` equal steps per period and never rejects.
@@ -87,20 +87,30 @@ METHOD_AUTO = 3
 METHOD_DOP853 = 4
 
 # Stiffness switching (METHOD_AUTO). Both directions use the power-iteration
-# estimate rho of the Jacobian's spectral radius. DOPRI5 (stable up to
-# h |lambda| ~ 3.3) hands over to RODAS once h * rho > STIFF_LIMIT on the
-# checks (every STIFF_CHECK_EVERY accepted steps, and only where Hairer's free
-# stage estimate of h |lambda| exceeds SUSPECT_LIMIT) covering SWITCH_COUNT
-# steps in a row; RODAS hands back after SWITCH_COUNT steps in a row with
-# h * rho < NONSTIFF_LIMIT, where DOPRI5's stable step is within the cost
-# ratio of a RODAS step (RODAS costs ~3 DOPRI5 steps).
-STIFF_LIMIT = 2.5
-NONSTIFF_LIMIT = 6.0
+# estimate rho of the Jacobian's spectral radius. The explicit method (stable
+# up to h |lambda| ~ 3.3 for DOPRI5, ~ 6.1 for DOP853 on the negative real
+# axis) hands over to RODAS once h * rho > STIFF_LIMIT (three quarters of
+# that bound) on the checks (every STIFF_CHECK_EVERY accepted steps, and only
+# where Hairer's free stage estimate of h |lambda| exceeds SUSPECT_LIMIT)
+# covering SWITCH_COUNT steps in a row; RODAS hands back after SWITCH_COUNT
+# steps in a row with h * rho < NONSTIFF_LIMIT, where the explicit method's
+# stable step, at its cost per step, is as cheap as the RODAS step (a RODAS
+# step costs ~2.2 DOPRI5 steps or ~1.2 DOP853 steps, measured).
+# Constants per explicit method: (DOPRI5, DOP853).
+STIFF_LIMIT = (2.5, 4.6)
+NONSTIFF_LIMIT = (6.0, 7.5)
+SUSPECT_LIMIT = (2.0, 3.7)
 SWITCH_COUNT = 16
 STIFF_CHECK_EVERY = 4
-SUSPECT_LIMIT = 2.0
-PI_BETA = 0.04  # step-size controller of Hairer's DOPRI5 (also used for RODAS)
-PI_BETA_DOP853 = 0.0  # Hairer's default for DOP853: plain (I) control
+# PI step-size control, err**-(1/(q+1) - c beta) * err_prev**beta: Hairer's DOPRI5
+# (beta 0.04, c 0.75, also used for RODAS) and DOP853 conventions (c 0.2). For
+# DOP853 Hairer's code defaults to beta = 0 (plain I control, like scipy's) and
+# recommends up to 0.1 where that is unstable; with 0 it rejected 11-24 % of the
+# trial steps on this rotor (100-1500 rad/s), with 0.08 1-7 % (measured).
+PI_BETA = 0.04
+PI_BETA_DOP853 = 0.08
+PI_C = 0.75
+PI_C_DOP853 = 0.2
 FAC_MAX = 5.0
 LOG2_ERR_FLOOR = math.log2(1e-4)  # the previous error enters the PI controller as at least 1e-4
 
@@ -125,7 +135,9 @@ C_SETTLE_TOL = 16  # 0: fixed transient; > 0: see .settle
 C_SETTLE_ORDER = 17
 C_SETTLE_MIN = 18
 C_FD_JAC = 19  # 1: the system has no Jacobian; use finite differences of rhs
-N_CFG = 20
+C_EXPLICIT = 20  # AUTO's explicit method: 0 DOPRI5, 1 DOP853
+C_BETA = 21  # PI exponent beta; < 0: the method's default
+N_CFG = 22
 
 S_ACCEPTED = 0
 S_REJECTED = 1
@@ -235,8 +247,17 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
     n_switch = 0
     n_stiff_steps = 0
     streak = 0
-    order = DOP853_ORDER if method == METHOD_DOP853 else (3 if stiff else 4)
-    beta = PI_BETA_DOP853 if method == METHOD_DOP853 else PI_BETA
+    explicit853 = method == METHOD_DOP853 or (method == METHOD_AUTO and cfg[C_EXPLICIT] != 0.0)
+    ex = 1 if explicit853 else 0  # index of the switching constants
+    order_explicit = DOP853_ORDER if explicit853 else 4
+    beta_explicit = PI_BETA_DOP853 if explicit853 else PI_BETA
+    c_explicit = PI_C_DOP853 if explicit853 else PI_C
+    if cfg[C_BETA] >= 0.0:
+        beta_explicit = cfg[C_BETA]
+    beta_rodas = cfg[C_BETA] if cfg[C_BETA] >= 0.0 else PI_BETA
+    order = 3 if stiff else order_explicit
+    beta = beta_rodas if stiff else beta_explicit
+    pi_c = PI_C if stiff else c_explicit
     if method == METHOD_RK4:
         h = period / cfg[C_RK4_STEPS]
     elif cfg[C_H0] > 0.0:
@@ -278,7 +299,7 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
             rk4_step(rhs, p, t, y, f0, h_try, k2, k3, k4, ytmp, y1, f1)
             n_rhs += 4
             err2 = 0.0
-        elif method == METHOD_DOP853:
+        elif not stiff and explicit853:
             err2 = dop853_step(rhs, p, t, y, f0, h_try, stages, ytmp, y1, f1, rtol, atol)
             n_rhs += DOP853_STAGES
         elif not stiff:
@@ -373,20 +394,22 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
         if method == METHOD_AUTO:
             if stiff:
                 n_stiff_steps += 1
-                if h_try * spectral_radius(J, k1, k2) < NONSTIFF_LIMIT:
+                if h_try * spectral_radius(J, k1, k2) < NONSTIFF_LIMIT[ex]:
                     streak += 1
                 else:
                     streak = 0
-            elif n_acc % STIFF_CHECK_EVERY == 0 and stiffness_ratio(h_try, y, ytmp, f0, k6) > SUSPECT_LIMIT:
-                # DOPRI5 is stable for h |lambda| up to ~3.3 on the negative
-                # real axis; near that bound it is stability-limited. Hairer's
-                # free stage estimate flags the suspects, the Jacobian decides.
+            elif n_acc % STIFF_CHECK_EVERY == 0 and stiffness_ratio(
+                h_try, y, ytmp, f0, stages[DOP853_STAGES - 1] if explicit853 else k6
+            ) > SUSPECT_LIMIT[ex]:
+                # Near its stability bound the explicit method is stability-
+                # limited. Hairer's free estimate from the last two stages at
+                # t + h flags the suspects, the Jacobian decides.
                 if fd_jac:
                     n_rhs += fd_jacobian(rhs, p, t, y, J, dfdt, k6, ytmp, k1)
                 else:
                     jac(t, y, p, J, dfdt)
                 n_jac += 1
-                if h_try * spectral_radius(J, k1, k2) > STIFF_LIMIT:
+                if h_try * spectral_radius(J, k1, k2) > STIFF_LIMIT[ex]:
                     streak += STIFF_CHECK_EVERY
                 else:
                     streak = 0
@@ -394,7 +417,9 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
                 stiff = not stiff
                 streak = 0
                 n_switch += 1
-                expo = 1.0 / (4.0 if stiff else 5.0)
+                expo = 1.0 / ((3 if stiff else order_explicit) + 1)
+                beta = beta_rodas if stiff else beta_explicit
+                pi_c = PI_C if stiff else c_explicit
                 # Switching to RODAS follows a check that just took J at (t, y).
                 jac_fresh = stiff and not on_surface
 
@@ -403,7 +428,7 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
         elif method != METHOD_RK4:
             # PI control (Hairer's DOPRI5: exponents 1/(q+1) - 0.75 beta and beta).
             log2_err = 0.5 * log2_approx(max(err2, 1e-20))
-            grow = pi_factor(log2_err, log2_err_old, expo - 0.75 * beta, beta)
+            grow = pi_factor(log2_err, log2_err_old, expo - pi_c * beta, beta)
             grow = min(FAC_MAX, max(0.2, grow))
             if last_rejected:
                 grow = min(1.0, grow)
@@ -469,5 +494,7 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     lu = np.zeros((n_lu, n_lu))
     piv = np.zeros(n_lu, dtype=np.int64)
     work = np.empty(n_lu)
-    stages = np.zeros((DOP853_STAGES if int(cfg[C_METHOD]) == METHOD_DOP853 else 1, n))
+    method = int(cfg[C_METHOD])
+    explicit853 = method == METHOD_DOP853 or (method == METHOD_AUTO and cfg[C_EXPLICIT] != 0.0)
+    stages = np.zeros((DOP853_STAGES if explicit853 else 1, n))
     return _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, stages, J, lu, piv, work, hist)

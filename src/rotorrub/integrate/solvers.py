@@ -27,8 +27,11 @@ class _Adaptive:
     hmin_per_period: float = 1e-14  # smaller steps mean step-underflow
     max_steps: int = 50_000_000
     blowup: float = 1e8  # |state| beyond this is a blow-up
+    pi_beta: float | None = None  # PI controller exponent; None: the method's (0.04; 0.08 for DOP853), 0: plain I control
 
     def __post_init__(self) -> None:
+        if self.pi_beta is not None and not (0.0 <= self.pi_beta <= 0.2):
+            raise ValueError(f"pi_beta must be in [0, 0.2] (or None for the method's default), got {self.pi_beta!r}")
         if not (self.rtol > 0 and self.atol > 0 and math.isfinite(self.rtol) and math.isfinite(self.atol)):
             raise ValueError(f"rtol and atol must be positive numbers, got rtol={self.rtol!r}, atol={self.atol!r}")
         if self.rtol < 1e-14:
@@ -69,16 +72,26 @@ class Rodas(_Adaptive):
 
 @dataclass(frozen=True)
 class Auto(_Adaptive):
-    """Stiffness switching between DOPRI5 and RODAS (the default).
+    """Stiffness switching between an explicit method and RODAS (the default).
 
-    Starts explicit. Every 4th accepted DOPRI5 step whose free stage estimate
-    of ``h |lambda|`` exceeds 2 is checked with the Jacobian: once ``h rho(J) >
-    2.5`` (DOPRI5 is stable up to ~3.3) on checks covering 16 steps in a row,
-    RODAS takes over; it hands back after 16 RODAS steps in a row with ``h
-    rho(J) < 6`` (``rho``: power-iteration estimate of the Jacobian's spectral
-    radius; constants in :mod:`.driver`). Both methods share the step-size
-    sequence, the error norm and the tolerances.
+    ``explicit``: ``"dop853"`` (default) or ``"dopri5"``. Starts explicit.
+    Every 4th accepted explicit step whose free stage estimate of ``h
+    |lambda|`` exceeds 0.6 of the method's stability bound (~3.3 DOPRI5,
+    ~6.1 DOP853) is checked with the Jacobian: once ``h rho(J)`` exceeds 3/4
+    of the bound on checks covering 16 steps in a row, RODAS takes over; it
+    hands back after 16 RODAS steps in a row with ``h rho(J)`` below the
+    break-even point (6.0 with DOPRI5, 7.5 with DOP853) (``rho``:
+    power-iteration estimate of the Jacobian's spectral radius; constants in
+    :mod:`.driver`). The methods share the step-size sequence, the error norm
+    and the tolerances.
     """
+
+    explicit: str = "dop853"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.explicit not in ("dop853", "dopri5"):
+            raise ValueError(f"explicit must be 'dop853' or 'dopri5', got {self.explicit!r}")
 
     method_code = d.METHOD_AUTO
     name = "auto"
@@ -145,4 +158,7 @@ def config_vector(solver: Solver, *, period: float, t0: float, transient: int, p
         cfg[d.C_HMAX] = solver.hmax_per_period * period
         cfg[d.C_HMIN] = solver.hmin_per_period * period
         cfg[d.C_LOCATE] = 1.0 if solver.locate_events else 0.0
+        cfg[d.C_BETA] = -1.0 if solver.pi_beta is None else float(solver.pi_beta)
+    if isinstance(solver, Auto):
+        cfg[d.C_EXPLICIT] = 1.0 if solver.explicit == "dop853" else 0.0
     return cfg

@@ -189,30 +189,102 @@ def rotor_contact_event(t, y, p):
     return contact_gap(y[0], y[2])
 
 
+# Cubic Hermite weights (h00, h10, h01, h11) at theta = 1/4, 1/2, 3/4 of a step.
+_HERMITE_QUARTERS = (
+    (0.84375, 0.140625, 0.15625, -0.046875),
+    (0.5, 0.125, 0.5, -0.125),
+    (0.15625, 0.046875, 0.84375, -0.140625),
+)
+
+
+@jit(inline="always")
+def _parabola_peak(a, b, c):
+    """Extreme value of the parabola through (-1, a), (0, b), (1, c), its vertex kept within [-1, 1]."""
+    den = a - 2.0 * b + c
+    if den == 0.0:
+        return b
+    d = min(1.0, max(-1.0, 0.5 * (a - c) / den))
+    return b - 0.25 * (a - c) * d
+
+
+@jit(inline="always")
+def step_extremes(x0, y0, u0, w0, x1, y1, u1, w1, dt):
+    """Smallest and largest ``x^2 + y^2`` over one step, on the cubic Hermite interpolant.
+
+    ``(x, y)`` is a position with derivatives ``(u, w)`` (d/dtau) at both ends
+    of a step of length ``dt``. The square radius is sampled at the ends and
+    the quarter points, and an interior extreme is refined by the parabola
+    through it and its neighbours. Step ends alone miss the extremes of an
+    orbit by ``1 - cos(pi / steps per revolution)``: 8 % with the eight
+    steps a revolution that DOP853 takes on a smooth orbit; this is within
+    1e-4 of the interpolant's extremes there.
+    """
+    s0 = x0 * x0 + y0 * y0
+    s4 = x1 * x1 + y1 * y1
+    ax, bx, cx, dx = x0, dt * u0, x1, dt * u1
+    ay, by, cy, dy = y0, dt * w0, y1, dt * w1
+    h = _HERMITE_QUARTERS
+    q1x = h[0][0] * ax + h[0][1] * bx + h[0][2] * cx + h[0][3] * dx
+    q1y = h[0][0] * ay + h[0][1] * by + h[0][2] * cy + h[0][3] * dy
+    q2x = h[1][0] * ax + h[1][1] * bx + h[1][2] * cx + h[1][3] * dx
+    q2y = h[1][0] * ay + h[1][1] * by + h[1][2] * cy + h[1][3] * dy
+    q3x = h[2][0] * ax + h[2][1] * bx + h[2][2] * cx + h[2][3] * dx
+    q3y = h[2][0] * ay + h[2][1] * by + h[2][2] * cy + h[2][3] * dy
+    s1 = q1x * q1x + q1y * q1y
+    s2 = q2x * q2x + q2y * q2y
+    s3 = q3x * q3x + q3y * q3y
+    lo = min(s0, s4)
+    hi = max(s0, s4)
+    if s1 <= s0 and s1 <= s2:
+        lo = min(lo, _parabola_peak(s0, s1, s2))
+    if s2 <= s1 and s2 <= s3:
+        lo = min(lo, _parabola_peak(s1, s2, s3))
+    if s3 <= s2 and s3 <= s4:
+        lo = min(lo, _parabola_peak(s2, s3, s4))
+    if s1 >= s0 and s1 >= s2:
+        hi = max(hi, _parabola_peak(s0, s1, s2))
+    if s2 >= s1 and s2 >= s3:
+        hi = max(hi, _parabola_peak(s1, s2, s3))
+    if s3 >= s2 and s3 >= s4:
+        hi = max(hi, _parabola_peak(s2, s3, s4))
+    return max(lo, 0.0), hi
+
+
 @jit(MONITOR_SIG)
 def rotor_monitor(t, dt, y_old, y_new, p, acc, record):
     hc = p[I_HC]
-    if p[I_PINNED] == 0.0:
-        ecc = hc * math.sqrt(y_new[4] * y_new[4] + y_new[6] * y_new[6])
-        if ecc >= p[I_EMAX]:
+    pinned = p[I_PINNED] != 0.0
+    if not pinned:
+        ecc2_end = hc * hc * (y_new[4] * y_new[4] + y_new[6] * y_new[6])
+        if ecc2_end >= p[I_EMAX] * p[I_EMAX]:
             return STATUS_BEARING_FAILURE
-    else:
-        ecc = 0.0
     if not record:
         return 0
+    # Extremes over the whole step (not only its ends), see step_extremes.
     dynamic = y_new.shape[0] == 12
-    dx = y_new[0] - (y_new[8] if dynamic else 0.0)
-    dy = y_new[2] - (y_new[10] if dynamic else 0.0)
-    r = math.sqrt(dx * dx + dy * dy)
-    acc[ACC_MAX_RADIUS] = max(acc[ACC_MAX_RADIUS], r)
-    acc[ACC_MAX_ECC] = max(acc[ACC_MAX_ECC], ecc)
-    amplitude = math.sqrt(y_new[0] * y_new[0] + y_new[2] * y_new[2])
-    acc[ACC_MIN_AMPLITUDE] = min(acc[ACC_MIN_AMPLITUDE], amplitude)
-    acc[ACC_MAX_AMPLITUDE] = max(acc[ACC_MAX_AMPLITUDE], amplitude)
+    if dynamic:
+        _, r2 = step_extremes(y_old[0] - y_old[8], y_old[2] - y_old[10], y_old[1] - y_old[9], y_old[3] - y_old[11],
+                              y_new[0] - y_new[8], y_new[2] - y_new[10], y_new[1] - y_new[9], y_new[3] - y_new[11], dt)
+    a2_lo, a2_hi = step_extremes(y_old[0], y_old[2], y_old[1], y_old[3], y_new[0], y_new[2], y_new[1], y_new[3], dt)
+    if not dynamic:
+        r2 = a2_hi
+    if r2 > acc[ACC_MAX_RADIUS] * acc[ACC_MAX_RADIUS]:
+        acc[ACC_MAX_RADIUS] = math.sqrt(r2)
+    if a2_lo < acc[ACC_MIN_AMPLITUDE] * acc[ACC_MIN_AMPLITUDE]:
+        acc[ACC_MIN_AMPLITUDE] = math.sqrt(a2_lo)
+    if a2_hi > acc[ACC_MAX_AMPLITUDE] * acc[ACC_MAX_AMPLITUDE]:
+        acc[ACC_MAX_AMPLITUDE] = math.sqrt(a2_hi)
+    if not pinned:
+        _, e2 = step_extremes(y_old[4], y_old[6], y_old[5], y_old[7], y_new[4], y_new[6], y_new[5], y_new[7], dt)
+        ecc = hc * math.sqrt(e2)
+        if ecc > acc[ACC_MAX_ECC]:
+            acc[ACC_MAX_ECC] = ecc
     # Steps end on the contact surface, so each step lies wholly on one side
     # of it and the gap at one end is ~0: the sum of both ends tells which.
     ox = y_old[0] - (y_old[8] if dynamic else 0.0)
     oy = y_old[2] - (y_old[10] if dynamic else 0.0)
+    dx = y_new[0] - (y_new[8] if dynamic else 0.0)
+    dy = y_new[2] - (y_new[10] if dynamic else 0.0)
     if contact_gap(dx, dy) + contact_gap(ox, oy) > 0.0:
         acc[ACC_CONTACT_TIME] += dt
     acc[ACC_TIME] += dt
