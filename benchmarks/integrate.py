@@ -78,7 +78,7 @@ def settings(quick: bool) -> dict:
             xcheck_limit=15.0,
             repeats=2,
             long_repeats=2,
-            py_repeats=1,
+            py_repeats=3,
         )
     return dict(
         n_short=50,
