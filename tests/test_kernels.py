@@ -83,7 +83,7 @@ def test_atan_ratio_within_two_ulp_of_the_library():
         np.repeat([7 / 16, 11 / 16, 19 / 16, 39 / 16], 2500) * (1.0 + rng.uniform(-1e-9, 1e-9, 10000)),  # seams
     ])
     worst = 0.0
-    for n_, d_ in zip(q * den, den):
+    for n_, d_ in zip(q * den, den, strict=True):
         exact = math.atan(n_ / d_)
         worst = max(worst, abs(atan_ratio(float(n_), float(d_)) - exact) / abs(exact))
     assert worst <= 4.5e-16  # two ulp
