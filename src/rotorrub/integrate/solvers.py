@@ -53,10 +53,13 @@ class Dopri5(_Adaptive):
 class Dop853(_Adaptive):
     """Explicit Dormand-Prince 8(5,3) (Hairer's DOP853), twelve evaluations a step.
 
-    Fewer evaluations than DOPRI5 where the state is smooth and the tolerance
-    tight (rtol <= 1e-7 or so); stability-limited at low speed like DOPRI5.
-    Dense output and event location use the same cubic Hermite interpolant as
-    the other methods, so time series between steps are of order 3."""
+    Fewer evaluations than DOPRI5 at equal error wherever the film is not
+    stiff; stability-limited at low speed like DOPRI5. PI step control with
+    ``beta = 0.08`` (``pi_beta=0``: plain I control, as scipy's DOP853 and
+    the default of Hairer's code, which rejected 11-24 % of the trial steps
+    on this rotor). Dense output and event location use the same cubic
+    Hermite interpolant as the other methods, so time series between steps
+    are of order 3."""
 
     method_code = d.METHOD_DOP853
     name = "dop853"
