@@ -58,6 +58,11 @@ _drop_stale_cache()
 
 
 FASTMATH = {"contract", "reassoc", "arcp", "nsz", "afn"}  # not "nnan"/"ninf": NaN and inf checks must hold
+# Without reassociation: for code whose rounding must not depend on where the
+# compiler inlines it (the integration loop: with "reassoc" a freshly compiled
+# run and one loaded from the cache differed in the last bits), or whose
+# association order was chosen for a short dependency chain (the rotor's rhs).
+FASTMATH_ORDERED = {"contract", "arcp", "nsz", "afn"}
 
 
 def jit(*args, allocates: bool = False, **options):

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 
-from .._jit import jit
+from .._jit import FASTMATH_ORDERED, jit
 from ..params.nondim import (
     I_C1,
     I_C2,
@@ -59,7 +59,7 @@ N_ACC = 6
 ACC_INIT = (0.0, 0.0, 0.0, 0.0, math.inf, 0.0)
 
 
-@jit(RHS_SIG, fastmath={"contract", "arcp", "nsz", "afn"})
+@jit(RHS_SIG, fastmath=FASTMATH_ORDERED)
 def rotor_rhs(t, y, p, out):
     x1 = y[0]
     v1 = y[1]
