@@ -34,9 +34,11 @@ def test_simulate_json_contract_and_files(tmp_path):
     p = rotorrub.load_params("paper-rigid")
     expected_force = p.ks1 * p.h * (out["max_relative_radius"] - 1) * math.hypot(1.0, p.f)
     assert out["max_contact_force"] == pytest.approx(expected_force, rel=1e-12)
-    # The API gives the same Poincare points as the CLI (same defaults, same machine).
+    # The API gives the same Poincare points as the CLI (same defaults, same machine): equal to the
+    # last bits once the kernels are cached; when this CLI run is the one that compiled them, its code
+    # may round differently (README, Numerics: measured 2.6e-10 here), hence 1e-8, far below rtol.
     r = rotorrub.simulate(p, 255.0, transient=30, periods=4)
-    np.testing.assert_allclose(np.array(out["poincare"]), r.poincare, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(np.array(out["poincare"]), r.poincare, rtol=0, atol=1e-8)
     assert fig.stat().st_size > 10_000 and fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     ds = xr.open_dataset(nc)
     assert ds["poincare"].shape == (4, 8) and list(ds["state"].values) == out["states"]

@@ -7,8 +7,12 @@ exception check on every division, which costs speed in the hot loops.
 ``fastmath`` with the flags that keep IEEE semantics for NaN and inf (so
 every non-finite check still works) and allow fused multiply-add,
 reassociation, reciprocals and the approximate library functions: 10-15 %
-faster steps, measured; results change in the last bits only (and are
-reproducible on the same machine).
+faster steps, measured; results change in the last bits only. They are
+reproducible on the same machine from run to run once the kernels are cached;
+the run that compiles them may differ in the last bits (measured: 2.6e-10 in
+a period-1 Poincare point at rtol 1e-7), because there the compiler optimizes
+the integration loop together with its caller and reassociates it
+differently from the loop's own cached code.
 
 numba invalidates a cached kernel only when *its own* source file changes,
 not when a function it calls from another file does (the integration loop
@@ -58,10 +62,9 @@ _drop_stale_cache()
 
 
 FASTMATH = {"contract", "reassoc", "arcp", "nsz", "afn"}  # not "nnan"/"ninf": NaN and inf checks must hold
-# Without reassociation: for code whose rounding must not depend on where the
-# compiler inlines it (the integration loop: with "reassoc" a freshly compiled
-# run and one loaded from the cache differed in the last bits), or whose
-# association order was chosen for a short dependency chain (the rotor's rhs).
+# Without reassociation, for code whose association order was chosen for a
+# short dependency chain (the rotor's right-hand side: with "reassoc" LLVM moved
+# a division behind the atan, 7 % of a DOPRI5 step).
 FASTMATH_ORDERED = {"contract", "arcp", "nsz", "afn"}
 
 

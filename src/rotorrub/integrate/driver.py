@@ -57,7 +57,7 @@ import math
 import numpy as np
 from numba import types
 
-from .._jit import FASTMATH_ORDERED, jit
+from .._jit import jit
 from ..system import (
     STATUS_BLOW_UP,
     STATUS_MAX_STEPS,
@@ -189,7 +189,7 @@ V_Y, V_Y1, V_F0, V_F1, V_YTMP, V_K1, V_K2, V_K3, V_K4, V_K5, V_K6, V_DFDT = rang
 N_VECS = 12
 
 
-@jit(fastmath=FASTMATH_ORDERED)
+@jit
 def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, stages, J, lu, piv, work, hist):
     """The loop of :func:`run` on the work arrays ``run`` allocated.
 
@@ -476,7 +476,7 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
     return status
 
 
-@jit(RUN_SIG, allocates=True, fastmath=FASTMATH_ORDERED)
+@jit(RUN_SIG, allocates=True)
 def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_final):
     """Integrate one trajectory (see module docstring); returns a status code.
 
