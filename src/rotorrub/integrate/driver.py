@@ -1,8 +1,9 @@
 """The integration loop: step control, stroboscopic samples, dense output, events.
 
 One compiled loop drives every method (:mod:`.dopri5`, :mod:`.dop853`,
-:mod:`.rodas`, :mod:`.rk4`, and AUTO, which switches between DOPRI5 and RODAS on detected
-stiffness, DOP853 or DOPRI5 for the explicit part) over any system of :mod:`rotorrub.system`. Its contract:
+:mod:`.rodas`, :mod:`.rk4`, and AUTO, which switches between an explicit
+method, DOP853 or DOPRI5, and RODAS on detected stiffness) over any system
+of :mod:`rotorrub.system`. Its contract:
 
 * **Sampling.** Time runs from ``t0`` over ``n_transient + n_periods``
   periods of length ``period``. Steps are shortened to land *exactly* on
