@@ -430,9 +430,10 @@ def test_generic_system_matches_exact_solution(solver):
     """A user-compiled System (not the rotor): samples at t0 + n T and dense output are exact.
 
     Reference: closed-form solution of the forced damped oscillator, period 2 pi / w, t0 = 0.4.
-    Dense output is the cubic Hermite interpolant of the step ends for every method, so its error
-    is the interpolant's, about h^4 max|y^(4)| / 384: within 1e-6 for DOPRI5 and RODAS, 1e-4 for
-    DOP853, whose steps at rtol 1e-10 are still a quarter period long here (measured 4e-5).
+    DOPRI5's and RODAS's dense output is the cubic Hermite interpolant of the step ends, so its
+    error is the interpolant's, about h^4 max|y^(4)| / 384: within 1e-6. DOP853 uses its own
+    continuous extension of order 7, as accurate as its steps: within 1e-8 (with the Hermite
+    interpolant it measured 4e-5, since its steps at rtol 1e-10 are a quarter period long here).
     """
     s = oscillator_system()
     tr = integrate(s, np.array([X0, V0]), solver, transient=3, periods=5, dense_per_period=10, t0=T0)
@@ -440,8 +441,64 @@ def test_generic_system_matches_exact_solution(solver):
     period = TWO_PI / OMEGA
     np.testing.assert_allclose(tr.sample_t, T0 + period * np.arange(4, 9), rtol=1e-15)
     np.testing.assert_allclose(tr.samples, oscillator_exact(tr.sample_t, T0, X0, V0), rtol=0, atol=1e-8)
-    dense_atol = 1e-4 if isinstance(solver, Dop853) else 1e-6
+    dense_atol = 1e-8 if isinstance(solver, Dop853) else 1e-6
     np.testing.assert_allclose(tr.dense, oscillator_exact(tr.dense_t, T0, X0, V0), rtol=0, atol=dense_atol)
+
+
+def test_dop853_dense_output_matches_scipys_on_one_step():
+    """One DOP853 step of the forced Van der Pol oscillator, interpolated at 9 interior points.
+
+    Reference: scipy's ``DOP853`` (its own implementation of Hairer's continuous extension) from
+    the same state with the same first step, accepted by both at loose tolerances. Same method,
+    same coefficients: the interpolants agree to rounding (1e-13), while the cubic Hermite
+    interpolant of the step ends differs by ~1e-3 at this step size.
+    """
+    from scipy.integrate import DOP853
+
+    def f(t, y):
+        return np.array([y[1], (1 - y[0] ** 2) * y[1] - y[0] + 0.3 * math.cos(t)])
+
+    h, t0, y0 = 0.6, 0.25, np.array([1.5, -0.4])
+    s = System(rhs=vdp_rhs, jac=None, p=np.zeros(1), state_names=("x", "v"), period=h, name="forced Van der Pol")
+    tr = integrate(s, y0, Dop853(rtol=1.0, atol=1.0, h0=h, hmax_per_period=1.0), transient=0, periods=1,
+                   dense_per_period=10, t0=t0)
+    assert tr.ok and tr.n_accepted == 1 and tr.n_rejected == 0
+    sp = DOP853(f, t0, y0, t0 + h, first_step=h, rtol=1.0, atol=1.0)
+    sp.step()
+    assert sp.status == "finished" and sp.t == t0 + h
+    np.testing.assert_allclose(tr.y_final, sp.y, rtol=0, atol=1e-14)
+    interior = tr.dense_t[:-1]
+    ours = tr.dense[:-1]
+    theirs = sp.dense_output()(interior).T
+    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-13)
+    assert np.max(np.abs(ours - f_hermite(interior, t0, h, y0, f(t0, y0), sp.y, f(t0 + h, sp.y)))) > 1e-4
+
+
+def f_hermite(t, t0, h, y0, f0, y1, f1):
+    """Cubic Hermite interpolant of the step ends (independent of the package's)."""
+    s = ((t - t0) / h)[:, None]
+    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+    return h00 * y0 + h10 * h * f0 + h01 * y1 + h11 * h * f1
+
+
+def test_dop853_dense_output_converges_with_order_8():
+    """Dense output between the steps converges as fast as the steps: order ~8 for DOP853.
+
+    Reference: the closed form of the forced damped oscillator; uniform steps 8..32 per period,
+    interpolated at 7 points per period (none on a step end). A cubic interpolant would converge
+    with order 4. Measured: 7.9.
+    """
+    s = oscillator_system()
+    N = np.array([8, 10, 12, 16, 20, 24, 32])
+    errs, steps = [], []
+    for n in N:
+        tr = integrate(s, np.array([X0, V0]), capped(Dop853, False)(int(n)), transient=0, periods=3,
+                       dense_per_period=7, t0=T0)
+        errs.append(np.max(np.abs(tr.dense - oscillator_exact(tr.dense_t, T0, X0, V0))))
+        steps.append(tr.n_accepted)
+    errs = np.array(errs)
+    assert errs.min() > 1e-14
+    assert abs(observed_order(errs, np.array(steps)) - 8.0) < 0.7
 
 
 @pytest.mark.parametrize("solver", [Rodas(rtol=1e-9, atol=1e-11), Auto(rtol=1e-9, atol=1e-11)], ids=["rodas", "auto"])

@@ -9,8 +9,12 @@ Wanner (and scipy's ``DOP853``)::
 with ``e5``, ``e3`` the 2-norms of the scaled estimates. It behaves like an
 error of order 7, so the step-size exponent is 1/8. The slope at the step's
 end (a thirteenth evaluation) is not part of the estimate; it is the next
-step's first stage (so a step costs twelve evaluations) and feeds the cubic
-Hermite interpolant that the driver uses for dense output and events.
+step's first stage (so a step costs twelve evaluations). Dense output uses
+Hairer's continuous extension of order 7 (:func:`dop853_dense_prepare`: three
+more evaluations, made only for steps that hold a dense sample); events are
+located on the driver's cubic Hermite interpolant, which suffices there (a
+zero misplaced by O(h^4) straddles the kink by that much, an error of
+O(h^8)).
 
 The coefficients are Hairer's (``dop853.f``), as scipy tabulates them.
 """
@@ -277,3 +281,139 @@ def dop853_step(rhs, p, t, y, f0, h, K, ytmp, y1, f1, rtol, atol):
     if den == 0.0:
         return 0.0
     return h * h * e5 * e5 / (den * n)
+
+
+# Continuous extension (Hairer's CONTD8; the coefficients as scipy tabulates
+# them). It needs three more stages, 14-16, which also use stage 13, the slope
+# at the step's end. Stage index j of A_EXTRA and D: 0 is f0, 1-11 the rows of
+# K, 12 the slope at the end, 13-15 the extra stages.
+N_STAGES_DENSE = 16
+N_DENSE_COEF = 7
+C_EXTRA = np.array([0.1, 0.2, 0.7777777777777778])
+A_EXTRA = np.zeros((3, N_STAGES_DENSE))
+D = np.zeros((4, N_STAGES_DENSE))
+A_EXTRA[0, 0] = 0.056167502283047954
+A_EXTRA[0, 6] = 0.25350021021662483
+A_EXTRA[0, 7] = -0.2462390374708025
+A_EXTRA[0, 8] = -0.12419142326381637
+A_EXTRA[0, 9] = 0.15329179827876568
+A_EXTRA[0, 10] = 0.00820105229563469
+A_EXTRA[0, 11] = 0.007567897660545699
+A_EXTRA[0, 12] = -0.008298
+A_EXTRA[1, 0] = 0.03183464816350214
+A_EXTRA[1, 5] = 0.028300909672366776
+A_EXTRA[1, 6] = 0.053541988307438566
+A_EXTRA[1, 7] = -0.05492374857139099
+A_EXTRA[1, 10] = -0.00010834732869724932
+A_EXTRA[1, 11] = 0.0003825710908356584
+A_EXTRA[1, 12] = -0.00034046500868740456
+A_EXTRA[1, 13] = 0.1413124436746325
+A_EXTRA[2, 0] = -0.42889630158379194
+A_EXTRA[2, 5] = -4.697621415361164
+A_EXTRA[2, 6] = 7.683421196062599
+A_EXTRA[2, 7] = 4.06898981839711
+A_EXTRA[2, 8] = 0.3567271874552811
+A_EXTRA[2, 12] = -0.0013990241651590145
+A_EXTRA[2, 13] = 2.9475147891527724
+A_EXTRA[2, 14] = -9.15095847217987
+D[0, 0] = -8.428938276109013
+D[0, 5] = 0.5667149535193777
+D[0, 6] = -3.0689499459498917
+D[0, 7] = 2.38466765651207
+D[0, 8] = 2.117034582445028
+D[0, 9] = -0.871391583777973
+D[0, 10] = 2.2404374302607883
+D[0, 11] = 0.6315787787694688
+D[0, 12] = -0.08899033645133331
+D[0, 13] = 18.148505520854727
+D[0, 14] = -9.194632392478356
+D[0, 15] = -4.436036387594894
+D[1, 0] = 10.427508642579134
+D[1, 5] = 242.28349177525817
+D[1, 6] = 165.20045171727028
+D[1, 7] = -374.5467547226902
+D[1, 8] = -22.113666853125306
+D[1, 9] = 7.733432668472264
+D[1, 10] = -30.674084731089398
+D[1, 11] = -9.332130526430229
+D[1, 12] = 15.697238121770845
+D[1, 13] = -31.139403219565178
+D[1, 14] = -9.35292435884448
+D[1, 15] = 35.81684148639408
+D[2, 0] = 19.985053242002433
+D[2, 5] = -387.0373087493518
+D[2, 6] = -189.17813819516758
+D[2, 7] = 527.8081592054236
+D[2, 8] = -11.57390253995963
+D[2, 9] = 6.8812326946963
+D[2, 10] = -1.0006050966910838
+D[2, 11] = 0.7777137798053443
+D[2, 12] = -2.778205752353508
+D[2, 13] = -60.19669523126412
+D[2, 14] = 84.32040550667716
+D[2, 15] = 11.99229113618279
+D[3, 0] = -25.69393346270375
+D[3, 5] = -154.18974869023643
+D[3, 6] = -231.5293791760455
+D[3, 7] = 357.6391179106141
+D[3, 8] = 93.40532418362432
+D[3, 9] = -37.45832313645163
+D[3, 10] = 104.0996495089623
+D[3, 11] = 29.8402934266605
+D[3, 12] = -43.53345659001114
+D[3, 13] = 96.32455395918828
+D[3, 14] = -39.17726167561544
+D[3, 15] = -149.72683625798564
+
+
+@jit(inline="always")
+def dop853_dense_prepare(rhs, p, t, h, y, f0, y1, f1, K, work, F):
+    """Coefficients ``F`` (7 x n) of the continuous extension of the step just taken.
+
+    ``K`` (16 x n) holds that step's stages 2-12 in rows 1-11, as
+    :func:`dop853_step` left them; rows 0 and 12 receive ``f0`` and ``f1``,
+    rows 13-15 the three extra stages (three evaluations of ``rhs``).
+    ``work`` is scratch. The extension is of order 7: its error is O(h^8),
+    the order of the step itself (Hairer, Norsett & Wanner, II.6).
+    """
+    n = y.shape[0]
+    for i in range(n):
+        K[0, i] = f0[i]
+        K[12, i] = f1[i]
+    for s in range(3):
+        row = 13 + s
+        for i in range(n):
+            acc = 0.0
+            for j in range(row):
+                acc += A_EXTRA[s, j] * K[j, i]
+            work[i] = y[i] + h * acc
+        rhs(t + C_EXTRA[s] * h, work, p, K[row])
+    for i in range(n):
+        dy = y1[i] - y[i]
+        F[0, i] = dy
+        F[1, i] = h * f0[i] - dy
+        F[2, i] = 2.0 * dy - h * (f1[i] + f0[i])
+        for r in range(4):
+            acc = 0.0
+            for j in range(N_STAGES_DENSE):
+                acc += D[r, j] * K[j, i]
+            F[3 + r, i] = h * acc
+
+
+@jit(inline="always")
+def dop853_dense_eval(theta, y, F, out):
+    """The continuous extension at ``t + theta h`` (``y`` the state at ``t``) written into ``out``.
+
+    ``y + theta (F0 + (1-theta) (F1 + theta (F2 + (1-theta) (F3 + ...))))``:
+    it matches ``y`` at ``theta = 0``, the step's end at 1, and both slopes.
+    """
+    s1 = 1.0 - theta
+    for i in range(y.shape[0]):
+        v = F[6, i] * theta
+        v = (v + F[5, i]) * s1
+        v = (v + F[4, i]) * theta
+        v = (v + F[3, i]) * s1
+        v = (v + F[2, i]) * theta
+        v = (v + F[1, i]) * s1
+        v = (v + F[0, i]) * theta
+        out[i] = y[i] + v

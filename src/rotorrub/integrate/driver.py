@@ -9,9 +9,12 @@ of :mod:`rotorrub.system`. Its contract:
   periods of length ``period``. Steps are shortened to land *exactly* on
   every ``t0 + k * period``; the state there, for ``k = n_transient + 1 ...
   n_transient + n_periods``, is written to ``samples`` (the stroboscopic /
-  Poincare map). If ``dense_per_period = D > 0``, the cubic Hermite
-  interpolant (:mod:`.dense`) is sampled at ``t_rec + j * period / D``,
-  ``j = 1 ... n_periods * D``, ``t_rec = t0 + n_transient * period``.
+  Poincare map). If ``dense_per_period = D > 0``, the interpolant of the
+  step is sampled at ``t_rec + j * period / D``, ``j = 1 ... n_periods * D``,
+  ``t_rec = t0 + n_transient * period``: on DOP853 steps its continuous
+  extension of order 7 (three more evaluations for each step that holds a
+  sample, counted in ``stats[S_RHS]``), on all others the cubic Hermite
+  interpolant of the step's ends (:mod:`.dense`).
 * **Step control** (adaptive methods). A trial step passes when the RMS of
   ``err_i / (atol + rtol * max(|y_i|, |y1_i|))`` is <= 1; the next step is
   ``h * min(5, max(0.2, 0.9 * err**-(1/(q+1) - c b) * err_prev**b))``
@@ -72,8 +75,10 @@ from ..system import (
 from .control import log2_approx, pi_factor
 from .dense import hermite, locate_zero
 from .dop853 import ORDER_EMBEDDED as DOP853_ORDER
+from .dop853 import N_DENSE_COEF as DOP853_DENSE_COEF
 from .dop853 import N_STAGES as DOP853_STAGES
-from .dop853 import dop853_step
+from .dop853 import N_STAGES_DENSE as DOP853_STAGES_DENSE
+from .dop853 import dop853_dense_eval, dop853_dense_prepare, dop853_step
 from .dopri5 import dopri5_step, stiffness_ratio
 from .fdjac import fd_jacobian
 from .linalg import spectral_radius
@@ -191,7 +196,7 @@ N_VECS = 12
 
 
 @jit
-def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, stages, J, lu, piv, work, hist):
+def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, stages, dense_coef, J, lu, piv, work, hist):
     """The loop of :func:`run` on the work arrays ``run`` allocated.
 
     The step functions (``inline="always"``) are compiled into it: each takes
@@ -366,12 +371,20 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
 
         # ---- accept ----
         if n_dense > 0 and recording:
+            prepared = False  # the DOP853 extension's coefficients of this step
             while j_dense <= n_dense:
                 td = t_rec + j_dense * dt_dense
                 if td > t_new + 1e-12 * period:
                     break
-                theta = (td - t) / h_try
-                hermite(min(max(theta, 0.0), 1.0), h_try, y, f0, y1, f1, dense[j_dense - 1])
+                theta = min(max((td - t) / h_try, 0.0), 1.0)
+                if explicit853 and not stiff:
+                    if not prepared:
+                        dop853_dense_prepare(rhs, p, t, h_try, y, f0, y1, f1, stages, k1, dense_coef)
+                        n_rhs += 3
+                        prepared = True
+                    dop853_dense_eval(theta, y, dense_coef, dense[j_dense - 1])
+                else:
+                    hermite(theta, h_try, y, f0, y1, f1, dense[j_dense - 1])
                 j_dense += 1
         code = monitor(t, t_new - t, y, y1, p, acc, recording)
         big = 0.0
@@ -497,5 +510,8 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     work = np.empty(n_lu)
     method = int(cfg[C_METHOD])
     explicit853 = method == METHOD_DOP853 or (method == METHOD_AUTO and cfg[C_EXPLICIT] != 0.0)
-    stages = np.zeros((DOP853_STAGES if explicit853 else 1, n))
-    return _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, stages, J, lu, piv, work, hist)
+    stages = np.zeros((DOP853_STAGES_DENSE if explicit853 else 1, n))
+    dense_coef = np.zeros((DOP853_DENSE_COEF if explicit853 and dense.shape[0] > 0 else 1, n))
+    return _loop(
+        rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, stages, dense_coef, J, lu, piv, work, hist
+    )

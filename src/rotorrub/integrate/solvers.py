@@ -57,9 +57,16 @@ class Dop853(_Adaptive):
     stiff; stability-limited at low speed like DOPRI5. PI step control with
     ``beta = 0.08`` (``pi_beta=0``: plain I control, as scipy's DOP853 and
     the default of Hairer's code, which rejected 11-24 % of the trial steps
-    on this rotor). Dense output and event location use the same cubic
-    Hermite interpolant as the other methods, so time series between steps
-    are of order 3."""
+    on this rotor). Dense output is Hairer's continuous extension of order 7
+    (three more evaluations per step that holds a dense sample), as accurate
+    as the steps themselves where they are accuracy-limited: at 1500 rad/s,
+    rtol 1e-7, 9e-8 between the steps against 7e-9 at the samples (with the
+    cubic Hermite interpolant of the step ends it was 1.5e-4). Where the
+    steps are stability-limited (the stiff film, low speed) the stiff
+    components are less accurate between the step ends than at them: 2e-6 in
+    the journal velocity at 100 rad/s against 4e-10 at the samples; AUTO
+    hands such stretches to RODAS. Events are located on the cubic Hermite
+    interpolant (see :mod:`.dop853`)."""
 
     method_code = d.METHOD_DOP853
     name = "dop853"
