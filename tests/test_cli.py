@@ -86,6 +86,40 @@ def test_bad_input_is_one_line_exit_2(args, needle):
     assert res.stdout == ""
 
 
+CHECK_BEFORE_COMPILING = """
+import sys
+from rotorrub.cli import cli
+try:
+    cli(sys.argv[1:])
+except SystemExit as exc:
+    code = exc.code
+compiled = sorted(m for m in sys.modules if m in ("rotorrub.integrate.driver", "rotorrub.models.rotor", "rotorrub.simulation"))
+print(code, compiled)
+"""
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["simulate", "--speed", "300", "--rtol", "-1"],
+        ["simulate", "--speed", "300", "--rk4-steps", "0", "--method", "rk4"],
+        ["simulate", "--speed", "300", "--coord", "zz"],
+        ["simulate", "--speed", "300", "--initial", "zz=1"],
+        ["bifurcation", "--speeds", "300:310:5", "--atol", "0", "--out", "x.png"],
+        ["lyapunov", "--speed", "361", "--rtol", "0"],
+    ],
+)
+def test_options_are_checked_before_the_kernels_load(args):
+    """A bad option fails at once, not after the compiler ran (tens of seconds on a fresh install).
+
+    Checked by what the run imported: none of the modules whose import compiles or loads kernels.
+    """
+    res = subprocess.run([sys.executable, "-c", CHECK_BEFORE_COMPILING, *args], capture_output=True, text=True,
+                         timeout=120)
+    assert res.stdout.strip() == "2 []", (res.stdout, res.stderr)
+    assert len(res.stderr.strip().splitlines()) == 1 and "Traceback" not in res.stderr, res.stderr
+
+
 def test_malformed_toml_is_one_line(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("m1 = = 3\n")

@@ -53,14 +53,13 @@ def _kernels():
     start = time.perf_counter()
     watcher = threading.Thread(target=note, daemon=True)
     watcher.start()
-    from .integrate import solvers  # triggers compilation or cache load
-    from .simulation import simulate as run_simulation
+    from .simulation import simulate as run_simulation  # triggers compilation or cache load
 
     done.set()
     elapsed = time.perf_counter() - start
     if elapsed > 2.0:
         click.echo(f"rotorrub: kernels ready after {elapsed:.0f} s", err=True)
-    return run_simulation, solvers
+    return run_simulation
 
 
 def _params(preset: str | None, params_file: str | None, sets: tuple[str, ...]):
@@ -91,9 +90,11 @@ def _solver_options(rtol: float, atol: float):
     return add
 
 
-def _solver(solvers, method: str, rtol: float, atol: float, rk4_steps: int):
+def _solver(method: str, rtol: float, atol: float, rk4_steps: int):
+    from .integrate import RK4, make_solver  # the solver objects, not the compiled loop
+
     try:
-        return solvers.RK4(steps_per_period=rk4_steps) if method == "rk4" else solvers.make_solver(method, rtol=rtol, atol=atol)
+        return RK4(steps_per_period=rk4_steps) if method == "rk4" else make_solver(method, rtol=rtol, atol=atol)
     except ValueError as exc:
         _fail(f"--method/--rtol/--atol/--rk4-steps: {exc}")
 
@@ -139,11 +140,11 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
         _fail(f"--samples-per-period: must be >= 4, got {samples_per_period}")
     _check_folder("--out", out)
     _check_folder("--data", data)
-    run_simulation, solvers = _kernels()
-    if coord not in (names := _state_names(p)):
+    if coord not in (names := p.state_names):
         _fail(f"--coord: unknown state {coord!r}; states are {', '.join(names)}")
-    solver = _solver(solvers, method, rtol, atol, rk4_steps)
+    solver = _solver(method, rtol, atol, rk4_steps)
     y0 = _initial_state(initial, names)
+    run_simulation = _kernels()
     try:
         result = run_simulation(p, speed, transient=transient, periods=periods, samples_per_period=samples_per_period, solver=solver, y0=y0)
     except ParameterError as exc:
@@ -265,21 +266,22 @@ def _run_sweep_cli(preset, params_file, sets, speeds, param, values, num, log, s
         _fail("classify needs a one-parameter sweep (no --param2)")
     if axis2 is not None and amplitude_out:
         _fail("--amplitude: a response-amplitude figure needs a one-parameter sweep")
-    if coord not in (names := _state_names(p)):
+    if coord not in (names := p.state_names):
         _fail(f"--coord: unknown state {coord!r}; states are {', '.join(names)}")
     for label, path in (("--out", out), ("--amplitude", amplitude_out), ("--store", store)):
         _check_folder(label, path)
     if workers is not None and workers < 1:
         _fail(f"--workers: must be >= 1, got {workers}")
-    _, solvers = _kernels()
-    from .integrate.settle import Settle
-    from .sweeps import DaskCluster, LocalPool, Serial, SweepSpec, run_sweep
+    from .integrate import Settle
 
-    solver = _solver(solvers, method, rtol, atol, rk4_steps)
+    solver = _solver(method, rtol, atol, rk4_steps)
     try:
         settle = Settle(tol=settle_tol) if transient == "auto" else None
     except ValueError as exc:
         _fail(f"--settle-tol: {exc}")
+    _kernels()
+    from .sweeps import DaskCluster, LocalPool, Serial, SweepSpec, run_sweep
+
     try:
         spec = SweepSpec(params=p, axis=axis, axis2=axis2, solver=solver, speed=speed, continuation=continuation,
                          periods=periods, transient=max_transient if transient == "auto" else transient, settle=settle,
@@ -418,11 +420,16 @@ def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, n_
     if estimator == "benettin" and n_exponents > 1:
         _fail("--exponents: the two-trajectory method gives only the largest; use --method tangent")
     _check_folder("--out", out)
-    _, solvers = _kernels()
+    from .integrate import Auto
+
+    try:
+        solver = Auto(rtol=rtol, atol=rtol * 1e-2)
+    except ValueError as exc:
+        _fail(f"--rtol: {exc}")
+    _kernels()
     from .exponents import rotor_lyapunov
 
     try:
-        solver = solvers.Auto(rtol=rtol, atol=rtol * 1e-2)
         r = rotor_lyapunov(p, speed, transient=transient, periods=periods, n_exponents=n_exponents, method=estimator, solver=solver)
     except (ParameterError, ValueError) as exc:
         _fail(str(exc))
@@ -608,12 +615,6 @@ def _initial_state(items: tuple[str, ...], names: tuple[str, ...]):
         if not np.isfinite(y0[names.index(key)]):
             _fail(f"--initial {key}: must be finite")
     return y0
-
-
-def _state_names(p):
-    from .models.rotor import STATE_NAMES_DYNAMIC, STATE_NAMES_RIGID
-
-    return STATE_NAMES_DYNAMIC if p.stator == "dynamic" else STATE_NAMES_RIGID
 
 
 def _num(v) -> str:

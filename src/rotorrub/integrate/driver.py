@@ -51,7 +51,7 @@ of :mod:`rotorrub.system`. Its contract:
   Samples not reached are left untouched (callers fill them with NaN).
 
 ``cfg`` and ``stats`` are float64 vectors with the layouts ``C_*`` and
-``S_*`` below; :func:`.solvers.config_vector` builds ``cfg`` from a solver object.
+``S_*`` of :mod:`.layout`; :func:`.solvers.config_vector` builds ``cfg`` from a solver object.
 """
 
 from __future__ import annotations
@@ -74,23 +74,59 @@ from ..system import (
 )
 from .control import log2_approx, pi_factor
 from .dense import hermite, locate_zero
-from .dop853 import ORDER_EMBEDDED as DOP853_ORDER
 from .dop853 import N_DENSE_COEF as DOP853_DENSE_COEF
 from .dop853 import N_STAGES as DOP853_STAGES
 from .dop853 import N_STAGES_DENSE as DOP853_STAGES_DENSE
+from .dop853 import ORDER_EMBEDDED as DOP853_ORDER
 from .dop853 import dop853_dense_eval, dop853_dense_prepare, dop853_step
 from .dopri5 import dopri5_step, stiffness_ratio
 from .fdjac import fd_jacobian
+from .layout import (  # noqa: F401 (the whole layout, re-exported: callers use driver.C_*, driver.S_*)
+    C_ATOL,
+    C_BETA,
+    C_BLOWUP,
+    C_DENSE,
+    C_EXPLICIT,
+    C_FD_JAC,
+    C_H0,
+    C_HMAX,
+    C_HMIN,
+    C_LOCATE,
+    C_MAX_STEPS,
+    C_METHOD,
+    C_N_PERIODS,
+    C_N_TRANSIENT,
+    C_PERIOD,
+    C_RK4_STEPS,
+    C_RTOL,
+    C_SECOND_ORDER,
+    C_SETTLE_MIN,
+    C_SETTLE_ORDER,
+    C_SETTLE_TOL,
+    C_T0,
+    METHOD_AUTO,
+    METHOD_DOP853,
+    METHOD_DOPRI5,
+    METHOD_RK4,
+    METHOD_RODAS,
+    N_CFG,
+    N_STATS,
+    S_ACCEPTED,
+    S_EVENTS,
+    S_JAC,
+    S_REJECTED,
+    S_RHS,
+    S_SETTLED_ORDER,
+    S_STIFF_STEPS,
+    S_SWITCHES,
+    S_T_END,
+    S_T_FAIL,
+    S_TRANSIENT,
+)
 from .linalg import spectral_radius
 from .rk4 import rk4_step
 from .rodas import rodas_step
 from .settle import history_length, settled_order
-
-METHOD_DOPRI5 = 0
-METHOD_RODAS = 1
-METHOD_RK4 = 2
-METHOD_AUTO = 3
-METHOD_DOP853 = 4
 
 # Stiffness switching (METHOD_AUTO). Both directions use the power-iteration
 # estimate rho of the Jacobian's spectral radius. The explicit method (stable
@@ -121,42 +157,6 @@ FAC_MAX = 5.0
 LOG2_ERR_FLOOR = math.log2(1e-4)  # the previous error enters the PI controller as at least 1e-4
 
 
-C_METHOD = 0
-C_RTOL = 1
-C_ATOL = 2
-C_T0 = 3
-C_PERIOD = 4
-C_N_TRANSIENT = 5
-C_N_PERIODS = 6
-C_DENSE = 7
-C_H0 = 8
-C_HMAX = 9
-C_HMIN = 10
-C_MAX_STEPS = 11
-C_LOCATE = 12
-C_RK4_STEPS = 13
-C_BLOWUP = 14
-C_SECOND_ORDER = 15
-C_SETTLE_TOL = 16  # 0: fixed transient; > 0: see .settle
-C_SETTLE_ORDER = 17
-C_SETTLE_MIN = 18
-C_FD_JAC = 19  # 1: the system has no Jacobian; use finite differences of rhs
-C_EXPLICIT = 20  # AUTO's explicit method: 0 DOPRI5, 1 DOP853
-C_BETA = 21  # PI exponent beta; < 0: the method's default
-N_CFG = 22
-
-S_ACCEPTED = 0
-S_REJECTED = 1
-S_RHS = 2
-S_JAC = 3
-S_T_FAIL = 4
-S_T_END = 5
-S_EVENTS = 6
-S_SWITCHES = 7
-S_STIFF_STEPS = 8
-S_TRANSIENT = 9  # periods actually discarded
-S_SETTLED_ORDER = 10  # period n the transient settled on (0: it did not)
-N_STATS = 11
 
 _vec = types.float64[::1]
 _mat = types.float64[:, ::1]

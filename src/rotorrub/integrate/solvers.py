@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from . import driver as d
+from . import layout
 
 
 @dataclass(frozen=True)
@@ -45,7 +45,7 @@ class Dopri5(_Adaptive):
     Best where the oil-film mode is not stiff (high speeds); at low speed it
     is stability-limited (MODEL.md section 8)."""
 
-    method_code = d.METHOD_DOPRI5
+    method_code = layout.METHOD_DOPRI5
     name = "dopri5"
 
 
@@ -68,7 +68,7 @@ class Dop853(_Adaptive):
     hands such stretches to RODAS. Events are located on the cubic Hermite
     interpolant (see :mod:`.dop853`)."""
 
-    method_code = d.METHOD_DOP853
+    method_code = layout.METHOD_DOP853
     name = "dop853"
 
 
@@ -76,7 +76,7 @@ class Dop853(_Adaptive):
 class Rodas(_Adaptive):
     """Stiffly accurate Rosenbrock RODAS 4(3) with the analytic Jacobian (L-stable)."""
 
-    method_code = d.METHOD_RODAS
+    method_code = layout.METHOD_RODAS
     name = "rodas"
 
 
@@ -103,7 +103,7 @@ class Auto(_Adaptive):
         if self.explicit not in ("dop853", "dopri5"):
             raise ValueError(f"explicit must be 'dop853' or 'dopri5', got {self.explicit!r}")
 
-    method_code = d.METHOD_AUTO
+    method_code = layout.METHOD_AUTO
     name = "auto"
 
 
@@ -117,7 +117,7 @@ class RK4:
     steps_per_period: int = 400
     max_steps: int = 50_000_000
     blowup: float = 1e8
-    method_code = d.METHOD_RK4
+    method_code = layout.METHOD_RK4
     name = "rk4"
 
     def __post_init__(self) -> None:
@@ -147,28 +147,28 @@ def describe(solver: Solver) -> dict:
 
 
 def config_vector(solver: Solver, *, period: float, t0: float, transient: int, periods: int, dense_per_period: int) -> np.ndarray:
-    cfg = np.zeros(d.N_CFG)
-    cfg[d.C_METHOD] = solver.method_code
-    cfg[d.C_T0] = t0
-    cfg[d.C_PERIOD] = period
-    cfg[d.C_N_TRANSIENT] = transient
-    cfg[d.C_N_PERIODS] = periods
-    cfg[d.C_DENSE] = dense_per_period
-    cfg[d.C_MAX_STEPS] = solver.max_steps
-    cfg[d.C_BLOWUP] = solver.blowup
+    cfg = np.zeros(layout.N_CFG)
+    cfg[layout.C_METHOD] = solver.method_code
+    cfg[layout.C_T0] = t0
+    cfg[layout.C_PERIOD] = period
+    cfg[layout.C_N_TRANSIENT] = transient
+    cfg[layout.C_N_PERIODS] = periods
+    cfg[layout.C_DENSE] = dense_per_period
+    cfg[layout.C_MAX_STEPS] = solver.max_steps
+    cfg[layout.C_BLOWUP] = solver.blowup
     if isinstance(solver, RK4):
-        cfg[d.C_RK4_STEPS] = int(solver.steps_per_period)
-        cfg[d.C_HMAX] = period
-        cfg[d.C_RTOL] = 1.0
-        cfg[d.C_ATOL] = 1.0
+        cfg[layout.C_RK4_STEPS] = int(solver.steps_per_period)
+        cfg[layout.C_HMAX] = period
+        cfg[layout.C_RTOL] = 1.0
+        cfg[layout.C_ATOL] = 1.0
     else:
-        cfg[d.C_RTOL] = solver.rtol
-        cfg[d.C_ATOL] = solver.atol
-        cfg[d.C_H0] = solver.h0
-        cfg[d.C_HMAX] = solver.hmax_per_period * period
-        cfg[d.C_HMIN] = solver.hmin_per_period * period
-        cfg[d.C_LOCATE] = 1.0 if solver.locate_events else 0.0
-        cfg[d.C_BETA] = -1.0 if solver.pi_beta is None else float(solver.pi_beta)
+        cfg[layout.C_RTOL] = solver.rtol
+        cfg[layout.C_ATOL] = solver.atol
+        cfg[layout.C_H0] = solver.h0
+        cfg[layout.C_HMAX] = solver.hmax_per_period * period
+        cfg[layout.C_HMIN] = solver.hmin_per_period * period
+        cfg[layout.C_LOCATE] = 1.0 if solver.locate_events else 0.0
+        cfg[layout.C_BETA] = -1.0 if solver.pi_beta is None else float(solver.pi_beta)
     if isinstance(solver, Auto):
-        cfg[d.C_EXPLICIT] = 1.0 if solver.explicit == "dop853" else 0.0
+        cfg[layout.C_EXPLICIT] = 1.0 if solver.explicit == "dop853" else 0.0
     return cfg

@@ -45,8 +45,6 @@ from .oil_film import film_force, film_force_and_jac
 from .rub import contact_gap, rub_force, rub_force_jac
 from .trig import sincos
 
-STATE_NAMES_RIGID = ("x1", "dx1", "y1", "dy1", "x2", "dx2", "y2", "dy2")
-STATE_NAMES_DYNAMIC = STATE_NAMES_RIGID + ("xs", "dxs", "ys", "dys")
 
 # Accumulator slots written by `monitor` (all over the recorded window).
 ACC_MAX_RADIUS = 0  # max |disk - stator| / h
@@ -299,12 +297,11 @@ def rotor_system(params: Params, speed: float) -> System:
     """
     from .rotor_tangent import KERNELS as tangent_kernels
 
-    names = STATE_NAMES_DYNAMIC if params.stator == "dynamic" else STATE_NAMES_RIGID
     return System(
         rhs=rotor_rhs,
         jac=rotor_jac,
         p=coefficients(params, speed),
-        state_names=names,
+        state_names=params.state_names,
         event=rotor_contact_event,
         monitor=rotor_monitor,
         acc_init=ACC_INIT,

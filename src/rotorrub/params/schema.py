@@ -21,6 +21,12 @@ def _f(unit: str, doc: str, rule: str) -> Any:
     return field(metadata={"unit": unit, "doc": doc, "rule": rule})
 
 
+# The state vector of the rotor models (MODEL.md section 2): disk, journal and,
+# with stator dynamics, stator centre, each as (x, dx/dtau, y, dy/dtau).
+STATE_NAMES_RIGID = ("x1", "dx1", "y1", "dy1", "x2", "dx2", "y2", "dy2")
+STATE_NAMES_DYNAMIC = STATE_NAMES_RIGID + ("xs", "dxs", "ys", "dys")
+
+
 @dataclass(frozen=True)
 class Params:
     """All inputs of the rotor model.
@@ -77,7 +83,12 @@ class Params:
 
     @property
     def n_states(self) -> int:
-        return 12 if self.stator == "dynamic" else 8
+        return len(self.state_names)
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """The model's state vector, in order (lengths / h, derivatives d/dtau; see :mod:`rotorrub.models.rotor`)."""
+        return STATE_NAMES_DYNAMIC if self.stator == "dynamic" else STATE_NAMES_RIGID
 
 
 FIELDS = {fl.name: fl for fl in dataclasses.fields(Params)}

@@ -17,7 +17,6 @@ import xarray as xr
 
 from ..integrate.settle import Settle
 from ..integrate.solvers import Solver
-from ..models.rotor import STATE_NAMES_DYNAMIC, STATE_NAMES_RIGID
 from ..params import ParameterError, Params
 from ..integrate.solvers import Auto
 from . import store as st
@@ -72,10 +71,6 @@ def sweep_solver() -> Solver:
     return Auto(rtol=1e-6, atol=1e-8, explicit="dopri5")
 
 
-def state_names(params: Params) -> tuple[str, ...]:
-    return STATE_NAMES_DYNAMIC if params.stator == "dynamic" else STATE_NAMES_RIGID
-
-
 def run_sweep(
     spec: SweepSpec,
     store: Any = None,
@@ -99,7 +94,7 @@ def run_sweep(
     """
     import zarr
 
-    names = state_names(spec.params)
+    names = spec.params.state_names
     if store is None and resume:
         raise ParameterError("--resume needs a --store to resume from")
     own_executor = executor is None
