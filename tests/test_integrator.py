@@ -430,10 +430,10 @@ def test_generic_system_matches_exact_solution(solver):
     """A user-compiled System (not the rotor): samples at t0 + n T and dense output are exact.
 
     Reference: closed-form solution of the forced damped oscillator, period 2 pi / w, t0 = 0.4.
-    DOPRI5's and RODAS's dense output is the cubic Hermite interpolant of the step ends, so its
-    error is the interpolant's, about h^4 max|y^(4)| / 384: within 1e-6. DOP853 uses its own
-    continuous extension of order 7, as accurate as its steps: within 1e-8 (with the Hermite
-    interpolant it measured 4e-5, since its steps at rtol 1e-10 are a quarter period long here).
+    Dense output within 1e-8 for all three (measured: DOPRI5 1e-10 with its extension of order 4,
+    DOP853 5e-12 with its extension of order 7, RODAS 2e-10 with the cubic Hermite interpolant
+    of the step ends; DOP853 with that Hermite interpolant measured 4e-5, its steps at rtol 1e-10
+    being a quarter period long here).
     """
     s = oscillator_system()
     tr = integrate(s, np.array([X0, V0]), solver, transient=3, periods=5, dense_per_period=10, t0=T0)
@@ -441,8 +441,7 @@ def test_generic_system_matches_exact_solution(solver):
     period = TWO_PI / OMEGA
     np.testing.assert_allclose(tr.sample_t, T0 + period * np.arange(4, 9), rtol=1e-15)
     np.testing.assert_allclose(tr.samples, oscillator_exact(tr.sample_t, T0, X0, V0), rtol=0, atol=1e-8)
-    dense_atol = 1e-8 if isinstance(solver, Dop853) else 1e-6
-    np.testing.assert_allclose(tr.dense, oscillator_exact(tr.dense_t, T0, X0, V0), rtol=0, atol=dense_atol)
+    np.testing.assert_allclose(tr.dense, oscillator_exact(tr.dense_t, T0, X0, V0), rtol=0, atol=1e-8)
 
 
 def test_dop853_dense_output_matches_scipys_on_one_step():
@@ -481,24 +480,27 @@ def f_hermite(t, t0, h, y0, f0, y1, f1):
     return h00 * y0 + h10 * h * f0 + h01 * y1 + h11 * h * f1
 
 
-def test_dop853_dense_output_converges_with_order_8():
-    """Dense output between the steps converges as fast as the steps: order ~8 for DOP853.
+@pytest.mark.parametrize("method, expected", [("dopri5", 5.0), ("dop853", 8.0), ("rodas", 4.0)])
+def test_dense_output_converges_with_the_order_of_its_interpolant(method, expected):
+    """Dense output between the steps: DOPRI5 and DOP853 as fast as their steps, RODAS as a cubic.
 
-    Reference: the closed form of the forced damped oscillator; uniform steps 8..32 per period,
-    interpolated at 7 points per period (none on a step end). A cubic interpolant would converge
-    with order 4. Measured: 7.9.
+    Reference: the closed form of the forced damped oscillator; uniform steps (20..160 per
+    period, 8..32 for DOP853), interpolated at 7 points per period (none on a step end). DOPRI5's
+    extension of order 4 and DOP853's of order 7 have local errors O(h^5) and O(h^8), the cubic
+    Hermite interpolant (RODAS) O(h^4). Measured: 5.01, 8.09, 3.88.
     """
     s = oscillator_system()
-    N = np.array([8, 10, 12, 16, 20, 24, 32])
+    cls = {"dopri5": Dopri5, "dop853": Dop853, "rodas": Rodas}[method]
+    N = [8, 10, 12, 16, 20, 24, 32] if method == "dop853" else [20, 28, 40, 57, 80, 113, 160]
     errs, steps = [], []
     for n in N:
-        tr = integrate(s, np.array([X0, V0]), capped(Dop853, False)(int(n)), transient=0, periods=3,
+        tr = integrate(s, np.array([X0, V0]), capped(cls, False)(int(n)), transient=0, periods=3,
                        dense_per_period=7, t0=T0)
         errs.append(np.max(np.abs(tr.dense - oscillator_exact(tr.dense_t, T0, X0, V0))))
         steps.append(tr.n_accepted)
     errs = np.array(errs)
     assert errs.min() > 1e-14
-    assert abs(observed_order(errs, np.array(steps)) - 8.0) < 0.7
+    assert abs(observed_order(errs, np.array(steps)) - expected) < 0.5
 
 
 @pytest.mark.parametrize("solver", [Rodas(rtol=1e-9, atol=1e-11), Auto(rtol=1e-9, atol=1e-11)], ids=["rodas", "auto"])

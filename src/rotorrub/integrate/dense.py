@@ -1,10 +1,13 @@
 """Dense output between step ends, and locating an event's zero on it.
 
-Every method in this package exposes the same cubic Hermite interpolant on a
+Every method in this package has the same cubic Hermite interpolant on a
 step ``[t0, t0 + h]`` from ``y0, f0 = f(t0, y0)`` and ``y1, f1 = f(t1, y1)``
 (all methods have ``f1`` anyway: it starts the next step). Its error is
-O(h^4), one order below DP5's own step, which is ample for plotting, for
-spectra and for placing step ends on a contact surface.
+O(h^4), which is ample for placing step ends on a contact surface (a zero
+misplaced by O(h^4) leaves a kink straddled by that much, an error of
+O(h^8)): events are located on it for every method. Dense output uses it
+for RODAS and RK4; DOPRI5 and DOP853 have their own continuous extensions
+(:func:`.dopri5.dopri5_dense`, :func:`.dop853.dop853_dense_prepare`).
 """
 
 from __future__ import annotations

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 
 from .._jit import jit
+from .dense import hermite
 
 ORDER_EMBEDDED = 4
 
@@ -21,6 +22,9 @@ A51, A52, A53, A54 = 19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729
 A61, A62, A63, A64, A65 = 9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656
 A71, A73, A74, A75, A76 = 35 / 384, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84
 E1, E3, E4, E5, E6, E7 = 71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40
+# Dense output (Hairer's CONTD5): the weights of the stages in the quartic term.
+D1, D3, D4, D5 = -12715105075 / 11282082432, 87487479700 / 32700410799, -10690763975 / 1880347072, 701980252875 / 199316789632
+D6, D7 = -1453857185 / 822651844, 69997945 / 29380423
 
 
 @jit(inline="always")
@@ -84,3 +88,18 @@ def stiffness_ratio(h, y1, ytmp, f1, k6):
         num += (f1[i] - k6[i]) ** 2
         den += (y1[i] - ytmp[i]) ** 2
     return h * math.sqrt(num / den) if den > 0.0 else 0.0
+
+
+@jit(inline="always")
+def dopri5_dense(theta, h, y, f0, k3, k4, k5, k6, y1, f1, out):
+    """DOPRI5's continuous extension of order 4 at ``t + theta h``, written into ``out``.
+
+    Hairer's CONTD5: the cubic Hermite interpolant of the step ends plus
+    ``theta^2 (1 - theta)^2 h sum_j d_j k_j`` over the stages that
+    :func:`dopri5_step` left in ``k3 .. k6`` (and ``f0``, ``f1``). No further
+    evaluation; its error is O(h^5), against O(h^4) for the Hermite alone.
+    """
+    hermite(theta, h, y, f0, y1, f1, out)
+    w = h * (theta * (1.0 - theta)) ** 2
+    for i in range(y.shape[0]):
+        out[i] += w * (D1 * f0[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * f1[i])

@@ -13,7 +13,8 @@ of :mod:`rotorrub.system`. Its contract:
   step is sampled at ``t_rec + j * period / D``, ``j = 1 ... n_periods * D``,
   ``t_rec = t0 + n_transient * period``: on DOP853 steps its continuous
   extension of order 7 (three more evaluations for each step that holds a
-  sample, counted in ``stats[S_RHS]``), on all others the cubic Hermite
+  sample, counted in ``stats[S_RHS]``), on DOPRI5 steps its extension of
+  order 4 (no further evaluation), on RODAS and RK4 steps the cubic Hermite
   interpolant of the step's ends (:mod:`.dense`).
 * **Step control** (adaptive methods). A trial step passes when the RMS of
   ``err_i / (atol + rtol * max(|y_i|, |y1_i|))`` is <= 1; the next step is
@@ -79,7 +80,7 @@ from .dop853 import N_STAGES as DOP853_STAGES
 from .dop853 import N_STAGES_DENSE as DOP853_STAGES_DENSE
 from .dop853 import ORDER_EMBEDDED as DOP853_ORDER
 from .dop853 import dop853_dense_eval, dop853_dense_prepare, dop853_step
-from .dopri5 import dopri5_step, stiffness_ratio
+from .dopri5 import dopri5_dense, dopri5_step, stiffness_ratio
 from .fdjac import fd_jacobian
 from .layout import (  # noqa: F401 (the whole layout, re-exported: callers use driver.C_*, driver.S_*)
     C_ATOL,
@@ -359,7 +360,8 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
         if locate:
             g1 = event(t_new, y1, p)
             if h_event == 0.0 and g0 != 0.0 and (g0 > 0.0) != (g1 > 0.0):
-                theta = locate_zero(event, p, t, h_try, y, f0, y1, f1, g0, g1, k5)
+                # k1 is scratch: DOPRI5's dense output still needs k3..k6.
+                theta = locate_zero(event, p, t, h_try, y, f0, y1, f1, g0, g1, k1)
                 if theta * h_try > ev_tol and (1.0 - theta) * h_try > ev_tol:
                     n_rej += 1
                     n_ev += 1
@@ -383,6 +385,8 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
                         n_rhs += 3
                         prepared = True
                     dop853_dense_eval(theta, y, dense_coef, dense[j_dense - 1])
+                elif not stiff and method != METHOD_RK4:
+                    dopri5_dense(theta, h_try, y, f0, k3, k4, k5, k6, y1, f1, dense[j_dense - 1])
                 else:
                     hermite(theta, h_try, y, f0, y1, f1, dense[j_dense - 1])
                 j_dense += 1
