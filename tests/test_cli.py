@@ -76,6 +76,9 @@ def test_dynamic_stator_states_and_bearing_failure_is_reported():
         (["--speed", "300", "--params", "/no/such/file.toml"], "not found"),
         (["--speed", "300", "--periods", "0"], "--periods"),
         (["--speed", "300", "--coord", "zz"], "zz"),
+        (["--speed", "inf"], "--speed"),
+        (["--speed", "300", "--out", "fig.xyz"], "cannot write a .xyz figure"),
+        (["--speed", "300", "--params", "/"], "is a folder"),
     ],
 )
 def test_bad_input_is_one_line_exit_2(args, needle):
@@ -125,6 +128,31 @@ def test_malformed_toml_is_one_line(tmp_path):
     bad.write_text("m1 = = 3\n")
     res = run_cli("simulate", "--params", str(bad), "--speed", "300")
     assert res.returncode == 2 and "malformed TOML" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
+def test_parameter_file_that_is_not_utf8_is_one_line(tmp_path):
+    bad = tmp_path / "latin1.toml"
+    bad.write_bytes("# viscosity in \u00b5Pa s\nm1 = 32.0\n".encode("latin-1"))
+    res = run_cli("simulate", "--params", str(bad), "--speed", "300")
+    assert res.returncode == 2 and "not UTF-8" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["calibrate", "--out", "cal", "--workers", "0"], "--workers"),
+        (["calibrate", "--out", "cal", "--top", "0"], "--top"),
+        (["design", "--speeds", "700:800:100", "--values", "1e6:1e10"], "--num N"),
+        (["lyapunov", "--speed", "361", "--rtol", "-1"], "--rtol"),
+        (["lyapunov", "--speed", "361", "--out", "x.xyz"], "cannot write"),
+    ],
+)
+def test_other_commands_bad_input_is_one_line_exit_2(args, needle, tmp_path):
+    res = subprocess.run([sys.executable, "-m", "rotorrub", *args], capture_output=True, text=True, timeout=300,
+                         cwd=tmp_path)
+    assert res.returncode == 2, (res.returncode, res.stderr)
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0] and "Traceback" not in res.stderr, res.stderr
 
 
 def test_presets_and_show_preset():

@@ -89,3 +89,21 @@ def test_bad_api_input():
                    {"speed": 100.0, "transient": -1}, {"speed": 100.0, "y0": np.zeros(12)}):
         with pytest.raises(rotorrub.ParameterError):
             rotorrub.simulate(p, **kwargs)
+
+
+def test_rk4_beyond_its_stability_bound_reports_a_blow_up():
+    """Fixed-step RK4 on the stiff film at 30 rad/s with 400 steps per revolution goes unstable.
+
+    Its state becomes NaN (it has no error test to reject a step), and the run must say so:
+    status blow-up with the time, never "ok" with NaN samples (what it said before this check).
+    """
+    from rotorrub.integrate import RK4
+
+    p = rotorrub.load_params("paper-rigid")
+    r = rotorrub.simulate(p, 30.0, transient=20, periods=5, solver=RK4(steps_per_period=400))
+    assert r.status == "blow-up"
+    assert 0.0 < r.trajectory.t_fail < 25 * 2 * np.pi and "left all bounds" in r.message
+    assert np.isnan(r.poincare).all()
+    summary = r.summary()
+    assert summary["status"] == "blow-up" and summary["failed_at"] == pytest.approx(r.trajectory.t_fail)
+    json.dumps(summary, allow_nan=False)

@@ -16,6 +16,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -264,6 +265,11 @@ def test_two_parameter_map_dims():
     for by_regime in (False, True):
         mesh = plot_map(ds, by_regime=by_regime).axes[0].collections[0]
         assert mesh.get_array().size == 4  # one cell per (speed, ks)
+        # On the log axis each ks lies at the geometric centre of its cell (not shifted by linear midpoints).
+        y_edges = np.unique(mesh.get_coordinates()[:, 0, 1])
+        np.testing.assert_allclose(np.sqrt(y_edges[:-1] * y_edges[1:]), [1e7, 1e9], rtol=1e-12)
+        x_edges = np.unique(mesh.get_coordinates()[0, :, 0])
+        np.testing.assert_allclose(0.5 * (x_edges[:-1] + x_edges[1:]), [700.0, 701.0], rtol=1e-12)
 
 
 # ------------------------------------------------------------------ CLI
@@ -279,6 +285,12 @@ def _cli(*args, **kw):
     (["--param", "ks", "--values", "1e6:1e9", "--num", "3"], "fixed shaft speed"),
     (["--speeds", "100:200:10", "--transient", "soon"], "--transient"),
     ([], "nothing to sweep"),
+    (["--param", "ks", "--values", "1e6:1e9", "--num", "3", "--speed", "300"], "unused with stator = rigid"),
+    (["--param", "ks", "--values", "1e6:3e6:1e6", "--num", "5", "--speed", "300"], "not both"),
+    (["--param", "ks", "--values", "1e6:3e6", "--speed", "300"], "--num N"),
+    (["--speeds", "100:120:10", "--scheduler", "notanaddress"], "--scheduler"),
+    (["--speeds", "100:120:10", "--out", "fig.xyz"], "cannot write a .xyz figure"),
+    (["--speeds", "100:120:10", "--block", "0"], "--block"),
 ])
 def test_cli_bad_input_is_one_line_exit_2(args, fragment):
     res = _cli("bifurcation", "--quiet", *args)
@@ -380,3 +392,60 @@ def test_ctrl_c_exits_130_with_one_line_and_keeps_the_finished_blocks(tmp_path):
     assert err.strip().splitlines()[-1] == f"rotorrub: interrupted; the finished blocks are in {str(store)!r}: rerun the same command with --resume", err
     status = xr.open_zarr(store, consolidated=False).status.values
     assert (status >= 0).sum() >= 8 and (status >= 0).sum() % 4 == 0
+
+
+POOL_SCRIPT = """
+import time
+from rotorrub.sweeps.executors import LocalPool
+
+if __name__ == "__main__":
+    pool = LocalPool(2)
+    for _ in pool.imap_unordered(time.sleep, [0.1, 0.1]):
+        pass
+    print("ready", flush=True)
+    time.sleep(120)
+"""
+
+
+def _descendants(pid: int) -> set[int]:
+    parents = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        parents[int(stat.parent.name)] = int(fields[1])
+    out, frontier = set(), {pid}
+    while frontier:
+        frontier = {child for child, parent in parents.items() if parent in frontier} - out
+        out |= frontier
+    return out
+
+
+def _alive(pid: int) -> bool:
+    """Running (a zombie has ended; only its entry waits for its parent to collect it)."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs Linux /proc")
+def test_pool_workers_end_when_the_parent_is_killed(tmp_path):
+    """kill -9 of a sweep leaves no idle worker processes behind (they used to wait for ever)."""
+    script = tmp_path / "pool.py"
+    script.write_text(POOL_SCRIPT)
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout.readline().strip() == "ready"
+        children = _descendants(proc.pid)
+        assert len(children) >= 2  # the forkserver and its workers
+        proc.kill()
+        proc.wait()
+        deadline = time.monotonic() + 15
+        while time.monotonic() < deadline and any(_alive(c) for c in children):
+            time.sleep(0.2)
+        left = [c for c in children if _alive(c)]
+        assert not left, f"processes left behind: {left}"
+    finally:
+        proc.kill()

@@ -6,6 +6,7 @@ Every usage or parameter error is one line on stderr and exit code 2.
 from __future__ import annotations
 
 import json
+import math
 import sys
 import threading
 import time
@@ -62,6 +63,18 @@ def _kernels():
     return run_simulation
 
 
+def _as_option(exc: Exception, options: dict[str, str]) -> str:
+    """An error from a settings object, with its leading field name spelled as the option that sets it."""
+    head, sep, rest = str(exc).partition(": ")
+    return f"{options[head]}: {rest}" if sep and head in options else str(exc)
+
+
+SWEEP_OPTIONS = {"continuation": "--continuation", "speed": "--speed", "block": "--block", "periods": "--periods",
+                 "transient": "--transient/--max-transient", "lyapunov_periods": "--lyapunov-periods"}
+CALIBRATE_OPTIONS = {"c_values": "--c", "mu_values": "--mu", "rigid_step": "--rigid-step",
+                     "stator_step": "--stator-step", "top": "--top"}
+
+
 def _params(preset: str | None, params_file: str | None, sets: tuple[str, ...]):
     if preset and params_file:
         _fail("give either --preset or --params, not both")
@@ -101,8 +114,8 @@ def _solver(method: str, rtol: float, atol: float, rk4_steps: int):
 
 def _check_run(speed: float, transient: int, periods: int, min_periods: int, why: str = "") -> None:
     """The checks every single-speed command shares."""
-    if not speed > 0:
-        _fail(f"--speed: must be > 0 rad/s, got {speed}")
+    if not (speed > 0 and math.isfinite(speed)):
+        _fail(f"--speed: must be a finite number > 0 rad/s, got {speed}")
     if transient < 0:
         _fail(f"--transient: must be >= 0 revolutions, got {transient}")
     if periods < min_periods:
@@ -112,6 +125,18 @@ def _check_run(speed: float, transient: int, periods: int, min_periods: int, why
 def _check_folder(label: str, path) -> None:
     if path and not Path(path).resolve().parent.is_dir():
         _fail(f"{label}: folder {str(Path(path).resolve().parent)!r} does not exist")
+
+
+def _check_figure(label: str, path) -> None:
+    """A figure path: its folder exists and matplotlib can write its format (checked before computing)."""
+    _check_folder(label, path)
+    suffix = Path(path).suffix.lower().lstrip(".") if path else ""
+    if suffix:
+        from matplotlib.backend_bases import FigureCanvasBase
+
+        formats = FigureCanvasBase.get_supported_filetypes()
+        if suffix not in formats:
+            _fail(f"{label}: cannot write a .{suffix} figure; use one of {', '.join('.' + f for f in sorted(formats))}")
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -138,7 +163,7 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
     _check_run(speed, transient, periods, 1)
     if samples_per_period < 4:
         _fail(f"--samples-per-period: must be >= 4, got {samples_per_period}")
-    _check_folder("--out", out)
+    _check_figure("--out", out)
     _check_folder("--data", data)
     if coord not in (names := p.state_names):
         _fail(f"--coord: unknown state {coord!r}; states are {', '.join(names)}")
@@ -159,21 +184,22 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
         s = result.summary()
         click.echo(f"speed {speed:g} rad/s, {p.stator} stator: status {s['status']}" + (f" ({s['message']})" if result.message else ""))
         click.echo(f"  distinct Poincare points {result.distinct_poincare_points()}, rub fraction {_num(s['rub_fraction'])}, max |r|/h {_num(s['max_relative_radius'])}")
-        click.echo(f"  max contact force {_num(s['max_contact_force'])} N, min film thickness {_num(s['min_film_thickness'])} m")
+        click.echo(f"  max contact force {_num(s['max_contact_force'], 'N')}, min film thickness {_num(s['min_film_thickness'], 'm')}")
         for label, path in (("figure", out), ("data", data)):
             if path:
                 click.echo(f"  {label}: {path}")
 
 
-def _axis(label: str, param: str | None, values: str | None, num: int | None, log: bool):
+def _axis(suffix: str, param: str | None, values: str | None, num: int | None, log: bool):
+    """The axis of ``--param{suffix}``, ``--values{suffix}``, ``--num{suffix}``, ``--log{suffix}``."""
     from .sweeps.grid import Axis, parse_span
 
     if param is None:
         return None
     if values is None:
-        _fail(f"--{label}: give the values with --values{label[5:]} START:STOP --num{label[5:]} N (or START:STOP:STEP)")
+        _fail(f"--param{suffix}: give the values with --values{suffix} START:STOP --num{suffix} N (or START:STOP:STEP)")
     try:
-        return Axis(param, parse_span(values, num, log, option=f"--values{label[5:]}"), log=log)
+        return Axis(param, parse_span(values, num, log, option=f"--values{suffix}", num_option=f"--num{suffix}"), log=log)
     except ParameterError as exc:
         _fail(str(exc))
 
@@ -228,11 +254,13 @@ def _sweep_options(f):
 def _run_sweep_cli(preset, params_file, sets, speeds, param, values, num, log, speed, param2, values2, num2, log2,
                    continuation, transient_text, max_transient, settle_tol, periods, method, rtol, atol, rk4_steps, block,
                    workers, scheduler, dask_mode, store, resume, overwrite, quiet, lyapunov_periods=0, coord="x1",
-                   amplitude_out=None, out=None, one_axis=False, adopt=False):
+                   amplitude_out=None, out=None, one_axis=False, adopt=False, suffix2="2"):
     """Validate the sweep options, run the sweep, return the SweepRun (exit 2 on bad input).
 
     ``adopt``: an existing --store (a bifurcation or classify store of the same
     settings) is continued without --resume, keeping its Poincare data.
+    ``suffix2``: how the second axis's options are spelled (``design`` has
+    ``--param``, ``--values``, ``--num`` for it).
     """
     from .sweeps.grid import Axis, parse_range
 
@@ -245,10 +273,10 @@ def _run_sweep_cli(preset, params_file, sets, speeds, param, values, num, log, s
         except ParameterError as exc:
             _fail(str(exc))
     elif param:
-        axis = _axis("param", param, values, num, log)
+        axis = _axis("", param, values, num, log)
     else:
         _fail("nothing to sweep: give --speeds START:STOP:STEP or --param KEY --values START:STOP --num N")
-    axis2 = _axis("param2", param2, values2, num2, log2)
+    axis2 = _axis(suffix2, param2, values2, num2, log2)
     transient = _transient(transient_text)
     if max_transient < 0:
         _fail(f"--max-transient: must be >= 0 revolutions, got {max_transient}")
@@ -268,8 +296,9 @@ def _run_sweep_cli(preset, params_file, sets, speeds, param, values, num, log, s
         _fail("--amplitude: a response-amplitude figure needs a one-parameter sweep")
     if coord not in (names := p.state_names):
         _fail(f"--coord: unknown state {coord!r}; states are {', '.join(names)}")
-    for label, path in (("--out", out), ("--amplitude", amplitude_out), ("--store", store)):
-        _check_folder(label, path)
+    _check_figure("--out", out)
+    _check_figure("--amplitude", amplitude_out)
+    _check_folder("--store", store)
     if workers is not None and workers < 1:
         _fail(f"--workers: must be >= 1, got {workers}")
     from .integrate import Settle
@@ -287,7 +316,7 @@ def _run_sweep_cli(preset, params_file, sets, speeds, param, values, num, log, s
                          periods=periods, transient=max_transient if transient == "auto" else transient, settle=settle,
                          block=block, lyapunov_periods=lyapunov_periods)
     except ParameterError as exc:
-        _fail(str(exc))
+        _fail(_as_option(exc, SWEEP_OPTIONS))
     try:
         if scheduler or dask_mode:
             executor = DaskCluster(scheduler, workers=workers)
@@ -377,7 +406,7 @@ def classify(lyapunov_periods, out, as_json, **options):
 @click.option("--by-regime", is_flag=True, help="Colour a bifurcation diagram by the classified regime.")
 def plot(store, out, kind, coord, by_regime):
     """Draw a figure from a sweep store (also a partial one)."""
-    _check_folder("--out", out)
+    _check_figure("--out", out)
     if not Path(store).is_dir():
         _fail(f"store {store!r} does not exist")
     from .plots import plot_amplitude, plot_bifurcation, plot_map, plot_sweep
@@ -419,13 +448,12 @@ def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, n_
         _fail(f"--exponents: must lie in 1..{p.n_states}, got {n_exponents}")
     if estimator == "benettin" and n_exponents > 1:
         _fail("--exponents: the two-trajectory method gives only the largest; use --method tangent")
-    _check_folder("--out", out)
+    _check_figure("--out", out)
     from .integrate import Auto
 
-    try:
-        solver = Auto(rtol=rtol, atol=rtol * 1e-2)
-    except ValueError as exc:
-        _fail(f"--rtol: {exc}")
+    if not 1e-14 <= rtol < 1:
+        _fail(f"--rtol: must lie in [1e-14, 1), got {rtol}")
+    solver = Auto(rtol=rtol, atol=rtol * 1e-2)
     _kernels()
     from .exponents import rotor_lyapunov
 
@@ -475,11 +503,11 @@ def design(preset, params_file, sets, speeds, param, values, num, log, transient
     """
     if lyapunov_periods < 20:
         _fail(f"--lyapunov-periods: must be >= 20 revolutions, got {lyapunov_periods}")
-    _check_folder("--out", out)
+    _check_figure("--out", out)
     run = _run_sweep_cli(preset, params_file, sets, speeds, None, None, None, False, None, param, values, num, log,
                          "fresh", transient_text, max_transient, 1e-6, periods, method, rtol, atol, rk4_steps, None,
                          workers, scheduler, dask_mode, store, False, overwrite, quiet, lyapunov_periods=lyapunov_periods,
-                         adopt=True)
+                         adopt=True, suffix2="")
     from .plots import plot_map
     from .sweeps.regimes import chaos_by_value, chaos_free_sentence
 
@@ -536,11 +564,14 @@ def calibrate(out, c_text, mu_text, top, rigid_step, stator_step, workers, prese
     try:
         plan = CalibrationPlan(top=top, rigid_step=rigid_step, stator_step=stator_step, **kw)
     except ParameterError as exc:
-        _fail(str(exc))
-    _kernels()
+        _fail(_as_option(exc, CALIBRATE_OPTIONS))
     from .sweeps import LocalPool
 
-    pool = LocalPool(workers)
+    try:
+        pool = LocalPool(workers)
+    except ParameterError as exc:
+        _fail(f"--{exc}")
+    _kernels()
     try:
         with _one_line_errors(f"; the finished candidates are in {str(Path(out) / 'calibration.json')!r}: "
                               "rerun the same command to continue"):
@@ -617,16 +648,18 @@ def _initial_state(items: tuple[str, ...], names: tuple[str, ...]):
     return y0
 
 
-def _num(v) -> str:
-    return "n/a" if v is None else f"{v:.4g}"
+def _num(v, unit: str = "") -> str:
+    return "n/a" if v is None else f"{v:.4g}" + (f" {unit}" if unit else "")
 
 
 @cli.command()
 def presets() -> None:
     """List the packaged parameter presets."""
-    for name in preset_names():
+    names = preset_names()
+    width = max(map(len, names))
+    for name in names:
         first = preset_text(name).splitlines()[0].lstrip("# ").strip()
-        click.echo(f"{name:22s} {first.split(':', 1)[-1].strip()}")
+        click.echo(f"{name:{width}s}  {first.split(':', 1)[-1].strip()}")
 
 
 @cli.command("show-preset")

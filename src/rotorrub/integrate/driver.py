@@ -391,9 +391,10 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
                     hermite(theta, h_try, y, f0, y1, f1, dense[j_dense - 1])
                 j_dense += 1
         code = monitor(t, t_new - t, y, y1, p, acc, recording)
-        big = 0.0
+        # False for a NaN too (max() would skip it): RK4 has no error test to reject one.
+        inside = True
         for i in range(n):
-            big = max(big, abs(y1[i]))
+            inside = inside and abs(y1[i]) <= blowup
         t = t_new
         # The new state becomes the current one by swapping buffers, not copying.
         y, y1 = y1, y
@@ -405,7 +406,7 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
         if code != 0:
             status = code
             break
-        if not (big <= blowup):
+        if not inside:
             status = STATUS_BLOW_UP
             break
 

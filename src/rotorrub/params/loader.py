@@ -58,12 +58,19 @@ def _read_source(name_or_path: str | Path, depth: int = 0) -> dict[str, Any]:
     text_name = str(name_or_path)
     path = Path(text_name)
     if isinstance(name_or_path, Path) or text_name.endswith(".toml") or path.exists():
+        if path.is_dir():
+            raise ParameterError(f"parameter file {text_name!r} is a folder; give a .toml file or a preset name")
         if not path.is_file():
             raise ParameterError(f"parameter file {text_name!r} not found; give an existing .toml path or a preset name")
         try:
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
             raise ParameterError(f"parameter file {text_name!r} cannot be read: {exc.strerror}") from None
+        except UnicodeDecodeError as exc:
+            raise ParameterError(
+                f"{text_name}: malformed TOML (not UTF-8 text: byte {exc.object[exc.start]:#04x} at offset {exc.start}); "
+                "save the file as UTF-8"
+            ) from None
         values = _parse(text, text_name)
     else:
         values = _parse(preset_text(text_name), f"preset {text_name}")

@@ -86,6 +86,16 @@ class Params:
         return len(self.state_names)
 
     @property
+    def unused_keys(self) -> dict[str, str]:
+        """Keys the chosen models ignore, each with the reason (``{"ks": "stator = rigid", ...}``)."""
+        out = {}
+        if self.stator == "rigid":
+            out.update(dict.fromkeys(("ms", "cs", "ks"), "stator = rigid"))
+        if self.bearing == "rigid":
+            out.update(dict.fromkeys(("mu", "R", "L", "c", "max_eccentricity"), "bearing = rigid"))
+        return out
+
+    @property
     def state_names(self) -> tuple[str, ...]:
         """The model's state vector, in order (lengths / h, derivatives d/dtau; see :mod:`rotorrub.models.rotor`)."""
         return STATE_NAMES_DYNAMIC if self.stator == "dynamic" else STATE_NAMES_RIGID

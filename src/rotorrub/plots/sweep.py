@@ -49,7 +49,7 @@ def plot_bifurcation(ds: xr.Dataset, coordinate: str = "x1", path=None, ax=None,
     """
     axes = _axes_of(ds)
     if len(axes) != 1:
-        raise ValueError("a bifurcation diagram needs a one-parameter sweep; use plot_map for a map")
+        raise ValueError("a bifurcation diagram needs a one-parameter sweep; this is a map (plot_map; on the command line --kind map)")
     name = axes[0]
     if coordinate not in [str(s) for s in ds["state"].values]:
         raise ValueError(f"unknown state {coordinate!r}; states are {', '.join(map(str, ds['state'].values))}")
@@ -139,7 +139,7 @@ def plot_map(ds: xr.Dataset, path=None, ax=None, direction: str = "up", by_regim
     cmap = ListedColormap(colours)
     norm = BoundaryNorm(np.arange(-0.5, 18.5), cmap.N)
     fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(10, 6), constrained_layout=True)
-    mesh = ax.pcolormesh(ds[a1].values, ds[a2].values, grid, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+    mesh = _mesh(ax, ds, a1, a2, grid, cmap=cmap, norm=norm)
     bar = fig.colorbar(mesh, ax=ax, ticks=range(18))
     bar.ax.set_yticklabels(["failed"] + [str(i) for i in range(1, 17)] + ["many"])
     bar.set_label("distinct Poincare points (period n)")
@@ -148,6 +148,27 @@ def plot_map(ds: xr.Dataset, path=None, ax=None, direction: str = "up", by_regim
             setter("log")
     ax.set(xlabel=_label(ds, a1), ylabel=_label(ds, a2), title=f"Map: {_title(ds)}")
     return _finish(fig, path)
+
+
+def cell_edges(values: np.ndarray, log: bool) -> np.ndarray:
+    """Edges of the cells centred on grid ``values``: midway between neighbours, geometrically on a log axis.
+
+    (``pcolormesh(shading="nearest")`` puts them midway on a linear scale, which on a log axis
+    shifts every row and hides most of the lowest one.)
+    """
+    v = np.log(np.asarray(values, dtype=float)) if log else np.asarray(values, dtype=float)
+    if v.size == 1:
+        half = 0.5 * abs(v[0]) if not log and v[0] != 0 else 0.5
+        edges = np.array([v[0] - half, v[0] + half])
+    else:
+        mid = 0.5 * (v[1:] + v[:-1])
+        edges = np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
+    return np.exp(edges) if log else edges
+
+
+def _mesh(ax, ds, a1, a2, grid, **kw):
+    x, y = (cell_edges(ds[a].values, ds[a].attrs.get("scale") == "log") for a in (a1, a2))
+    return ax.pcolormesh(x, y, grid, shading="flat", rasterized=True, **kw)
 
 
 def _regime_map(ds, a1, a2, path, ax, direction):
@@ -159,7 +180,7 @@ def _regime_map(ds, a1, a2, path, ax, direction):
     cmap = ListedColormap([REGIME_COLOURS[r] for r in REGIMES])
     norm = BoundaryNorm(np.arange(-0.5, len(REGIMES) + 0.5), cmap.N)
     fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(10, 6), constrained_layout=True)
-    mesh = ax.pcolormesh(ds[a1].values, ds[a2].values, grid, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+    mesh = _mesh(ax, ds, a1, a2, grid, cmap=cmap, norm=norm)
     bar = fig.colorbar(mesh, ax=ax, ticks=range(len(REGIMES)))
     bar.ax.set_yticklabels(list(REGIMES))
     for name, setter in ((a1, ax.set_xscale), (a2, ax.set_yscale)):

@@ -13,6 +13,7 @@ import multiprocessing
 import os
 import signal
 import threading
+import time
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -29,10 +30,23 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def _ignore_interrupts() -> None:
+def _worker_init(parent_pid: int) -> None:
     """Pool workers leave Ctrl-C to the parent, which cancels the queue and keeps what is stored
-    (otherwise every idle worker prints a KeyboardInterrupt traceback)."""
+    (otherwise every idle worker prints a KeyboardInterrupt traceback); and they end when the
+    parent is gone (after a kill -9 nothing stops the pool, and idle workers would wait for ever)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_exit_with_parent, args=(parent_pid,), daemon=True, name="rotorrub-parent-watch").start()
+
+
+def _exit_with_parent(parent_pid: int, every: float = 1.0) -> None:
+    while True:
+        time.sleep(every)
+        try:
+            os.kill(parent_pid, 0)
+        except ProcessLookupError:
+            os._exit(0)
+        except PermissionError:  # the pid exists (signals not permitted): still there
+            pass
 
 
 class Serial:
@@ -74,7 +88,9 @@ class LocalPool:
         if self._pool is None:
             ctx = multiprocessing.get_context("forkserver")
             ctx.set_forkserver_preload(["rotorrub.sweeps.worker"])
-            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx, initializer=_ignore_interrupts)
+            self._pool = ProcessPoolExecutor(
+                max_workers=self.workers, mp_context=ctx, initializer=_worker_init, initargs=(os.getpid(),)
+            )
         return self._pool
 
     def warm_up(self) -> None:
@@ -163,6 +179,8 @@ class DaskCluster:
                 self.client = Client(address, timeout="10s")
         except (OSError, TimeoutError) as exc:
             raise ParameterError(f"--scheduler: cannot reach the Dask scheduler at {address!r} ({exc})") from None
+        except ValueError as exc:  # distributed's parser: e.g. "missing port number in address"
+            raise ParameterError(f"--scheduler: {exc}; give an address such as tcp://HOST:8786") from None
         self.workers = max(1, sum(self.client.nthreads().values()))
 
     def warm_up(self) -> None:

@@ -89,10 +89,12 @@ def grid_range(start: float, stop: float, step: float) -> np.ndarray:
     return start + step * np.arange(_count(start, stop, step))
 
 
-def parse_span(text: str, num: int, log: bool = False, option: str = "--values") -> np.ndarray:
-    """``"1e6:1e10"`` with ``num`` points, evenly spaced (logarithmically with ``log``)."""
+def parse_span(text: str, num: int, log: bool = False, option: str = "--values", num_option: str = "--num") -> np.ndarray:
+    """``"1e6:1e10"`` with ``num`` points, evenly spaced (logarithmically with ``log``); or ``START:STOP:STEP``."""
     parts = str(text).split(":")
     if len(parts) == 3:
+        if num is not None:
+            raise ParameterError(f"{option}: give either START:STOP:STEP or START:STOP with {num_option} N, not both")
         if log:
             raise ParameterError(f"{option}: a STEP cannot be combined with a log scale; give START:STOP and a number of points")
         return parse_range(text, option)
@@ -100,7 +102,7 @@ def parse_span(text: str, num: int, log: bool = False, option: str = "--values")
         raise ParameterError(f"{option}: expected START:STOP (with a number of points) or START:STOP:STEP, got {text!r}")
     start, stop = (_number(p, option, w) for p, w in zip(parts, ("START", "STOP"), strict=True))
     if num is None or int(num) < 1:
-        raise ParameterError(f"{option}: give the number of points (>= 1), got {num!r}")
+        raise ParameterError(f"{option}: give the number of points with {num_option} N (N >= 1), got {num!r}")
     if stop < start or (stop == start and num > 1):
         raise ParameterError(f"{option}: the range runs backwards or is empty ({start:g} to {stop:g}); give START < STOP")
     if log:

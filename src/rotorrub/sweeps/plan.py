@@ -107,6 +107,11 @@ class SweepSpec:
                 raise ParameterError(f"speed: sweeping {names[0]!r} needs a fixed shaft speed (--speed, rad/s)")
             if not (self.speed > 0 and math.isfinite(self.speed)):
                 raise ParameterError(f"speed: must be > 0 rad/s, got {self.speed!r}")
+        unused = self.params.unused_keys
+        for name in names:
+            if name in unused:
+                fix = "stator = dynamic (e.g. the paper-stator preset)" if unused[name].startswith("stator") else "bearing = oil-film"
+                raise ParameterError(f"{name}: unused with {unused[name]}, so sweeping it changes nothing; set {fix}")
         for label, value, low in (("periods", self.periods, 1), ("transient", self.transient, 0), ("lead", self.lead, 0),
                                   ("lyapunov_periods", self.lyapunov_periods, 0)):
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
