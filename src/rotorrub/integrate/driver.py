@@ -82,7 +82,7 @@ from .dop853 import ORDER_EMBEDDED as DOP853_ORDER
 from .dop853 import dop853_dense_eval, dop853_dense_prepare, dop853_step
 from .dopri5 import dopri5_dense, dopri5_step, stiffness_ratio
 from .fdjac import fd_jacobian
-from .layout import (  # noqa: F401 (the whole layout, re-exported: callers use driver.C_*, driver.S_*)
+from .layout import (
     C_ATOL,
     C_BETA,
     C_BLOWUP,
@@ -107,10 +107,8 @@ from .layout import (  # noqa: F401 (the whole layout, re-exported: callers use 
     C_T0,
     METHOD_AUTO,
     METHOD_DOP853,
-    METHOD_DOPRI5,
     METHOD_RK4,
     METHOD_RODAS,
-    N_CFG,
     N_STATS,
     S_ACCEPTED,
     S_EVENTS,
@@ -394,7 +392,7 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
         # False for a NaN too (max() would skip it): RK4 has no error test to reject one.
         inside = True
         for i in range(n):
-            inside = inside and abs(y1[i]) <= blowup
+            inside &= abs(y1[i]) <= blowup
         t = t_new
         # The new state becomes the current one by swapping buffers, not copying.
         y, y1 = y1, y

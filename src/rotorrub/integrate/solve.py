@@ -7,7 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..system import STATUS_NAMES, System, no_jacobian
-from . import driver as d
+from . import layout
+from .driver import run
 from .settle import Settle
 from .solvers import Solver, config_vector
 
@@ -83,26 +84,26 @@ def integrate(
     cfg = config_vector(
         solver, period=system.period, t0=t0, transient=transient, periods=periods, dense_per_period=dense_per_period
     )
-    cfg[d.C_SECOND_ORDER] = 1.0 if system.second_order else 0.0
-    cfg[d.C_FD_JAC] = 1.0 if system.jac is None else 0.0
+    cfg[layout.C_SECOND_ORDER] = 1.0 if system.second_order else 0.0
+    cfg[layout.C_FD_JAC] = 1.0 if system.jac is None else 0.0
     if settle is not None:
-        cfg[d.C_SETTLE_TOL] = settle.tol
-        cfg[d.C_SETTLE_ORDER] = int(settle.max_order)
-        cfg[d.C_SETTLE_MIN] = int(settle.min_transient)
+        cfg[layout.C_SETTLE_TOL] = settle.tol
+        cfg[layout.C_SETTLE_ORDER] = int(settle.max_order)
+        cfg[layout.C_SETTLE_MIN] = int(settle.min_transient)
     samples = np.full((periods, n), np.nan)
     dense = np.full((periods * dense_per_period, n), np.nan)
     acc = np.array(system.acc_init, dtype=np.float64)
     if acc.size == 0:
         acc = np.zeros(1)
-    stats = np.zeros(d.N_STATS)
+    stats = np.zeros(layout.N_STATS)
     y_final = np.empty(n)
-    code = d.run(
+    code = run(
         system.rhs, no_jacobian if system.jac is None else system.jac, system.event, system.monitor, y0, np.ascontiguousarray(system.p, dtype=np.float64),
         cfg, samples, dense, acc, stats, y_final,
     )
     period = system.period
     status = STATUS_NAMES.get(int(code), f"code-{int(code)}")
-    transient = int(stats[d.S_TRANSIENT])
+    transient = int(stats[layout.S_TRANSIENT])
     t_rec = t0 + transient * period
     return Trajectory(
         samples=samples,
@@ -112,15 +113,15 @@ def integrate(
         y_final=y_final,
         acc=acc,
         status=status,
-        t_end=float(stats[d.S_T_END]),
-        t_fail=None if status == "ok" else float(stats[d.S_T_FAIL]),
-        n_accepted=int(stats[d.S_ACCEPTED]),
-        n_rejected=int(stats[d.S_REJECTED]),
-        n_rhs=int(stats[d.S_RHS]),
-        n_jac=int(stats[d.S_JAC]),
-        n_events=int(stats[d.S_EVENTS]),
-        n_switches=int(stats[d.S_SWITCHES]),
-        n_stiff_steps=int(stats[d.S_STIFF_STEPS]),
+        t_end=float(stats[layout.S_T_END]),
+        t_fail=None if status == "ok" else float(stats[layout.S_T_FAIL]),
+        n_accepted=int(stats[layout.S_ACCEPTED]),
+        n_rejected=int(stats[layout.S_REJECTED]),
+        n_rhs=int(stats[layout.S_RHS]),
+        n_jac=int(stats[layout.S_JAC]),
+        n_events=int(stats[layout.S_EVENTS]),
+        n_switches=int(stats[layout.S_SWITCHES]),
+        n_stiff_steps=int(stats[layout.S_STIFF_STEPS]),
         transient=transient,
-        settled_order=int(stats[d.S_SETTLED_ORDER]),
+        settled_order=int(stats[layout.S_SETTLED_ORDER]),
     )
