@@ -99,8 +99,8 @@ def test_bad_input_is_one_clear_error():
         max_lyapunov(lambda t, y, p: np.array([y[0]]), [1.0, 2.0], [], 10.0)
     with pytest.raises(ParameterError, match="finite"):
         max_lyapunov(lorenz, [1.0, np.nan, 1.0], [10.0, 28.0, 8 / 3], 10.0)
-    with pytest.raises(ParameterError, match="exceed the transient"):
-        max_lyapunov(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3], 10.0, transient=20.0)
+    with pytest.raises(ParameterError, match="shorter than one renormalisation interval"):
+        max_lyapunov(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3], 0.4, interval=1.0)
     with pytest.raises(ParameterError, match="raised"):
         max_lyapunov(lambda t, y, p: y[5], [1.0, 2.0], [], 10.0)
 

@@ -73,6 +73,12 @@ def test_spec_refuses_invalid_parameter_values_and_missing_speed():
         SweepSpec(params=p, axis=Axis("ks", np.array([1e6, 1e7])), solver=FAST["solver"])
     with pytest.raises(ParameterError, match="continuation"):
         SweepSpec(params=p, axis=Axis("speed", np.array([300.0])), solver=FAST["solver"], continuation="sideways")
+    # The exponent's uncertainty needs >= 20 revolutions: refused here, not in a worker mid-sweep.
+    with pytest.raises(ParameterError, match="lyapunov_periods"):
+        SweepSpec(params=p, axis=Axis("speed", np.array([300.0])), solver=FAST["solver"], lyapunov_periods=10)
+    with pytest.raises(ParameterError, match="unused with stator = rigid"):
+        SweepSpec(params=load_params("paper-rigid"), axis=Axis("ks", np.array([1e6, 1e7])), solver=FAST["solver"],
+                  speed=300.0)
 
 
 # ------------------------------------------------------------------ physics

@@ -10,7 +10,9 @@ forcing period (revolution) and ``speed * l`` per second.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -20,6 +22,9 @@ from .integrate.solvers import Auto
 from .models.rotor import rotor_system
 from .params import ParameterError, Params
 from .simulation import check_speed, initial_state
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 DEFAULT_TRANSIENT = 500  # revolutions before measuring
 DEFAULT_PERIODS = 1000  # revolutions measured (renormalised once per revolution)
@@ -83,7 +88,8 @@ class RotorLyapunov:
             out["message"] = self.result.message
         return out
 
-    def plot(self, path=None):
+    def plot(self, path: str | os.PathLike | None = None) -> Figure:
+        """The running estimate per revolution (the paper's Figs 12-13); saved to ``path`` if given."""
         from .plots import plot_lyapunov
 
         return plot_lyapunov(self, path)
@@ -108,7 +114,11 @@ def rotor_lyapunov(
     ``periods`` revolutions and renormalised once per revolution. Defaults:
     500 + 1000 revolutions, enough for the paper's cases at 361 and 900
     rad/s (the running estimate is flat over the last half; the batch-means
-    uncertainty is reported). Solver default: ``auto`` at rtol 1e-8.
+    uncertainty is reported). Solver default: ``auto`` at rtol 1e-8, atol
+    1e-10. ``n_exponents > 1`` gives the leading spectrum (QR, tangent
+    method only). ``y0`` is dimensionless (lengths / h, d/dtau). Raises
+    ParameterError for ``transient < 0``, ``periods < 20`` (the uncertainty
+    needs batches), a bad ``n_exponents`` or ``method``.
     """
     speed = check_speed(speed)
     for label, v, low in (("transient", transient, 0), ("periods", periods, 20)):

@@ -12,10 +12,12 @@ from . import __version__
 from .integrate.solvers import describe as describe_solver
 
 if TYPE_CHECKING:
+    from .integrate.solvers import Solver
+    from .params import Params
     from .simulation import SimulationResult
 
 
-def provenance_attrs(params, solver) -> dict:
+def provenance_attrs(params: Params, solver: Solver) -> dict:
     """Attributes every stored result carries: package version, parameters (SI), solver."""
     attrs = {"rotorrub_version": __version__, "parameters_json": json.dumps(params.to_dict(), sort_keys=True)}
     for key, value in params.to_dict().items():

@@ -10,8 +10,9 @@
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
@@ -30,6 +31,10 @@ from .models.rotor import (
 )
 from .params import Params
 from .params.schema import ParameterError
+
+if TYPE_CHECKING:
+    import xarray as xr
+    from matplotlib.figure import Figure
 
 DEFAULT_TRANSIENT = 200
 DEFAULT_MAX_TRANSIENT = 500  # the most ``transient="auto"`` discards
@@ -182,7 +187,8 @@ class SimulationResult:
         when = f"at tau = {t.t_fail:.6g} (t = {t.t_fail / self.speed:.6g} s, period {t.t_fail / (2 * math.pi):.1f})"
         return {
             "bearing-failure": f"journal eccentricity reached {self.params.max_eccentricity} of the bearing clearance {when}",
-            "blow-up": f"the state left all bounds (non-finite or > 1e8 h) {when}",
+            "blow-up": f"the state left all bounds (a component non-finite or beyond {self.solver.blowup:g}, "
+            f"lengths in h, velocities in h per radian) {when}",
             "step-underflow": f"the step size fell below its minimum {when}",
             "max-steps": f"the step budget was exhausted {when}",
         }.get(t.status, f"stopped with status {t.status} {when}")
@@ -236,17 +242,17 @@ class SimulationResult:
         return out
 
     # ---- output ----------------------------------------------------------
-    def to_dataset(self):
+    def to_dataset(self) -> xr.Dataset:
         """xarray Dataset: Poincare samples, time series, spectrum, diagnostics; parameters in attrs."""
         from .io import simulation_dataset
 
         return simulation_dataset(self)
 
-    def to_netcdf(self, path) -> None:
+    def to_netcdf(self, path: str | os.PathLike) -> None:
         """Write :meth:`to_dataset` to a NetCDF file."""
         self.to_dataset().to_netcdf(path)
 
-    def plot(self, path=None, coordinate: str = "x1"):
+    def plot(self, path: str | os.PathLike | None = None, coordinate: str = "x1") -> Figure:
         """The paper's four diagnostic panels plus the disk orbit; saved to ``path`` if given."""
         from .plots import plot_simulation
 
@@ -260,7 +266,7 @@ def _json_float(v: float | None) -> float | None:
     return v if math.isfinite(v) else None
 
 
-def check_speed(speed) -> float:
+def check_speed(speed: float) -> float:
     """The shaft speed as a float [rad/s], or a ParameterError naming the field."""
     try:
         speed = float(speed)
@@ -272,7 +278,11 @@ def check_speed(speed) -> float:
 
 
 def initial_state(params: Params, y0: np.ndarray | None = None) -> np.ndarray:
-    """Default: everything at rest at its centre (zeros). A pinned journal is held at zero."""
+    """The dimensionless initial state (lengths / h, derivatives d/dtau; order :attr:`Params.state_names`).
+
+    Default: everything at rest at its centre (zeros). A pinned journal is held at zero.
+    Raises ParameterError for a wrong length or a non-finite value.
+    """
     n = params.n_states
     y = np.zeros(n) if y0 is None else np.array(y0, dtype=float)
     if y.shape != (n,):
@@ -306,6 +316,11 @@ def simulate(
     ``settle``, the integer is the maximum. A physical failure (bearing,
     blow-up) does not raise; it is in ``result.status``. Raises
     :class:`~rotorrub.params.ParameterError` for unusable input.
+
+    ``y0`` is the dimensionless initial state (:func:`initial_state`;
+    default all zero). ``solver`` defaults to :func:`default_solver`:
+    ``auto`` (DOP853 switching to RODAS where the film is stiff) at rtol
+    1e-7, atol 1e-9 on the dimensionless state.
     """
     speed = check_speed(speed)
     if isinstance(transient, str) and transient == "auto":

@@ -35,6 +35,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..integrate import Solver, integrate
 from ..integrate.solvers import Auto
@@ -193,8 +194,8 @@ def lyapunov_system(
 
 def max_lyapunov(
     f: Callable,
-    y0,
-    p=(),
+    y0: ArrayLike,
+    p: ArrayLike = (),
     t_total: float = 1000.0,
     *,
     transient: float = 0.0,
@@ -211,7 +212,7 @@ def max_lyapunov(
 
     >>> def lorenz(t, y, p):
     ...     return np.array([p[0] * (y[1] - y[0]), y[0] * (p[1] - y[2]) - y[1], y[0] * y[1] - p[2] * y[2]])
-    >>> max_lyapunov(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3], 2000.0, transient=50.0).mle  # ~0.906
+    >>> max_lyapunov(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3], 2000.0, transient=50.0).mle  # ~0.91
 
     ``f(t, y, p) -> dy/dt`` (numba-compilable Python using numpy arrays; it
     is compiled here), or with ``discrete=True`` a map ``f(y, p) -> y_next``.
@@ -219,20 +220,23 @@ def max_lyapunov(
     tangent vectors use directional differences. ``transient`` and
     ``t_total`` (the measuring time after the transient) are in the time
     units of ``f`` (maps: iterations); vectors are renormalised every
-    ``interval``. ``n_exponents > 1`` gives the leading spectrum
+    ``interval`` (maps: every iteration; ``interval`` is not used). ``d0``
+    is the initial separation of the two trajectories of ``benettin``, in
+    the units of ``y``; ``seed`` seeds the random initial tangent
+    directions. ``n_exponents > 1`` gives the leading spectrum
     (``.exponents``, QR). ``method="benettin"`` uses two nearby
     trajectories instead. Integration: ``solver`` (default ``auto`` at rtol
     1e-8, atol 1e-10). See the module docstring for the uncertainty.
     Raises ParameterError for a function of the wrong shape, a non-finite
-    start, or ``t_total <= transient``.
+    start, a non-finite or non-positive ``t_total`` or ``interval``, a
+    negative ``transient``, ``t_total`` shorter than one ``interval``, or a
+    bad ``n_exponents`` or ``method``.
     """
     for label, v in (("t_total", t_total), ("transient", transient), ("interval", interval)):
         if not isinstance(v, (int, float)) or not math.isfinite(v):
             raise ParameterError(f"{label}: must be a finite number, got {v!r}")
     if t_total <= 0 or interval <= 0 or transient < 0:
         raise ParameterError("t_total and interval must be > 0 and transient >= 0")
-    if t_total <= transient:
-        raise ParameterError(f"t_total: the measuring time ({t_total!r}) must exceed the transient ({transient!r})")
     if discrete:
         return _map_lyapunov(f, y0, p, int(round(t_total)), int(round(transient)), jac, n_exponents, method, d0, seed)
     system, y0 = system_from_function(f, y0, p, jac=jac, period=interval)

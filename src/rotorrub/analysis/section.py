@@ -17,6 +17,7 @@ from collections.abc import Callable
 
 import numba as nb
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..integrate import Solver, integrate
 from ..integrate.solvers import Dopri5
@@ -25,7 +26,7 @@ from ..system import EVENT_SIG, MONITOR_SIG, STATUS_DONE, System
 from .tangent import system_from_function
 
 
-def section_system(system: System, normal, offset: float, direction: int, n_points: int, tol: float) -> System:
+def section_system(system: System, normal: ArrayLike, offset: float, direction: int, n_points: int, tol: float) -> System:
     """``system`` with the plane as its event and a monitor that records crossings.
 
     ``acc[0]`` counts the crossings, ``acc[1 + n i : 1 + n (i + 1)]`` holds
@@ -69,10 +70,10 @@ def section_system(system: System, normal, offset: float, direction: int, n_poin
 
 def poincare_section(
     f: Callable,
-    y0,
-    p=(),
+    y0: ArrayLike,
+    p: ArrayLike = (),
     *,
-    normal,
+    normal: ArrayLike,
     offset: float = 0.0,
     direction: int = 1,
     n_points: int = 200,

@@ -32,6 +32,7 @@ from collections.abc import Callable
 
 import numba as nb
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._jit import jit
 from ..params import ParameterError
@@ -78,7 +79,8 @@ def _check_function(f: Callable, y0: np.ndarray, p: np.ndarray, what: str, shape
 
 
 def system_from_function(
-    f: Callable, y0, p=(), *, jac: Callable | None = None, period: float = 1.0, name: str = "user system"
+    f: Callable, y0: ArrayLike, p: ArrayLike = (), *, jac: Callable | None = None, period: float = 1.0,
+    name: str = "user system",
 ) -> tuple[System, np.ndarray]:
     """Compile ``f(t, y, p) -> dy/dt`` (numpy arrays; numba-compilable) into a System.
 

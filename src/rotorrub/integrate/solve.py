@@ -24,6 +24,11 @@ class Trajectory:
     ``transient`` is the number of periods actually discarded (less than
     asked for when a :class:`~.settle.Settle` criterion ended it early, then
     ``settled_order`` is the period it settled on; otherwise 0).
+    ``y_final`` is the state where the run ended, at time ``t_end``;
+    ``t_fail`` that time when the status is not ``"ok"`` (else None). The
+    counters: accepted and rejected trial steps (event retakes among the
+    rejected), right-hand-side and Jacobian evaluations, event retakes,
+    AUTO's method switches and its steps taken by RODAS.
     """
 
     samples: np.ndarray
@@ -67,7 +72,9 @@ def integrate(
     period samples repeat (criterion in :mod:`.settle`). See :mod:`.driver`
     for the numerical contract (landing on sample times, events, failure
     codes). Never raises for a numerical failure: the trajectory's
-    ``status`` says what happened and when.
+    ``status`` says what happened and when. Raises ValueError for unusable
+    input: ``y0`` of the wrong shape or not finite, a second-order system of
+    odd size, ``transient < 0`` or ``periods < 1``.
     """
     n = system.n_states
     y0 = np.ascontiguousarray(y0, dtype=np.float64)

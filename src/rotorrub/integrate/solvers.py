@@ -19,6 +19,21 @@ from . import layout
 
 @dataclass(frozen=True)
 class _Adaptive:
+    """Settings shared by the adaptive methods (``Dopri5``, ``Dop853``, ``Rodas``, ``Auto``).
+
+    ``rtol``, ``atol``: tolerances on the dimensionless state (module
+    docstring), both > 0, ``rtol >= 1e-14``. ``locate_events``: end steps on
+    the system's event zeros (the rotor's contact surface). ``h0``: first
+    trial step (0: Hairer's automatic choice). ``hmax_per_period``,
+    ``hmin_per_period``: step bounds as fractions of the sampling period
+    (below ``hmin`` the run ends with status step-underflow).
+    ``max_steps``: trial steps before status max-steps. ``blowup``: a state
+    component beyond it (or a non-finite one) ends the run with status
+    blow-up. ``pi_beta``: the PI controller's exponent in [0, 0.2] (None:
+    the method's, 0.04, or 0.08 for DOP853; 0: plain I control). Invalid
+    settings raise ValueError on construction.
+    """
+
     rtol: float = 1e-6
     atol: float = 1e-9
     locate_events: bool = True
@@ -130,7 +145,7 @@ Solver = Auto | Dopri5 | Dop853 | Rodas | RK4
 SOLVERS = {"auto": Auto, "dopri5": Dopri5, "dop853": Dop853, "rodas": Rodas, "rk4": RK4}
 
 
-def make_solver(method: str, **options) -> Solver:
+def make_solver(method: str, **options: float | bool | str | None) -> Solver:
     """``make_solver("rodas", rtol=1e-8)``; unknown names raise ValueError."""
     try:
         cls = SOLVERS[method]

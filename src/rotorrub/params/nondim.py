@@ -63,6 +63,6 @@ def coefficients(params: Params, speed: float) -> np.ndarray:
 
 
 def film_scale(params: Params) -> float:
-    """``mu R L (R/c)^2 (L/(2R))^2`` [N s/m]: the film force is this times Omega times (fx, fy)."""
+    """``mu R L (R/c)^2 (L/(2R))^2`` [N s]: the film force [N] is this times Omega [rad/s] times (fx, fy)."""
     p = params
     return p.mu * p.R * p.L * (p.R / p.c) ** 2 * (p.L / (2.0 * p.R)) ** 2

@@ -35,7 +35,8 @@ class Params:
     ``> 0``; damping coefficients, friction ``f``, bow ``r0`` and unbalance
     eccentricity ``em`` are ``>= 0``. Stator keys (``ms``, ``cs``, ``ks``)
     are unused with ``stator = "rigid"``; bearing keys (``mu``, ``R``, ``L``,
-    ``c``) are unused with ``bearing = "rigid"``.
+    ``c``, ``max_eccentricity``) are unused with ``bearing = "rigid"``
+    (:attr:`unused_keys`).
     """
 
     m1: float = _f("kg", "disk mass", "positive")
@@ -148,7 +149,12 @@ def coerce(name: str, raw: Any) -> Any:
 
 
 def from_mapping(values: dict[str, Any], source: str) -> Params:
-    """Build :class:`Params` from a flat mapping; every key is required once."""
+    """Build :class:`Params` from a flat mapping (values coerced and checked).
+
+    Every numeric key is required; ``stator``, ``bearing`` and
+    ``max_eccentricity`` have defaults. Raises :class:`ParameterError`
+    naming the first bad or missing key.
+    """
     coerced = {k: coerce(k, v) for k, v in values.items()}
     required = [k for k, fl in FIELDS.items() if fl.default is dataclasses.MISSING]
     missing = [k for k in required if k not in coerced]

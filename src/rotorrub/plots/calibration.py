@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import os
+
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 
 
-def plot_calibration(doc: dict, path=None):
+def plot_calibration(doc: dict, path: str | os.PathLike | None = None) -> Figure:
     """``doc`` is a ``calibration.json`` document. Colour: rub mismatch; numbers: J of the regime stage."""
     cs, mus = doc["c_values"], doc["mu_values"]
     grid = np.full((len(mus), len(cs)), np.nan)

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import os
 from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 
 if TYPE_CHECKING:
     from ..simulation import SimulationResult
@@ -13,7 +15,7 @@ if TYPE_CHECKING:
 _TIME_SERIES_PERIODS = 20
 
 
-def plot_simulation(result: SimulationResult, path=None, coordinate: str = "x1"):
+def plot_simulation(result: SimulationResult, path: str | os.PathLike | None = None, coordinate: str = "x1") -> Figure:
     """Time series, phase plane, spectrum, Poincare map (the paper's Figs 6-11), disk orbit, diagnostics.
 
     Returns the matplotlib Figure; writes it to ``path`` (PNG, PDF, SVG by suffix) if given.

@@ -4,10 +4,14 @@ from a store is fine: only the plotted variables are read)."""
 
 from __future__ import annotations
 
+import os
+
 import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
+from matplotlib.axes import Axes
 from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.figure import Figure
 
 _DIRECTION_STYLE = {"up": ("tab:blue", "speed up"), "down": ("tab:red", "speed down")}
 
@@ -38,7 +42,10 @@ REGIME_COLOURS = {"period-n": "k", "quasi-periodic": "tab:green", "chaotic": "ta
                   "failed": "0.6", "non-periodic": "tab:purple"}
 
 
-def plot_bifurcation(ds: xr.Dataset, coordinate: str = "x1", path=None, ax=None, by_regime: bool = False):
+def plot_bifurcation(
+    ds: xr.Dataset, coordinate: str = "x1", path: str | os.PathLike | None = None, ax: Axes | None = None,
+    by_regime: bool = False,
+) -> Figure:
     """Poincare coordinate against the swept quantity, as small dots (dimensionless).
 
     One dot per sampled revolution and grid point; with continuation
@@ -89,7 +96,7 @@ def plot_bifurcation(ds: xr.Dataset, coordinate: str = "x1", path=None, ax=None,
     return _finish(fig, path)
 
 
-def plot_amplitude(ds: xr.Dataset, path=None, ax=None):
+def plot_amplitude(ds: xr.Dataset, path: str | os.PathLike | None = None, ax: Axes | None = None) -> Figure:
     """Largest and smallest disk orbit radius |(x1, y1)| / h against the swept quantity."""
     axes = _axes_of(ds)
     if len(axes) != 1:
@@ -113,7 +120,10 @@ def plot_amplitude(ds: xr.Dataset, path=None, ax=None):
     return _finish(fig, path)
 
 
-def plot_map(ds: xr.Dataset, path=None, ax=None, direction: str = "up", by_regime: bool = False):
+def plot_map(
+    ds: xr.Dataset, path: str | os.PathLike | None = None, ax: Axes | None = None, direction: str = "up",
+    by_regime: bool = False,
+) -> Figure:
     """Two-parameter map coloured by the number of distinct Poincare points.
 
     1 ... 16 are period-n orbits; "many" means more than 16 (quasi-periodic
@@ -190,7 +200,9 @@ def _regime_map(ds, a1, a2, path, ax, direction):
     return _finish(fig, path)
 
 
-def plot_sweep(ds: xr.Dataset, path=None, coordinate: str = "x1", by_regime: bool = False):
+def plot_sweep(
+    ds: xr.Dataset, path: str | os.PathLike | None = None, coordinate: str = "x1", by_regime: bool = False
+) -> Figure:
     """The natural figure of a sweep: a map for two axes, else the bifurcation diagram."""
     if len(_axes_of(ds)) == 2:
         return plot_map(ds, path, by_regime=by_regime)

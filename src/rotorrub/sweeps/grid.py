@@ -89,7 +89,7 @@ def grid_range(start: float, stop: float, step: float) -> np.ndarray:
     return start + step * np.arange(_count(start, stop, step))
 
 
-def parse_span(text: str, num: int, log: bool = False, option: str = "--values", num_option: str = "--num") -> np.ndarray:
+def parse_span(text: str, num: int | None, log: bool = False, option: str = "--values", num_option: str = "--num") -> np.ndarray:
     """``"1e6:1e10"`` with ``num`` points, evenly spaced (logarithmically with ``log``); or ``START:STOP:STEP``."""
     parts = str(text).split(":")
     if len(parts) == 3:

@@ -74,8 +74,8 @@ class SweepSpec:
     given; ``settle=None`` means a fixed count). ``block`` is the number of
     first-axis points per task and per store chunk (default 8 for
     ``fresh``, 32 for continuation), ``lead`` the warm-up points of a
-    continued block (see the module docstring). ``lyapunov_periods > 0``
-    classifies every point (:mod:`rotorrub.analysis.classify`), computing the
+    continued block (see the module docstring). ``lyapunov_periods >= 20``
+    (0: off) classifies every point (:mod:`rotorrub.analysis.classify`), computing the
     largest Lyapunov exponent over that many revolutions where the Poincare
     samples are not periodic.
     """
@@ -116,6 +116,11 @@ class SweepSpec:
                                   ("lyapunov_periods", self.lyapunov_periods, 0)):
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
                 raise ParameterError(f"{label}: must be an integer >= {low}, got {value!r}")
+        if 0 < self.lyapunov_periods < 20:
+            raise ParameterError(
+                f"lyapunov_periods: 0 (no classification) or >= 20 revolutions (the uncertainty needs batches), "
+                f"got {self.lyapunov_periods}"
+            )
         if self.block is None:
             object.__setattr__(self, "block", DEFAULT_BLOCK["fresh" if self.continuation == "fresh" else "continued"])
         if isinstance(self.block, bool) or not isinstance(self.block, (int, np.integer)) or self.block < 1:

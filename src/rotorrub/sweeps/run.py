@@ -250,10 +250,12 @@ def sweep(
     ``up``/``down`` follow the branch in blocks (see
     :mod:`rotorrub.sweeps.plan` for the seams); ``both`` does both, along a
     ``direction`` dimension. ``executor`` defaults to a process pool over
-    all cores (:class:`~rotorrub.sweeps.LocalPool`; also
-    :class:`~rotorrub.sweeps.Serial`, :class:`~rotorrub.sweeps.DaskCluster`).
+    all cores (:class:`~rotorrub.sweeps.LocalPool`), or to this process
+    when only one block is left to compute; also
+    :class:`~rotorrub.sweeps.Serial`, :class:`~rotorrub.sweeps.DaskCluster`.
+    ``y0`` is the dimensionless initial state (lengths / h, d/dtau).
 
-    ``lyapunov_periods > 0`` also classifies each point: the largest
+    ``lyapunov_periods >= 20`` (0: off) also classifies each point: the largest
     Lyapunov exponent over that many revolutions where the Poincare samples
     are not periodic, then ``regime`` (:mod:`rotorrub.analysis.classify`);
     period, rub type, whirl and the 0-1 test are always recorded.

@@ -220,7 +220,9 @@ def unclassified(group: zarr.Group, spec: SweepSpec) -> dict[tuple[int, int, int
     return out
 
 
-def read_points(group: zarr.Group, spec: SweepSpec, key: tuple[int, int, int], indices: list[int]):
+def read_points(
+    group: zarr.Group, spec: SweepSpec, key: tuple[int, int, int], indices: list[int]
+) -> tuple[np.ndarray, np.ndarray]:
     """Poincare samples and final states of some points of one block (stored order)."""
     sel = _select(spec, key)
     i0 = spec.block_range(key[0])[0]
