@@ -451,9 +451,10 @@ def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, n_
     _check_figure("--out", out)
     from .integrate import Auto
 
-    if not 1e-14 <= rtol < 1:
-        _fail(f"--rtol: must lie in [1e-14, 1), got {rtol}")
-    solver = Auto(rtol=rtol, atol=rtol * 1e-2)
+    try:
+        solver = Auto(rtol=rtol, atol=rtol * 1e-2)
+    except ValueError as exc:
+        _fail(f"--rtol: {exc} (this command sets atol = rtol / 100)")
     _kernels()
     from .exponents import rotor_lyapunov
 
@@ -570,7 +571,7 @@ def calibrate(out, c_text, mu_text, top, rigid_step, stator_step, workers, prese
     try:
         pool = LocalPool(workers)
     except ParameterError as exc:
-        _fail(f"--{exc}")
+        _fail(_as_option(exc, {"workers": "--workers"}))
     _kernels()
     try:
         with _one_line_errors(f"; the finished candidates are in {str(Path(out) / 'calibration.json')!r}: "
