@@ -52,7 +52,7 @@ import scipy
 from numba import types
 from scipy.integrate import solve_ivp
 
-from rotorrub.integrate import integrate
+from rotorrub.integrate import Output, integrate
 from rotorrub.integrate import solvers as S
 from rotorrub.models import rotor_system
 from rotorrub.params import load_params
@@ -1005,8 +1005,8 @@ def section4() -> None:
     for W, rt in ((1500.0, 1e-7), (100.0, 1e-7)):
         system = rotor_system(P, W)
         y0 = np.zeros(system.n_states)
-        ref = integrate(system, y0, S.Dop853(rtol=1e-12, atol=1e-14), transient=0, periods=20, dense_per_period=64)
-        tr = integrate(system, y0, S.Dop853(rtol=rt, atol=rt * 1e-2), transient=0, periods=20, dense_per_period=64)
+        ref = integrate(system, y0, S.Dop853(rtol=1e-12, atol=1e-14), transient=0, periods=20, output=Output(samples_per_period=64))
+        tr = integrate(system, y0, S.Dop853(rtol=rt, atol=rt * 1e-2), transient=0, periods=20, output=Output(samples_per_period=64))
         d_all = np.abs(tr.dense - ref.dense)
         comp = int(np.argmax(np.max(d_all, axis=0)))
         rows.append([f"{W:g}", f"{rt:.0e}", fe(float(np.max(d_all))), system.state_names[comp],

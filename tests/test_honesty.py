@@ -245,7 +245,7 @@ def test_ctrl_c_in_simulate_acts_within_seconds():
 def test_chunked_run_agrees_with_one_compiled_call(monkeypatch):
     """Second method: the same run as one call of integrate(); many small chunks forced."""
     import rotorrub.simulation as sim
-    from rotorrub.integrate import Settle, integrate
+    from rotorrub.integrate import Output, Settle, integrate
     from rotorrub.models import rotor_system
 
     p = load_params("paper-rigid")
@@ -257,7 +257,7 @@ def test_chunked_run_agrees_with_one_compiled_call(monkeypatch):
         r = simulate(p, speed, transient=transient, periods=30, samples_per_period=16, settle=settle)
         assert len(calls) >= 8
         one = integrate(rotor_system(p, speed), np.zeros(8), sim.default_solver(), transient=transient, periods=30,
-                        dense_per_period=16, settle=settle)
+                        output=Output(samples_per_period=16), settle=settle)
         assert r.trajectory.transient == one.transient and r.trajectory.settled_order == one.settled_order
         if settle is not None:
             assert 0 < one.transient < transient  # the settle test did end it early, in both

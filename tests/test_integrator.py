@@ -32,7 +32,7 @@ from scipy.integrate import solve_ivp
 sys.path.insert(0, str(Path(__file__).parent))
 from reference_model import reference_rhs
 
-from rotorrub.integrate import RK4, Auto, Dop853, Dopri5, Rodas, integrate
+from rotorrub.integrate import RK4, Auto, Dop853, Dopri5, Output, Rodas, integrate
 from rotorrub.models import rotor_system
 from rotorrub.params import load_params
 from rotorrub.system import JAC_SIG, RHS_SIG, System
@@ -334,7 +334,7 @@ def test_poincare_samples_are_at_exactly_two_pi_n(case255):
     """
     p, y0, ref = case255
     s = rotor_system(p, 255.0)
-    tr = integrate(s, y0, Dopri5(rtol=1e-11, atol=1e-13), transient=0, periods=3, dense_per_period=7)
+    tr = integrate(s, y0, Dopri5(rtol=1e-11, atol=1e-13), transient=0, periods=3, output=Output(samples_per_period=7))
     np.testing.assert_array_equal(tr.sample_t, TWO_PI * np.arange(1, 4))
     np.testing.assert_allclose(tr.samples, ref, rtol=0, atol=1e-9)
     # the last dense point of each period is the sample itself
@@ -446,7 +446,7 @@ def test_generic_system_matches_exact_solution(solver):
     being a quarter period long here).
     """
     s = oscillator_system()
-    tr = integrate(s, np.array([X0, V0]), solver, transient=3, periods=5, dense_per_period=10, t0=T0)
+    tr = integrate(s, np.array([X0, V0]), solver, transient=3, periods=5, output=Output(samples_per_period=10), t0=T0)
     assert tr.ok
     period = TWO_PI / OMEGA
     np.testing.assert_allclose(tr.sample_t, T0 + period * np.arange(4, 9), rtol=1e-15)
@@ -470,7 +470,7 @@ def test_dop853_dense_output_matches_scipys_on_one_step():
     h, t0, y0 = 0.6, 0.25, np.array([1.5, -0.4])
     s = System(rhs=vdp_rhs, jac=None, p=np.zeros(1), state_names=("x", "v"), period=h, name="forced Van der Pol")
     tr = integrate(s, y0, Dop853(rtol=1e-2, atol=1e-2, h0=h, hmax_per_period=1.0), transient=0, periods=1,
-                   dense_per_period=10, t0=t0)
+                   output=Output(samples_per_period=10), t0=t0)
     assert tr.ok and tr.n_accepted == 1 and tr.n_rejected == 0
     sp = DOP853(f, t0, y0, t0 + h, first_step=h, rtol=1e-2, atol=1e-2)
     sp.step()
@@ -505,7 +505,7 @@ def test_dense_output_converges_with_the_order_of_its_interpolant(method, expect
     errs, steps = [], []
     for n in N:
         tr = integrate(s, np.array([X0, V0]), capped(cls, False)(int(n)), transient=0, periods=3,
-                       dense_per_period=7, t0=T0)
+                       output=Output(samples_per_period=7), t0=T0)
         errs.append(np.max(np.abs(tr.dense - oscillator_exact(tr.dense_t, T0, X0, V0))))
         steps.append(tr.n_accepted)
     errs = np.array(errs)

@@ -22,7 +22,7 @@ import math
 import numpy as np
 import pytest
 
-from rotorrub.integrate import Dopri5, Rodas, integrate
+from rotorrub.integrate import Dopri5, Output, Rodas, integrate
 from rotorrub.models import rotor_system
 from rotorrub.params import load_params
 
@@ -56,7 +56,7 @@ def test_poincare_and_dense_orbit_match_closed_form(W):
     p = load_params("paper-rigid", bearing="rigid", h=H)
     s = rotor_system(p, W)
     T = settle_periods(p, W)
-    tr = integrate(s, np.zeros(8), Dopri5(rtol=1e-11, atol=1e-14), transient=T, periods=4, dense_per_period=16)
+    tr = integrate(s, np.zeros(8), Dopri5(rtol=1e-11, atol=1e-14), transient=T, periods=4, output=Output(samples_per_period=16))
     assert tr.ok
     exact, amp, sag = closed_form(p, W, tr.sample_t)
     scale = amp + sag
@@ -97,6 +97,6 @@ def test_start_on_the_steady_orbit_stays_on_it():
     W = 500.0
     y0 = np.zeros(8)
     y0[:4] = closed_form(p, W, 0.0)[0]
-    tr = integrate(rotor_system(p, W), y0, Dopri5(rtol=1e-11, atol=1e-14), transient=0, periods=5, dense_per_period=8)
+    tr = integrate(rotor_system(p, W), y0, Dopri5(rtol=1e-11, atol=1e-14), transient=0, periods=5, output=Output(samples_per_period=8))
     exact, amp, sag = closed_form(p, W, tr.dense_t)
     np.testing.assert_allclose(tr.dense[:, :4], exact, rtol=0, atol=1e-7 * (amp + sag))

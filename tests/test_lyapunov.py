@@ -182,7 +182,7 @@ def test_section_of_a_limit_cycle_is_one_point_on_the_plane():
     from rotorrub.analysis.poincare import distinct_points
     from rotorrub.analysis.section import poincare_section
 
-    P = poincare_section(vanderpol, [0.5, 0.0], [1.0], normal=[1.0, 0.0], direction=1, n_points=20, transient=50.0)
+    P = poincare_section(vanderpol, [0.5, 0.0], [1.0], normal=[1.0, 0.0], direction=1, n_points=20, t_transient=50.0)
     assert P.shape == (20, 2)
     assert np.abs(P[:, 0]).max() < 1e-8
     assert distinct_points(P, 1e-7) == 1
@@ -192,11 +192,11 @@ def test_section_of_a_limit_cycle_is_one_point_on_the_plane():
 def test_rossler_and_lorenz_sections_lie_on_their_planes():
     from rotorrub.analysis.section import poincare_section
 
-    R = poincare_section(rossler, [1.0, 1.0, 0.0], [0.2, 0.2, 5.7], normal=[1, 0, 0], direction=1, n_points=200, transient=100.0)
+    R = poincare_section(rossler, [1.0, 1.0, 0.0], [0.2, 0.2, 5.7], normal=[1, 0, 0], direction=1, n_points=200, t_transient=100.0)
     assert R.shape == (200, 3) and np.abs(R[:, 0]).max() < 1e-8
     assert (R[:, 1] < 0).all()  # dx/dt = -y - z > 0 on the upward crossing, z ~ 0 there
     L = poincare_section(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3], normal=[0, 0, 1], offset=27.0, direction=-1,
-                         n_points=300, transient=20.0)
+                         n_points=300, t_transient=20.0)
     assert L.shape == (300, 3) and np.abs(L[:, 2] - 27.0).max() < 1e-6
     # downward crossings of z = 27: dz/dt = x y - 8/3 * 27 < 0
     assert (L[:, 0] * L[:, 1] - 8.0 / 3.0 * 27.0 < 0).all()

@@ -79,16 +79,16 @@ def test_section_map_of_a_spiral_contracts_by_the_closed_form():
 
 # --------------------------------------------------------------- the rotor's section keeps its own events
 def _rotor_section_run(p, speed, periods, n_points):
-    from rotorrub.analysis.section import section_points, section_system
+    from rotorrub.analysis.section import section_output
     from rotorrub.integrate import Dopri5, integrate
     from rotorrub.models import rotor_system
 
     system = rotor_system(p, speed)
     solver = Dopri5(rtol=1e-8, atol=1e-10)
     plain = integrate(system, np.zeros(system.n_states), solver, transient=0, periods=periods)
-    sec = section_system(system, normal=np.eye(system.n_states)[1], offset=0.0, direction=-1, n_points=n_points, tol=1e-7)
-    with_section = integrate(sec, np.zeros(system.n_states), solver, transient=0, periods=periods)
-    return system, plain, with_section, section_points(with_section.acc, system)
+    section = section_output(system, normal=np.eye(system.n_states)[1], offset=0.0, direction=-1, n_points=n_points)
+    with_section = integrate(system, np.zeros(system.n_states), solver, transient=0, periods=periods, output=section)
+    return system, plain, with_section, with_section.crossing_y
 
 
 def test_a_section_of_the_rotor_keeps_contact_location_and_diagnostics():
@@ -104,10 +104,12 @@ def test_a_section_of_the_rotor_keeps_contact_location_and_diagnostics():
 
     p = load_params("paper-rigid")
     system, plain, sec, points = _rotor_section_run(p, 361.0, periods=30, n_points=10_000)
-    m = len(system.acc_init)
     assert plain.status == "ok" and sec.status == "ok"
     assert plain.acc[ACC_CONTACT_TIME] > 0.0 and plain.acc[ACC_MAX_RADIUS] > 1.0  # the disk rubs in this run
-    np.testing.assert_allclose(sec.acc[:m], plain.acc, rtol=1e-4)
+    np.testing.assert_allclose(sec.acc, plain.acc, rtol=1e-4)
+    # Steps still end on the contact surface (event 0) with the plane (event 1) added.
+    assert sec.n_events >= plain.n_events > 0
+    assert set(np.unique(sec.crossing_event)) == {system.n_events}
     assert points.shape[0] >= 30 and np.abs(points[:, 1]).max() < 1e-6
     np.testing.assert_allclose(sec.y_final, plain.y_final, rtol=1e-5, atol=1e-7)
 

@@ -55,7 +55,7 @@ def duffing(t, y, p):
 
 
 def test_hardening_duffing_folds_bound_the_hysteresis_of_a_brute_force_sweep():
-    from rotorrub.integrate import Dopri5, integrate
+    from rotorrub.integrate import Dopri5, Output, integrate
     from rotorrub.orbits.maps import make_map
 
     p = [0.5, 0.05, 1.0, 0.1]
@@ -75,7 +75,7 @@ def test_hardening_duffing_folds_bound_the_hysteresis_of_a_brute_force_sweep():
         amp = []
         for w in ws:
             s = type(system)(**{**system.__dict__, "p": np.array([w, 0.05, 1.0, 0.1])})
-            tr = integrate(s, y, solver, transient=150, periods=1, dense_per_period=64)
+            tr = integrate(s, y, solver, transient=150, periods=1, output=Output(samples_per_period=64))
             y = tr.y_final
             amp.append(np.max(np.abs(tr.dense[:, 0])))
         return np.array(amp)

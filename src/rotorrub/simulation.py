@@ -19,7 +19,7 @@ import numpy as np
 from .analysis.classify import window_settled
 from .analysis.poincare import distinct_points
 from .analysis.spectrum import Spectrum, amplitude_spectrum
-from .integrate import Settle, Solver, Trajectory, integrate
+from .integrate import Output, Settle, Solver, Trajectory, integrate
 from .integrate.settle import history_length, settled_order
 from .integrate.solvers import describe as describe_solver
 from .jobs import (  # noqa: F401  (check_speed, default_solver: public names of this module too)
@@ -480,7 +480,7 @@ def integrate_in_chunks(
     rec_rhs = 0
     while status == "ok" and done < periods:
         m = _chunk(done, rec_rhs, periods - done) if done else _chunk(k, counts["n_rhs"], periods)
-        tr = integrate(system, y, solver, transient=0, periods=m, dense_per_period=dense_per_period,
+        tr = integrate(system, y, solver, transient=0, periods=m, output=Output(samples_per_period=dense_per_period),
                        t0=(used + done) * period)
         add(tr)
         rec_rhs += tr.n_rhs

@@ -9,9 +9,11 @@ and a parameter vector ``p`` (float64):
     writes ``J[i, j] = d rhs_i / d y_j`` and ``dfdt[i] = d rhs_i / dt``;
     optional (``None``: the implicit method and the stiffness detection use
     forward differences of ``rhs``, see :mod:`rotorrub.integrate.fdjac`).
-``event(t, y, p) -> float``
-    a switching function whose sign change marks a kink of ``rhs`` (for the
-    rotor: disk-stator contact). Integrators end steps on its zeros.
+``events(t, y, p, g)``
+    writes the system's ``n_events`` switching functions into ``g``; a sign
+    change of ``g[k]`` marks a kink of ``rhs`` (for the rotor: ``g[0]``, the
+    disk-stator contact). Integrators end steps on their zeros, and add
+    their own (section planes, :mod:`rotorrub.integrate.output`) after them.
 ``monitor(t, dt, y_old, y_new, p, acc, record) -> int``
     called after every accepted step; updates the accumulators ``acc`` when
     ``record`` is true and returns a status code (0 = carry on, see
@@ -38,12 +40,12 @@ _mat = types.float64[:, ::1]
 
 RHS_SIG = types.void(types.float64, _vec, _vec, _vec)
 JAC_SIG = types.void(types.float64, _vec, _vec, _mat, _vec)
-EVENT_SIG = types.float64(types.float64, _vec, _vec)
+EVENTS_SIG = types.void(types.float64, _vec, _vec, _vec)
 MONITOR_SIG = types.int64(types.float64, types.float64, _vec, _vec, _vec, _vec, types.boolean)
 
 RhsType = types.FunctionType(RHS_SIG)
 JacType = types.FunctionType(JAC_SIG)
-EventType = types.FunctionType(EVENT_SIG)
+EventsType = types.FunctionType(EVENTS_SIG)
 MonitorType = types.FunctionType(MONITOR_SIG)
 
 STATUS_OK = 0
@@ -63,10 +65,10 @@ STATUS_NAMES = {
 STATUS_CODES = {name: code for code, name in STATUS_NAMES.items()}
 
 
-@jit(EVENT_SIG)
-def no_event(t, y, p):
-    """Event function of a system without kinks (never changes sign)."""
-    return 1.0
+@jit(EVENTS_SIG)
+def no_events(t, y, p, g):
+    """Events of a system without kinks (``n_events = 0``: writes nothing)."""
+    return
 
 
 @jit(JAC_SIG)
@@ -115,6 +117,7 @@ class System:
     """A compiled dynamical system ready for the integrators.
 
     ``p`` is the parameter vector handed to every compiled function;
+    ``events`` writes ``n_events`` switching functions (module docstring);
     ``n_acc`` the length of the monitor's accumulator vector and
     ``acc_init`` its starting values (for maxima, use 0 or -inf).
     ``period`` is the natural sampling interval in the time units of ``rhs``
@@ -130,14 +133,15 @@ class System:
     jac: Any | None
     p: np.ndarray
     state_names: tuple[str, ...]
-    event: Any = no_event
+    events: Any = no_events
+    n_events: int = 0
     monitor: Any = no_monitor
     acc_init: tuple[float, ...] = ()
     period: float = 2.0 * math.pi
     name: str = "system"
     second_order: bool = False
     limit_status: str = "physical-limit"
-    tangent: tuple | None = None  # cached (rhs, jac, event, monitor) of the tangent system, see analysis.tangent
+    tangent: tuple | None = None  # cached (rhs, jac, events, monitor) of the tangent system, see analysis.tangent
 
     @property
     def n_states(self) -> int:

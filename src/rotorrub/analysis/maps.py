@@ -180,8 +180,8 @@ class SectionMap:
 
     ``system``: a compiled System (e.g. from
     :func:`.tangent.system_from_function`); the section system (the plane as
-    its event, a monitor recording the crossing,
-    :func:`.section.section_system`) is built once. ``iterate`` integrates
+    one more event of the integrator, recorded,
+    :func:`.section.section_output`) is built once. ``iterate`` integrates
     to the next crossing within ``t_max``; tangents by central differences of
     returns with relative step ``eps`` (the return time varies with the
     start, so the tangent equations alone do not give the map's Jacobian).
@@ -200,25 +200,21 @@ class SectionMap:
     step_time: float = field(init=False, default=1.0)
 
     def __post_init__(self) -> None:
-        from .section import section_system
+        from .section import section_output
 
         self.solver = self.solver or Dopri5(rtol=1e-10, atol=1e-12)
-        tol = 1e3 * max(self.solver.atol, self.solver.rtol) if hasattr(self.solver, "rtol") else 1e-8
-        base = replace(self.system, period=float(self.t_max))
-        self._section = section_system(base, self.normal, self.offset, self.direction, 1, tol)
+        self._flow = replace(self.system, period=float(self.t_max))
+        self._output = section_output(self._flow, self.normal, self.offset, self.direction, 1)
 
     @property
     def n_states(self) -> int:
         return self.system.n_states
 
     def _return(self, y: np.ndarray) -> tuple[np.ndarray | None, str]:
-        from .section import section_points
-
-        tr = integrate(self._section, np.asarray(y, dtype=float), self.solver, transient=0, periods=1)
-        points = section_points(tr.acc, self.system)
-        if points.shape[0] < 1:
+        tr = integrate(self._flow, np.asarray(y, dtype=float), self.solver, transient=0, periods=1, output=self._output)
+        if tr.crossing_y.shape[0] < 1:
             return None, f"no return to the section within t_max = {self.t_max:g} ({tr.status})"
-        return points[0], "ok"
+        return tr.crossing_y[0], "ok"
 
     def iterate(self, y: np.ndarray, t: float = 0.0, *, steps: int = 1, V: np.ndarray | None = None) -> MapStep:
         y = np.asarray(y, dtype=float)

@@ -36,7 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import ParameterError
-from ..system import EVENT_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, System, block_diagonal, tangent_products
+from ..system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, System, block_diagonal, tangent_products
 
 SQRT_EPS = math.sqrt(2.220446049250313e-16)
 
@@ -118,15 +118,16 @@ def tangent_system(system: System, k: int = 1) -> System:
     """
     n = system.n_states
     if system.tangent is not None:
-        rhs_t, jac_t, event_t, monitor_t = system.tangent
+        rhs_t, jac_t, events_t, monitor_t = system.tangent
         names = system.state_names + tuple(f"d{j}_{s}" for j in range(k) for s in system.state_names)
-        return System(rhs=rhs_t, jac=jac_t, p=tangent_parameters(system, system.p), state_names=names, event=event_t,
+        return System(rhs=rhs_t, jac=jac_t, p=tangent_parameters(system, system.p), state_names=names, events=events_t,
+                      n_events=system.n_events,
                       monitor=monitor_t, acc_init=system.acc_init, period=system.period,
                       name=f"{system.name} + {k} tangent vector(s)", second_order=system.second_order,
                       limit_status=system.limit_status)
     rhs = system.rhs
     jac = system.jac
-    event = system.event
+    events = system.events
     monitor = system.monitor
     analytic = jac is not None
     if jac is None:
@@ -177,9 +178,9 @@ def tangent_system(system: System, k: int = 1) -> System:
             jac(t, y, p, J, dfdt)
             block_diagonal(J, dfdt, n, k, JJ, dfdt_all)
 
-    @nb.njit(EVENT_SIG)
-    def aug_event(t, Y, p):
-        return event(t, Y[:n].copy(), p)
+    @nb.njit(EVENTS_SIG)
+    def aug_events(t, Y, p, g):
+        events(t, Y[:n].copy(), p, g)
 
     @nb.njit(MONITOR_SIG)
     def aug_monitor(t, dt, Y_old, Y_new, p, acc, record):
@@ -191,7 +192,8 @@ def tangent_system(system: System, k: int = 1) -> System:
         jac=aug_jac,
         p=system.p,
         state_names=names,
-        event=aug_event,
+        events=aug_events,
+        n_events=system.n_events,
         monitor=aug_monitor,
         acc_init=system.acc_init,
         period=system.period,

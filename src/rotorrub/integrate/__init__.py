@@ -1,4 +1,4 @@
-"""Integration layer: methods (DOPRI5, DOP853, RODAS, RK4), one compiled loop, Python entry.
+"""Integration layer: methods (DOPRI5, DOP853, RODAS, RK4), one compiled loop, its output specification, Python entry.
 
 The solver objects (:mod:`.solvers`) and :class:`.settle.Settle` import
 without compiling anything; the compiled loop loads with the first use of
@@ -8,12 +8,13 @@ its options first.
 
 from importlib import import_module
 
+from .output import Crossing, Output, Plane
 from .settle import Settle
 from .solvers import RK4, Auto, Dop853, Dopri5, Rodas, Solver, make_solver
 
 _LAZY = {"integrate": ".solve", "Trajectory": ".solve"}
 
-__all__ = ["RK4", "Auto", "Dop853", "Dopri5", "Rodas", "Settle", "Solver", "Trajectory", "integrate", "make_solver"]
+__all__ = ["RK4", "Auto", "Crossing", "Dop853", "Dopri5", "Output", "Plane", "Rodas", "Settle", "Solver", "Trajectory", "integrate", "make_solver"]
 
 
 def __getattr__(name: str):

@@ -1,11 +1,11 @@
-"""Dense output between step ends, and locating an event's zero on it.
+"""The cubic Hermite interpolant of a step: dense output of RODAS and RK4, and where events are located.
 
 Every method in this package has the same cubic Hermite interpolant on a
 step ``[t0, t0 + h]`` from ``y0, f0 = f(t0, y0)`` and ``y1, f1 = f(t1, y1)``
 (all methods have ``f1`` anyway: it starts the next step). Its error is
 O(h^4), which is ample for placing step ends on a contact surface (a zero
 misplaced by O(h^4) leaves a kink straddled by that much, an error of
-O(h^8)): events are located on it for every method. Dense output uses it
+O(h^8)): events are located on it for every method (:mod:`.events`). Dense output uses it
 for RODAS and RK4; DOPRI5 and DOP853 have their own continuous extensions
 (:func:`.dopri5.dopri5_dense`, :func:`.dop853.dop853_dense_prepare`).
 """
@@ -25,42 +25,3 @@ def hermite(theta: float, h: float, y0: np.ndarray, f0: np.ndarray, y1: np.ndarr
     for i in range(y0.shape[0]):
         dy = y1[i] - y0[i]
         out[i] = (1.0 - theta) * y0[i] + theta * y1[i] + theta * a * (b * dy + a * h * f0[i] + theta * h * f1[i])
-
-
-@jit
-def locate_zero(event, p, t0, h, y0, f0, y1, f1, g0, g1, work):
-    """``theta`` in (0, 1) where ``event`` vanishes on the interpolant.
-
-    ``g0`` and ``g1`` are the event values at the step ends, of opposite signs.
-    Illinois (modified regula falsi) iteration to |dtheta| < 1e-13: it
-    converges superlinearly and never leaves the bracket.
-    """
-    lo = 0.0
-    hi = 1.0
-    glo = g0
-    ghi = g1
-    side = 0
-    theta = 0.5
-    for _ in range(60):
-        theta = (lo * ghi - hi * glo) / (ghi - glo)
-        if not (lo < theta < hi):
-            theta = 0.5 * (lo + hi)
-        hermite(theta, h, y0, f0, y1, f1, work)
-        g = event(t0 + theta * h, work, p)
-        if g == 0.0:
-            return theta
-        if (g > 0.0) == (ghi > 0.0):
-            hi = theta
-            ghi = g
-            if side == 1:
-                glo *= 0.5
-            side = 1
-        else:
-            lo = theta
-            glo = g
-            if side == -1:
-                ghi *= 0.5
-            side = -1
-        if hi - lo < 1e-13:
-            break
-    return theta

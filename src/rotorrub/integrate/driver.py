@@ -3,13 +3,14 @@
 One compiled loop drives every method (:mod:`.dopri5`, :mod:`.dop853`,
 :mod:`.rodas`, :mod:`.rk4`, and AUTO, which switches between an explicit
 method, DOP853 or DOPRI5, and RODAS on detected stiffness) over any system
-of :mod:`rotorrub.system`. Its contract:
+of :mod:`rotorrub.system`, through the common step interface of
+:mod:`.steps`. Its contract:
 
 * **Sampling.** Time runs from ``t0`` over ``n_transient + n_periods``
   periods of length ``period``. Steps are shortened to land *exactly* on
   every ``t0 + k * period``; the state there, for ``k = n_transient + 1 ...
   n_transient + n_periods``, is written to ``samples`` (the stroboscopic /
-  Poincare map). If ``dense_per_period = D > 0``, the interpolant of the
+  Poincare map). If ``samples_per_period = D > 0``, the interpolant of the
   step is sampled at ``t_rec + j * period / D``, ``j = 1 ... n_periods * D``,
   ``t_rec = t0 + n_transient * period``: on DOP853 steps its continuous
   extension of order 7 (three more evaluations for each step that holds a
@@ -27,16 +28,27 @@ of :mod:`rotorrub.system`. Its contract:
   ``h * max(0.2, 0.9 * err**(-1/(q+1)))``. A step whose
   trial produced a non-finite value is rejected and quartered. RK4 takes
   ``rk4_steps`` equal steps per period and never rejects.
-* **Events.** With ``locate_events`` the sign of ``event(t, y)`` is compared
-  across each passing trial step; on a change, the zero is found on the
-  interpolant (:func:`.dense.locate_zero`), the trial is rejected, and the
-  step is retaken to end on the zero. So no step straddles the kink of the
+* **Events.** The system's ``n_events`` switching functions and the
+  output's planes (:mod:`.output`) form one list. With ``locate_events``
+  the sign of each is compared across each passing trial step; where some
+  change sign, their zeros are found on the interpolant
+  (:func:`.dense.locate_zero`), the trial is rejected, and the step is
+  retaken to end on the earliest. So no step straddles a kink of the
   right-hand side, and the method keeps its order. A zero within
   ``1e-9 * period`` of either end is accepted as is. Retaken steps are
   counted in ``stats[S_EVENTS]`` and their discarded trials as rejections.
   A RODAS step that starts on such a zero takes its Jacobian 1e-7 (in units
   of period / 2 pi) along the flow, i.e. on the side the step moves into:
   the kink makes the Jacobian one-sided there, and RODAS needs the right one.
+  Without location (RK4, ``locate_events=False``) steps are not retaken,
+  and a recorded crossing is the interpolant at the zero.
+* **Output** (:class:`.output.Output`). Over the recorded window: the
+  crossings of the events the event table records (row ``k``: direction,
+  at most how many, whether the run then ends with status ``done``), each
+  as ``(k, t, y)`` in ``crossings`` (a zero at ``t0`` is not a crossing);
+  with ``cfg[C_EXTREMES]`` each component's smallest and largest value in
+  ``extremes[0]`` and ``extremes[1]``, over the step ends and the interior
+  extremes of each step's cubic Hermite interpolant.
 * **Settling transients.** With ``cfg[C_SETTLE_TOL] > 0`` the transient
   count is a maximum: after each transient period the boundary states are
   tested by :func:`.settle.settled_order`, and once they repeat with some
@@ -65,28 +77,26 @@ from numba import types
 from .._jit import jit
 from ..system import (
     STATUS_BLOW_UP,
+    STATUS_DONE,
     STATUS_MAX_STEPS,
     STATUS_OK,
     STATUS_STEP_UNDERFLOW,
-    EventType,
+    EventsType,
     JacType,
     MonitorType,
     RhsType,
 )
 from .control import log2_approx, pi_factor
-from .dense import hermite, locate_zero
+from .dense import hermite
+from .events import evaluate_events, hermite_extremes, locate_zero
 from .dop853 import N_DENSE_COEF as DOP853_DENSE_COEF
-from .dop853 import N_STAGES as DOP853_STAGES
 from .dop853 import N_STAGES_DENSE as DOP853_STAGES_DENSE
-from .dop853 import dop853_dense_eval, dop853_dense_prepare, dop853_step
-from .dopri5 import dopri5_dense, dopri5_step, stiffness_ratio
-from .fdjac import fd_jacobian
 from .layout import (
     C_ATOL,
     C_BETA,
     C_BLOWUP,
-    C_DENSE,
     C_EXPLICIT,
+    C_EXTREMES,
     C_FD_JAC,
     C_H0,
     C_HMAX,
@@ -94,17 +104,18 @@ from .layout import (
     C_LOCATE,
     C_MAX_STEPS,
     C_METHOD,
+    C_N_EVENTS,
     C_N_PERIODS,
     C_N_TRANSIENT,
     C_PERIOD,
     C_RK4_STEPS,
     C_RTOL,
+    C_SAMPLES_PER_PERIOD,
     C_SECOND_ORDER,
     C_SETTLE_MIN,
     C_SETTLE_ORDER,
     C_SETTLE_TOL,
     C_T0,
-    EMBEDDED_ORDER,
     METHOD_AUTO,
     METHOD_DOP853,
     METHOD_DOPRI5,
@@ -112,6 +123,7 @@ from .layout import (
     METHOD_RODAS,
     N_STATS,
     S_ACCEPTED,
+    S_CROSSINGS,
     S_EVENTS,
     S_JAC,
     S_REJECTED,
@@ -124,9 +136,22 @@ from .layout import (
     S_TRANSIENT,
 )
 from .linalg import spectral_radius
-from .rk4 import rk4_step
-from .rodas import rodas_step
+from .output import E_DIRECTION, E_MAX_POINTS, E_STOP
 from .settle import history_length, settled_order
+from .steps import (
+    DENSE_PREPARE_EVALS,
+    EVALS_PER_STEP,
+    ORDER,
+    PI_BETA,
+    PI_C,
+    Work,
+    attempt,
+    dense_at,
+    explicit_stiffness,
+    jacobian_at,
+    needs_jacobian,
+    prepare_dense,
+)
 
 # Stiffness switching (METHOD_AUTO). Both directions use the power-iteration
 # estimate rho of the Jacobian's spectral radius, taken every
@@ -161,18 +186,6 @@ BACKOFF_RELAX = 32
 BACKOFF_MAX_TO_RODAS = 3  # streak to switch to RODAS: at most 16 << 3 = 128 steps
 BACKOFF_MAX_TO_EXPLICIT = 6  # streak to hand back: at most 16 << 6 = 1024 steps
 BACKOFF_START_TO_RODAS = 1  # a run's start (a transient from any state) must show stiffness for 32 steps
-ORDER_DOPRI5 = EMBEDDED_ORDER[METHOD_DOPRI5]
-ORDER_DOP853 = EMBEDDED_ORDER[METHOD_DOP853]
-ORDER_RODAS = EMBEDDED_ORDER[METHOD_RODAS]
-# PI step-size control, err**-(1/(q+1) - c beta) * err_prev**beta: Hairer's DOPRI5
-# (beta 0.04, c 0.75, also used for RODAS) and DOP853 conventions (c 0.2). For
-# DOP853 Hairer's code defaults to beta = 0 (plain I control, like scipy's) and
-# recommends up to 0.1 where that is unstable; on this rotor 0 rejects several
-# times more trial steps than 0.08 (benchmarks/integrate.py prints both shares).
-PI_BETA = 0.04
-PI_BETA_DOP853 = 0.08
-PI_C = 0.75
-PI_C_DOP853 = 0.2
 FAC_MAX = 5.0
 LOG2_ERR_FLOOR = math.log2(1e-4)  # the previous error enters the PI controller as at least 1e-4
 
@@ -180,7 +193,7 @@ LOG2_ERR_FLOOR = math.log2(1e-4)  # the previous error enters the PI controller 
 
 _vec = types.float64[::1]
 _mat = types.float64[:, ::1]
-RUN_SIG = types.int64(RhsType, JacType, EventType, MonitorType, _vec, _vec, _vec, _mat, _mat, _vec, _vec, _vec)
+RUN_SIG = types.int64(RhsType, JacType, EventsType, MonitorType, _vec, _vec, _vec, _mat, _mat, _mat, _mat, _vec, _vec, _vec, _mat, _mat)
 
 
 @jit
@@ -211,17 +224,35 @@ def _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, ftmp, hmax):
 
 
 # Rows of the work array `vecs` of :func:`run`.
-V_Y, V_Y1, V_F0, V_F1, V_YTMP, V_K1, V_K2, V_K3, V_K4, V_K5, V_K6, V_DFDT = range(12)
+V_Y, V_Y1, V_F0, V_F1, V_YTMP, V_K1, V_K2, V_K3, V_K4, V_K5, V_K6, V_CROSS = range(12)
 N_VECS = 12
 
 
+@jit(inline="always")
+def _record_crossing(k, t, y, direction, table, n_rec, crossings, n_cross, t_first, ev_tol):
+    """Append the crossing of event ``k`` at ``(t, y)`` if the table records it; returns ``(n_cross, stop)``."""
+    wanted = table[k, E_MAX_POINTS]
+    if n_rec[k] >= wanted:
+        return n_cross, False
+    d = table[k, E_DIRECTION]
+    if (d != 0.0 and d != direction) or t - t_first <= ev_tol:
+        return n_cross, False
+    crossings[n_cross, 0] = k
+    crossings[n_cross, 1] = t
+    for i in range(y.shape[0]):
+        crossings[n_cross, 2 + i] = y[i]
+    n_rec[k] += 1
+    return n_cross + 1, n_rec[k] >= wanted and table[k, E_STOP] != 0.0
+
+
 @jit
-def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, stages, dense_coef, J, lu, piv, work, hist):
+def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc, stats, y_final, crossings, extremes,
+          vecs, w, hist, g0, g1, gbuf, thetas, n_rec):
     """The loop of :func:`run` on the work arrays ``run`` allocated.
 
-    The step functions (``inline="always"``) are compiled into it: each takes
-    a dozen arrays, and a call that passes them costs a noticeable share of a
-    DOPRI5 step.
+    The step functions (``inline="always"``, dispatched by :mod:`.steps`)
+    are compiled into it: each takes a dozen arrays, and a call that passes
+    them costs a noticeable share of a DOPRI5 step.
     """
     n = vecs.shape[1]
     method = int(cfg[C_METHOD])
@@ -231,11 +262,18 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
     period = cfg[C_PERIOD]
     n_trans = int(cfg[C_N_TRANSIENT])
     n_per = int(cfg[C_N_PERIODS])
-    n_dense_pp = int(cfg[C_DENSE])
+    n_dense_pp = int(cfg[C_SAMPLES_PER_PERIOD])
     hmax = cfg[C_HMAX]
     hmin = cfg[C_HMIN]
     max_steps = int(cfg[C_MAX_STEPS])
-    locate = cfg[C_LOCATE] != 0.0 and method != METHOD_RK4
+    n_sys = int(cfg[C_N_EVENTS])
+    n_events = table.shape[0]
+    locate = cfg[C_LOCATE] != 0.0 and method != METHOD_RK4 and n_events > 0
+    recorded = False
+    for k in range(n_events):
+        recorded |= table[k, E_MAX_POINTS] > 0.0
+    watch = locate or recorded  # events are evaluated: located, or (without location) only where recorded
+    keep_extremes = cfg[C_EXTREMES] != 0.0
     blowup = cfg[C_BLOWUP]
     k_end = n_trans + n_per
     dt_dense = period / n_dense_pp if n_dense_pp > 0 else 0.0
@@ -252,23 +290,20 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
     y1 = vecs[V_Y1]
     f0 = vecs[V_F0]
     f1 = vecs[V_F1]
-    ytmp = vecs[V_YTMP]
-    k1 = vecs[V_K1]
-    k2 = vecs[V_K2]
-    k3 = vecs[V_K3]
-    k4 = vecs[V_K4]
-    k5 = vecs[V_K5]
-    k6 = vecs[V_K6]
-    dfdt = vecs[V_DFDT]
+    ycross = vecs[V_CROSS]
     second_order = cfg[C_SECOND_ORDER] != 0.0
     fd_jac = cfg[C_FD_JAC] != 0.0
     for i in range(N_STATS):
         stats[i] = 0.0
+    for i in range(n):
+        extremes[0, i] = math.inf
+        extremes[1, i] = -math.inf
 
     t = t0
     rhs(t, y, p, f0)
     n_rhs = 1
     n_jac = 0
+    n_cross = 0
     stiff = method == METHOD_RODAS  # AUTO starts explicit
     n_switch = 0
     n_stiff_steps = 0
@@ -281,28 +316,28 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
     t_phase = t0  # start of the current phase
     trials_phase = 0  # trial steps before it
     pace_before = 0.0  # time advanced per unit cost in the phase before the current one
-    explicit853 = method == METHOD_DOP853 or (method == METHOD_AUTO and cfg[C_EXPLICIT] != 0.0)
-    ex = 1 if explicit853 else 0  # index of the switching constants
-    order_explicit = ORDER_DOP853 if explicit853 else ORDER_DOPRI5
-    beta_explicit = PI_BETA_DOP853 if explicit853 else PI_BETA
-    c_explicit = PI_C_DOP853 if explicit853 else PI_C
-    if cfg[C_BETA] >= 0.0:
-        beta_explicit = cfg[C_BETA]
-    beta_rodas = cfg[C_BETA] if cfg[C_BETA] >= 0.0 else PI_BETA
-    order = ORDER_RODAS if stiff else order_explicit
+    if method == METHOD_AUTO:
+        explicit_kind = METHOD_DOP853 if cfg[C_EXPLICIT] != 0.0 else METHOD_DOPRI5
+    else:
+        explicit_kind = method
+    ex = 1 if explicit_kind == METHOD_DOP853 else 0  # index of the switching constants
+    kind = METHOD_RODAS if stiff else explicit_kind  # the method taking the next step
+    beta_explicit = cfg[C_BETA] if cfg[C_BETA] >= 0.0 else PI_BETA[explicit_kind]
+    beta_rodas = cfg[C_BETA] if cfg[C_BETA] >= 0.0 else PI_BETA[METHOD_RODAS]
     beta = beta_rodas if stiff else beta_explicit
-    pi_c = PI_C if stiff else c_explicit
+    pi_c = PI_C[kind]
     if method == METHOD_RK4:
         h = period / cfg[C_RK4_STEPS]
     elif cfg[C_H0] > 0.0:
         h = min(cfg[C_H0], hmax)
     else:
-        h = _initial_step(rhs, p, t, y, f0, order, rtol, atol, ytmp, k1, hmax)
+        h = _initial_step(rhs, p, t, y, f0, ORDER[kind], rtol, atol, w.ytmp, w.k1, hmax)
         n_rhs += 1
-    expo = 1.0 / (order + 1)
+    expo = 1.0 / (ORDER[kind] + 1)
     log2_err_old = LOG2_ERR_FLOOR  # log2 of the previous accepted error norm, for the PI controller
 
-    g0 = event(t, y, p) if locate else 1.0
+    if watch:
+        evaluate_events(events, n_sys, planes, t, y, p, g0)
     k_next = 1  # index of the next period boundary to land on
     j_dense = 1  # index of the next dense sample
     recording = n_trans == 0
@@ -329,38 +364,20 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
             hit = t + h_try >= t_target - 1e-12 * period
             if hit:
                 h_try = t_target - t
-        if method == METHOD_RK4:
-            rk4_step(rhs, p, t, y, f0, h_try, k2, k3, k4, ytmp, y1, f1)
-            n_rhs += 4
-            err2 = 0.0
-        elif not stiff and explicit853:
-            err2 = dop853_step(rhs, p, t, y, f0, h_try, stages, ytmp, y1, f1, rtol, atol)
-            n_rhs += DOP853_STAGES
-        elif not stiff:
-            err2 = dopri5_step(rhs, p, t, y, f0, h_try, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
-            n_rhs += 6
-        else:
-            if not jac_fresh:
-                if on_surface:
-                    # The step starts on a kink of f: take the one-sided
-                    # Jacobian of the side the flow enters (a hair along f0),
-                    # or RODAS, which needs the exact J, drops to order ~2.
-                    for i in range(n):
-                        ytmp[i] = y[i] + jac_nudge * f0[i]
-                    for i in range(n):
-                        y1[i] = ytmp[i]
-                    if fd_jac:
-                        n_rhs += fd_jacobian(rhs, p, t + jac_nudge, y1, J, dfdt, f1, ytmp, k1)
-                    else:
-                        jac(t + jac_nudge, y1, p, J, dfdt)
-                elif fd_jac:
-                    n_rhs += fd_jacobian(rhs, p, t, y, J, dfdt, f1, ytmp, k1)
-                else:
-                    jac(t, y, p, J, dfdt)
-                n_jac += 1
-                jac_fresh = True
-            err2 = rodas_step(rhs, p, t, y, f0, h_try, J, dfdt, lu, piv, second_order, work, k1, k2, k3, k4, k5, k6, ytmp, y1, f1, rtol, atol)
-            n_rhs += 6
+        if needs_jacobian(kind) and not jac_fresh:
+            if on_surface:
+                # The step starts on a kink of f: take the one-sided
+                # Jacobian of the side the flow enters (a hair along f0),
+                # or RODAS, which needs the exact J, drops to order ~2.
+                for i in range(n):
+                    y1[i] = y[i] + jac_nudge * f0[i]
+                n_rhs += jacobian_at(rhs, jac, p, t + jac_nudge, y1, f1, w, fd_jac)
+            else:
+                n_rhs += jacobian_at(rhs, jac, p, t, y, f1, w, fd_jac)
+            n_jac += 1
+            jac_fresh = True
+        err2 = attempt(kind, rhs, p, t, y, f0, h_try, y1, f1, w, second_order, rtol, atol)
+        n_rhs += EVALS_PER_STEP[kind]
 
         if not math.isfinite(err2):
             n_rej += 1
@@ -384,49 +401,78 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
 
         t_new = t_target if hit else t + h_try
         ends_on_surface = h_event > 0.0
-        if locate:
-            g1 = event(t_new, y1, p)
-            if h_event == 0.0 and g0 != 0.0 and (g0 > 0.0) != (g1 > 0.0):
-                # k1 is scratch: DOPRI5's dense output still needs k3..k6.
-                theta = locate_zero(event, p, t, h_try, y, f0, y1, f1, g0, g1, k1)
-                if theta * h_try > ev_tol and (1.0 - theta) * h_try > ev_tol:
-                    n_rej += 1
-                    n_ev += 1
-                    h_event = theta * h_try
-                    continue
-                ends_on_surface = theta * h_try > ev_tol  # the zero lies at the step's end
-        else:
-            g1 = 1.0
+        # Zeros of this step. An interior one is retaken (the earliest); one within the event tolerance of
+        # either end is accepted. A retaken step is checked again only for the events that are recorded:
+        # its end lies on the zero to the interpolant's error, and a crossing must lie on its surface.
+        k_first = -1
+        theta_first = 2.0
+        any_end = False
+        any_record = False
+        if watch:
+            evaluate_events(events, n_sys, planes, t_new, y1, p, g1)
+            for k in range(n_events):
+                thetas[k] = -1.0
+                recorded_k = table[k, E_MAX_POINTS] > 0.0
+                # A sign change, or a zero reached exactly at the end (the next step, starting at 0, sees none).
+                changed = g0[k] != 0.0 and (g1[k] == 0.0 or (g0[k] > 0.0) != (g1[k] > 0.0))
+                if changed and (recorded_k or (locate and h_event == 0.0)):
+                    if g1[k] == 0.0:
+                        theta = 1.0
+                    else:
+                        theta = locate_zero(events, n_sys, planes, k, p, t, h_try, y, f0, y1, f1, g0[k], g1[k], w.k1, gbuf)
+                    thetas[k] = theta
+                    any_record |= recorded_k
+                    at_start = theta * h_try <= ev_tol
+                    at_end = (1.0 - theta) * h_try <= ev_tol
+                    any_end |= at_end and not at_start
+                    if not (at_start or at_end) and theta < theta_first:
+                        theta_first = theta
+                        k_first = k
+            if locate and k_first >= 0:
+                n_rej += 1
+                n_ev += 1
+                h_event = theta_first * h_try
+                continue
+            if h_event == 0.0:
+                ends_on_surface = any_end
 
         # ---- accept ----
         if n_dense > 0 and recording:
-            prepared = False  # the DOP853 extension's coefficients of this step
+            prepared = False  # the continuous extension of this step
             while j_dense <= n_dense:
                 td = t_rec + j_dense * dt_dense
                 if td > t_new + 1e-12 * period:
                     break
-                theta = min(max((td - t) / h_try, 0.0), 1.0)
-                if explicit853 and not stiff:
-                    if not prepared:
-                        dop853_dense_prepare(rhs, p, t, h_try, y, f0, y1, f1, stages, k1, dense_coef)
-                        n_rhs += 3
-                        prepared = True
-                    dop853_dense_eval(theta, y, dense_coef, dense[j_dense - 1])
-                elif not stiff and method != METHOD_RK4:
-                    dopri5_dense(theta, h_try, y, f0, k3, k4, k5, k6, y1, f1, dense[j_dense - 1])
-                else:
-                    hermite(theta, h_try, y, f0, y1, f1, dense[j_dense - 1])
+                if not prepared:
+                    prepare_dense(kind, rhs, p, t, h_try, y, f0, y1, f1, w)
+                    n_rhs += DENSE_PREPARE_EVALS[kind]
+                    prepared = True
+                dense_at(kind, min(max((td - t) / h_try, 0.0), 1.0), h_try, y, f0, y1, f1, w, dense[j_dense - 1])
                 j_dense += 1
         code = monitor(t, t_new - t, y, y1, p, acc, recording)
         # False for a NaN too (max() would skip it): RK4 has no error test to reject one.
         inside = True
         for i in range(n):
             inside &= abs(y1[i]) <= blowup
+        done = False
+        if recording and code == 0 and inside:
+            if keep_extremes:
+                hermite_extremes(h_try, y, f0, y1, f1, extremes[0], extremes[1])
+            if any_record:
+                # Each sign change belongs to one accepted step; its crossing is the interpolant at the zero
+                # (the step's end or start when located, to within the event tolerance).
+                for k in range(n_events):
+                    theta = thetas[k]
+                    if theta >= 0.0 and table[k, E_MAX_POINTS] > 0.0:
+                        hermite(theta, h_try, y, f0, y1, f1, ycross)
+                        n_cross, stop = _record_crossing(k, t + theta * h_try, ycross, 1.0 if g0[k] < 0.0 else -1.0, table,
+                                                         n_rec, crossings, n_cross, t0, ev_tol)
+                        done |= stop
         t = t_new
         # The new state becomes the current one by swapping buffers, not copying.
         y, y1 = y1, y
         f0, f1 = f1, f0
-        g0 = g1
+        g0, g1 = g1, g0
         n_acc += 1
         jac_fresh = False
         on_surface = ends_on_surface
@@ -435,6 +481,9 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
             break
         if not inside:
             status = STATUS_BLOW_UP
+            break
+        if done:
+            status = STATUS_DONE
             break
 
         if method == METHOD_AUTO:
@@ -451,22 +500,17 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
             if stiff:
                 n_stiff_steps += 1
                 if check:
-                    if h_try * spectral_radius(J, k1, k2) < NONSTIFF_LIMIT[ex]:
+                    if h_try * spectral_radius(w.J, w.k1, w.k2) < NONSTIFF_LIMIT[ex]:
                         streak += STIFF_CHECK_EVERY
                     else:
                         streak = 0
-            elif check and stiffness_ratio(
-                h_try, y, ytmp, f0, stages[DOP853_STAGES - 1] if explicit853 else k6
-            ) > SUSPECT_LIMIT[ex]:
+            elif check and explicit_stiffness(kind, h_try, y, f0, w) > SUSPECT_LIMIT[ex]:
                 # Near its stability bound the explicit method is stability-
                 # limited. Hairer's free estimate from the last two stages at
                 # t + h flags the suspects, the Jacobian decides.
-                if fd_jac:
-                    n_rhs += fd_jacobian(rhs, p, t, y, J, dfdt, k6, ytmp, k1)
-                else:
-                    jac(t, y, p, J, dfdt)
+                n_rhs += jacobian_at(rhs, jac, p, t, y, w.k6, w, fd_jac)
                 n_jac += 1
-                if h_try * spectral_radius(J, k1, k2) > STIFF_LIMIT[ex]:
+                if h_try * spectral_radius(w.J, w.k1, w.k2) > STIFF_LIMIT[ex]:
                     streak += STIFF_CHECK_EVERY
                 else:
                     streak = 0
@@ -490,9 +534,10 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
                 stiff = not stiff
                 streak = 0
                 n_switch += 1
-                expo = 1.0 / ((ORDER_RODAS if stiff else order_explicit) + 1)
+                kind = METHOD_RODAS if stiff else explicit_kind
+                expo = 1.0 / (ORDER[kind] + 1)
                 beta = beta_rodas if stiff else beta_explicit
-                pi_c = PI_C if stiff else c_explicit
+                pi_c = PI_C[kind]
                 # Switching to RODAS follows a check that just took J at (t, y).
                 jac_fresh = stiff and not on_surface
 
@@ -545,16 +590,21 @@ def _loop(rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final,
     stats[S_T_END] = t
     stats[S_TRANSIENT] = n_trans
     stats[S_SETTLED_ORDER] = order_found
+    stats[S_CROSSINGS] = n_cross
     stats[S_T_FAIL] = t if status != STATUS_OK else math.nan
     return status
 
 
 @jit(RUN_SIG, allocates=True)
-def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_final):
+def run(rhs, jac, events, monitor, y0, p, cfg, planes, table, samples, dense, acc, stats, y_final, crossings, extremes):
     """Integrate one trajectory (see module docstring); returns a status code.
 
     Allocates the work arrays and hands them to :func:`_loop`, which is
     compiled without reference counting and has the step functions inlined.
+    ``planes`` (rows ``normal, offset``) and ``table`` (one row per event,
+    columns :data:`.output.E_DIRECTION` ...) come from
+    :meth:`.output.Output.event_tables`; ``crossings`` has a row
+    ``(k, t, y)`` per crossing the table may record; ``extremes`` is 2 x n.
     """
     n = y0.shape[0]
     settling = cfg[C_SETTLE_TOL] > 0.0 and int(cfg[C_N_TRANSIENT]) > 0
@@ -562,15 +612,17 @@ def run(rhs, jac, event, monitor, y0, p, cfg, samples, dense, acc, stats, y_fina
     vecs = np.zeros((N_VECS, n))
     for i in range(n):
         vecs[V_Y, i] = y0[i]
-    J = np.zeros((n, n))
     n_lu = n // 2 if cfg[C_SECOND_ORDER] != 0.0 else n
-    lu = np.zeros((n_lu, n_lu))
-    piv = np.zeros(n_lu, dtype=np.int64)
-    work = np.empty(n_lu)
     method = int(cfg[C_METHOD])
     explicit853 = method == METHOD_DOP853 or (method == METHOD_AUTO and cfg[C_EXPLICIT] != 0.0)
-    stages = np.zeros((DOP853_STAGES_DENSE if explicit853 else 1, n))
-    dense_coef = np.zeros((DOP853_DENSE_COEF if explicit853 and dense.shape[0] > 0 else 1, n))
+    w = Work(
+        vecs[V_K1], vecs[V_K2], vecs[V_K3], vecs[V_K4], vecs[V_K5], vecs[V_K6], vecs[V_YTMP],
+        np.zeros((DOP853_STAGES_DENSE if explicit853 else 1, n)),
+        np.zeros((DOP853_DENSE_COEF if explicit853 and dense.shape[0] > 0 else 1, n)),
+        np.zeros((n, n)), np.zeros(n), np.zeros((n_lu, n_lu)), np.zeros(n_lu, dtype=np.int64), np.empty(n_lu),
+    )
+    m = max(table.shape[0], 1)
     return _loop(
-        rhs, jac, event, monitor, p, cfg, samples, dense, acc, stats, y_final, vecs, stages, dense_coef, J, lu, piv, work, hist
+        rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc, stats, y_final, crossings, extremes,
+        vecs, w, hist, np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m, dtype=np.int64),
     )

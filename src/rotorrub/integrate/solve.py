@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..system import System, no_jacobian
 from . import layout
 from .driver import run
+from .output import Output, crossing_rows
 from .settle import Settle
 from .solvers import Solver, config_vector
 
@@ -19,8 +21,13 @@ class Trajectory:
 
     ``samples[i]`` is the state at ``sample_t[i] = t0 + period * (transient + i + 1)``
     (NaN rows if the run stopped before); ``dense`` the interpolated states at
-    ``dense_t`` (uniform, ``dense_per_period`` per period over the sampled
-    window); ``acc`` the system monitor's accumulators over that window.
+    ``dense_t`` (uniform, the output's ``samples_per_period`` per period over
+    the sampled window); ``acc`` the system monitor's accumulators over that
+    window. ``crossing_event``, ``crossing_t``, ``crossing_y``: the recorded
+    event crossings in time order (event index, time, state; the planes of
+    the output are numbered after the system's events), ``extremes`` (2,
+    states): each component's smallest and largest value over the window
+    (None unless the output asked for them).
     ``transient`` is the number of periods actually discarded (less than
     asked for when a :class:`~.settle.Settle` criterion ended it early, then
     ``settled_order`` is the period it settled on; otherwise 0).
@@ -49,10 +56,19 @@ class Trajectory:
     n_stiff_steps: int = 0
     transient: int = 0
     settled_order: int = 0
+    crossing_event: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    crossing_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    crossing_y: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    extremes: np.ndarray | None = None
 
     @property
     def ok(self) -> bool:
         return self.status == "ok"
+
+    def crossings(self, event: int) -> tuple[np.ndarray, np.ndarray]:
+        """``(t, y)`` of the recorded crossings of event ``event`` (index in the run's event list)."""
+        mine = self.crossing_event == event
+        return self.crossing_t[mine], self.crossing_y[mine]
 
 
 def integrate(
@@ -62,20 +78,34 @@ def integrate(
     *,
     transient: int,
     periods: int,
-    dense_per_period: int = 0,
     t0: float = 0.0,
     settle: Settle | None = None,
+    output: Output | None = None,
+    dense_per_period: int | None = None,
 ) -> Trajectory:
     """Integrate ``system`` from ``y0`` at ``t0`` for ``transient + periods`` periods.
 
     With ``settle``, ``transient`` is a maximum: the transient ends once the
     period samples repeat (criterion in :mod:`.settle`). See :mod:`.driver`
     for the numerical contract (landing on sample times, events, failure
-    codes). Never raises for a numerical failure: the trajectory's
-    ``status`` says what happened and when. Raises ValueError for unusable
-    input: ``y0`` of the wrong shape or not finite, a second-order system of
-    odd size, ``transient < 0`` or ``periods < 1``.
+    codes). ``output`` (:class:`.output.Output`) says what else to keep:
+    dense samples, event crossings, extremes; the period samples are always
+    kept. A crossing with ``stop`` ends the run with status ``"done"``.
+    ``dense_per_period=K`` is the deprecated spelling of
+    ``output=Output(samples_per_period=K)``. Never raises for a numerical
+    failure: the trajectory's ``status`` says what happened and when. Raises
+    ValueError for unusable input: ``y0`` of the wrong shape or not finite,
+    a second-order system of odd size, ``transient < 0`` or ``periods < 1``,
+    an output that names an event the system does not have.
     """
+    if dense_per_period is not None:
+        warnings.warn("integrate(dense_per_period=K) is deprecated; use output=Output(samples_per_period=K)",
+                      DeprecationWarning, stacklevel=2)
+        if output is not None:
+            raise ValueError("give the dense samples once: output=Output(samples_per_period=...), not also dense_per_period")
+        output = Output(samples_per_period=int(dense_per_period))
+    output = output or Output()
+    samples_per_period = output.samples_per_period
     n = system.n_states
     y0 = np.ascontiguousarray(y0, dtype=np.float64)
     if y0.shape != (n,):
@@ -88,9 +118,12 @@ def integrate(
     periods = int(periods)
     if transient < 0 or periods < 1:
         raise ValueError(f"need transient >= 0 and periods >= 1, got {transient} and {periods}")
+    planes, table = output.event_tables(n, system.n_events)
     cfg = config_vector(
-        solver, period=system.period, t0=t0, transient=transient, periods=periods, dense_per_period=dense_per_period
+        solver, period=system.period, t0=t0, transient=transient, periods=periods, samples_per_period=samples_per_period
     )
+    cfg[layout.C_N_EVENTS] = system.n_events
+    cfg[layout.C_EXTREMES] = 1.0 if output.extremes else 0.0
     cfg[layout.C_SECOND_ORDER] = 1.0 if system.second_order else 0.0
     cfg[layout.C_FD_JAC] = 1.0 if system.jac is None else 0.0
     if settle is not None:
@@ -98,16 +131,19 @@ def integrate(
         cfg[layout.C_SETTLE_ORDER] = int(settle.max_order)
         cfg[layout.C_SETTLE_MIN] = int(settle.min_transient)
     samples = np.full((periods, n), np.nan)
-    dense = np.full((periods * dense_per_period, n), np.nan)
+    dense = np.full((periods * samples_per_period, n), np.nan)
+    records = np.zeros((output.max_crossings, n + 2))
+    extremes = np.zeros((2, n))
     acc = np.array(system.acc_init, dtype=np.float64)
     if acc.size == 0:
         acc = np.zeros(1)
     stats = np.zeros(layout.N_STATS)
     y_final = np.empty(n)
     code = run(
-        system.rhs, no_jacobian if system.jac is None else system.jac, system.event, system.monitor, y0, np.ascontiguousarray(system.p, dtype=np.float64),
-        cfg, samples, dense, acc, stats, y_final,
+        system.rhs, no_jacobian if system.jac is None else system.jac, system.events, system.monitor, y0,
+        np.ascontiguousarray(system.p, dtype=np.float64), cfg, planes, table, samples, dense, acc, stats, y_final, records, extremes,
     )
+    crossing_event, crossing_t, crossing_y = crossing_rows(records, int(stats[layout.S_CROSSINGS]))
     period = system.period
     status = system.status_name(int(code))
     transient = int(stats[layout.S_TRANSIENT])
@@ -116,7 +152,7 @@ def integrate(
         samples=samples,
         sample_t=t_rec + period * np.arange(1, periods + 1),
         dense=dense,
-        dense_t=t_rec + period / max(dense_per_period, 1) * np.arange(1, periods * dense_per_period + 1),
+        dense_t=t_rec + period / max(samples_per_period, 1) * np.arange(1, periods * samples_per_period + 1),
         y_final=y_final,
         acc=acc,
         status=status,
@@ -131,4 +167,8 @@ def integrate(
         n_stiff_steps=int(stats[layout.S_STIFF_STEPS]),
         transient=transient,
         settled_order=int(stats[layout.S_SETTLED_ORDER]),
+        crossing_event=crossing_event,
+        crossing_t=crossing_t,
+        crossing_y=crossing_y,
+        extremes=extremes if output.extremes else None,
     )

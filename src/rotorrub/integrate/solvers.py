@@ -195,14 +195,14 @@ def describe(solver: Solver) -> dict:
     return out
 
 
-def config_vector(solver: Solver, *, period: float, t0: float, transient: int, periods: int, dense_per_period: int) -> np.ndarray:
+def config_vector(solver: Solver, *, period: float, t0: float, transient: int, periods: int, samples_per_period: int) -> np.ndarray:
     cfg = np.zeros(layout.N_CFG)
     cfg[layout.C_METHOD] = solver.method_code
     cfg[layout.C_T0] = t0
     cfg[layout.C_PERIOD] = period
     cfg[layout.C_N_TRANSIENT] = transient
     cfg[layout.C_N_PERIODS] = periods
-    cfg[layout.C_DENSE] = dense_per_period
+    cfg[layout.C_SAMPLES_PER_PERIOD] = samples_per_period
     cfg[layout.C_MAX_STEPS] = solver.max_steps
     cfg[layout.C_BLOWUP] = solver.blowup
     if isinstance(solver, RK4):

@@ -38,7 +38,7 @@ from ..params.nondim import (
     I_KS,
     I_PINNED,
 )
-from ..system import EVENT_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, STATUS_NAMES, STATUS_PHYSICAL_LIMIT
+from ..system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, STATUS_NAMES, STATUS_PHYSICAL_LIMIT
 
 STATUS_BEARING_FAILURE = STATUS_PHYSICAL_LIMIT  # the rotor's physical limit: the journal reached the bearing wall
 BEARING_FAILURE = "bearing-failure"
@@ -194,11 +194,16 @@ def rotor_jac(t, y, p, J, dfdt):
         J[11, 11] = -p[I_CS]
 
 
-@jit(EVENT_SIG)
-def rotor_contact_event(t, y, p):
+N_EVENTS = 1
+EVENT_CONTACT = 0  # g[0]: the disk-stator gap (positive in contact), a kink of the rub force
+
+
+@jit(EVENTS_SIG)
+def rotor_events(t, y, p, g):
     if y.shape[0] == 12:
-        return contact_gap(y[0] - y[8], y[2] - y[10])
-    return contact_gap(y[0], y[2])
+        g[EVENT_CONTACT] = contact_gap(y[0] - y[8], y[2] - y[10])
+    else:
+        g[EVENT_CONTACT] = contact_gap(y[0], y[2])
 
 
 # Cubic Hermite weights (h00, h10, h01, h11) at theta = 1/4, 1/2, 3/4 of a step.

@@ -5,7 +5,7 @@ from __future__ import annotations
 from ..params.nondim import coefficients
 from ..params.schema import Params
 from ..system import System
-from .rotor import ACC_INIT, BEARING_FAILURE, rotor_contact_event, rotor_jac, rotor_monitor, rotor_rhs
+from .rotor import ACC_INIT, BEARING_FAILURE, N_EVENTS, rotor_events, rotor_jac, rotor_monitor, rotor_rhs
 from .rotor_tangent import KERNELS as tangent_kernels
 
 
@@ -20,7 +20,8 @@ def rotor_system(params: Params, speed: float) -> System:
         jac=rotor_jac,
         p=coefficients(params, speed),
         state_names=params.state_names,
-        event=rotor_contact_event,
+        events=rotor_events,  # g[0]: the disk-stator contact (rotor.EVENT_CONTACT)
+        n_events=N_EVENTS,
         monitor=rotor_monitor,
         acc_init=ACC_INIT,
         name=f"rotor ({params.stator} stator, {params.bearing} bearing) at {float(speed):g} rad/s",

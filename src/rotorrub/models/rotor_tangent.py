@@ -13,8 +13,8 @@ call cost more than the products themselves).
 from __future__ import annotations
 
 from .._jit import jit
-from ..system import EVENT_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, block_diagonal, tangent_products
-from .rotor import rotor_contact_event, rotor_jac, rotor_monitor, rotor_rhs
+from ..system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, block_diagonal, tangent_products
+from .rotor import rotor_events, rotor_jac, rotor_monitor, rotor_rhs
 
 
 @jit(inline="always")
@@ -45,9 +45,9 @@ def rotor_tangent_jac(t, Y, p, JJ, dfdt_all):
     block_diagonal(J, dfdt, n, k, JJ, dfdt_all)
 
 
-@jit(EVENT_SIG)
-def rotor_tangent_event(t, Y, p):
-    return rotor_contact_event(t, Y[: int(p[p.shape[0] - 1])], p)
+@jit(EVENTS_SIG)
+def rotor_tangent_events(t, Y, p, g):
+    rotor_events(t, Y[: int(p[p.shape[0] - 1])], p, g)
 
 
 @jit(MONITOR_SIG)
@@ -56,4 +56,4 @@ def rotor_tangent_monitor(t, dt, Y_old, Y_new, p, acc, record):
     return rotor_monitor(t, dt, Y_old[:n], Y_new[:n], p, acc, record)
 
 
-KERNELS = (rotor_tangent_rhs, rotor_tangent_jac, rotor_tangent_event, rotor_tangent_monitor)
+KERNELS = (rotor_tangent_rhs, rotor_tangent_jac, rotor_tangent_events, rotor_tangent_monitor)

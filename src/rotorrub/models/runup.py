@@ -67,8 +67,8 @@ from ..params.nondim import (
     coefficients,
 )
 from ..params.schema import Params
-from ..system import EVENT_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, System
-from .rotor import ACC_INIT, BEARING_FAILURE, rotor_contact_event, rotor_jac, rotor_monitor, rotor_rhs
+from ..system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, System
+from .rotor import ACC_INIT, BEARING_FAILURE, N_EVENTS, rotor_events, rotor_jac, rotor_monitor, rotor_rhs
 
 # ---- layout of the parameter vector ------------------------------------
 R_BASE = 0  # N_COEFFS constant-speed coefficients at the reference speed
@@ -197,9 +197,9 @@ def runup_jac(phi, y, p, J, dfdt):
     dfdt[n] = 0.0
 
 
-@jit(EVENT_SIG)
-def runup_contact_event(phi, y, p):
-    return rotor_contact_event(phi, y[: y.shape[0] - 1], p)
+@jit(EVENTS_SIG)
+def runup_events(phi, y, p, g):
+    rotor_events(phi, y[: y.shape[0] - 1], p, g)
 
 
 @jit(MONITOR_SIG)
@@ -238,7 +238,8 @@ def runup_system(params: Params, speed_ref: float, profile_block: np.ndarray) ->
         jac=runup_jac,
         p=parameter_vector(params, speed_ref, profile_block),
         state_names=names,
-        event=runup_contact_event,
+        events=runup_events,
+        n_events=N_EVENTS,
         monitor=runup_monitor,
         acc_init=ACC_INIT,
         name=f"rotor ({params.stator} stator, {params.bearing} bearing) with a speed profile",

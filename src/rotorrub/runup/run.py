@@ -14,7 +14,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..integrate import Solver, integrate
+from ..integrate import Output, Solver, integrate
 from ..models.rotor import merge_accumulators
 from ..models.runup import runup_system
 from ..params import Params
@@ -100,7 +100,7 @@ def runup(
     status, t_fail = "ok", None
     while done < total:
         chunk = min(CHUNK_REVOLUTIONS, total - done)
-        traj = integrate(system, y, solver, transient=0, periods=chunk, dense_per_period=K, t0=2 * math.pi * done)
+        traj = integrate(system, y, solver, transient=0, periods=chunk, output=Output(samples_per_period=K), t0=2 * math.pi * done)
         keyphasor[done : done + chunk] = traj.samples
         dense[done * K : (done + chunk) * K] = traj.dense
         merge_accumulators(acc, traj.acc)

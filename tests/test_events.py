@@ -1,0 +1,212 @@
+"""Events as a list and the output specification (rotorrub.integrate.output), against closed forms.
+
+The harmonic oscillator x'' = -x from (1, 0) is x = cos t, v = -sin t, so
+every crossing time is known: x = 1/2 at t = pi/3 (decreasing), 5 pi/3
+(increasing), ...; v = 0 at t = k pi; x's extremes are exactly -1 and +1.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numba as nb
+import numpy as np
+import pytest
+
+from rotorrub.integrate import RK4, Crossing, Dop853, Dopri5, Output, Plane, Rodas, integrate
+from rotorrub.system import EVENTS_SIG, JAC_SIG, RHS_SIG, System
+
+PERIODS = 3  # of 2 pi
+
+
+@nb.njit(RHS_SIG, cache=True)
+def oscillator_rhs(t, y, p, out):
+    out[0] = y[1]
+    out[1] = -y[0]
+
+
+@nb.njit(JAC_SIG, cache=True)
+def oscillator_jac(t, y, p, J, dfdt):
+    J[0, 0] = 0.0
+    J[0, 1] = 1.0
+    J[1, 0] = -1.0
+    J[1, 1] = 0.0
+    dfdt[0] = 0.0
+    dfdt[1] = 0.0
+
+
+@nb.njit(EVENTS_SIG, cache=True)
+def oscillator_events(t, y, p, g):
+    g[0] = y[0] - 0.5  # x = 1/2
+    g[1] = y[0] + 0.5  # x = -1/2
+
+
+def oscillator(events: bool = True) -> System:
+    return System(rhs=oscillator_rhs, jac=oscillator_jac, p=np.zeros(1), state_names=("x", "v"),
+                  events=oscillator_events if events else System.events, n_events=2 if events else 0,
+                  period=2 * math.pi, name="harmonic oscillator")
+
+
+def _times(t0: float, step: float, until: float) -> np.ndarray:
+    n = int(math.floor((until - t0) / step)) + 1
+    return t0 + step * np.arange(n)
+
+
+ALL_UP = _times(5 * math.pi / 3, 2 * math.pi, PERIODS * 2 * math.pi)  # x = 1/2, x increasing
+ALL_DOWN = _times(math.pi / 3, 2 * math.pi, PERIODS * 2 * math.pi)  # x = 1/2, x decreasing
+V_LEVEL = 0.3  # the plane (0, 1) . y = 0.3: v = -sin t = 0.3 at t = pi + asin(0.3) and 2 pi - asin(0.3), ...
+V_CROSS = np.sort(np.concatenate([_times(math.pi + math.asin(V_LEVEL), 2 * math.pi, PERIODS * 2 * math.pi),
+                                  _times(2 * math.pi - math.asin(V_LEVEL), 2 * math.pi, PERIODS * 2 * math.pi)]))
+
+
+@pytest.mark.parametrize("solver", [Dopri5(rtol=1e-10, atol=1e-12), Dop853(rtol=1e-10, atol=1e-12), Rodas(rtol=1e-9, atol=1e-11)],
+                         ids=["dopri5", "dop853", "rodas"])
+def test_several_events_in_one_run_are_each_located_and_recorded(solver):
+    """The system's two events and a plane of the output: each crossing at its closed-form time, on its surface."""
+    out = Output(crossings=(
+        Crossing(0, direction=+1),
+        Crossing(1, direction=0),
+        Crossing(Plane((0.0, 1.0), V_LEVEL), direction=0),
+    ))
+    tr = integrate(oscillator(), np.array([1.0, 0.0]), solver, transient=0, periods=PERIODS, output=out)
+    assert tr.ok
+    t_up, y_up = tr.crossings(0)
+    np.testing.assert_allclose(t_up, ALL_UP, atol=1e-7)
+    np.testing.assert_allclose(y_up[:, 0], 0.5, atol=1e-8)
+    assert (y_up[:, 1] > 0).all()  # increasing x
+    t_half, y_half = tr.crossings(1)  # x = -1/2 both ways: t = 2 pi / 3, 4 pi / 3 each period
+    expected = np.sort(np.concatenate([_times(2 * math.pi / 3, 2 * math.pi, 6 * math.pi), _times(4 * math.pi / 3, 2 * math.pi, 6 * math.pi)]))
+    np.testing.assert_allclose(t_half, expected, atol=1e-7)
+    np.testing.assert_allclose(y_half[:, 0], -0.5, atol=1e-8)
+    t_v, y_v = tr.crossings(2)  # the plane is event 2, after the system's two
+    np.testing.assert_allclose(t_v, V_CROSS, atol=1e-7)
+    np.testing.assert_allclose(np.abs(y_v[:, 0]), math.sqrt(1 - V_LEVEL**2), atol=1e-8)
+    np.testing.assert_allclose(y_v[:, 1], V_LEVEL, atol=1e-9)
+    assert np.all(np.diff(tr.crossing_t) > 0)  # one list, in time order
+    # Every event is located, recorded or not: the x = 1/2 downward crossings were retaken too.
+    assert tr.n_events >= len(ALL_UP) + len(ALL_DOWN) + len(expected) + len(V_CROSS)
+
+
+def test_recording_refines_only_the_recorded_zeros():
+    """Events are located whether recorded or not; a recorded one's retake is repeated until the step ends on the zero.
+
+    So the run with records takes a few more retakes, and agrees with the plain run to the tolerance.
+    """
+    solver = Dopri5(rtol=1e-9, atol=1e-11)
+    plain = integrate(oscillator(), np.array([1.0, 0.0]), solver, transient=0, periods=PERIODS)
+    recorded = integrate(oscillator(), np.array([1.0, 0.0]), solver, transient=0, periods=PERIODS,
+                         output=Output(crossings=(Crossing(0), Crossing(1))))
+    assert plain.crossing_t.size == 0 and recorded.crossing_t.size == 4 * PERIODS
+    assert plain.n_events >= 4 * PERIODS  # the plain run ends steps on the same zeros
+    assert recorded.n_events >= plain.n_events
+    np.testing.assert_allclose(recorded.samples, plain.samples, atol=1e-8)
+    exact = np.array([math.cos(6 * math.pi), -math.sin(6 * math.pi)])
+    np.testing.assert_allclose(plain.y_final, exact, atol=1e-8)
+    np.testing.assert_allclose(recorded.y_final, exact, atol=1e-8)
+
+
+def test_a_stopping_crossing_ends_the_run_with_status_done():
+    out = Output(crossings=(Crossing(Plane((0.0, 1.0)), direction=+1, max_points=2, stop=True),))
+    tr = integrate(oscillator(events=False), np.array([1.0, 0.0]), Dopri5(rtol=1e-10, atol=1e-12), transient=0, periods=PERIODS,
+                   output=out)
+    # v = -sin t increases through 0 at t = pi, 3 pi.
+    assert tr.status == "done"
+    np.testing.assert_allclose(tr.crossing_t, [math.pi, 3 * math.pi], atol=1e-8)
+    assert 3 * math.pi - 1e-8 <= tr.t_end < 3 * math.pi + 0.2  # at the end of the step that holds the crossing
+    assert np.isnan(tr.samples[-1]).all()  # stopped before the last period
+
+
+def test_a_start_on_the_plane_is_not_a_crossing():
+    out = Output(crossings=(Crossing(Plane((0.0, 1.0)), direction=0, max_points=1),))
+    tr = integrate(oscillator(events=False), np.array([1.0, 1e-18]), Dopri5(rtol=1e-10, atol=1e-12), transient=0, periods=1,
+                   output=out)
+    assert tr.crossing_t == pytest.approx([math.pi], abs=1e-8)
+
+
+def test_without_event_location_a_crossing_is_the_interpolant_at_the_zero():
+    """RK4 never retakes a step: a crossing is found on the step's cubic Hermite interpolant (error O(h^4))."""
+    out = Output(crossings=(Crossing(0),))
+    for steps, tol in ((64, 2e-5), (256, 1e-7)):
+        tr = integrate(oscillator(), np.array([1.0, 0.0]), RK4(steps_per_period=steps), transient=0, periods=PERIODS, output=out)
+        assert tr.ok and tr.n_events == 0
+        t, y = tr.crossings(0)
+        np.testing.assert_allclose(t, np.sort(np.concatenate([ALL_UP, ALL_DOWN])), atol=tol)
+        np.testing.assert_allclose(y[:, 0], 0.5, atol=tol)
+
+
+def test_crossings_are_recorded_only_after_the_transient():
+    out = Output(crossings=(Crossing(0, direction=-1),))
+    tr = integrate(oscillator(), np.array([1.0, 0.0]), Dopri5(rtol=1e-10, atol=1e-12), transient=1, periods=2, output=out)
+    np.testing.assert_allclose(tr.crossings(0)[0], ALL_DOWN[1:], atol=1e-7)
+
+
+@pytest.mark.parametrize("solver", [Dopri5(rtol=1e-4, atol=1e-6), Rodas(rtol=1e-4, atol=1e-6)], ids=["dopri5", "rodas"])
+def test_extremes_are_those_of_the_interpolant_not_of_the_step_ends(solver):
+    """Loose tolerance, few steps a period: the step ends miss x's extremes, the interpolant's extremes do not."""
+    tr = integrate(oscillator(events=False), np.array([0.0, 1.0]), solver, transient=0, periods=PERIODS,
+                   output=Output(samples_per_period=0, extremes=True))
+    assert tr.ok and tr.extremes.shape == (2, 2)
+    steps_per_period = tr.n_accepted / PERIODS
+    step_end_miss = 1.0 - math.cos(math.pi / steps_per_period)  # the worst a sampling at the step ends can do
+    assert steps_per_period < 40 and step_end_miss > 3e-3
+    np.testing.assert_allclose(tr.extremes[0], [-1.0, -1.0], atol=2e-3)
+    np.testing.assert_allclose(tr.extremes[1], [1.0, 1.0], atol=2e-3)
+    assert np.abs(np.abs(tr.extremes) - 1.0).max() < 0.5 * step_end_miss
+    assert integrate(oscillator(events=False), np.array([0.0, 1.0]), solver, transient=0, periods=1).extremes is None
+
+
+def test_the_rotor_contact_event_is_recorded_on_the_clearance_circle():
+    """The rotor's own event 0: each recorded entry into contact lies on |r| = h, the rub clearance (lengths are in h)."""
+    from rotorrub.models import rotor_system
+    from rotorrub.models.rotor import EVENT_CONTACT
+    from rotorrub.params import load_params
+
+    p = load_params("paper-rigid")
+    system = rotor_system(p, 361.0)
+    tr = integrate(system, np.zeros(system.n_states), Dopri5(rtol=1e-8, atol=1e-10), transient=0, periods=30,
+                   output=Output(crossings=(Crossing(EVENT_CONTACT, direction=+1),)))
+    assert tr.ok
+    t, y = tr.crossings(EVENT_CONTACT)
+    assert t.size > 5  # the disk rubs at 361 rad/s
+    np.testing.assert_allclose(np.hypot(y[:, 0], y[:, 2]), 1.0, rtol=1e-9)
+    outward = y[:, 0] * y[:, 1] + y[:, 2] * y[:, 3]  # d(r^2)/dtau / 2 > 0 on entry
+    assert (outward > 0).all()
+
+
+def test_bad_output_specifications_are_refused():
+    with pytest.raises(ValueError, match="event"):
+        integrate(oscillator(), np.array([1.0, 0.0]), Dopri5(), transient=0, periods=1, output=Output(crossings=(Crossing(2),)))
+    with pytest.raises(ValueError, match="twice"):
+        Output(crossings=(Crossing(0), Crossing(0))).event_tables(2, 2)
+    with pytest.raises(ValueError, match="normal"):
+        integrate(oscillator(), np.array([1.0, 0.0]), Dopri5(), transient=0, periods=1,
+                  output=Output(crossings=(Crossing(Plane((1.0, 0.0, 0.0))),)))
+    with pytest.raises(ValueError, match="normal"):
+        Plane((0.0, 0.0))
+    with pytest.raises(ValueError, match="direction"):
+        Crossing(0, direction=2)
+    with pytest.raises(ValueError, match="max_points"):
+        Crossing(0, max_points=0)
+    with pytest.raises(ValueError, match="samples_per_period"):
+        Output(samples_per_period=-1)
+
+
+def test_the_old_spellings_still_work_and_warn():
+    from rotorrub.analysis.section import poincare_section
+
+    y0 = np.array([1.0, 0.0])
+    new = integrate(oscillator(), y0, Dopri5(rtol=1e-9), transient=0, periods=2, output=Output(samples_per_period=8))
+    with pytest.warns(DeprecationWarning, match="samples_per_period"):
+        old = integrate(oscillator(), y0, Dopri5(rtol=1e-9), transient=0, periods=2, dense_per_period=8)
+    np.testing.assert_array_equal(old.dense, new.dense)
+
+    def spiral(t, y, p):
+        return np.array([-0.1 * y[0] - y[1], y[0] - 0.1 * y[1]])
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        new_p = poincare_section(spiral, [1.0, 0.0], normal=[0.0, 1.0], n_points=3, t_transient=1.0)
+    with pytest.warns(DeprecationWarning, match="t_transient"):
+        old_p = poincare_section(spiral, [1.0, 0.0], normal=[0.0, 1.0], n_points=3, transient=1.0)
+    np.testing.assert_array_equal(old_p, new_p)
