@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -381,7 +382,7 @@ def run_simulation(params: Params, spec: SimulationSpec) -> SimulationResult:
         solver,
         transient=int(transient),
         periods=int(periods),
-        dense_per_period=int(samples_per_period),
+        samples_per_period=int(samples_per_period),
         settle=settle,
     )
     return SimulationResult(
@@ -416,22 +417,32 @@ def _chunk(done: int, rhs: int, remaining: int) -> int:
 
 
 def integrate_in_chunks(
-    system, y0: np.ndarray, solver: Solver, *, transient: int, periods: int, dense_per_period: int,
-    settle: Settle | None = None,
+    system, y0: np.ndarray, solver: Solver, *, transient: int, periods: int, samples_per_period: int | None = None,
+    settle: Settle | None = None, dense_per_period: int | None = None,
 ) -> Trajectory:
     """:func:`~rotorrub.integrate.integrate` of the rotor, in calls Ctrl-C can interrupt between.
 
     Same contract and result layout as one call of ``integrate`` (samples at
-    tau = 2 pi k, dense output, the monitor's accumulators over the sampled
-    window, the :class:`~rotorrub.integrate.Settle` test after every
-    transient revolution, on the same ring buffer as the compiled loop's).
+    tau = 2 pi k, ``samples_per_period`` dense samples per revolution, the
+    monitor's accumulators over the sampled window, the
+    :class:`~rotorrub.integrate.Settle` test after every transient
+    revolution, on the same ring buffer as the compiled loop's);
+    ``transient`` and ``periods`` are counts of revolutions.
+    ``dense_per_period=`` is the deprecated spelling of ``samples_per_period``.
     Each call starts its step-size sequence afresh from the state at a
     sampling time, so results agree with a single call to the tolerance
     (measured: 1e-8 at 100 rad/s, 1e-12 at 361 rad/s, rtol 1e-7), not
     bit for bit; chaotic runs then diverge like any perturbed chaotic run.
     A KeyboardInterrupt propagates within one call's time.
     """
-    period = system.period
+    if dense_per_period is not None:
+        warnings.warn("integrate_in_chunks(dense_per_period=...) is deprecated; use samples_per_period=...",
+                      DeprecationWarning, stacklevel=2)
+        if samples_per_period is None:
+            samples_per_period = dense_per_period
+    if samples_per_period is None:
+        raise TypeError("integrate_in_chunks() missing required keyword argument: 'samples_per_period'")
+    period = system.period  # the sampling period T (one revolution: 2 pi in tau)
     n = system.n_states
     y = np.array(y0, dtype=float)
     counts = dict(n_accepted=0, n_rejected=0, n_rhs=0, n_jac=0, n_events=0, n_switches=0, n_stiff_steps=0)
@@ -441,7 +452,7 @@ def integrate_in_chunks(
             counts[key] += getattr(tr, key)
 
     samples = np.full((periods, n), np.nan)
-    dense = np.full((periods * dense_per_period, n), np.nan)
+    dense = np.full((periods * samples_per_period, n), np.nan)
     acc = np.array(system.acc_init, dtype=np.float64)
     settling = settle is not None and transient > 0
     hist = np.empty((history_length(int(settle.max_order)) if settling else 1, n))
@@ -480,13 +491,13 @@ def integrate_in_chunks(
     rec_rhs = 0
     while status == "ok" and done < periods:
         m = _chunk(done, rec_rhs, periods - done) if done else _chunk(k, counts["n_rhs"], periods)
-        tr = integrate(system, y, solver, transient=0, periods=m, dense_per_period=dense_per_period,
+        tr = integrate(system, y, solver, transient=0, periods=m, dense_per_period=samples_per_period,
                        t0=(used + done) * period)
         add(tr)
         rec_rhs += tr.n_rhs
         t_end = tr.t_end
         samples[done:done + m] = tr.samples
-        dense[done * dense_per_period:(done + m) * dense_per_period] = tr.dense
+        dense[done * samples_per_period:(done + m) * samples_per_period] = tr.dense
         merge_accumulators(acc, tr.acc)
         if not tr.ok:
             status, t_fail = tr.status, tr.t_fail
@@ -498,7 +509,7 @@ def integrate_in_chunks(
         samples=samples,
         sample_t=t_rec + period * np.arange(1, periods + 1),
         dense=dense,
-        dense_t=t_rec + period / max(dense_per_period, 1) * np.arange(1, periods * dense_per_period + 1),
+        dense_t=t_rec + period / max(samples_per_period, 1) * np.arange(1, periods * samples_per_period + 1),
         y_final=np.array(y, dtype=float) if status == "ok" else np.array(tr.y_final, dtype=float),
         acc=acc,
         status=status,

@@ -22,7 +22,7 @@ from ..params.schema import journal_eccentricity
 from ..simulation import initial_state, simulate
 from .plan import BlockTask
 
-DENSE_PER_PERIOD = 16  # enough to follow the whirl angle (rub type and whirl direction)
+SAMPLES_PER_PERIOD = 16  # dense samples per revolution: enough to follow the whirl angle (rub type and whirl direction)
 RUB_CODES = {"none": 0, "partial": 1, "full": 2}
 WHIRL_CODES = {"backward": -1, None: 0, "forward": 1}
 
@@ -81,7 +81,7 @@ def run_block(task: BlockTask) -> BlockResult:
             speed,
             transient=task.transient,
             periods=task.periods,
-            samples_per_period=DENSE_PER_PERIOD,
+            samples_per_period=SAMPLES_PER_PERIOD,
             solver=task.solver,
             y0=y,
             settle=task.settle,
