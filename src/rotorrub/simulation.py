@@ -456,7 +456,7 @@ def integrate_in_chunks(
     acc = np.array(system.acc_init, dtype=np.float64)
     settling = settle is not None and transient > 0
     hist = np.empty((history_length(int(settle.max_order)) if settling else 1, n))
-    order = 0
+    period_n = 0  # the period n the transient settled on (0: none)
     k = 0  # revolutions done
     status, t_end, t_fail = "ok", 0.0, None
     # transient: discarded, ended early once the samples repeat (Settle)
@@ -477,12 +477,12 @@ def integrate_in_chunks(
                 kk = k + j + 1
                 hist[(kk - 1) % hist.shape[0]] = tr.samples[j]
                 if int(settle.min_transient) <= kk < transient:
-                    order = int(settled_order(hist, kk, int(settle.max_order), float(settle.tol)))
-                    if order:
+                    period_n = int(settled_order(hist, kk, int(settle.max_order), float(settle.tol)))
+                    if period_n:
                         y = tr.samples[j].copy()
                         k = kk
                         break
-            if order:
+            if period_n:
                 break
         k += m
     used = k if status == "ok" else transient
@@ -516,6 +516,6 @@ def integrate_in_chunks(
         t_end=float(t_end),
         t_fail=t_fail,
         transient=used,
-        settled_order=order,
+        settled_order=period_n,
         **counts,
     )

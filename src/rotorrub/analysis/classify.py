@@ -43,7 +43,8 @@ CURVE_DIMENSION = 1.5  # section points below this dimension lie on a curve
 
 
 def poincare_period(points: np.ndarray, tol: float = PERIOD_TOL, max_period: int = MAX_PERIOD) -> int:
-    """Smallest n with all samples repeating their n-th predecessor within ``tol`` x size, else 0."""
+    """Period n: the smallest ``n <= max_period`` with all samples repeating their n-th predecessor within
+    ``tol`` x size, else 0 (``max_period`` bounds the period n, a count of sampling periods, not a time)."""
     pts = np.asarray(points, dtype=float)
     if pts.ndim == 1:
         pts = pts[:, None]
@@ -166,10 +167,10 @@ def zero_one_test(x: np.ndarray, n_c: int = 100, seed: int = 0, tol: float = PER
 
 def classify_motion(points: np.ndarray, mle: float = math.nan, uncertainty: float = math.nan,
                     tol: float = PERIOD_TOL, max_period: int = MAX_PERIOD) -> tuple[str, int]:
-    """``(regime, period)`` by the rules of the module docstring; ``period`` is 0 unless period-n."""
-    n = poincare_period(points, tol, max_period)
-    if n:
-        return "period-n", n
+    """``(regime, period_n)`` by the rules of the module docstring; ``period_n`` is 0 unless period-n."""
+    period_n = poincare_period(points, tol, max_period)
+    if period_n:
+        return "period-n", period_n
     if not math.isfinite(mle):
         return "non-periodic", 0
     margin = max(3.0 * uncertainty if math.isfinite(uncertainty) else 0.0, MLE_FLOOR)

@@ -11,7 +11,7 @@ import numpy as np
 class Spectrum:
     """One-sided amplitude spectrum.
 
-    ``order`` is the frequency in multiples of the running speed (1 = one
+    ``order`` is the harmonic order, the frequency in multiples of the running speed (1 = one
     per revolution, 0.5 = half-frequency whirl), ``hz`` the same in Hz and
     ``amplitude`` the peak amplitude of each sinusoid, in the signal's units
     (Hann window, amplitude-corrected: a pure sine of amplitude A reads A

@@ -63,6 +63,9 @@ STATIONARY_COVERAGE = 0.8
 class MapperSettings:
     """How starts are followed and compared (module docstring); counts in sampling periods.
 
+    ``max_order`` is the largest period n looked for (a count of sampling
+    periods; the field keeps this spelling: stores and ``--json`` record it).
+
     ``cloud_periods`` is the number of samples kept of a new cloud (the
     last ``periods`` of the start's run, then sampled on).
 
@@ -107,8 +110,8 @@ class Outcome:
     final: np.ndarray
 
 
-def settled_period(samples: np.ndarray, tol: float, floor: float, max_order: int) -> int:
-    """Smallest n <= max_order on which the latest samples repeat, or 0 (the rule of
+def settled_period(samples: np.ndarray, tol: float, floor: float, max_period_n: int) -> int:
+    """Period n: the smallest n <= max_period_n on which the latest samples repeat, or 0 (the rule of
     :func:`rotorrub.integrate.settle.settled_order`, sizes floored at ``floor``).
 
     For lag n the window is the latest ``w = max(2 n, 8)`` samples, each
@@ -118,7 +121,7 @@ def settled_period(samples: np.ndarray, tol: float, floor: float, max_order: int
     before lag 1).
     """
     count = samples.shape[0]
-    for n in range(1, max_order + 1):
+    for n in range(1, max_period_n + 1):
         w = max(2 * n, 8)
         if count < w + n:
             return 0
@@ -140,7 +143,7 @@ def follow(system: System, solver: Solver, y0: np.ndarray, known: list[Attractor
 
     s = settings
     total = s.transient + s.periods
-    period = system.period
+    period = system.period  # the sampling period T, in the system's time
     buf = np.empty((total, system.n_states))
     y = np.ascontiguousarray(y0, dtype=float)
     k = 0
@@ -159,14 +162,14 @@ def follow(system: System, solver: Solver, y0: np.ndarray, known: list[Attractor
             i = find_on(known, buf[k - s.hits:k])
             if i >= 0:
                 return Outcome(i, "ok", k, y.copy())
-        order = settled_period(buf[:k], s.settle_tol, s.scale, s.max_order)
-        if order:
-            new = Attractor(buf[k - order:k].copy(), order, s.tol, s.scale)
+        period_n = settled_period(buf[:k], s.settle_tol, s.scale, s.max_order)
+        if period_n:
+            new = Attractor(buf[k - period_n:k].copy(), period_n, s.tol, s.scale)
             return Outcome(add_attractor(known, new), "ok", k, y.copy())
     pts = buf[s.transient:]
-    order = _loose_period(pts, s)
-    if order:
-        new = Attractor(pts[-order:].copy(), order, s.tol, s.scale)
+    period_n = _loose_period(pts, s)
+    if period_n:
+        new = Attractor(pts[-period_n:].copy(), period_n, s.tol, s.scale)
         return Outcome(add_attractor(known, new), "ok", k, y.copy())
     cloud = Attractor(pts.copy(), 0, s.tol, s.scale)
     for i, att in enumerate(known):

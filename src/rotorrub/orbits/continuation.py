@@ -178,7 +178,7 @@ class _Continuer:
 
     def __init__(self, pmap: ShootingMap, p_of: Callable[[float], np.ndarray], v0: float, to: float, *, step: float,
                  min_step: float, max_step: float, max_points: int, tol: float, tests: dict, switch: bool,
-                 max_period: int, progress: Callable | None) -> None:
+                 max_period_n: int, progress: Callable | None) -> None:
         self.pmap = pmap
         self.p_of = p_of
         self.v0 = float(v0)
@@ -188,10 +188,10 @@ class _Continuer:
         self.tol = tol
         self.tests = tests
         self.switch = switch
-        self.max_period = max_period
+        self.max_period_n = max_period_n  # the largest period n switched to
         self.progress = progress
         self.points_done = 0
-        self.rejoined: list[tuple[int, float]] = []  # (period, value) where a switched branch came back down
+        self.rejoined: list[tuple[int, float]] = []  # (period n, value) where a switched branch came back down
 
     # ---- parameter --------------------------------------------------------
     def value(self, m: float) -> float:
@@ -386,7 +386,7 @@ class _Continuer:
             bif = Bifurcation(kind=kind, value=pt.value, n=pmap.n, state=pt.state, multipliers=mult, frequency=freq,
                               detail=detail, located=located)
             branch.bifurcations.append(bif)
-            if name == "period-doubling" and self.switch and 2 * pmap.n <= self.max_period:
+            if name == "period-doubling" and self.switch and 2 * pmap.n <= self.max_period_n:
                 if any(m == pmap.n and abs(v - pt.value) <= 1e-5 * max(abs(pt.value), 1e-300) for m, v in self.rejoined):
                     bif.detail = f"its period-{2 * pmap.n} branch is the one followed from the other end"
                     continue
@@ -553,7 +553,7 @@ def continue_branch(
     ``name -> f(BranchPoint) -> float`` whose sign changes are located like
     the built-in ones (a ``detail`` attribute on ``f`` is copied to the
     bifurcation). ``switch``: follow the period-2n branch at each period
-    doubling, up to period ``max_period``. ``progress(n, value)`` is called
+    doubling, up to the period n ``max_period``. ``progress(n, value)`` is called
     after each point.
 
     Returns the :class:`Branch` (its ``children`` hold the switched
@@ -591,7 +591,7 @@ def continue_branch(
     all_tests.update(tests or {})
     c = _Continuer(pmap, p_of, v0, float(to), step=float(step), min_step=float(min_step or step / 1000.0),
                    max_step=float(max_step or 10.0 * step), max_points=int(max_points), tol=float(tol),
-                   tests=all_tests, switch=switch, max_period=int(max_period), progress=progress)
+                   tests=all_tests, switch=switch, max_period_n=int(max_period), progress=progress)
     branch = Branch(n=pmap.n)
     y = y0[pmap.free]
     p_start = c.p(0.0)

@@ -102,6 +102,7 @@ class Candidate:
 
 
 def _regimes(ds) -> tuple[list, list]:
+    """Regime and period n of each point of a classified store."""
     from ..sweeps.regimes import regime_records
 
     rec = regime_records(ds)
@@ -158,8 +159,8 @@ class Calibration:
         for model, preset, lo, step, claims in (("rigid", self.plan.rigid_preset, 100.0, self.plan.rigid_step, RIGID_CLAIMS),
                                                 ("stator", self.plan.stator_preset, 150.0, self.plan.stator_step, STATOR_CLAIMS)):
             speeds = grid_range(lo, 2500.0, step)
-            regimes, periods = _regimes(self._sweep(preset, cand, speeds, **common))
-            _, agree, scored = score(claims, speeds, regimes, periods)
+            regimes, period_ns = _regimes(self._sweep(preset, cand, speeds, **common))
+            _, agree, scored = score(claims, speeds, regimes, period_ns)
             setattr(cand, f"{model}_agreement", agree / scored)
             setattr(cand, f"{model}_chaotic_share", float(np.mean([r == "chaotic" for r in regimes])))
         cand.objective = cand.rub_mismatch + (1 - cand.rigid_agreement) + (1 - cand.stator_agreement)

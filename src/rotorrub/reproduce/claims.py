@@ -28,12 +28,12 @@ class Claim:
     hi: float
     label: str  # "period-3", "periodic", "chaotic", "quasi-periodic", "quasi-periodic/chaotic"
 
-    def accepts(self, regime: str | None, period: int | None) -> bool:
-        """Does our (regime, period) agree with this statement?"""
+    def accepts(self, regime: str | None, period_n: int | None) -> bool:
+        """Does our (regime, period n) agree with this statement?"""
         if self.label == "periodic":
             return regime == "period-n"
         if self.label.startswith("period-"):
-            return regime == "period-n" and period == int(self.label.split("-")[1])
+            return regime == "period-n" and period_n == int(self.label.split("-")[1])
         return regime in self.label.split("/")
 
     @property
@@ -105,23 +105,23 @@ class ClaimScore:
         return self.agree / self.scored if self.scored else None
 
 
-def our_label(regime: str | None, period: int | None) -> str:
+def our_label(regime: str | None, period_n: int | None) -> str:
     if regime == "period-n":
-        return f"period-{period}"
+        return f"period-{period_n}"
     return regime or "not computed"
 
 
-def score(claims: tuple[Claim, ...], speeds, regimes, periods) -> tuple[list[ClaimScore], int, int]:
-    """Score per stated range, and the totals (agreeing, scored) over all of them."""
+def score(claims: tuple[Claim, ...], speeds, regimes, period_ns) -> tuple[list[ClaimScore], int, int]:
+    """Score per stated range, and the totals (agreeing, scored) over all of them (``period_ns``: the period n per speed)."""
     rows = [ClaimScore(c, 0, 0, {}) for c in claims]
-    for s, regime, period in zip(np.asarray(speeds, dtype=float), regimes, periods, strict=True):
+    for s, regime, period_n in zip(np.asarray(speeds, dtype=float), regimes, period_ns, strict=True):
         i = governing_claim(claims, float(s))
         if i is None:
             continue
         row = rows[i]
         row.scored += 1
-        row.agree += claims[i].accepts(regime, period)
-        label = our_label(regime, period)
+        row.agree += claims[i].accepts(regime, period_n)
+        label = our_label(regime, period_n)
         row.found[label] = row.found.get(label, 0) + 1
     return rows, sum(r.agree for r in rows), sum(r.scored for r in rows)
 

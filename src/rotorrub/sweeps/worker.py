@@ -38,9 +38,9 @@ POINT_VARIABLES: dict[str, tuple[str, float]] = {
     "max_amplitude": ("f8", math.nan),
     "distinct_points": ("i2", -1),
     "transient_used": ("i4", -1),
-    "settled_order": ("i2", -1),
+    "settled_order": ("i2", -1),  # the period n the transient settled on (stored name kept)
     "steps": ("i8", -1),
-    "period": ("i2", -1),
+    "period": ("i2", -1),  # the period n of the Poincare samples (stored name kept)
     "regime": ("i1", -1),
     "mle": ("f8", math.nan),
     "uncertainty": ("f8", math.nan),
@@ -140,22 +140,22 @@ def run_classify(task: ClassifyTask) -> tuple[ClassifyTask, dict[str, np.ndarray
         if ly.status == "ok":
             out["mle"][k], out["uncertainty"][k] = ly.mle, ly.uncertainty
             longer = np.concatenate([pts, ly.result.samples])
-            regime, period = classify_motion(longer, ly.mle, ly.uncertainty)
+            regime, period_n = classify_motion(longer, ly.mle, ly.uncertainty)
             x1 = longer[:, 0]
         else:
-            regime, period = "failed", 0
+            regime, period_n = "failed", 0
         out["regime"][k] = REGIME_CODES[regime]
-        out["period"][k] = period
+        out["period"][k] = period_n
         out["zero_one"][k] = zero_one_test(x1)
     return task, out
 
 
 def _classify(task: BlockTask, params, speed: float, r, values: dict, k: int) -> None:
-    """Period, rub type, whirl, 0-1 test; the Lyapunov exponent where the point is not periodic."""
+    """Period n, rub type, whirl, 0-1 test; the Lyapunov exponent where the point is not periodic."""
     values["rub"][k] = RUB_CODES[r.rub_type]
     values["whirl"][k] = WHIRL_CODES[r.whirl]
     x1 = r.poincare[:, 0]
-    regime, period = classify_motion(r.poincare)
+    regime, period_n = classify_motion(r.poincare)
     if regime != "period-n" and task.lyapunov_periods > 0:
         from ..exponents import rotor_lyapunov
 
@@ -166,7 +166,7 @@ def _classify(task: BlockTask, params, speed: float, r, values: dict, k: int) ->
             values["uncertainty"][k] = ly.uncertainty
             longer = np.concatenate([r.poincare, ly.result.samples])  # more section points for the curve test
             x1 = longer[:, 0]
-            regime, period = classify_motion(longer, ly.mle, ly.uncertainty)
+            regime, period_n = classify_motion(longer, ly.mle, ly.uncertainty)
     values["regime"][k] = REGIME_CODES[regime]
-    values["period"][k] = period
+    values["period"][k] = period_n
     values["zero_one"][k] = zero_one_test(x1)
