@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import math
+import warnings
+
+import numpy as np
 import pytest
 
 from rotorrub.cli.main import main
@@ -38,3 +42,54 @@ def test_lyapunov_method_is_an_alias_of_estimator(capsys):
     assert "--method is deprecated; use --estimator" in err_old
     assert err_old.strip().splitlines()[-1] == err_new.strip().splitlines()[-1]
     assert "--exponents" in err_new and "benettin" in err_new
+
+
+# ---- Python keywords (issue "One way through the code", item 7: one name per quantity) ----------------------
+
+
+def _henon(y, p):
+    return np.array([1.0 - p[0] * y[0] ** 2 + y[1], p[1] * y[0]])
+
+
+def _oscillator(t, y, p):
+    return np.array([y[1], -y[0] - 0.2 * y[1]])
+
+
+@pytest.mark.parametrize("case", ["flow", "map"])
+def test_max_lyapunov_transient_is_an_alias_of_t_transient(capsys, case):
+    """``transient=`` (a time for flows, iterations for maps) is the deprecated spelling of ``t_transient=``."""
+    from rotorrub.analysis.lyapunov import max_lyapunov
+
+    if case == "flow":
+        args, kw = (_oscillator, [1.0, 0.0], [], 20.0), {"interval": 1.0}
+        value = 5.0
+    else:
+        args, kw = (_henon, [0.1, 0.1], [1.4, 0.3], 400), {"discrete": True}
+        value = 50
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the new spelling does not warn
+        new = max_lyapunov(*args, t_transient=value, **kw)
+    with pytest.warns(DeprecationWarning, match=r"max_lyapunov\(transient=\.\.\.\) is deprecated; use t_transient="):
+        old = max_lyapunov(*args, transient=value, **kw)
+    assert capsys.readouterr().out == ""
+    assert np.array_equal(old.running, new.running) and old.mle == new.mle
+    assert old.uncertainty == new.uncertainty or (math.isnan(old.uncertainty) and math.isnan(new.uncertainty))
+
+
+def test_integrate_in_chunks_dense_per_period_is_an_alias_of_samples_per_period(capsys):
+    from rotorrub import load_params
+    from rotorrub.models import rotor_system
+    from rotorrub.simulation import default_solver, integrate_in_chunks
+
+    p = load_params("paper-rigid")
+    system, y0 = rotor_system(p, 361.0), np.zeros(p.n_states)
+    kw = {"transient": 2, "periods": 2}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        new = integrate_in_chunks(system, y0, default_solver(), samples_per_period=4, **kw)
+    with pytest.warns(DeprecationWarning, match=r"dense_per_period=\.\.\.\) is deprecated; use samples_per_period="):
+        old = integrate_in_chunks(system, y0, default_solver(), dense_per_period=4, **kw)
+    assert capsys.readouterr().out == ""
+    assert new.dense.shape == (8, p.n_states)
+    for name in ("samples", "sample_t", "dense", "dense_t", "y_final", "acc"):
+        assert np.array_equal(getattr(old, name), getattr(new, name)), name

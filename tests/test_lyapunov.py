@@ -46,7 +46,7 @@ def oscillator(t, y, p):
     return np.array([y[1], -2.0 * p[0] * p[1] * y[1] - p[1] ** 2 * y[0] + np.cos(t)])
 
 
-LORENZ = {"y0": [1.0, 1.0, 1.0], "p": [10.0, 28.0, 8.0 / 3.0], "t_total": 1000.0, "transient": 50.0}
+LORENZ = {"y0": [1.0, 1.0, 1.0], "p": [10.0, 28.0, 8.0 / 3.0], "t_total": 1000.0, "t_transient": 50.0}
 
 
 @pytest.mark.parametrize("jac", [None, lorenz_jac], ids=["directional-differences", "analytic-jacobian"])
@@ -72,15 +72,15 @@ def test_benettin_cross_check_on_lorenz():
 
 
 def test_rossler_matches_sprott():
-    r = max_lyapunov(rossler, [1.0, 1.0, 0.0], [0.2, 0.2, 5.7], 5000.0, transient=100.0, interval=5.0)
+    r = max_lyapunov(rossler, [1.0, 1.0, 0.0], [0.2, 0.2, 5.7], 5000.0, t_transient=100.0, interval=5.0)
     assert r.mle == pytest.approx(0.0714, rel=0.05)
 
 
 @pytest.mark.parametrize("jac", [None, henon_jac], ids=["differences", "analytic"])
 def test_henon_map_matches_sprott(jac):
-    r = max_lyapunov(henon, [0.1, 0.1], [1.4, 0.3], 100_000, transient=100, discrete=True, jac=jac)
+    r = max_lyapunov(henon, [0.1, 0.1], [1.4, 0.3], 100_000, t_transient=100, discrete=True, jac=jac)
     assert r.mle == pytest.approx(0.4192, rel=0.02)
-    r2 = max_lyapunov(henon, [0.1, 0.1], [1.4, 0.3], 20_000, transient=100, discrete=True, jac=jac, n_exponents=2)
+    r2 = max_lyapunov(henon, [0.1, 0.1], [1.4, 0.3], 20_000, t_transient=100, discrete=True, jac=jac, n_exponents=2)
     assert sum(r2.exponents) == pytest.approx(math.log(0.3), rel=1e-6)  # |det J| = b
 
 
@@ -90,7 +90,7 @@ def test_forced_damped_oscillator_is_exactly_minus_zeta_omega(method):
     the estimate over a time T is exact up to log(w) / T."""
     zeta, w = 0.1, 1.5
     T = 2000.0
-    r = max_lyapunov(oscillator, [0.3, 0.0], [zeta, w], T, transient=10.0, interval=2 * np.pi, method=method)
+    r = max_lyapunov(oscillator, [0.3, 0.0], [zeta, w], T, t_transient=10.0, interval=2 * np.pi, method=method)
     assert r.mle == pytest.approx(-zeta * w, abs=math.log(w) / T)
 
 

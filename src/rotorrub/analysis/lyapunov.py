@@ -4,7 +4,7 @@ Works on every :class:`~rotorrub.system.System` (the rotor, or a Python
 function compiled by :func:`.tangent.system_from_function`) and on discrete
 maps. The numerical contract:
 
-* **Flows, tangent method** (default). After ``transient`` time units the
+* **Flows, tangent method** (default). After ``t_transient`` time units the
   state is integrated together with ``k`` tangent vectors
   (:func:`.tangent.tangent_system`) by the package's integrator, and every
   ``interval`` time units the vectors are re-orthonormalised (Gram-Schmidt,
@@ -31,6 +31,7 @@ Units: per unit of the system's time (for the rotor, per unit tau; use
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -217,7 +218,7 @@ def max_lyapunov(
     p: ArrayLike = (),
     t_total: float = 1000.0,
     *,
-    transient: float = 0.0,
+    t_transient: float = 0.0,
     jac: Callable | None = None,
     interval: float = 1.0,
     discrete: bool = False,
@@ -226,19 +227,21 @@ def max_lyapunov(
     solver: Solver | None = None,
     d0: float = 1e-8,
     seed: int = 1,
+    transient: float | None = None,
 ) -> LyapunovResult:
     """Largest Lyapunov exponent (``.mle``, per unit time of ``f``) of any flow or map.
 
     >>> def lorenz(t, y, p):
     ...     return np.array([p[0] * (y[1] - y[0]), y[0] * (p[1] - y[2]) - y[1], y[0] * y[1] - p[2] * y[2]])
-    >>> max_lyapunov(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3], 2000.0, transient=50.0).mle  # ~0.91
+    >>> max_lyapunov(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3], 2000.0, t_transient=50.0).mle  # ~0.91
 
     ``f(t, y, p) -> dy/dt`` (numba-compilable Python using numpy arrays; it
     is compiled here), or with ``discrete=True`` a map ``f(y, p) -> y_next``.
     ``jac(t, y, p)`` (maps: ``jac(y, p)``) returns the Jacobian; without it
-    tangent vectors use directional differences. ``transient`` and
-    ``t_total`` (the measuring time after the transient) are in the time
-    units of ``f`` (maps: iterations); vectors are renormalised every
+    tangent vectors use directional differences. ``t_transient`` (the time
+    discarded first) and ``t_total`` (the measuring time after it) are in
+    the time units of ``f`` (maps: iterations); ``transient=`` is the
+    deprecated spelling of ``t_transient``. Vectors are renormalised every
     ``interval`` (maps: every iteration; ``interval`` is not used). ``d0``
     is the initial separation of the two trajectories of ``benettin``, in
     the units of ``y``; ``seed`` seeds the random initial tangent
@@ -248,22 +251,25 @@ def max_lyapunov(
     1e-8, atol 1e-10). See the module docstring for the uncertainty.
     Raises ParameterError for a function of the wrong shape, a non-finite
     start, a non-finite or non-positive ``t_total`` or ``interval``, a
-    negative ``transient``, ``t_total`` shorter than one ``interval``, or a
+    negative ``t_transient``, ``t_total`` shorter than one ``interval``, or a
     bad ``n_exponents`` or ``method``.
     """
-    for label, v in (("t_total", t_total), ("transient", transient), ("interval", interval)):
+    if transient is not None:
+        warnings.warn("max_lyapunov(transient=...) is deprecated; use t_transient=...", DeprecationWarning, stacklevel=2)
+        t_transient = transient
+    for label, v in (("t_total", t_total), ("t_transient", t_transient), ("interval", interval)):
         if not isinstance(v, (int, float)) or not math.isfinite(v):
             raise ParameterError(f"{label}: must be a finite number, got {v!r}")
-    if t_total <= 0 or interval <= 0 or transient < 0:
-        raise ParameterError("t_total and interval must be > 0 and transient >= 0")
+    if t_total <= 0 or interval <= 0 or t_transient < 0:
+        raise ParameterError("t_total and interval must be > 0 and t_transient >= 0")
     if discrete:
-        return _map_lyapunov(f, y0, p, int(round(t_total)), int(round(transient)), jac, n_exponents, method, d0, seed)
+        return _map_lyapunov(f, y0, p, int(round(t_total)), int(round(t_transient)), jac, n_exponents, method, d0, seed)
     system, y0 = system_from_function(f, y0, p, jac=jac, period=interval)
     return lyapunov_system(
         system,
         y0,
         intervals=_intervals(t_total, interval),
-        transient_intervals=int(round(transient / interval)),
+        transient_intervals=int(round(t_transient / interval)),
         k=n_exponents,
         method=method,
         solver=solver,
@@ -272,11 +278,11 @@ def max_lyapunov(
     )
 
 
-def _map_lyapunov(g, y0, p, n_iter, n_transient, jac, k, method, d0, seed) -> LyapunovResult:
+def _map_lyapunov(g, y0, p, n_iter, transient_intervals, jac, k, method, d0, seed) -> LyapunovResult:
     step_map = ExplicitMap(g, y0, p, jac=jac)
     if n_iter < 1:
         raise ParameterError("t_total: give at least one iteration")
     if not 1 <= k <= step_map.n_states:
         raise ParameterError(f"n_exponents: must lie in 1..{step_map.n_states}, got {k}")
-    return map_lyapunov(step_map, step_map.y0, intervals=n_iter, transient_intervals=n_transient, k=k, method=method,
+    return map_lyapunov(step_map, step_map.y0, intervals=n_iter, transient_intervals=transient_intervals, k=k, method=method,
                         d0=d0, seed=seed)
