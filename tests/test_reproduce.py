@@ -54,8 +54,8 @@ def test_later_statement_holds_where_ranges_overlap_and_gaps_are_not_scored():
 def test_score_counts_by_hand():
     speeds = [100, 230, 330, 340, 820, 1000, 1500, 2000]
     regimes = ["period-n", "period-n", "chaotic", "chaotic", "chaotic", "period-n", "quasi-periodic", "unsettled"]
-    periods = [1, 1, 0, 0, 0, 2, 0, 0]
-    rows, agree, scored = score(RIGID_CLAIMS, speeds, regimes, periods)
+    period_ns = [1, 1, 0, 0, 0, 2, 0, 0]
+    rows, agree, scored = score(RIGID_CLAIMS, speeds, regimes, period_ns)
     # 100: period-1 yes; 230: period-2 stated, period-1 found, no; 330: chaos yes; 340: quasi-periodic stated, no;
     # 820: gap, not scored; 1000: periodic yes; 1500: periodic stated, no; 2000: chaos stated, unsettled, no.
     assert (agree, scored) == (3, 7)

@@ -438,8 +438,9 @@ def integrate_in_chunks(
     if dense_per_period is not None:
         warnings.warn("integrate_in_chunks(dense_per_period=...) is deprecated; use samples_per_period=...",
                       DeprecationWarning, stacklevel=2)
-        if samples_per_period is None:
-            samples_per_period = dense_per_period
+        if samples_per_period is not None:
+            raise TypeError("integrate_in_chunks(): give samples_per_period only (dense_per_period is its old spelling)")
+        samples_per_period = dense_per_period
     if samples_per_period is None:
         raise TypeError("integrate_in_chunks() missing required keyword argument: 'samples_per_period'")
     period = system.period  # the sampling period T (one revolution: 2 pi in tau)
