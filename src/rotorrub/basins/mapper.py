@@ -64,7 +64,7 @@ class MapperSettings:
     """How starts are followed and compared (module docstring); counts in sampling periods.
 
     ``max_order`` is the largest period n looked for (a count of sampling
-    periods; the field keeps this spelling: stores and ``--json`` record it).
+    periods; the field keeps this spelling: basin stores record the settings).
 
     ``cloud_periods`` is the number of samples kept of a new cloud (the
     last ``periods`` of the start's run, then sampled on).
