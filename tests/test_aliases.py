@@ -93,3 +93,30 @@ def test_integrate_in_chunks_dense_per_period_is_an_alias_of_samples_per_period(
     assert new.dense.shape == (8, p.n_states)
     for name in ("samples", "sample_t", "dense", "dense_t", "y_final", "acc"):
         assert np.array_equal(getattr(old, name), getattr(new, name)), name
+
+
+@pytest.mark.parametrize("function", ["max_lyapunov", "lyapunov_system", "map_lyapunov"])
+def test_generic_lyapunov_method_is_an_alias_of_estimator(function, capsys):
+    """``method=`` of the generic estimators is the deprecated spelling of ``estimator=`` (``method`` is the integrator elsewhere)."""
+    from rotorrub.analysis import lyapunov as L
+    from rotorrub.analysis.maps import ExplicitMap
+    from rotorrub.analysis.tangent import system_from_function
+
+    def call(**kw):
+        if function == "max_lyapunov":
+            return L.max_lyapunov(_henon, [0.1, 0.1], [1.4, 0.3], 300, discrete=True, **kw)
+        if function == "map_lyapunov":
+            m = ExplicitMap(_henon, [0.1, 0.1], [1.4, 0.3])
+            return L.map_lyapunov(m, m.y0, intervals=300, **kw)
+        system, y0 = system_from_function(_oscillator, [1.0, 0.0], [], period=1.0)
+        return L.lyapunov_system(system, y0, intervals=20, **kw)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        new = call(estimator="benettin")
+    with pytest.warns(DeprecationWarning, match=rf"{function}\(method=\.\.\.\) is deprecated; use estimator="):
+        old = call(method="benettin")
+    assert capsys.readouterr().out == ""
+    assert old.estimator == new.estimator == "benettin" and old.method == "benettin"
+    assert np.array_equal(old.running, new.running)
+    assert new.summary()["method"] == "benettin"  # the JSON key stays

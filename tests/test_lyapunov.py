@@ -67,7 +67,7 @@ def test_lorenz_spectrum_by_qr():
 
 
 def test_benettin_cross_check_on_lorenz():
-    r = max_lyapunov(lorenz, method="benettin", **LORENZ)
+    r = max_lyapunov(lorenz, estimator="benettin", **LORENZ)
     assert r.mle == pytest.approx(0.9056, rel=0.03)
 
 
@@ -90,7 +90,7 @@ def test_forced_damped_oscillator_is_exactly_minus_zeta_omega(method):
     the estimate over a time T is exact up to log(w) / T."""
     zeta, w = 0.1, 1.5
     T = 2000.0
-    r = max_lyapunov(oscillator, [0.3, 0.0], [zeta, w], T, t_transient=10.0, interval=2 * np.pi, method=method)
+    r = max_lyapunov(oscillator, [0.3, 0.0], [zeta, w], T, t_transient=10.0, interval=2 * np.pi, estimator=method)
     assert r.mle == pytest.approx(-zeta * w, abs=math.log(w) / T)
 
 

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from rotorrub.integrate import Dopri5, Settle, integrate
-from rotorrub.integrate.settle import history_length, settled_order
+from rotorrub.integrate.settle import history_length, settled_period_n
 from rotorrub.system import RHS_SIG, System
 
 ZETA, W0, F = 0.02, 1.7, 1.0
@@ -101,11 +101,11 @@ def test_settled_order_on_a_ring_buffer_that_wrapped():
     count = 5 * size + 2  # the buffer has wrapped several times
     for j in range(1, count + 1):
         hist[(j - 1) % size] = cycle[j % 3] * (1 + 1e-9 * (j % 2))
-    assert settled_order(hist, count, 16, 1e-6) == 3
-    assert settled_order(hist, count, 2, 1e-6) == 0  # period 3 is above max_order 2
-    assert settled_order(hist, count, 16, 1e-12) == 6  # the 1e-9 alternation resolved: 6 = lcm(3, 2)
-    assert settled_order(hist, count, 16, 1e-10) == 0  # period 3 within 100 tol: ambiguous, not claimed as 6
-    assert settled_order(hist, 10, 16, 1e-6) == 0  # too few samples for a period-3 window
+    assert settled_period_n(hist, count, 16, 1e-6) == 3
+    assert settled_period_n(hist, count, 2, 1e-6) == 0  # period 3 is above max_order 2
+    assert settled_period_n(hist, count, 16, 1e-12) == 6  # the 1e-9 alternation resolved: 6 = lcm(3, 2)
+    assert settled_period_n(hist, count, 16, 1e-10) == 0  # period 3 within 100 tol: ambiguous, not claimed as 6
+    assert settled_period_n(hist, 10, 16, 1e-6) == 0  # too few samples for a period-3 window
 
 
 def test_settle_rejects_bad_settings():

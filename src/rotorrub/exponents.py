@@ -139,7 +139,7 @@ def run_lyapunov(params: Params, spec: LyapunovSpec) -> RotorLyapunov:
         intervals=int(periods),
         transient_intervals=int(transient),
         k=spec.n_exponents,
-        method=spec.estimator,
+        estimator=spec.estimator,
         solver=spec.solver,
     )
     return RotorLyapunov(params=params, speed=speed, transient=int(transient), periods=int(periods), result=res)

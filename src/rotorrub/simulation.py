@@ -21,7 +21,7 @@ from .analysis.classify import window_settled
 from .analysis.poincare import distinct_points
 from .analysis.spectrum import Spectrum, amplitude_spectrum
 from .integrate import Output, Settle, Solver, Trajectory, integrate
-from .integrate.settle import history_length, settled_order
+from .integrate.settle import history_length, settled_period_n
 from .integrate.solvers import describe as describe_solver
 from .jobs import (  # noqa: F401  (check_speed, default_solver: public names of this module too)
     DEFAULT_PERIODS,
@@ -478,7 +478,7 @@ def integrate_in_chunks(
                 kk = k + j + 1
                 hist[(kk - 1) % hist.shape[0]] = tr.samples[j]
                 if int(settle.min_transient) <= kk < transient:
-                    period_n = int(settled_order(hist, kk, int(settle.max_order), float(settle.tol)))
+                    period_n = int(settled_period_n(hist, kk, int(settle.max_order), float(settle.tol)))
                     if period_n:
                         y = tr.samples[j].copy()
                         k = kk

@@ -58,7 +58,7 @@ class LyapunovResult:
     running: np.ndarray  # running mean of the largest exponent after each interval
     times: np.ndarray  # measuring time at each interval end
     interval: float
-    method: str
+    estimator: str  # "tangent" or "benettin"
     status: str = "ok"
     message: str | None = None
     samples: np.ndarray | None = None  # state at each interval end (the stroboscopic samples), flows only
@@ -70,9 +70,14 @@ class LyapunovResult:
             "exponents": [finite_or_none(v) for v in self.exponents],
             "measuring_time": finite_or_none(self.times[-1]) if self.times.size else 0.0,
             "interval": self.interval,
-            "method": self.method,
+            "method": self.estimator,  # the JSON key users read (frozen); the estimator
             "status": self.status,
         }
+
+    @property
+    def method(self) -> str:
+        """The estimator (its old name; the JSON summary keeps the key ``"method"``)."""
+        return self.estimator
 
 
 def batch_standard_error(rates: np.ndarray, batches: int = N_BATCHES) -> float:
@@ -84,13 +89,13 @@ def batch_standard_error(rates: np.ndarray, batches: int = N_BATCHES) -> float:
     return float(usable.std(ddof=1) / math.sqrt(batches))
 
 
-def _finish(rates: np.ndarray, interval: float, method: str, status: str = "ok", message: str | None = None) -> LyapunovResult:
+def _finish(rates: np.ndarray, interval: float, estimator: str, status: str = "ok", message: str | None = None) -> LyapunovResult:
     """``rates``: (M, k) local rates."""
     rates = np.atleast_2d(rates)
     m = rates.shape[0]
     if m == 0:
         nan = np.full(max(rates.shape[1], 1), math.nan)
-        return LyapunovResult(math.nan, math.nan, nan, np.array([]), np.array([]), interval, method, status, message)
+        return LyapunovResult(math.nan, math.nan, nan, np.array([]), np.array([]), interval, estimator, status, message)
     exps = rates.mean(axis=0)
     running = np.cumsum(rates[:, 0]) / np.arange(1, m + 1)
     return LyapunovResult(
@@ -100,7 +105,7 @@ def _finish(rates: np.ndarray, interval: float, method: str, status: str = "ok",
         running=running,
         times=interval * np.arange(1, m + 1),
         interval=interval,
-        method=method,
+        estimator=estimator,
         status=status,
         message=message,
     )
@@ -113,6 +118,15 @@ def _intervals(t_total: float, interval: float) -> int:
     return m
 
 
+def _estimator(estimator: str, method: str | None, function: str) -> str:
+    """``estimator``, or the deprecated ``method=`` spelling of it (with a warning)."""
+    if method is None:
+        return estimator
+    warnings.warn(f"{function}(method=...) is deprecated; use estimator=... (method is the integrator elsewhere)",
+                  DeprecationWarning, stacklevel=3)
+    return method
+
+
 def map_lyapunov(
     step_map: DiscreteMap,
     y0: np.ndarray,
@@ -120,21 +134,23 @@ def map_lyapunov(
     intervals: int,
     transient_intervals: int = 0,
     k: int = 1,
-    method: str = "tangent",
+    estimator: str = "tangent",
     t0: float = 0.0,
     d0: float = 1e-8,
     seed: int = 1,
+    method: str | None = None,
 ) -> LyapunovResult:
     """Exponents of any :class:`~.maps.DiscreteMap`, renormalising after every iteration.
 
     ``transient_intervals`` iterations first (state only); then
-    ``intervals`` iterations are measured: with ``method="tangent"`` ``k``
+    ``intervals`` iterations are measured: with ``estimator="tangent"`` ``k``
     tangent vectors advance with the state and are re-orthonormalised (QR)
     after each; with ``"benettin"`` a second state ``d0`` away is pulled
     back to ``d0`` after each. Rates are per unit of ``step_map.step_time``.
     A failed iteration (the map's ``status``, e.g. the rotor's bearing
     failure) ends the run with the intervals done so far and that status.
     """
+    estimator = _estimator(estimator, method, "map_lyapunov")
     n = step_map.n_states
     y = np.array(y0, dtype=float)
     T = step_map.step_time
@@ -142,10 +158,10 @@ def map_lyapunov(
     if transient_intervals > 0:
         step = step_map.iterate(y, t, steps=transient_intervals)
         if not step.ok:
-            return _finish(np.empty((0, k)), T, method, step.status, f"failed in the transient: {step.message}")
+            return _finish(np.empty((0, k)), T, estimator, step.status, f"failed in the transient: {step.message}")
         y, t = step.y, step.t
     rng = np.random.default_rng(seed)
-    if method == "tangent":
+    if estimator == "tangent":
         if not 1 <= k <= n:
             raise ParameterError(f"k: the number of exponents must lie in 1..{n}, got {k}")
         q, _ = np.linalg.qr(rng.standard_normal((n, k)))
@@ -154,7 +170,7 @@ def map_lyapunov(
         for m in range(intervals):
             step = step_map.iterate(y, t, V=q)
             if not step.ok:
-                return _finish(rates[:m], T, method, step.status, step.message)
+                return _finish(rates[:m], T, estimator, step.status, step.message)
             y, t = step.y, step.t
             samples[m] = y
             q, r = np.linalg.qr(step.V)
@@ -162,10 +178,10 @@ def map_lyapunov(
             q = q * np.sign(diag)  # keep the orientation: only the growth matters
             rates[m] = np.log(np.abs(diag)) / T
         order = np.argsort(-rates.mean(axis=0))
-        out = _finish(rates[:, order], T, method)
+        out = _finish(rates[:, order], T, estimator)
         out.samples = samples
         return out
-    if method == "benettin":
+    if estimator == "benettin":
         direction = rng.standard_normal(n)
         direction /= np.linalg.norm(direction)
         z = y + d0 * direction
@@ -175,18 +191,18 @@ def map_lyapunov(
             b = step_map.iterate(z, t)
             if not (a.ok and b.ok):
                 bad = a if not a.ok else b
-                return _finish(rates[:m], T, method, bad.status, bad.message)
+                return _finish(rates[:m], T, estimator, bad.status, bad.message)
             y, t = a.y, a.t
             diff = b.y - y
             dist = float(np.linalg.norm(diff))
             if not math.isfinite(dist):
-                return _finish(rates[:m], T, method, "blow-up", f"the two states diverged at iteration {m}")
+                return _finish(rates[:m], T, estimator, "blow-up", f"the two states diverged at iteration {m}")
             if not dist > 0.0:
                 diff, dist = direction * d0, d0
             rates[m, 0] = math.log(dist / d0) / T
             z = y + diff * (d0 / dist)
-        return _finish(rates, T, method)
-    raise ParameterError(f"method: must be 'tangent' or 'benettin', got {method!r}")
+        return _finish(rates, T, estimator)
+    raise ParameterError(f"estimator: must be 'tangent' or 'benettin', got {estimator!r}")
 
 
 def lyapunov_system(
@@ -196,10 +212,11 @@ def lyapunov_system(
     intervals: int,
     transient_intervals: int = 0,
     k: int = 1,
-    method: str = "tangent",
+    estimator: str = "tangent",
     solver: Solver | None = None,
     d0: float = 1e-8,
     seed: int = 1,
+    method: str | None = None,
 ) -> LyapunovResult:
     """Exponents of a compiled system, renormalising every ``system.period``: :func:`map_lyapunov` of its :class:`~.maps.PeriodMap`.
 
@@ -208,8 +225,9 @@ def lyapunov_system(
     bearing failure) ends the run with the intervals done so far and the
     status in the result. Solver default: ``auto`` at rtol 1e-8, atol 1e-10.
     """
+    estimator = _estimator(estimator, method, "lyapunov_system")
     return map_lyapunov(PeriodMap(system, solver), y0, intervals=intervals, transient_intervals=transient_intervals,
-                        k=k, method=method, d0=d0, seed=seed)
+                        k=k, estimator=estimator, d0=d0, seed=seed)
 
 
 def max_lyapunov(
@@ -223,11 +241,12 @@ def max_lyapunov(
     interval: float = 1.0,
     discrete: bool = False,
     n_exponents: int = 1,
-    method: str = "tangent",
+    estimator: str = "tangent",
     solver: Solver | None = None,
     d0: float = 1e-8,
     seed: int = 1,
     transient: float | None = None,
+    method: str | None = None,
 ) -> LyapunovResult:
     """Largest Lyapunov exponent (``.mle``, per unit time of ``f``) of any flow or map.
 
@@ -246,14 +265,15 @@ def max_lyapunov(
     is the initial separation of the two trajectories of ``benettin``, in
     the units of ``y``; ``seed`` seeds the random initial tangent
     directions. ``n_exponents > 1`` gives the leading spectrum
-    (``.exponents``, QR). ``method="benettin"`` uses two nearby
-    trajectories instead. Integration: ``solver`` (default ``auto`` at rtol
+    (``.exponents``, QR). ``estimator="benettin"`` uses two nearby
+    trajectories instead (``method=`` is its deprecated spelling). Integration: ``solver`` (default ``auto`` at rtol
     1e-8, atol 1e-10). See the module docstring for the uncertainty.
     Raises ParameterError for a function of the wrong shape, a non-finite
     start, a non-finite or non-positive ``t_total`` or ``interval``, a
     negative ``t_transient``, ``t_total`` shorter than one ``interval``, or a
-    bad ``n_exponents`` or ``method``.
+    bad ``n_exponents`` or ``estimator``.
     """
+    estimator = _estimator(estimator, method, "max_lyapunov")
     if transient is not None:
         warnings.warn("max_lyapunov(transient=...) is deprecated; use t_transient=...", DeprecationWarning, stacklevel=2)
         t_transient = transient
@@ -263,7 +283,7 @@ def max_lyapunov(
     if t_total <= 0 or interval <= 0 or t_transient < 0:
         raise ParameterError("t_total and interval must be > 0 and t_transient >= 0")
     if discrete:
-        return _map_lyapunov(f, y0, p, int(round(t_total)), int(round(t_transient)), jac, n_exponents, method, d0, seed)
+        return _map_lyapunov(f, y0, p, int(round(t_total)), int(round(t_transient)), jac, n_exponents, estimator, d0, seed)
     system, y0 = system_from_function(f, y0, p, jac=jac, period=interval)
     return lyapunov_system(
         system,
@@ -271,18 +291,18 @@ def max_lyapunov(
         intervals=_intervals(t_total, interval),
         transient_intervals=int(round(t_transient / interval)),
         k=n_exponents,
-        method=method,
+        estimator=estimator,
         solver=solver,
         d0=d0,
         seed=seed,
     )
 
 
-def _map_lyapunov(g, y0, p, n_iter, transient_intervals, jac, k, method, d0, seed) -> LyapunovResult:
+def _map_lyapunov(g, y0, p, n_iter, transient_intervals, jac, k, estimator, d0, seed) -> LyapunovResult:
     step_map = ExplicitMap(g, y0, p, jac=jac)
     if n_iter < 1:
         raise ParameterError("t_total: give at least one iteration")
     if not 1 <= k <= step_map.n_states:
         raise ParameterError(f"n_exponents: must lie in 1..{step_map.n_states}, got {k}")
-    return map_lyapunov(step_map, step_map.y0, intervals=n_iter, transient_intervals=transient_intervals, k=k, method=method,
+    return map_lyapunov(step_map, step_map.y0, intervals=n_iter, transient_intervals=transient_intervals, k=k, estimator=estimator,
                         d0=d0, seed=seed)

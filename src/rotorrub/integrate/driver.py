@@ -51,7 +51,7 @@ of :mod:`rotorrub.system`, through the common step interface of
   extremes of each step's cubic Hermite interpolant.
 * **Settling transients.** With ``cfg[C_SETTLE_TOL] > 0`` the transient
   count is a maximum: after each transient period the boundary states are
-  tested by :func:`.settle.settled_order`, and once they repeat with some
+  tested by :func:`.settle.settled_period_n`, and once they repeat with some
   period ``n <= cfg[C_SETTLE_ORDER]`` (and at least ``cfg[C_SETTLE_MIN]``
   periods have passed) recording starts at the next period. The periods
   actually discarded are ``stats[S_TRANSIENT]``, ``n`` is
@@ -137,7 +137,7 @@ from .layout import (
 )
 from .linalg import spectral_radius
 from .output import E_DIRECTION, E_MAX_POINTS, E_STOP
-from .settle import history_length, settled_order
+from .settle import history_length, settled_period_n
 from .steps import (
     DENSE_PREPARE_EVALS,
     EVALS_PER_STEP,
@@ -281,10 +281,10 @@ def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc,
     t_rec = t0 + n_trans * period
     ev_tol = 1e-9 * period
     settle_tol = cfg[C_SETTLE_TOL]
-    settle_order = int(cfg[C_SETTLE_ORDER])
+    settle_max_period_n = int(cfg[C_SETTLE_ORDER])
     settle_min = int(cfg[C_SETTLE_MIN])
     settling = settle_tol > 0.0 and n_trans > 0
-    order_found = 0
+    period_n_found = 0
 
     y = vecs[V_Y]
     y1 = vecs[V_Y1]
@@ -566,8 +566,8 @@ def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc,
                 for i in range(n):
                     hist[row, i] = y[i]
                 if settle_min <= k_next < n_trans:
-                    order_found = settled_order(hist, k_next, settle_order, settle_tol)
-                    if order_found > 0:
+                    period_n_found = settled_period_n(hist, k_next, settle_max_period_n, settle_tol)
+                    if period_n_found > 0:
                         n_trans = k_next
                         k_end = n_trans + n_per
                         t_rec = t0 + n_trans * period
@@ -589,7 +589,7 @@ def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc,
     stats[S_STIFF_STEPS] = n_stiff_steps if method == METHOD_AUTO else (n_acc if stiff else 0)
     stats[S_T_END] = t
     stats[S_TRANSIENT] = n_trans
-    stats[S_SETTLED_ORDER] = order_found
+    stats[S_SETTLED_ORDER] = period_n_found
     stats[S_CROSSINGS] = n_cross
     stats[S_T_FAIL] = t if status != STATUS_OK else math.nan
     return status

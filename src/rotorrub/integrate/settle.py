@@ -7,7 +7,7 @@ on a period-n orbit, up to the transient count given to the integrator,
 which then acts as the maximum.
 
 The criterion (checked after every transient period, in the compiled loop
-of :mod:`.driver`, by :func:`settled_order`): with ``P_k`` the state at the
+of :mod:`.driver`, by :func:`settled_period_n`): with ``P_k`` the state at the
 k-th period boundary, the transient has settled on period ``n`` (the
 smallest ``n <= max_order`` that passes) at boundary ``k`` when, for the
 ``w = max(2 n, 8)`` latest boundaries ``j = k - w + 1 ... k``,
@@ -44,10 +44,11 @@ from .._jit import jit
 
 @dataclass(frozen=True)
 class Settle:
-    """Stop the transient once the Poincare samples repeat with period <= ``max_order``.
+    """Stop the transient once the Poincare samples repeat with period n <= ``max_order``.
 
     ``tol`` is relative to the attractor's size (see the module docstring);
-    ``min_transient`` revolutions are always discarded.
+    ``min_transient`` revolutions are always discarded. ``max_order`` is the
+    largest period n (its name is kept: sweep stores record the settings).
     """
 
     tol: float = 1e-6
@@ -67,33 +68,33 @@ AMBIGUITY = 100.0  # a shorter period within this factor of the tolerance blocks
 
 
 @jit
-def history_length(max_order: int) -> int:
-    """Samples kept by the loop: enough for ``w + n`` at ``n = max_order``."""
-    return max(3 * max_order, max_order + 8) + 1
+def history_length(max_period_n: int) -> int:
+    """Samples kept by the loop: enough for ``w + n`` at ``n = max_period_n``."""
+    return max(3 * max_period_n, max_period_n + 8) + 1
 
 
 @jit
-def window(order):
-    return max(2 * order, 8)
+def window(period_n):
+    return max(2 * period_n, 8)
 
 
 @jit
-def lag_mismatch(hist, count, order):
-    """max_i |P_j,i - P_{j-order},i| / S over the window of ``order`` (inf if too few samples)."""
+def lag_mismatch(hist, count, period_n):
+    """max_i |P_j,i - P_{j-period_n},i| / S over the window of ``period_n`` (inf if too few samples)."""
     size = hist.shape[0]
     n_states = hist.shape[1]
-    w = window(order)
-    if count < w + order or w + order > size:
+    w = window(period_n)
+    if count < w + period_n or w + period_n > size:
         return math.inf
     scale = 0.0
-    for j in range(count - w - order + 1, count + 1):
+    for j in range(count - w - period_n + 1, count + 1):
         row = (j - 1) % size
         for i in range(n_states):
             scale = max(scale, abs(hist[row, i]))
     worst = 0.0
     for j in range(count - w + 1, count + 1):
         row = (j - 1) % size
-        back = (j - 1 - order) % size
+        back = (j - 1 - period_n) % size
         for i in range(n_states):
             diff = abs(hist[row, i] - hist[back, i])
             if not diff <= worst:  # also catches NaN
@@ -104,8 +105,8 @@ def lag_mismatch(hist, count, order):
 
 
 @jit
-def settled_order(hist, count, max_order, tol):
-    """Smallest period ``n <= max_order`` on which the last samples repeat, or 0.
+def settled_period_n(hist, count, max_period_n, tol):
+    """Smallest period ``n <= max_period_n`` on which the last samples repeat, or 0.
 
     ``hist`` is a ring buffer of the boundary states: sample ``j`` (1-based)
     is row ``(j - 1) % len(hist)``; ``count`` samples have been stored.
@@ -114,10 +115,10 @@ def settled_order(hist, count, max_order, tol):
     pass the lag-2 test a few periods before the lag-1 test it is really
     converging to, and then the answer is "not yet", not "period 2".
     """
-    for order in range(1, max_order + 1):
-        r = lag_mismatch(hist, count, order)
+    for period_n in range(1, max_period_n + 1):
+        r = lag_mismatch(hist, count, period_n)
         if r <= tol:
-            return order
+            return period_n
         if r <= AMBIGUITY * tol:
             return 0
     return 0
