@@ -33,13 +33,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .integrate import Solver
+from .jobs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, CURVE_MAX_POINTS, ORBIT_MAX_ITER, ORBIT_TOL, BranchSpec, CurveSpec, OrbitSpec
 from .models import rotor_system
 from .models.rotor import ACC_MAX_RADIUS, ACC_MIN_AMPLITUDE
 from .orbits import Branch, Orbit, continue_branch, find_orbit
-from .orbits.maps import default_solver
 from .params import ParameterError, Params
 from .params.nondim import coefficients
-from .params.schema import NUMERIC_KEYS
 from .simulation import check_speed, initial_state, simulate
 
 if TYPE_CHECKING:
@@ -133,8 +132,8 @@ def rotor_orbit(
     y0: np.ndarray | None = None,
     *,
     solver: Solver | None = None,
-    tol: float = 1e-8,
-    max_iter: int = 30,
+    tol: float = ORBIT_TOL,
+    max_iter: int = ORBIT_MAX_ITER,
 ) -> RotorOrbit:
     """The rotor's period-``n`` orbit at ``speed`` [rad/s] near ``y0`` and its Floquet multipliers.
 
@@ -144,39 +143,37 @@ def rotor_orbit(
     revolution map (:func:`rotorrub.orbits.find_orbit`; ``solver`` default
     ``auto`` at rtol 1e-9). A start far from any orbit gives status
     ``not-converged`` with the residual; a bearing failure on the way, that
-    status. Raises ParameterError for a bad speed, ``n`` or ``y0``.
+    status. Raises ParameterError for a bad speed, ``n`` or ``y0``
+    (the rules of :class:`~rotorrub.jobs.orbits.OrbitSpec`).
     """
-    speed = check_speed(speed)
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= 64:
-        raise ParameterError(f"n: the period (in revolutions) must be an integer in 1..64, got {n!r}")
+    spec = OrbitSpec(speed=speed, n=n, y0=None if y0 is None else tuple(np.ravel(y0)), solver=solver, tol=tol,
+                     max_iter=max_iter)
+    return run_orbit(params, spec)
+
+
+def run_orbit(params: Params, spec: OrbitSpec) -> RotorOrbit:
+    """Run a validated :class:`~rotorrub.jobs.orbits.OrbitSpec` (what :func:`rotor_orbit` does after building one)."""
+    speed, n = spec.speed, spec.n
     system = rotor_system(params, speed)
-    if y0 is None:
+    if spec.y0 is None:
         y, st, msg = start_from_rest(params, speed, n)
         start = "transient from rest"
         if st != "ok":
             nan = np.full(params.n_states - len(_frozen(params)), np.nan + 0j)
-            orbit = Orbit(state=y, multipliers=nan, eigenvectors=np.diag(nan), residual=math.nan, status=st, n=int(n),
+            orbit = Orbit(state=y, multipliers=nan, eigenvectors=np.diag(nan), residual=math.nan, status=st, n=n,
                           p=system.p, message=f"the transient from rest failed: {msg}")
             return RotorOrbit(params, speed, orbit, start)
     else:
-        y, start = initial_state(params, y0), "given"
-    orbit = find_orbit(system, y, n=int(n), solver=solver or default_solver(), tol=tol, max_iter=max_iter,
-                       frozen=_frozen(params))
+        y, start = initial_state(params, spec.y0), "given"
+    orbit = find_orbit(system, y, n=n, solver=spec.solver, tol=spec.tol, max_iter=spec.max_iter, frozen=_frozen(params))
     return RotorOrbit(params, speed, orbit, start)
 
 
-def _parameter_function(params: Params, param: str, speed: float | None) -> Callable[[float], np.ndarray]:
-    if param == "speed":
+def _parameter_function(params: Params, spec: BranchSpec) -> Callable[[float], np.ndarray]:
+    """The coefficient vector as a function of the continued parameter's value (``spec`` checked against ``params``)."""
+    if spec.param == "speed":
         return lambda v: coefficients(params, check_speed(v))
-    if param not in NUMERIC_KEYS:
-        raise ParameterError(f"param: {param!r} is not a numeric parameter; use speed or one of {', '.join(NUMERIC_KEYS)}")
-    unused = params.unused_keys
-    if param in unused:
-        raise ParameterError(f"param: the model ignores {param} ({unused[param]}); choose a parameter the model uses")
-    if speed is None:
-        raise ParameterError(f"speed: continuing in {param} needs the shaft speed it is held at")
-    speed = check_speed(speed)
-    return lambda v: coefficients(params.replace(**{param: float(v)}), speed)
+    return lambda v: coefficients(params.replace(**{spec.param: float(v)}), spec.speed)
 
 
 def _grazing(pt) -> float:
@@ -293,12 +290,12 @@ def rotor_branch(
     y0: np.ndarray | None = None,
     n: int = 1,
     speed: float | None = None,
-    step: float = 0.02,
-    max_points: int = 300,
+    step: float = BRANCH_STEP,
+    max_points: int = BRANCH_MAX_POINTS,
     solver: Solver | None = None,
-    tol: float = 1e-8,
+    tol: float = ORBIT_TOL,
     switch: bool = True,
-    max_period: int = 4,
+    max_period: int = BRANCH_MAX_PERIOD,
     progress: Callable[[int, float], None] | None = None,
 ) -> RotorBranch:
     """Continue the rotor's period-``n`` orbit in ``param`` from ``start`` to ``to`` (see :func:`rotorrub.orbits.continue_branch`).
@@ -314,45 +311,43 @@ def rotor_branch(
     to period ``max_period`` (default 4: in a chaotic range a cascade to 16
     multiplies the branches and costs minutes). Grazing points are located beside the bifurcations
     (module docstring). Raises ParameterError for a parameter the model
-    ignores, an unknown one, or a bad range.
+    ignores, an unknown one, or a bad range (the rules of
+    :class:`~rotorrub.jobs.orbits.BranchSpec`).
     """
-    p_of = _parameter_function(params, param, speed)
+    spec = BranchSpec(param=param, to=to, start=start, speed=speed, n=n, y0=None if y0 is None else tuple(np.ravel(y0)),
+                      step=step, max_points=max_points, max_period=max_period, switch=switch, tol=tol, solver=solver)
+    return run_branch(params, spec, progress=progress)
+
+
+def run_branch(params: Params, spec: BranchSpec, progress: Callable[[int, float], None] | None = None) -> RotorBranch:
+    """Run a validated :class:`~rotorrub.jobs.orbits.BranchSpec` (what :func:`rotor_branch` does after building one).
+
+    ``progress(n, value)`` is called after each point (``n``: the branch's period).
+    """
+    spec.check_params(params)
+    param, n, solver = spec.param, spec.n, spec.solver
+    p_of = _parameter_function(params, spec)
+    start = spec.start_value(params)
     if param == "speed":
-        if start is None:
-            raise ParameterError("start: give the first speed of the branch [rad/s]")
-        start = check_speed(start)
-        check_speed(to)
-        at = params
-        run_speed = start
+        at, run_speed = params, start
     else:
-        start = float(getattr(params, param)) if start is None else float(start)
-        at = params.replace(**{param: start})
-        run_speed = check_speed(speed)
-    try:
-        p_start, p_to = p_of(start), p_of(to)
-    except (ParameterError, ValueError) as exc:
-        raise ParameterError(f"{param}: {exc}") from None
-    if np.array_equal(p_start, p_to):
-        raise ParameterError(f"to: the model's coefficients are the same at {start!r} and {to!r}; give a range the model responds to")
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= 64:
-        raise ParameterError(f"n: the period (in revolutions) must be an integer in 1..64, got {n!r}")
-    solver = solver or default_solver()
+        at, run_speed = params.replace(**{param: start}), spec.speed
     system = rotor_system(at, run_speed)
-    if y0 is None:
+    if spec.y0 is None:
         y, st, msg = start_from_rest(at, run_speed, n)
         note = "transient from rest"
         if st != "ok":
-            return RotorBranch(params, param, speed, Branch(n=int(n), status=st, message=f"the transient from rest failed: {msg}"),
+            return RotorBranch(params, param, spec.speed, Branch(n=n, status=st, message=f"the transient from rest failed: {msg}"),
                                solver, note)
     else:
-        y, note = initial_state(params, y0), "given"
+        y, note = initial_state(params, spec.y0), "given"
     tests = {"grazing": _grazing}
     if params.stator == "rigid":
         tests["grazing-full-rub"] = _full_rub
-    br = continue_branch(system, y, None, param=p_of, to=float(to), start=float(start), n=int(n), solver=solver,
-                         step=step, max_points=max_points, tol=tol, tests=tests, switch=switch, max_period=max_period,
-                         frozen=_frozen(params), progress=progress)
-    return RotorBranch(params, param, speed, br, solver, note)
+    br = continue_branch(system, y, None, param=p_of, to=spec.to, start=start, n=n, solver=solver,
+                         step=spec.step, max_points=spec.max_points, tol=spec.tol, tests=tests, switch=spec.switch,
+                         max_period=spec.max_period, frozen=_frozen(params), progress=progress)
+    return RotorBranch(params, param, spec.speed, br, solver, note)
 
 
 def stable_orbits_at(result: RotorBranch, speeds, *, skip: Callable[[float, np.ndarray], bool] | None = None) -> list[dict[str, Any]]:
@@ -443,8 +438,8 @@ def rotor_curve(
     to2: float,
     start2: float | None = None,
     speed: float | None = None,
-    step: float = 0.02,
-    max_points: int = 100,
+    step: float = BRANCH_STEP,
+    max_points: int = CURVE_MAX_POINTS,
     solver: Solver | None = None,
     progress: Callable[[float, float], None] | None = None,
 ):
@@ -457,32 +452,33 @@ def rotor_curve(
     ``speed``: the fixed shaft speed when neither parameter is speed.
     Returns a :class:`rotorrub.orbits.curves.Curve` (``values``:
     ``param``, ``values2``: ``param2``). Raises ParameterError for an
-    ignored or unknown key or a bad range.
+    ignored or unknown key or a bad range (the rules of
+    :class:`~rotorrub.jobs.orbits.CurveSpec`).
     """
+    spec = CurveSpec(param=param, param2=param2, to2=to2, start2=start2, speed=speed, step=step, max_points=max_points,
+                     solver=solver)
+    return run_curve(params, bifurcation, spec, progress=progress)
+
+
+def run_curve(params: Params, bifurcation, spec: CurveSpec, progress: Callable[[float, float], None] | None = None):
+    """Run a validated :class:`~rotorrub.jobs.orbits.CurveSpec` from ``bifurcation`` (what :func:`rotor_curve` does)."""
     from .orbits.curves import continue_curve
 
-    if param2 == param or param2 == "speed" or param2 not in NUMERIC_KEYS:
-        raise ParameterError(f"param2: a numeric parameter other than {param} (one of {', '.join(NUMERIC_KEYS)}), got {param2!r}")
-    if param2 in params.unused_keys:
-        raise ParameterError(f"param2: the model ignores {param2} ({params.unused_keys[param2]}); choose a parameter it uses")
-    start2 = float(getattr(params, param2)) if start2 is None else float(start2)
+    spec.check_params(params)
+    param, param2 = spec.param, spec.param2
     if param == "speed":
         def p_of2(a: float, b: float) -> np.ndarray:
             return coefficients(params.replace(**{param2: float(b)}), check_speed(a))
     else:
-        if param not in NUMERIC_KEYS or param in params.unused_keys:
-            raise ParameterError(f"param: {param!r} is not a parameter this model uses")
-        run_speed = check_speed(speed)
-
         def p_of2(a: float, b: float) -> np.ndarray:
-            return coefficients(params.replace(**{param: float(a), param2: float(b)}), run_speed)
+            return coefficients(params.replace(**{param: float(a), param2: float(b)}), spec.speed)
     try:
-        p_of2(bifurcation.value, to2)
+        p_of2(bifurcation.value, spec.to2)
     except ValueError as exc:
         raise ParameterError(f"to2: {exc}") from None
-    base_speed = bifurcation.value if param == "speed" else speed
+    base_speed = bifurcation.value if param == "speed" else spec.speed
     system = rotor_system(params, base_speed)
     return continue_curve(system, bifurcation.state, None, bifurcation=bifurcation, test=_rotor_test(bifurcation.kind),
-                          p_of2=p_of2, start=bifurcation.value, start2=start2, to2=float(to2),
-                          solver=solver or default_solver(), step=step, max_points=max_points,
+                          p_of2=p_of2, start=bifurcation.value, start2=spec.start2_value(params), to2=spec.to2,
+                          solver=spec.solver, step=spec.step, max_points=spec.max_points,
                           frozen=_frozen(params), progress=progress)

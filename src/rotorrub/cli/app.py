@@ -103,12 +103,26 @@ def load_kernels():
     return run_simulation
 
 
-# The one place where the library's field names are spelled as options.
+# The one place where the library's field names are spelled as options (a spec's field, or its first
+# word: "grid x1: ..." is "--grid x1: ...").
 OPTION_NAMES = {
     "speed": "--speed", "transient": "--transient", "max_transient": "--max-transient", "periods": "--periods",
     "samples_per_period": "--samples-per-period", "n_exponents": "--exponents", "estimator": "--estimator",
     "initial state": "--initial", "continuation": "--follow", "block": "--block",
     "lyapunov_periods": "--lyapunov-periods", "workers": "--workers",
+    # orbits (floquet, continue)
+    "n": "--n", "tol": "--tol", "max_iter": "--max-iter", "param": "--param", "start": "--from", "to": "--to",
+    "step": "--step", "max_points": "--max-points", "max_period": "--max-period", "param2": "--param2",
+    "start2": "--from2", "to2": "--to2",
+    # basins
+    "grid": "--grid", "box": "--box", "samples": "--samples", "seed": "--seed", "initial": "--initial", "eps": "--eps",
+    "speeds": "--speeds", "stability": "--stability", "stability_size": "--stability-size", "store": "--store",
+    "resume": "--resume",
+    # linear (campbell, response)
+    "operating": "--operating",
+    # runup
+    "from": "--from", "rate": "--rate", "tau": "--tau", "profile": "--profile", "duration": "--profile",
+    "samples_per_revolution": "--samples-per-rev",
 }
 
 
@@ -119,7 +133,12 @@ def as_option(exc: Exception, options: dict[str, str] | None = None) -> str:
     """
     names = OPTION_NAMES if options is None else {**OPTION_NAMES, **options}
     head, sep, rest = str(exc).partition(": ")
-    return f"{names[head]}: {rest}" if sep and head in names else str(exc)
+    if sep and head in names:
+        return f"{names[head]}: {rest}"
+    first, space, detail = head.partition(" ")
+    if sep and space and first in names and not first.startswith("-"):
+        return f"{names[first]} {detail}: {rest}"
+    return str(exc)
 
 
 def build_spec(spec_type, options: dict[str, str] | None = None, **fields):

@@ -2,28 +2,31 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import sys
 
 import click
 
+from ..jobs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, ORBIT_MAX_ITER, ORBIT_TOL, SHOOTING_RTOL, BranchSpec, CurveSpec, OrbitSpec, shooting_solver
 from ..params import ParameterError
-from .app import check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, param_options, params_from_options
-
-
-def _check_n(n: int) -> None:
-    if not 1 <= n <= 64:
-        fail(f"--n: the orbit's period in revolutions must lie in 1..64, got {n}")
+from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, param_options, params_from_options
 
 
 def _check_rtol(rtol: float):
-    from ..integrate import Auto
-
     try:
-        return Auto(rtol=rtol, atol=rtol * 1e-2)
+        return shooting_solver(rtol)
     except ValueError as exc:
         fail(f"--rtol: {exc} (this command sets atol = rtol / 100)")
+
+
+def _check_params(spec, params) -> None:
+    """The spec's rules that need the model, before the kernels load (one line naming the option)."""
+    try:
+        spec.check_params(params)
+    except ParameterError as exc:
+        fail(as_option(exc))
 
 
 def _start_from_store(path: str, speed: float, names: tuple[str, ...], params):
@@ -75,39 +78,35 @@ def _open_store(option: str, path: str):
 @click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE",
               help="Start state entry (others 0), repeatable: --initial x1=0.52 (lengths / h, d/dtau). Default: the end of a transient from rest.")
 @click.option("--from-store", "from_store", type=click.Path(), help="Start from the final state of this bifurcation store's point at --speed.")
-@click.option("--rtol", type=float, default=1e-9, show_default=True, help="Relative tolerance of the shooting runs (atol = rtol / 100).")
-@click.option("--tol", type=float, default=1e-8, show_default=True, help="Newton converges when max|P(y) - y| <= tol max(1, max|y|).")
-@click.option("--max-iter", type=int, default=30, show_default=True, help="Most Newton steps.")
+@click.option("--rtol", type=float, default=SHOOTING_RTOL, show_default=True, help="Relative tolerance of the shooting runs (atol = rtol / 100).")
+@click.option("--tol", type=float, default=ORBIT_TOL, show_default=True, help="Newton converges when max|P(y) - y| <= tol max(1, max|y|).")
+@click.option("--max-iter", type=int, default=ORBIT_MAX_ITER, show_default=True, help="Most Newton steps.")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure of the multipliers in the complex plane.")
 @click.option("--data", type=click.Path(dir_okay=False), help="NetCDF file with the orbit and its multipliers.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
 def floquet(preset, params_file, sets, speed, n, initial, from_store, rtol, tol, max_iter, out, data, as_json):
     """A periodic orbit at one speed by shooting, with its Floquet multipliers and stability."""
     p = params_from_options(preset, params_file, sets)
-    if not (speed > 0 and math.isfinite(speed)):
-        fail(f"--speed: must be a finite number > 0 rad/s, got {speed}")
-    _check_n(n)
-    if not (tol > 0 and math.isfinite(tol)):
-        fail(f"--tol: must be a finite number > 0, got {tol}")
-    if max_iter < 1:
-        fail(f"--max-iter: must be >= 1, got {max_iter}")
+    solver = _check_rtol(rtol)
+    spec = build_spec(OrbitSpec, speed=speed, n=n, solver=solver, tol=tol, max_iter=max_iter)
     if initial and from_store:
         fail("give either --initial or --from-store, not both")
-    solver = _check_rtol(rtol)
     check_figure("--out", out)
     check_folder("--data", data)
     y0 = _start_state(initial, p.state_names)
     if from_store:
-        y0 = _start_from_store(from_store, speed, p.state_names, p)
+        y0 = _start_from_store(from_store, spec.speed, p.state_names, p)
+    if y0 is not None:
+        spec = dataclasses.replace(spec, y0=tuple(y0))
     load_kernels()
-    from ..rotor_orbits import rotor_orbit
+    from ..rotor_orbits import run_orbit
 
     if y0 is None:
         click.echo("rotorrub: no --initial: starting from the end of a transient from rest", err=True)
     try:
-        r = rotor_orbit(p, speed, n=n, y0=y0, solver=solver, tol=tol, max_iter=max_iter)
+        r = run_orbit(p, spec)
     except ParameterError as exc:
-        fail(str(exc))
+        fail(as_option(exc))
     if out:
         r.plot(out)
     if data:
@@ -149,10 +148,10 @@ def _orbit_dataset(r, solver):
 @click.option("--speed", type=float, help="Shaft speed [rad/s] held while continuing another parameter.")
 @click.option("--n", "n", type=int, default=1, show_default=True, help="Period of the orbit in revolutions.")
 @click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE", help="Start state entry (others 0), repeatable. Default: the end of a transient from rest.")
-@click.option("--step", type=float, default=0.02, show_default=True, help="First arclength step (state / h plus share of the range); adapted up to 10x.")
-@click.option("--max-points", type=int, default=300, show_default=True, help="Most points per branch.")
-@click.option("--max-period", type=int, default=4, show_default=True, help="Follow period doublings up to this period (1: no branch switching; deep cascades in chaotic ranges cost minutes).")
-@click.option("--rtol", type=float, default=1e-9, show_default=True, help="Relative tolerance of the shooting runs (atol = rtol / 100).")
+@click.option("--step", type=float, default=BRANCH_STEP, show_default=True, help="First arclength step (state / h plus share of the range); adapted up to 10x.")
+@click.option("--max-points", type=int, default=BRANCH_MAX_POINTS, show_default=True, help="Most points per branch.")
+@click.option("--max-period", type=int, default=BRANCH_MAX_PERIOD, show_default=True, help="Follow period doublings up to this period (1: no branch switching; deep cascades in chaotic ranges cost minutes).")
+@click.option("--rtol", type=float, default=SHOOTING_RTOL, show_default=True, help="Relative tolerance of the shooting runs (atol = rtol / 100).")
 @click.option("--coord", default="x1", show_default=True, help="State drawn in the branch diagram.")
 @click.option("--background", type=click.Path(), help="A bifurcation store drawn under the branches (rotorrub bifurcation --store).")
 @click.option("--out", type=click.Path(dir_okay=False), help="Branch diagram (stable solid, unstable dashed, bifurcations labelled).")
@@ -172,61 +171,24 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
               background, out, multipliers_out, store, data, param2, from2, to2, bif_index, curve_out, map_store, quiet,
               as_json):
     """Follow a branch of periodic orbits in speed or any parameter: multipliers, folds, period doublings, tori, grazing."""
-    from ..params.schema import NUMERIC_KEYS
-
     p = params_from_options(preset, params_file, sets)
-    for label, v in (("--from", start), ("--to", to)):
-        if not math.isfinite(v):
-            fail(f"{label}: must be a finite number, got {v}")
-    if start == to:
-        fail("--to: must differ from --from")
-    if param == "speed":
-        if speed is not None:
-            fail("--speed: not used when --param is speed (the range is --from/--to)")
-        for label, v in (("--from", start), ("--to", to)):
-            if v <= 0:
-                fail(f"{label}: a shaft speed must be > 0 rad/s, got {v}")
-    else:
-        if param not in NUMERIC_KEYS:
-            fail(f"--param: unknown parameter {param!r}; use speed or one of {', '.join(NUMERIC_KEYS)}")
-        if param in p.unused_keys:
-            fail(f"--param: the model ignores {param} ({p.unused_keys[param]}); choose a parameter it uses")
-        if speed is None or not (speed > 0 and math.isfinite(speed)):
-            fail(f"--speed: continuing in {param} needs the fixed shaft speed > 0 rad/s")
-        for label, v in (("--from", start), ("--to", to)):
-            try:
-                p.replace(**{param: v})
-            except ParameterError as exc:
-                fail(f"{label}: {exc}")
-    _check_n(n)
-    if not (step > 0 and math.isfinite(step)):
-        fail(f"--step: must be a finite number > 0, got {step}")
-    if max_points < 2:
-        fail(f"--max-points: must be >= 2, got {max_points}")
-    if max_period < 1:
-        fail(f"--max-period: must be >= 1, got {max_period}")
+    solver = _check_rtol(rtol)
+    spec = build_spec(BranchSpec, param=param, to=to, start=start, speed=speed, n=n, step=step, max_points=max_points,
+                      max_period=max_period, switch=max_period > 1, solver=solver)
+    _check_params(spec, p)
     if coord not in p.state_names:
         fail(f"--coord: unknown state {coord!r}; states are {', '.join(p.state_names)}")
+    curve_spec = None
     if param2 is not None:
-        if param2 == param or param2 == "speed" or param2 not in NUMERIC_KEYS:
-            fail(f"--param2: a numeric parameter other than --param ({', '.join(NUMERIC_KEYS)}), got {param2!r}")
-        if param2 in p.unused_keys:
-            fail(f"--param2: the model ignores {param2} ({p.unused_keys[param2]}); choose a parameter it uses")
-        if to2 is None or not math.isfinite(to2):
-            fail("--to2: give the finite value --param2 goes towards")
-        for label, v in (("--from2", from2), ("--to2", to2)):
-            if v is not None:
-                try:
-                    p.replace(**{param2: v})
-                except ParameterError as exc:
-                    fail(f"{label}: {exc}")
+        curve_spec = build_spec(CurveSpec, param=param, param2=param2, to2=to2, start2=from2, speed=speed, step=step,
+                                max_points=max_points, solver=solver)
+        _check_params(curve_spec, p)
         if bif_index < 0:
             fail(f"--bifurcation: an index >= 0 into the branch's bifurcations, got {bif_index}")
     elif to2 is not None or from2 is not None or curve_out or map_store:
         fail("--to2/--from2/--curve-out/--map: need --param2 KEY (the second parameter of the curve)")
     if map_store and not curve_out:
         fail("--map: draws under the curve figure; give --curve-out FILE too")
-    solver = _check_rtol(rtol)
     for label, path in (("--out", out), ("--multipliers-out", multipliers_out), ("--curve-out", curve_out)):
         check_figure(label, path)
     check_folder("--store", store)
@@ -239,8 +201,10 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
         if sorted(dims) != sorted([param, param2]):
             fail(f"--map: the store is a map over {' x '.join(dims) or 'nothing'}, not {param} x {param2}")
     y0 = _start_state(initial, p.state_names)
+    if y0 is not None:
+        spec = dataclasses.replace(spec, y0=tuple(y0))
     load_kernels()
-    from ..rotor_orbits import rotor_branch
+    from ..rotor_orbits import run_branch
 
     if y0 is None:
         click.echo(f"rotorrub: no --initial: starting from the end of a transient from rest at {param} = {start:g}", err=True)
@@ -256,10 +220,9 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
             bar.set_postfix_str(f"period-{n_branch} at {param} = {value:.6g}")
 
     try:
-        r = rotor_branch(p, param, to=to, start=start, y0=y0, n=n, speed=speed, step=step, max_points=max_points,
-                         solver=solver, max_period=max_period, switch=max_period > 1, progress=progress)
+        r = run_branch(p, spec, progress=progress)
     except ParameterError as exc:
-        fail(str(exc))
+        fail(as_option(exc))
     finally:
         if bar is not None:
             bar.close()
@@ -279,19 +242,18 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
         if data:
             ds.to_netcdf(data)
     s = r.summary()
-    if param2 is not None:
+    if curve_spec is not None:
         bifs = r.bifurcations
         if bif_index >= len(bifs):
             fail(f"--bifurcation: the branch has {len(bifs)} bifurcation(s) (indices 0..{len(bifs) - 1}); nothing to trace at {bif_index}")
-        from ..rotor_orbits import rotor_curve
+        from ..rotor_orbits import run_curve
 
         bar2 = None if quiet else __import__("tqdm").tqdm(total=max_points, unit="pt", file=sys.stderr, dynamic_ncols=True, desc="curve")
         try:
-            curve = rotor_curve(p, bifs[bif_index], param, param2, to2=to2, start2=from2, speed=speed, step=step,
-                                max_points=max_points, solver=solver,
-                                progress=(lambda a, b: bar2.update(1)) if bar2 is not None else None)
+            curve = run_curve(p, bifs[bif_index], curve_spec,
+                              progress=(lambda a, b: bar2.update(1)) if bar2 is not None else None)
         except (ParameterError, ValueError) as exc:
-            fail(str(exc))
+            fail(as_option(exc))
         finally:
             if bar2 is not None:
                 bar2.close()

@@ -9,6 +9,14 @@ one from its options, lets it validate them and only then loads the kernels.
 Errors are :class:`~rotorrub.params.ParameterError` whose message starts
 with the spec's field name (``"speed: ..."``); the command line spells
 field names as its options in one place (:mod:`rotorrub.cli.app`).
+
+The other job families have one module each, on the same pattern (and the
+helpers here): :mod:`.orbits` (``OrbitSpec``, ``BranchSpec``,
+``CurveSpec``), :mod:`.basins` (``BasinsSpec``, ``FractionsSpec``),
+:mod:`.linear` (``CampbellSpec``, ``ResponseSpec``), :mod:`.runup`
+(``RunupSpec``). A spec whose rules need the model's parameters has
+``check_params(params)``, which the command line calls before the kernels
+load and the library calls again.
 """
 
 from __future__ import annotations
@@ -18,9 +26,9 @@ from typing import Literal
 
 import numpy as np
 
-from .integrate.settle import Settle
-from .integrate.solvers import Auto, Solver
-from .params.schema import ParameterError, check_speed
+from ..integrate.settle import Settle
+from ..integrate.solvers import Auto, Solver
+from ..params.schema import ParameterError, check_speed
 
 DEFAULT_TRANSIENT = 200  # revolutions discarded by simulate with a fixed transient
 DEFAULT_MAX_TRANSIENT = 500  # the most revolutions transient="auto" discards
