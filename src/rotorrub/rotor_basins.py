@@ -43,7 +43,22 @@ from .basins import (
     stability,
 )
 from .integrate import Solver
-from .integrate.solvers import Auto
+from .jobs import default_solver
+from .jobs.basins import (
+    BASIN_EPS,
+    BASIN_LYAPUNOV_PERIODS,
+    BASIN_PERIODS,
+    BASIN_TRANSIENT,
+    DEFAULT_BOX,
+    FRACTION_THRESHOLD,
+    FRACTIONS_SEED,
+    BasinsSpec,
+    FractionsSpec,
+    check_box,
+    check_grid,
+    check_initial,
+    check_samples,
+)
 from .numbers import finite_or_none
 from .params import ParameterError, Params
 
@@ -53,18 +68,13 @@ if TYPE_CHECKING:
 
     from .system import System
 
-DEFAULT_TRANSIENT = 500  # revolutions at most before a start must have settled (as the sweeps')
-DEFAULT_PERIODS = 100  # revolutions sampled for a new attractor
-DEFAULT_LYAPUNOV_PERIODS = 300  # as ``classify``
+DEFAULT_TRANSIENT = BASIN_TRANSIENT  # the defaults are the specs' (rotorrub.jobs.basins)
+DEFAULT_PERIODS = BASIN_PERIODS
+DEFAULT_LYAPUNOV_PERIODS = BASIN_LYAPUNOV_PERIODS
 DESCRIBE_PERIODS = 100
 DESCRIBE_DENSE = 16  # dense samples per revolution: enough for the whirl angle (as the sweeps')
 SCALE = 0.1  # size floor [h] of an attractor: 2 % of it (0.002 h) is the smallest match radius
 REPRESENTATIVE_POINTS = 8
-
-
-def default_solver() -> Solver:
-    """As :func:`rotorrub.simulation.default_solver` (AUTO, rtol 1e-7, atol 1e-9)."""
-    return Auto(rtol=1e-7, atol=1e-9)
 
 
 @dataclass(frozen=True)
@@ -84,14 +94,14 @@ class RotorMap:
 # ---- ensembles of starts --------------------------------------------------------
 
 
-def _index(params: Params, name: str, option: str) -> int:
+def _index(params: Params, name: str, field_name: str) -> int:
     names = params.state_names
     if name not in names:
-        raise ParameterError(f"{option}: unknown state {name!r}; states are {', '.join(names)}")
+        raise ParameterError(f"{field_name}: unknown state {name!r}; states are {', '.join(names)}")
     return names.index(name)
 
 
-def check_starts(params: Params, starts: np.ndarray, option: str = "--grid/--box") -> None:
+def check_starts(params: Params, starts: np.ndarray, field_name: str = "grid") -> None:
     """Refuse starts outside the physical region: the journal at or beyond the bearing wall,
     ``|(x2, y2)| >= c / h`` (oil-film bearing; a pinned journal is held at zero anyway)."""
     if params.bearing == "rigid" or starts.shape[1] < 8:
@@ -100,7 +110,7 @@ def check_starts(params: Params, starts: np.ndarray, option: str = "--grid/--box
     r = np.hypot(starts[:, 4], starts[:, 6])
     if np.any(r >= wall):
         raise ParameterError(
-            f"{option}: starts put the journal at |(x2, y2)| = {float(r.max()):.4g} h, at or beyond the bearing wall "
+            f"{field_name}: starts put the journal at |(x2, y2)| = {float(r.max()):.4g} h, at or beyond the bearing wall "
             f"c/h = {wall:.4g}; keep the journal coordinates inside |(x2, y2)| < {wall:.4g}"
         )
 
@@ -109,7 +119,7 @@ def base_state(params: Params, initial: Mapping[str, float] | None = None) -> np
     """The state of the coordinates not varied: at rest, centred, or as set in ``initial``."""
     y = np.zeros(params.n_states)
     for name, value in (initial or {}).items():
-        y[_index(params, name, "--initial")] = float(value)
+        y[_index(params, name, "initial")] = float(value)
     return initial_state(params, y)
 
 
@@ -119,58 +129,40 @@ def rotor_grid(params: Params, grid: Mapping[str, tuple[float, float, int]],
 
     Returns ``(starts, names, axes)``; starts in C order of ``names``.
     Raises ParameterError for an unknown state, lo >= hi, n < 2, a state
-    given twice, or starts beyond the bearing wall.
+    given twice, or starts beyond the bearing wall (naming the field:
+    ``grid``, ``initial``).
     """
-    if not grid:
-        raise ParameterError("--grid: give at least one KEY=LO:HI:N")
+    grid = check_grid(grid)
+    initial = check_initial(initial, grid)
     axes, names, values = [], [], []
     for name, (lo, hi, n) in grid.items():
-        i = _index(params, name, "--grid")
-        _check_span(f"--grid {name}", lo, hi)
-        if isinstance(n, bool) or int(n) != n or n < 2:
-            raise ParameterError(f"--grid {name}: N must be an integer >= 2 points, got {n!r}")
-        v = np.linspace(float(lo), float(hi), int(n))
-        axes.append((i, v))
+        v = np.linspace(lo, hi, n)
+        axes.append((_index(params, name, "grid"), v))
         names.append(name)
         values.append(v)
-    if initial and set(initial) & set(names):
-        raise ParameterError(f"--initial: {', '.join(sorted(set(initial) & set(names)))} is also a --grid axis; give it once")
     starts, _ = grid_starts(base_state(params, initial), axes)
     starts = np.array([initial_state(params, y) for y in starts]) if params.bearing == "rigid" else starts
-    check_starts(params, starts, "--grid")
+    check_starts(params, starts, "grid")
     return starts, tuple(names), values
 
 
 def rotor_box(params: Params, box: Mapping[str, tuple[float, float]], samples: int, seed: int | None,
               initial: Mapping[str, float] | None = None) -> np.ndarray:
     """``samples`` starts uniform in ``{state: (lo, hi)}`` (seeded), the others from ``initial`` / at rest."""
-    if isinstance(samples, bool) or int(samples) != samples or samples < 1:
-        raise ParameterError(f"--samples: must be an integer >= 1, got {samples!r}")
-    if not box:
-        raise ParameterError("--box: give at least one KEY=LO:HI")
-    spans = []
-    for name, (lo, hi) in box.items():
-        spans.append((_index(params, name, "--box"), float(lo), float(hi)))
-        _check_span(f"--box {name}", lo, hi)
-    if initial and set(initial) & set(box):
-        raise ParameterError(f"--initial: {', '.join(sorted(set(initial) & set(box)))} is also a --box axis; give it once")
+    samples = check_samples(samples)
+    box = check_box(box)
+    initial = check_initial(initial, box)
+    spans = [(_index(params, name, "box"), lo, hi) for name, (lo, hi) in box.items()]
     base = base_state(params, initial)
     # The box's far corner decides whether any start can cross the wall (a random draw might miss it).
     corner = base.copy()
     for i, lo, hi in spans:
         corner[i] = max(abs(lo), abs(hi))
-    check_starts(params, corner[None, :], "--box")
-    starts = box_starts(base, spans, int(samples), seed)
+    check_starts(params, corner[None, :], "box")
+    starts = box_starts(base, spans, samples, seed)
     if params.bearing == "rigid":
         starts[:, 4:8] = 0.0
     return starts
-
-
-def _check_span(option: str, lo: float, hi: float) -> None:
-    if not (math.isfinite(float(lo)) and math.isfinite(float(hi))):
-        raise ParameterError(f"{option}: LO and HI must be finite numbers")
-    if not float(lo) < float(hi):
-        raise ParameterError(f"{option}: LO must be < HI, got {lo:g}:{hi:g}")
 
 
 # ---- describing an attractor -----------------------------------------------------
@@ -364,7 +356,7 @@ def _settings(transient: int, periods: int, early_stop: bool) -> MapperSettings:
     try:
         return MapperSettings(transient=int(transient), periods=int(periods), early_stop=bool(early_stop), scale=SCALE)
     except ValueError as exc:
-        raise ParameterError(f"--{exc}") from None
+        raise ParameterError(str(exc)) from None
 
 
 def rotor_basins(
@@ -376,12 +368,12 @@ def rotor_basins(
     samples: int = 0,
     seed: int | None = None,
     initial: Mapping[str, float] | None = None,
-    transient: int = DEFAULT_TRANSIENT,
-    periods: int = DEFAULT_PERIODS,
+    transient: int = BASIN_TRANSIENT,
+    periods: int = BASIN_PERIODS,
     early_stop: bool = True,
-    eps: int = 5,
+    eps: int = BASIN_EPS,
     solver: Solver | None = None,
-    lyapunov_periods: int = DEFAULT_LYAPUNOV_PERIODS,
+    lyapunov_periods: int = BASIN_LYAPUNOV_PERIODS,
     executor: Any | None = None,
     progress: Callable[[int], None] | None = None,
     known: list[Attractor] | None = None,
@@ -394,21 +386,31 @@ def rotor_basins(
     revolutions. Each attractor is then described (:func:`describe`). On a
     2-D grid the basin entropy over boxes of ``eps`` pixels is computed.
     Raises ParameterError for bad input (unknown state, LO >= HI, N < 2,
-    no samples, starts beyond the bearing wall).
+    no samples, starts beyond the bearing wall: the rules of
+    :class:`~rotorrub.jobs.basins.BasinsSpec`).
     """
-    speed = check_speed(speed)
-    settings = _settings(transient, periods, early_stop)
-    if (grid is None) == (box is None):
-        raise ParameterError("give either --grid (a slice) or --box with --samples (random starts), not both")
+    spec = BasinsSpec(speed=speed, grid=grid, box=box, samples=samples, seed=seed, initial=initial, transient=transient,
+                      periods=periods, early_stop=early_stop, eps=eps, lyapunov_periods=lyapunov_periods, solver=solver)
+    return run_basins(params, spec, executor=executor, progress=progress, known=known)
+
+
+def run_basins(params: Params, spec: BasinsSpec, *, executor: Any | None = None, progress: Callable[[int], None] | None = None,
+               known: list[Attractor] | None = None) -> RotorBasins:
+    """Run a validated :class:`~rotorrub.jobs.basins.BasinsSpec` (what :func:`rotor_basins` does after building one).
+
+    ``executor``: where the blocks of starts run (None: here); ``progress(k)``
+    after each block of ``k`` starts; ``known`` attractors prime the early stop.
+    """
+    settings = _settings(spec.transient, spec.periods, spec.early_stop)
     names: tuple[str, ...] = ()
     axes: list[np.ndarray] = []
-    if grid is not None:
-        starts, names, axes = rotor_grid(params, grid, initial)
+    if spec.grid is not None:
+        starts, names, axes = rotor_grid(params, spec.grid, spec.initial)
     else:
-        starts = rotor_box(params, box or {}, samples, seed, initial)
-    solver = solver or default_solver()
-    res = assign(RotorMap(params, speed), solver, starts, settings, known=known, executor=executor, progress=progress)
-    return _finish(params, speed, starts, res, settings, solver, names, axes, eps, seed, box, lyapunov_periods)
+        starts = rotor_box(params, spec.box or {}, spec.samples, spec.seed, spec.initial)
+    res = assign(RotorMap(params, spec.speed), spec.solver, starts, settings, known=known, executor=executor, progress=progress)
+    return _finish(params, spec.speed, starts, res, settings, spec.solver, names, axes, spec.eps, spec.seed, spec.box,
+                   spec.lyapunov_periods)
 
 
 def _finish(params, speed, starts, res, settings, solver, names, axes, eps, seed, box, lyapunov_periods) -> RotorBasins:
@@ -436,10 +438,10 @@ def basin_stability(result: RotorBasins, attractor_id: int, size: float, samples
     """
     target = next((a for a in result.attractors if a.id == attractor_id), None)
     if target is None:
-        raise ParameterError(f"--stability: no attractor {attractor_id}; ids are {', '.join(str(a.id) for a in result.attractors)}")
+        raise ParameterError(f"stability: no attractor {attractor_id}; ids are {', '.join(str(a.id) for a in result.attractors)}")
     if not (size > 0 and math.isfinite(size)):
-        raise ParameterError(f"--stability-size: must be > 0 (lengths / h), got {size!r}")
-    idx = [_index(result.params, c, "--stability-coords") for c in coords]
+        raise ParameterError(f"stability_size: must be > 0 (lengths / h), got {size!r}")
+    idx = [_index(result.params, c, "coords") for c in coords]
     starts = perturbed_starts(target, size, samples, seed, idx)
     if result.params.bearing == "rigid":
         starts[:, 4:8] = 0.0
@@ -493,13 +495,13 @@ def rotor_fractions(
     *,
     box: Mapping[str, tuple[float, float]],
     samples: int,
-    seed: int | None = 0,
+    seed: int | None = FRACTIONS_SEED,
     initial: Mapping[str, float] | None = None,
-    transient: int = DEFAULT_TRANSIENT,
-    periods: int = DEFAULT_PERIODS,
+    transient: int = BASIN_TRANSIENT,
+    periods: int = BASIN_PERIODS,
     solver: Solver | None = None,
-    lyapunov_periods: int = DEFAULT_LYAPUNOV_PERIODS,
-    threshold: float = 0.25,
+    lyapunov_periods: int = BASIN_LYAPUNOV_PERIODS,
+    threshold: float = FRACTION_THRESHOLD,
     executor: Any | None = None,
     progress: Callable[[int], None] | None = None,
     store: str | os.PathLike | None = None,
@@ -513,17 +515,26 @@ def rotor_fractions(
     path) each speed is written as soon as it is done (group
     ``speed_NNNN``); ``resume`` reads the speeds stored there (same
     settings, else ParameterError naming them) and computes the rest,
-    continuing from the last stored speed's attractors.
+    continuing from the last stored speed's attractors. The rules are
+    :class:`~rotorrub.jobs.basins.FractionsSpec`'s.
     """
-    speeds = np.array([check_speed(s) for s in speeds])
-    if speeds.size == 0:
-        raise ParameterError("--speeds: no speeds")
-    settings = _settings(transient, periods, True)
+    spec = FractionsSpec(speeds=tuple(np.ravel(speeds)), box=box, samples=samples, seed=seed, initial=initial,
+                         transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, threshold=threshold,
+                         solver=solver)
+    return run_fractions(params, spec, executor=executor, progress=progress, store=store, resume=resume)
+
+
+def run_fractions(params: Params, spec: FractionsSpec, *, executor: Any | None = None,
+                  progress: Callable[[int], None] | None = None, store: str | os.PathLike | None = None,
+                  resume: bool = False) -> RotorFractions:
+    """Run a validated :class:`~rotorrub.jobs.basins.FractionsSpec` (what :func:`rotor_fractions` does after building one)."""
+    speeds = np.array(spec.speeds)
+    box, samples, seed, initial, solver = spec.box, spec.samples, spec.seed, spec.initial, spec.solver
+    settings = _settings(spec.transient, spec.periods, True)
     starts = rotor_box(params, box, samples, seed, initial)
-    solver = solver or default_solver()
     fingerprint = {"speeds": [float(v) for v in speeds], "box": {k: list(v) for k, v in box.items()},
                    "samples": int(samples), "seed": seed, "initial": dict(initial or {}), "mapper": settings.__dict__,
-                   "lyapunov_periods": int(lyapunov_periods), "threshold": float(threshold),
+                   "lyapunov_periods": int(spec.lyapunov_periods), "threshold": float(spec.threshold),
                    "parameters": params.to_dict(), "solver": _describe_solver(solver)}
     results: list[RotorBasins] = []
     if store is not None:
@@ -531,7 +542,8 @@ def rotor_fractions(
     done = len(results)
 
     def finish(step) -> None:
-        r = _finish(params, step.value, starts, step.assignment, settings, solver, (), [], 5, seed, box, lyapunov_periods)
+        r = _finish(params, step.value, starts, step.assignment, settings, solver, (), [], BASIN_EPS, seed, box,
+                    spec.lyapunov_periods)
         results.append(r)
         if store is not None:
             _write_step(store, len(results) - 1, r)
@@ -539,7 +551,7 @@ def rotor_fractions(
     previous = [Attractor(a.points.copy(), a.period, a.tol, a.scale, a.id) for a in results[-1].attractors] if results else None
     next_id = 1 + max((a.id for r in results for a in r.attractors), default=0)
     continue_fractions(None, speeds[done:], solver, starts, settings, executor=executor, progress=progress,
-                       system_factory=lambda v: RotorMap(params, float(v)), threshold=threshold,
+                       system_factory=lambda v: RotorMap(params, float(v)), threshold=spec.threshold,
                        previous=previous, next_id=next_id, on_step=finish)
     return RotorFractions(params=params, speeds=speeds, results=results)
 
@@ -559,7 +571,7 @@ def _open_fractions(store, fingerprint: dict, resume: bool, params, starts, sett
     path = os.fspath(store)
     exists = os.path.exists(path)
     if exists and not resume:
-        raise ParameterError(f"--store: {path!r} exists; add --resume to continue it, or remove it")
+        raise ParameterError(f"store: {path!r} exists; add --resume to continue it, or remove it")
     if not exists:
         root = zarr.open_group(path, mode="w")
         root.attrs.update({"finished": 0, "title": "rotorrub basin fractions over speed", "fractions_json": json.dumps(fingerprint, sort_keys=True),
@@ -570,7 +582,7 @@ def _open_fractions(store, fingerprint: dict, resume: bool, params, starts, sett
     here = json.loads(json.dumps(fingerprint, sort_keys=True))
     diff = sorted(k for k in set(stored) | set(here) if stored.get(k) != here.get(k))
     if diff:
-        raise ParameterError(f"--resume: the store was made with other settings ({', '.join(diff)}); use the same options or a new --store")
+        raise ParameterError(f"resume: the store was made with other settings ({', '.join(diff)}); use the same options or a new --store")
     # Only speeds marked finished count: a group being written when the run stopped is redone.
     finished = int(root.attrs.get("finished", 0))
     return [_read_step(path, i, params, starts, settings, solver, seed, box) for i in range(finished)]
@@ -650,7 +662,7 @@ def chaotic_basin_fraction(params: Params, speeds: Sequence[float], *, samples: 
     [-1.5, 1.5] h, at rest otherwise) ending on a chaotic attractor, its standard error, and the
     number of attractors. The reproduction compares this between a rigid stator and stator
     dynamics (calibrated and uncalibrated bearing) at the speeds where chaos is found."""
-    box = box or {"x1": (-1.5, 1.5), "y1": (-1.5, 1.5)}
+    box = box or DEFAULT_BOX
     fr = rotor_fractions(params, speeds, box=box, samples=samples, seed=seed, executor=executor)
     out = []
     for r in fr.results:

@@ -9,8 +9,9 @@ import sys
 
 import click
 
+from ..jobs.basins import BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
 from ..params import ParameterError
-from .app import check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
+from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
 
 
 def _number(text: str, option: str, what: str) -> float:
@@ -23,8 +24,11 @@ def _number(text: str, option: str, what: str) -> float:
     return v
 
 
-def _parse_spans(items: tuple[str, ...], names: tuple[str, ...], option: str, with_n: bool) -> dict[str, tuple]:
-    """``KEY=LO:HI[:N]`` per item -> ``{KEY: (lo, hi[, n])}``: one-line errors naming ``option`` and the key."""
+def _parse_spans(items: tuple[str, ...], option: str, with_n: bool) -> dict[str, tuple]:
+    """``KEY=LO:HI[:N]`` per item -> ``{KEY: (lo, hi[, n])}``: one-line errors naming ``option`` and the key.
+
+    Only the text is read here; the spans' rules (known state, LO < HI, N >= 2) are the spec's.
+    """
     form, example = ("KEY=LO:HI:N", "x1=-2:2:101") if with_n else ("KEY=LO:HI", "x1=-2:2")
     out: dict[str, tuple] = {}
     for item in items:
@@ -33,34 +37,26 @@ def _parse_spans(items: tuple[str, ...], names: tuple[str, ...], option: str, wi
         if not sep or len(parts) != (3 if with_n else 2):
             fail(f"{option}: expected {form}, e.g. {option} {example}, got {item!r}")
         key = key.strip()
-        if key not in names:
-            fail(f"{option}: unknown state {key!r}; states are {', '.join(names)}")
         if key in out:
             fail(f"{option}: {key} given twice")
-        lo, hi = _number(parts[0], f"{option} {key}", "LO"), _number(parts[1], f"{option} {key}", "HI")
-        span: tuple = (lo, hi)
+        span: tuple = (_number(parts[0], f"{option} {key}", "LO"), _number(parts[1], f"{option} {key}", "HI"))
         if with_n:
             try:
-                n = int(parts[2])
+                span = (*span, int(parts[2]))
             except ValueError:
                 fail(f"{option} {key}: N must be an integer >= 2, got {parts[2]!r}")
-            if n < 2:
-                fail(f"{option} {key}: N must be >= 2 points (LO and HI are both included), got {n}")
-            span = (lo, hi, n)
-        if lo >= hi:
-            fail(f"{option} {key}: LO must be < HI, got {parts[0]}:{parts[1]}")
         out[key] = span
     return out
 
 
-def parse_grid(items: tuple[str, ...], names: tuple[str, ...]) -> dict[str, tuple[float, float, int]]:
+def parse_grid(items: tuple[str, ...]) -> dict[str, tuple[float, float, int]]:
     """``("x1=-2:2:101", ...)`` -> ``{"x1": (-2.0, 2.0, 101)}``; one-line errors naming --grid."""
-    return _parse_spans(items, names, "--grid", with_n=True)
+    return _parse_spans(items, "--grid", with_n=True)
 
 
-def parse_box(items: tuple[str, ...], names: tuple[str, ...]) -> dict[str, tuple[float, float]]:
+def parse_box(items: tuple[str, ...]) -> dict[str, tuple[float, float]]:
     """``("x1=-2:2", ...)`` -> ``{"x1": (-2.0, 2.0)}``; one-line errors naming --box."""
-    return _parse_spans(items, names, "--box", with_n=False)
+    return _parse_spans(items, "--box", with_n=False)
 
 
 def _progress(total: int, enabled: bool, desc: str):
@@ -95,13 +91,13 @@ def _stable_branch(p, res) -> list[dict]:
 @click.option("--grid", "grid", multiple=True, metavar="KEY=LO:HI:N", help="Grid axis over a state: N points from LO to HI, both included (lengths / h, derivatives d/dtau); give two for a basin image.")
 @click.option("--box", "box", multiple=True, metavar="KEY=LO:HI", help="Random starts uniform over LO..HI in this state, repeatable (default with --samples: x1, y1 in -1.5:1.5).")
 @click.option("--samples", type=int, help="Number of random starts in --box (per speed).")
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random starts.")
+@click.option("--seed", type=int, default=FRACTIONS_SEED, show_default=True, help="Seed of the random starts.")
 @click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE", help="Value of a state not on the grid / in the box (default at rest, centred).")
-@click.option("--transient", type=int, default=500, show_default=True, help="Revolutions at most before a start must have settled.")
-@click.option("--periods", type=int, default=100, show_default=True, help="Revolutions sampled for a new attractor.")
+@click.option("--transient", type=int, default=BASIN_TRANSIENT, show_default=True, help="Revolutions at most before a start must have settled.")
+@click.option("--periods", type=int, default=BASIN_PERIODS, show_default=True, help="Revolutions sampled for a new attractor.")
 @click.option("--no-early-stop", is_flag=True, help="Run every start to the maximum (the reference the early stop is checked against).")
-@click.option("--eps", type=int, default=5, show_default=True, help="Box size in pixels of the basin entropy (2-D grid).")
-@click.option("--lyapunov-periods", type=int, default=300, show_default=True, help="Revolutions for the exponent of each non-periodic attractor (0: none).")
+@click.option("--eps", type=int, default=BASIN_EPS, show_default=True, help="Box size in pixels of the basin entropy (2-D grid).")
+@click.option("--lyapunov-periods", type=int, default=BASIN_LYAPUNOV_PERIODS, show_default=True, help="Revolutions for the exponent of each non-periodic attractor (0: none).")
 @click.option("--stability", "stability_id", type=int, help="Basin stability of this attractor id (one speed).")
 @click.option("--stability-size", type=float, default=0.1, show_default=True, help="Size of the disturbances (disk positions / h and velocities).")
 @click.option("--stability-samples", type=int, default=100, show_default=True, help="Number of disturbances.")
@@ -134,8 +130,6 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
     names = p.state_names
     if (speed is None) == (speeds is None):
         fail("give either --speed W (one speed) or --speeds START:STOP:STEP (a range)")
-    if speed is not None and not (speed > 0 and math.isfinite(speed)):
-        fail(f"--speed: must be a finite number > 0 rad/s, got {speed}")
     speed_list = None
     if speeds is not None:
         from ..sweeps.grid import parse_range
@@ -148,24 +142,12 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
             fail("--grid: a basin image is for one --speed; over --speeds use --samples N with --box")
         if stability_id is not None:
             fail("--stability: needs one --speed")
-    grid_spec = parse_grid(grid, names) if grid else None
-    box_spec = parse_box(box, names) if box else None
-    if grid_spec and (box_spec or samples is not None):
-        fail("give either --grid (a slice) or --samples with --box (random starts), not both")
+    grid_spec = parse_grid(grid) if grid else None
+    box_spec = parse_box(box) if box else None
     if not grid_spec:
         if samples is None:
             fail("--samples: give the number of random starts (or --grid KEY=LO:HI:N for a basin image)")
-        if samples < 1:
-            fail(f"--samples: must be >= 1 start, got {samples}")
-        box_spec = box_spec or {"x1": (-1.5, 1.5), "y1": (-1.5, 1.5)}
-    if transient < 0:
-        fail(f"--transient: must be >= 0 revolutions, got {transient}")
-    if periods < 2:
-        fail(f"--periods: must be >= 2 revolutions, got {periods}")
-    if eps < 1:
-        fail(f"--eps: must be >= 1 pixel, got {eps}")
-    if lyapunov_periods != 0 and lyapunov_periods < 20:
-        fail(f"--lyapunov-periods: must be 0 (none) or >= 20 (the uncertainty needs batches), got {lyapunov_periods}")
+        box_spec = box_spec or DEFAULT_BOX
     if stability_id is not None and (stability_samples < 1 or not (stability_size > 0 and math.isfinite(stability_size))):
         fail("--stability-samples/--stability-size: need >= 1 disturbance of a finite size > 0")
     if workers is not None and workers < 1:
@@ -181,13 +163,23 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
     solver = solver_from_options(method, rtol, atol, rk4_steps)
     y0 = initial_state(initial, names)
     init = {k.partition("=")[0].strip(): float(y0[names.index(k.partition("=")[0].strip())]) for k in initial}
+    if speed_list is None:
+        spec = build_spec(BasinsSpec, speed=speed, grid=grid_spec, box=box_spec,
+                          samples=0 if samples is None else samples, seed=seed, initial=init, transient=transient,
+                          periods=periods, early_stop=not no_early_stop, eps=eps, lyapunov_periods=lyapunov_periods,
+                          solver=solver)
+    else:
+        spec = build_spec(FractionsSpec, speeds=tuple(speed_list), box=box_spec, samples=samples, seed=seed, initial=init,
+                          transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, solver=solver)
     from ..rotor_basins import rotor_box, rotor_grid
 
-    with one_line_errors():
-        # Start checks (unknown state, wall) before the kernels load.
-        n_starts = rotor_grid(p, grid_spec, init)[0].shape[0] if grid_spec else rotor_box(p, box_spec, samples, seed, init).shape[0]
+    try:  # the starts (known states, inside the bearing wall) before the kernels load
+        n_starts = (rotor_grid(p, spec.grid, spec.initial)[0].shape[0] if speed_list is None and spec.grid
+                    else rotor_box(p, spec.box, spec.samples, spec.seed, spec.initial).shape[0])
+    except ParameterError as exc:
+        fail(as_option(exc))
     load_kernels()
-    from ..rotor_basins import rotor_basins, rotor_fractions
+    from ..rotor_basins import run_basins, run_fractions
     from ..sweeps.executors import DaskCluster, LocalPool, Serial
 
     with one_line_errors():
@@ -204,26 +196,24 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
     tick = bar.update if bar is not None else None
     try:
         with one_line_errors(" (nothing stored)"):
-            if speed_list is None:
-                res = rotor_basins(p, speed, grid=grid_spec, box=None if grid_spec else box_spec, samples=samples or 0,
-                                   seed=seed, initial=init, transient=transient, periods=periods,
-                                   early_stop=not no_early_stop, eps=eps, solver=solver,
-                                   lyapunov_periods=lyapunov_periods, executor=executor, progress=tick)
-            else:
-                res = rotor_fractions(p, speed_list, box=box_spec, samples=samples, seed=seed, initial=init,
-                                      transient=transient, periods=periods, solver=solver,
-                                      lyapunov_periods=lyapunov_periods, executor=executor, progress=tick,
-                                      store=store, resume=resume)
-            summary = res.summary()
-            if with_branches and speed_list is not None:
-                res.branches = _stable_branch(p, res)
-                from ..rotor_basins import compare_with_branches
+            try:
+                if speed_list is None:
+                    res = run_basins(p, spec, executor=executor, progress=tick)
+                else:
+                    res = run_fractions(p, spec, executor=executor, progress=tick, store=store, resume=resume)
+                summary = res.summary()
+                if with_branches and speed_list is not None:
+                    res.branches = _stable_branch(p, res)
+                    from ..rotor_basins import compare_with_branches
 
-                summary["branches"] = compare_with_branches(res, res.branches)
-            if stability_id is not None:
-                from ..rotor_basins import basin_stability
+                    summary["branches"] = compare_with_branches(res, res.branches)
+                if stability_id is not None:
+                    from ..rotor_basins import basin_stability
 
-                summary["stability"] = basin_stability(res, stability_id, stability_size, stability_samples, seed, executor=executor)
+                    summary["stability"] = basin_stability(res, stability_id, stability_size, stability_samples, seed,
+                                                           executor=executor)
+            except ParameterError as exc:
+                fail(as_option(exc))
     finally:
         if bar is not None:
             bar.close()
