@@ -3,27 +3,26 @@
 from __future__ import annotations
 
 import json
-import math
 
 import click
 
+from ..jobs.linear import CampbellSpec, ResponseSpec
 from ..params import ParameterError
-from .app import check_figure, check_folder, cli, fail, fmt_num, load_kernels, one_line_errors, param_options, params_from_options
+from .app import build_spec, check_figure, check_folder, cli, fail, fmt_num, load_kernels, one_line_errors, param_options, params_from_options
 
 
 def _speeds(text: str):
+    """The speed grid of ``--speeds START:STOP:STEP`` (its rules are the spec's)."""
     from ..sweeps.grid import parse_range
 
     try:
-        s = parse_range(text, "--speeds")
+        return parse_range(text, "--speeds")
     except ParameterError as exc:
         fail(str(exc))
-    if s[0] <= 0:
-        fail(f"--speeds: every speed must be > 0 rad/s, got START {s[0]:g}")
-    return s
 
 
 def _operating(text: str | None):
+    """``--operating A:B`` as two numbers (its rule, 0 < A <= B, is the spec's)."""
     if text is None:
         return None
     parts = text.split(":")
@@ -33,17 +32,14 @@ def _operating(text: str | None):
         a, b = (float(v) for v in parts)
     except ValueError:
         fail(f"--operating: {text!r} is not two numbers A:B in rad/s")
-    if not (math.isfinite(a) and math.isfinite(b) and 0 < a <= b):
-        fail(f"--operating: need 0 < A <= B rad/s, got {text!r}")
     return a, b
 
 
-def _common(preset, params_file, sets, speeds, out, data):
+def _common(preset, params_file, sets, out, data):
     p = params_from_options(preset, params_file, sets)
-    s = _speeds(speeds)
     check_figure("--out", out)
     check_folder("--data", data)
-    return p, s
+    return p
 
 
 def _run(fn, *args, **kwargs):
@@ -108,12 +104,14 @@ def campbell(preset, params_file, sets, speeds, out, data, as_json, quiet, table
     The rotor linearised about its static equilibrium under gravity (em = r0 = 0,
     rub left out: said when the disk touches the stator at rest).
     """
-    p, s = _common(preset, params_file, sets, speeds, out, data)
+    p = _common(preset, params_file, sets, out, data)
+    spec = build_spec(CampbellSpec, speeds=_speeds(speeds))
+    s = spec.speeds
     if hopf and p.bearing == "rigid":
         fail("--hopf: a pinned bearing (bearing=rigid) has no oil-film instability; drop --hopf")
-    from ..linear.campbell import campbell as run
+    from ..linear.campbell import run_campbell
 
-    r = _run(run, p, s, progress=not quiet)
+    r = _run(run_campbell, p, spec, progress=not quiet)
     character = None
     if hopf and r.threshold is not None:
         from ..linear.hopf import hopf_character
@@ -160,11 +158,12 @@ def response(preset, params_file, sets, speeds, operating, out, data, as_json, q
     `--set r0=0` for the unbalance alone. Amplitudes are major semi-axes of
     the orbits [m]; phase is the lag behind the unbalance [deg].
     """
-    p, s = _common(preset, params_file, sets, speeds, out, data)
-    op = _operating(operating)
-    from ..linear.response import unbalance_response as run
+    p = _common(preset, params_file, sets, out, data)
+    spec = build_spec(ResponseSpec, speeds=_speeds(speeds), operating=_operating(operating))
+    s, op = spec.speeds, spec.operating
+    from ..linear.response import run_response
 
-    r = _run(run, p, s, operating=op, progress=not quiet)
+    r = _run(run_response, p, spec, progress=not quiet)
     if wall := r.beyond_bearing_wall:
         click.echo(f"rotorrub: at {len(wall)} of {len(s)} speeds ({min(wall):g}-{max(wall):g} rad/s) the journal's linear orbit crosses "
                    "the bearing wall (|journal| >= c): the linear response means nothing there", err=True)

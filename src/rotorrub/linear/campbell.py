@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..jobs.linear import CampbellSpec, check_speed_grid
 from ..params import Params
 from .coefficients import NAMES
 from .modes import BODIES, CriticalSpeed, ModalPoint, Threshold, find_critical_speeds, find_threshold, modal_point
@@ -20,15 +21,9 @@ if TYPE_CHECKING:
 
 
 def check_speeds(speeds) -> np.ndarray:
-    """Speeds as a float array [rad/s]; ValueError unless finite, > 0, increasing, at least one."""
-    s = np.atleast_1d(np.asarray(speeds, dtype=float))
-    if s.ndim != 1 or s.size == 0:
-        raise ValueError("speeds: give at least one speed [rad/s]")
-    if not np.all(np.isfinite(s)) or np.any(s <= 0):
-        raise ValueError("speeds: every speed must be a finite number > 0 rad/s")
-    if np.any(np.diff(s) <= 0):
-        raise ValueError("speeds: must increase strictly")
-    return s
+    """Speeds as a float array [rad/s]; ParameterError (a ValueError) unless finite, > 0, increasing, at least one
+    (:func:`rotorrub.jobs.linear.check_speed_grid`)."""
+    return np.array(check_speed_grid(speeds))
 
 
 def provenance(params: Params) -> dict:
@@ -144,10 +139,16 @@ def campbell(params: Params, speeds, *, progress: bool = False) -> CampbellResul
     The threshold is refined to 0.01 rad/s and the critical speeds to
     1e-6 rad/s inside the grid (both None/empty where the grid holds no
     crossing). Raises :class:`~rotorrub.linear.equilibrium.EquilibriumError`
-    (naming the speed) where the bearing cannot carry its load, ValueError
-    for a bad grid.
+    (naming the speed) where the bearing cannot carry its load,
+    ParameterError (a ValueError) for a bad grid (:class:`~rotorrub.jobs.linear.CampbellSpec`).
     """
-    s = check_speeds(speeds)
+    return run_campbell(params, CampbellSpec(speeds=speeds), progress=progress)
+
+
+def run_campbell(params: Params, spec: CampbellSpec, *, progress: bool = False) -> CampbellResult:
+    """Run a validated :class:`~rotorrub.jobs.linear.CampbellSpec` (what :func:`campbell` does after building one);
+    ``progress``: a progress bar on stderr."""
+    s = np.array(spec.speeds)
     it = s
     if progress:
         from tqdm import tqdm

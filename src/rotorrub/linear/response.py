@@ -35,8 +35,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
+from ..jobs.linear import ResponseSpec
 from ..params import Params
-from .campbell import check_speeds, provenance
+from .campbell import provenance
 from .equilibrium import Equilibrium, equilibrium
 from .modes import _bodies, state_matrix
 
@@ -306,19 +307,20 @@ def unbalance_response(params: Params, speeds, *, operating: tuple[float, float]
     """Linear synchronous response over ``speeds`` [rad/s] (increasing) with its peaks (AF, separation margin from ``operating`` [rad/s]) and clearance speed.
 
     Raises :class:`~rotorrub.linear.equilibrium.EquilibriumError` (naming
-    the speed) where the bearing cannot carry its load, ValueError for a bad
-    grid or operating range.
+    the speed) where the bearing cannot carry its load, ParameterError (a
+    ValueError) for a bad grid or operating range (:class:`~rotorrub.jobs.linear.ResponseSpec`).
     """
-    s = check_speeds(speeds)
-    if operating is not None:
-        a, b = (float(v) for v in operating)
-        if not (math.isfinite(a) and math.isfinite(b) and 0 < a <= b):
-            raise ValueError(f"operating range: need 0 < A <= B [rad/s], got {operating!r}")
-        operating = (a, b)
+    return run_response(params, ResponseSpec(speeds=speeds, operating=operating), progress=progress)
+
+
+def run_response(params: Params, spec: ResponseSpec, *, progress: bool = False) -> ResponseResult:
+    """Run a validated :class:`~rotorrub.jobs.linear.ResponseSpec` (what :func:`unbalance_response` does after building one);
+    ``progress``: a progress bar on stderr."""
+    s = np.array(spec.speeds)
     it = s
     if progress:
         from tqdm import tqdm
 
         it = tqdm(s, desc="response", unit="speed", leave=False)
     points = [response_point(params, w) for w in it]
-    return ResponseResult(params, points, find_peaks(params, points, operating), clearance_speed(params, points), operating)
+    return ResponseResult(params, points, find_peaks(params, points, spec.operating), clearance_speed(params, points), spec.operating)

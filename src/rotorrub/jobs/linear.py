@@ -1,0 +1,63 @@
+"""Specs of the linear rotordynamics jobs: the Campbell diagram (:class:`CampbellSpec`) and the
+unbalance response (:class:`ResponseSpec`), both over a speed grid [rad/s]. Import-cheap."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..params.schema import ParameterError
+
+
+def check_speed_grid(speeds: object) -> tuple[float, ...]:
+    """Shaft speeds [rad/s]: at least one, each finite and > 0, strictly increasing."""
+    try:
+        s = np.atleast_1d(np.asarray(speeds, dtype=float))
+    except (TypeError, ValueError):
+        raise ParameterError(f"speeds: give shaft speeds in rad/s, got {speeds!r}") from None
+    if s.ndim != 1 or s.size == 0:
+        raise ParameterError("speeds: give at least one speed [rad/s]")
+    bad = ~(np.isfinite(s) & (s > 0))
+    if bad.any():
+        raise ParameterError(f"speeds: every speed must be > 0 rad/s and finite, got {s[np.argmax(bad)]:g}")
+    if np.any(np.diff(s) <= 0):
+        raise ParameterError("speeds: must increase strictly")
+    return tuple(float(v) for v in s)
+
+
+def check_operating(operating: object) -> tuple[float, float] | None:
+    """An operating speed range (A, B) [rad/s] with 0 < A <= B, or None."""
+    if operating is None:
+        return None
+    try:
+        a, b = (float(v) for v in operating)  # type: ignore[union-attr]
+    except (TypeError, ValueError):
+        raise ParameterError(f"operating: expected (A, B), the operating speed range in rad/s, got {operating!r}") from None
+    if not (math.isfinite(a) and math.isfinite(b) and 0 < a <= b):
+        raise ParameterError(f"operating: need 0 < A <= B rad/s, got {a:g}:{b:g}")
+    return a, b
+
+
+@dataclass(frozen=True, kw_only=True)
+class CampbellSpec:
+    """Equilibrium, bearing coefficients and modes at each of ``speeds`` [rad/s] (increasing)."""
+
+    speeds: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "speeds", check_speed_grid(self.speeds))
+
+
+@dataclass(frozen=True, kw_only=True)
+class ResponseSpec:
+    """The linear synchronous response at each of ``speeds`` [rad/s] (increasing); the peaks' separation
+    margins from the ``operating`` range (A, B) [rad/s] (None: no margins)."""
+
+    speeds: tuple[float, ...]
+    operating: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "speeds", check_speed_grid(self.speeds))
+        object.__setattr__(self, "operating", check_operating(self.operating))
