@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 import threading
@@ -9,12 +10,12 @@ from pathlib import Path
 
 import click
 
+from ..jobs.runup import RUNUP_SAMPLES_PER_REV, RunupSpec
 from ..params import ParameterError
-from .app import as_option, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, param_options, params_from_options, solver_from_options, solver_options
+from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, param_options, params_from_options, solver_from_options, solver_options
 
 KINDS = ("overview", "bode", "polar", "waterfall", "full-spectrum", "spectrogram", "orbit", "keyphasor", "centreline")
-_OPTION = {"from": "--from", "to": "--to", "rate": "--rate", "tau": "--tau", "profile": "--profile", "speed": "--from",
-           "samples_per_revolution": "--samples-per-rev", "duration": "--profile"}
+_OPTION = {"speed": "--from"}  # this command's one override of cli.app.OPTION_NAMES (a profile's speed is its start)
 
 
 def build_profile(profile: str, start: float | None, end: float | None, rate: float | None, tau: float | None, coast_down: bool):
@@ -76,7 +77,7 @@ def _load_runup_kernels():
             click.echo("rotorrub: compiling the run-up kernels (first run only) ...", err=True)
 
     threading.Thread(target=note, daemon=True).start()
-    from ..runup.run import runup as run_runup
+    from ..runup.run import run_runup
 
     done.set()
     return run_runup
@@ -91,7 +92,7 @@ def _load_runup_kernels():
 @click.option("--profile", default="linear", show_default=True, metavar="linear|exponential|FILE.csv",
               help="Speed profile: a linear ramp, an exponential approach, or a CSV table with columns time [s] and speed [rad/s] (monotone cubic through its points).")
 @click.option("--coast-down", is_flag=True, help="A coast-down: from --from down to --to.")
-@click.option("--samples-per-rev", "samples_per_rev", type=int, default=32, show_default=True, help="Dense samples per revolution (even, >= 8).")
+@click.option("--samples-per-rev", "samples_per_rev", type=int, default=RUNUP_SAMPLES_PER_REV, show_default=True, help="Dense samples per revolution (even, >= 8).")
 @solver_options(rtol=1e-7, atol=1e-9)
 @click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE",
               help="Start from this state (lengths / h, derivatives d/dtau) instead of the settled motion at --from; repeatable.")
@@ -113,15 +114,15 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
     """
     p = params_from_options(preset, params_file, sets)
     prof = build_profile(profile, start, end, rate, tau, coast_down)
-    if samples_per_rev < 8 or samples_per_rev % 2:
-        fail(f"--samples-per-rev: must be an even integer >= 8, got {samples_per_rev}")
+    solver = solver_from_options(method, rtol, atol, rk4_steps)
+    y0 = initial_state(initial, p.state_names) if initial else None
+    spec = build_spec(RunupSpec, _OPTION, profile=prof, initial=None if y0 is None else tuple(y0),
+                      samples_per_revolution=samples_per_rev, solver=solver)
     check_figure("--out", out)
     if kind == "centreline" and p.bearing == "rigid":
         fail("--kind centreline: the journal is pinned (bearing = rigid), so it has no centreline; pick another --kind")
     steady = _open_steady(steady_store, kind, out) if steady_store else None
     check_folder("--data", data)
-    solver = solver_from_options(method, rtol, atol, rk4_steps)
-    y0 = initial_state(initial, p.state_names) if initial else None
     back = prof.reverse() if both else None
     total = prof.revolutions + (back.revolutions if back else 0)
     click.echo(f"rotorrub: integrating {total:,} revolutions ({prof.duration:.4g} s simulated, {prof.start:g} -> {prof.end:g} rad/s, "
@@ -143,12 +144,12 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
 
     reverse = None
     try:
-        result = run_runup(p, prof, initial=y0, samples_per_revolution=samples_per_rev, solver=solver, progress=progress if bar else None)
+        result = run_runup(p, spec, progress=progress if bar else None)
         if back is not None and result.status == "ok":
             offset = result.revolutions
             # From where the first run ended (a whole revolution, phase 0, at the profile's end speed).
-            reverse = run_runup(p, back, initial=result.keyphasor[-1, : p.n_states], settle=False, samples_per_revolution=samples_per_rev,
-                                solver=solver, progress=progress if bar else None)
+            back_spec = dataclasses.replace(spec, profile=back, initial=tuple(result.keyphasor[-1, : p.n_states]), settle=False)
+            reverse = run_runup(p, back_spec, progress=progress if bar else None)
     except ParameterError as exc:
         fail(as_option(exc, _OPTION))
     finally:

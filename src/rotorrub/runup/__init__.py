@@ -15,9 +15,9 @@ from types import ModuleType
 
 from .profiles import Constant, Exponential, Linear, Profile, Table
 
-_LAZY = {"runup": ".run", "settled_start": ".run", "RunupResult": ".result"}
+_LAZY = {"runup": ".run", "run_runup": ".run", "settled_start": ".run", "RunupResult": ".result"}
 
-__all__ = ["Constant", "Exponential", "Linear", "Profile", "RunupResult", "Table", "runup", "settled_start"]
+__all__ = ["Constant", "Exponential", "Linear", "Profile", "RunupResult", "Table", "run_runup", "runup", "settled_start"]
 
 
 def __getattr__(name: str):

@@ -19,12 +19,13 @@ from ..models.rotor import merge_accumulators
 from ..models.runup import runup_system
 from ..params import Params
 from ..params.schema import ParameterError
-from ..jobs import DEFAULT_MAX_TRANSIENT, default_solver
+from ..jobs import DEFAULT_MAX_TRANSIENT
+from ..jobs.runup import RUNUP_SAMPLES_PER_REV, RunupSpec
 from ..simulation import initial_state, simulate
 from .profiles import Profile
 from .result import RunupResult
 
-DEFAULT_SAMPLES_PER_REV = 32
+DEFAULT_SAMPLES_PER_REV = RUNUP_SAMPLES_PER_REV
 CHUNK_REVOLUTIONS = 250  # revolutions per call of the compiled loop (the progress bar's granularity)
 
 
@@ -69,20 +70,24 @@ def runup(
 
     A physical failure (bearing failure, blow-up) does not raise: the run
     stops there and ``result.status`` says so. Raises
-    :class:`~rotorrub.params.ParameterError` for unusable input.
+    :class:`~rotorrub.params.ParameterError` for unusable input (the rules
+    of :class:`~rotorrub.jobs.runup.RunupSpec`).
     """
-    if isinstance(samples_per_revolution, bool) or not isinstance(samples_per_revolution, (int, np.integer)) or samples_per_revolution < 8:
-        raise ParameterError(f"samples_per_revolution: must be an integer >= 8, got {samples_per_revolution!r}")
-    K = int(samples_per_revolution)
-    if K % 2:
-        raise ParameterError(f"samples_per_revolution: must be even (the mid-revolution sample), got {K}")
-    solver = solver or default_solver()
-    if settle is None:
-        settle = initial is None
+    spec = RunupSpec(profile=profile, initial=None if initial is None else tuple(np.ravel(initial)), settle=settle,
+                     samples_per_revolution=samples_per_revolution, solver=solver)
+    return run_runup(params, spec, progress=progress)
+
+
+def run_runup(params: Params, spec: RunupSpec, progress: Callable[[int], None] | None = None) -> RunupResult:
+    """Run a validated :class:`~rotorrub.jobs.runup.RunupSpec` (what :func:`runup` does after building one).
+
+    ``progress(k)`` is called with the number of revolutions done after each chunk.
+    """
+    profile, solver, K = spec.profile, spec.solver, spec.samples_per_revolution
     w_ref = profile.start
-    y_rotor = initial_state(params, initial)
+    y_rotor = initial_state(params, spec.initial)
     start_info: dict = {"settled": False}
-    if settle:
+    if spec.settle:
         y_rotor, info = settled_start(params, w_ref, solver, y_rotor)
         start_info = {"settled": True, **info}
         if info["status"] != "ok":
