@@ -179,6 +179,13 @@ MATRIX = [
     (["basins", "--speed", "800", "--grid", "x1=1:-1:5", "--grid", "y1=-1:1:5"], "--grid x1: LO must be < HI"),
     (["basins", "--speed", "800", "--grid", "x1=-1:1:1", "--grid", "y1=-1:1:5"], "--grid x1: N must be >= 2 points"),
     (["basins", "--speeds", "700:800:50", "--samples", "0"], "--samples: must be >= 1 start"),
+    # ---- field names of the job specs, spelled as options (cli.app.OPTION_NAMES) -------------------
+    (["floquet", "--speed", "800", "--max-iter", "0"], "--max-iter: must be an integer >= 1"),
+    (["continue", "--from", "300", "--to", "400", "--max-points", "1"], "--max-points: must be an integer >= 2"),
+    (["continue", "--from", "300", "--to", "400", "--param2", "mu", "--to2", "-1"], "--to2: mu: must be"),
+    (["basins", "--speed", "800", "--samples", "5", "--eps", "0"], "--eps: must be an integer >= 1"),
+    (["basins", "--speed", "800", "--grid", "x1=-1:1:5", "--samples", "5"], "--grid: give either grid (a slice) or samples"),
+    (["basins", "--speed", "800", "--grid", "x1=-1:1:5", "--initial", "x1=0.2"], "--initial: x1 is also a grid or box axis"),
     # check (store integrity)
     (["check", "no-such-store.zarr"], "does not exist (give the folder of a sweep store)"),
     (["check"], "Missing argument 'STORE'"),

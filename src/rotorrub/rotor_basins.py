@@ -68,9 +68,6 @@ if TYPE_CHECKING:
 
     from .system import System
 
-DEFAULT_TRANSIENT = BASIN_TRANSIENT  # the defaults are the specs' (rotorrub.jobs.basins)
-DEFAULT_PERIODS = BASIN_PERIODS
-DEFAULT_LYAPUNOV_PERIODS = BASIN_LYAPUNOV_PERIODS
 DESCRIBE_PERIODS = 100
 DESCRIBE_DENSE = 16  # dense samples per revolution: enough for the whirl angle (as the sweeps')
 SCALE = 0.1  # size floor [h] of an attractor: 2 % of it (0.002 h) is the smallest match radius
@@ -169,7 +166,7 @@ def rotor_box(params: Params, box: Mapping[str, tuple[float, float]], samples: i
 
 
 def describe(params: Params, speed: float, attractor: Attractor, *, solver: Solver | None = None,
-             lyapunov_periods: int = DEFAULT_LYAPUNOV_PERIODS) -> dict[str, Any]:
+             lyapunov_periods: int = BASIN_LYAPUNOV_PERIODS) -> dict[str, Any]:
     """``classify --json``'s values for one attractor, from one of its stored Poincare points.
 
     ``DESCRIBE_PERIODS`` revolutions from the point give rub type, whirl and

@@ -9,6 +9,7 @@ import sys
 
 import click
 
+from ..jobs import check_count
 from ..jobs.basins import BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
 from ..params import ParameterError
 from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
@@ -171,6 +172,10 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
     else:
         spec = build_spec(FractionsSpec, speeds=tuple(speed_list), box=box_spec, samples=samples, seed=seed, initial=init,
                           transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, solver=solver)
+        try:  # --eps has no use over a speed range, but a bad one is refused as at one speed
+            check_count("eps", eps, 1)
+        except ParameterError as exc:
+            fail(as_option(exc))
     from ..rotor_basins import rotor_box, rotor_grid
 
     try:  # the starts (known states, inside the bearing wall) before the kernels load

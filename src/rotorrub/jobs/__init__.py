@@ -21,6 +21,7 @@ load and the library calls again.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -55,6 +56,38 @@ def check_lyapunov_periods(value: object, field_name: str = "lyapunov_periods", 
     if not allow_off and n < MIN_LYAPUNOV_PERIODS:
         raise ParameterError(f"{field_name}: must be >= {MIN_LYAPUNOV_PERIODS} revolutions (the uncertainty needs batches), got {n}")
     return n
+
+
+def check_positive(field_name: str, value: object) -> float:
+    """A finite real number > 0 (a bool is not one)."""
+    try:
+        v = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        v = math.nan
+    if isinstance(value, bool) or not (math.isfinite(v) and v > 0):
+        raise ParameterError(f"{field_name}: must be a finite number > 0, got {value!r}")
+    return v
+
+
+def check_finite(field_name: str, value: object) -> float:
+    """A finite real number."""
+    try:
+        v = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        v = math.nan
+    if isinstance(value, bool) or not math.isfinite(v):
+        raise ParameterError(f"{field_name}: must be a finite number, got {value!r}")
+    return v
+
+
+def check_state(value: object | None) -> tuple[float, ...] | None:
+    """A dimensionless state (lengths / h, d/dtau) as a tuple of finite floats, or None."""
+    if value is None:
+        return None
+    y = np.asarray(value, dtype=float).ravel()
+    if not np.all(np.isfinite(y)):
+        raise ParameterError("initial state: all values must be finite numbers")
+    return tuple(float(v) for v in y)
 
 
 def default_solver() -> Solver:
@@ -102,11 +135,7 @@ class SimulationSpec:
         set_(self, "samples_per_period", check_count("samples_per_period", self.samples_per_period, 0))
         if self.solver is None:
             set_(self, "solver", default_solver())
-        if self.y0 is not None:
-            y = np.asarray(self.y0, dtype=float).ravel()
-            if not np.all(np.isfinite(y)):
-                raise ParameterError("initial state: all values must be finite numbers")
-            set_(self, "y0", tuple(float(v) for v in y))
+        set_(self, "y0", check_state(self.y0))
 
 
 @dataclass(frozen=True)
@@ -141,11 +170,7 @@ class LyapunovSpec:
             raise ParameterError("n_exponents: the two-trajectory (benettin) estimator gives only the largest; use the tangent estimator")
         if self.solver is None:
             set_(self, "solver", lyapunov_solver())
-        if self.y0 is not None:
-            y = np.asarray(self.y0, dtype=float).ravel()
-            if not np.all(np.isfinite(y)):
-                raise ParameterError("initial state: all values must be finite numbers")
-            set_(self, "y0", tuple(float(v) for v in y))
+        set_(self, "y0", check_state(self.y0))
 
     def check_states(self, n_states: int) -> None:
         """``n_exponents`` fits a system of ``n_states`` states."""

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..integrate.solvers import Solver
 from ..params.schema import ParameterError, check_speed
-from . import check_count, check_lyapunov_periods, default_solver
+from . import check_count, check_lyapunov_periods, check_positive, default_solver
 
 BASIN_TRANSIENT = 500  # revolutions at most before a start must have settled (as the sweeps')
 BASIN_PERIODS = 100  # revolutions sampled for a new attractor
@@ -172,8 +172,5 @@ class FractionsSpec:
         set_(self, "box", check_box(self.box))
         set_(self, "samples", check_samples(self.samples))
         set_(self, "initial", check_initial(self.initial, self.box))
-        t = float(self.threshold)
-        if not (math.isfinite(t) and t > 0):
-            raise ParameterError(f"threshold: must be a finite number > 0, got {self.threshold!r}")
-        set_(self, "threshold", t)
+        set_(self, "threshold", check_positive("threshold", self.threshold))
         _check_run(self)

@@ -8,7 +8,6 @@ are in each spec's ``check_params``, which the library calls too.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,7 +15,7 @@ import numpy as np
 from ..integrate.solvers import Auto, Solver
 from ..params.nondim import coefficients
 from ..params.schema import NUMERIC_KEYS, ParameterError, Params, check_speed
-from . import check_count
+from . import check_count, check_finite, check_positive, check_state
 
 MAX_ORBIT_PERIOD = 64  # the longest orbit period [revolutions] shooting is asked for
 ORBIT_TOL = 1e-8  # Newton converges when max|P(y) - y| <= tol max(1, max|y|)
@@ -43,38 +42,6 @@ def check_orbit_period(value: object, field_name: str = "n") -> int:
         raise ParameterError(f"{field_name}: the orbit's period in revolutions must lie in 1..{MAX_ORBIT_PERIOD} "
                              f"(an integer), got {value!r}")
     return int(value)
-
-
-def check_positive(field_name: str, value: object) -> float:
-    """A finite real number > 0 (a bool is not one)."""
-    try:
-        v = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        v = math.nan
-    if isinstance(value, bool) or not (math.isfinite(v) and v > 0):
-        raise ParameterError(f"{field_name}: must be a finite number > 0, got {value!r}")
-    return v
-
-
-def check_finite(field_name: str, value: object) -> float:
-    """A finite real number."""
-    try:
-        v = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        v = math.nan
-    if isinstance(value, bool) or not math.isfinite(v):
-        raise ParameterError(f"{field_name}: must be a finite number, got {value!r}")
-    return v
-
-
-def check_state(value: object | None) -> tuple[float, ...] | None:
-    """A dimensionless state (lengths / h, d/dtau) as a tuple of finite floats, or None."""
-    if value is None:
-        return None
-    y = np.asarray(value, dtype=float).ravel()
-    if not np.all(np.isfinite(y)):
-        raise ParameterError("initial state: all values must be finite numbers")
-    return tuple(float(v) for v in y)
 
 
 def check_key(field_name: str, key: str, params: Params) -> None:

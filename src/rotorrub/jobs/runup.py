@@ -15,8 +15,7 @@ import numpy as np
 
 from ..integrate.solvers import Solver
 from ..params.schema import ParameterError
-from . import default_solver
-from .orbits import check_state
+from . import check_state, default_solver
 
 RUNUP_SAMPLES_PER_REV = 32  # dense samples per revolution, uniform in shaft angle
 MIN_SAMPLES_PER_REV = 8

@@ -25,7 +25,6 @@ from ..simulation import initial_state, simulate
 from .profiles import Profile
 from .result import RunupResult
 
-DEFAULT_SAMPLES_PER_REV = RUNUP_SAMPLES_PER_REV
 CHUNK_REVOLUTIONS = 250  # revolutions per call of the compiled loop (the progress bar's granularity)
 
 
@@ -50,7 +49,7 @@ def runup(
     *,
     initial: np.ndarray | None = None,
     settle: bool | None = None,
-    samples_per_revolution: int = DEFAULT_SAMPLES_PER_REV,
+    samples_per_revolution: int = RUNUP_SAMPLES_PER_REV,
     solver: Solver | None = None,
     progress: Callable[[int], None] | None = None,
 ) -> RunupResult:
