@@ -9,7 +9,7 @@ import sys
 
 import click
 
-from ..jobs import check_count
+from ..jobs import check_count, default_solver
 from ..jobs.basins import BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
 from ..params import ParameterError
 from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
@@ -102,7 +102,7 @@ def _stable_branch(p, res) -> list[dict]:
 @click.option("--stability", "stability_id", type=int, help="Basin stability of this attractor id (one speed).")
 @click.option("--stability-size", type=float, default=0.1, show_default=True, help="Size of the disturbances (disk positions / h and velocities).")
 @click.option("--stability-samples", type=int, default=100, show_default=True, help="Number of disturbances.")
-@solver_options(rtol=1e-7, atol=1e-9)
+@solver_options(rtol=default_solver().rtol, atol=default_solver().atol)
 @click.option("--workers", type=int, help="Worker processes (default: all cores; 1 runs here).")
 @click.option("--scheduler", metavar="ADDRESS", help="Run the blocks of starts on a Dask distributed scheduler, e.g. tcp://10.0.0.5:8786.")
 @click.option("--dask", "dask_mode", type=click.Choice(["local"]), help="Run on a Dask LocalCluster started here (--workers processes).")

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import click
 
+from ..jobs import default_solver
 from ..jobs.runup import RUNUP_SAMPLES_PER_REV, RunupSpec
 from ..params import ParameterError
 from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, param_options, params_from_options, solver_from_options, solver_options
@@ -93,7 +94,7 @@ def _load_runup_kernels():
               help="Speed profile: a linear ramp, an exponential approach, or a CSV table with columns time [s] and speed [rad/s] (monotone cubic through its points).")
 @click.option("--coast-down", is_flag=True, help="A coast-down: from --from down to --to.")
 @click.option("--samples-per-rev", "samples_per_rev", type=int, default=RUNUP_SAMPLES_PER_REV, show_default=True, help="Dense samples per revolution (even, >= 8).")
-@solver_options(rtol=1e-7, atol=1e-9)
+@solver_options(rtol=default_solver().rtol, atol=default_solver().atol)
 @click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE",
               help="Start from this state (lengths / h, derivatives d/dtau) instead of the settled motion at --from; repeatable.")
 @click.option("--kind", type=click.Choice(KINDS), default="overview", show_default=True, help="Figure of --out (overview: Bode, waterfall, full spectrum).")
