@@ -120,3 +120,25 @@ def test_generic_lyapunov_method_is_an_alias_of_estimator(function, capsys):
     assert old.estimator == new.estimator == "benettin" and old.method == "benettin"
     assert np.array_equal(old.running, new.running)
     assert new.summary()["method"] == "benettin"  # the JSON key stays
+
+
+def test_hopf_character_revolutions_is_an_alias_of_transient(monkeypatch):
+    """``revolutions=`` of ``hopf_character`` is the deprecated spelling of ``transient=`` (the same count reaches the runs)."""
+    from rotorrub import linear
+    from rotorrub.linear import hopf
+    from rotorrub.params import load_params
+
+    seen = []
+
+    def fake(params, speed, y0, transient):
+        seen.append(transient)
+        return 0.0, 0.0, y0
+
+    monkeypatch.setattr(hopf, "_whirl_amplitude", fake)
+    p = load_params("paper-rigid-calibrated")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        linear.hopf_character(p, 700.0, transient=600)
+    with pytest.warns(DeprecationWarning, match=r"hopf_character\(revolutions=\.\.\.\) is deprecated; use transient="):
+        linear.hopf_character(p, 700.0, revolutions=600)
+    assert seen == [600, 600, 120] * 2

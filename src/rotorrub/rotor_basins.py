@@ -69,7 +69,7 @@ if TYPE_CHECKING:
     from .system import System
 
 DESCRIBE_PERIODS = 100
-DESCRIBE_DENSE = 16  # dense samples per revolution: enough for the whirl angle (as the sweeps')
+DESCRIBE_SAMPLES_PER_PERIOD = 16  # dense samples per revolution: enough for the whirl angle (as the sweeps')
 SCALE = 0.1  # size floor [h] of an attractor: 2 % of it (0.002 h) is the smallest match radius
 REPRESENTATIVE_POINTS = 8
 
@@ -178,7 +178,7 @@ def describe(params: Params, speed: float, attractor: Attractor, *, solver: Solv
 
     solver = solver or default_solver()
     y0 = attractor.points[-1]
-    r = simulate(params, speed, transient=0, periods=DESCRIBE_PERIODS, samples_per_period=DESCRIBE_DENSE,
+    r = simulate(params, speed, transient=0, periods=DESCRIBE_PERIODS, samples_per_period=DESCRIBE_SAMPLES_PER_PERIOD,
                  solver=solver, y0=y0)
     out: dict[str, Any] = {"id": attractor.id, "regime": "failed", "period": None, "mle": None, "uncertainty": None,
                            "zero_one": None, "rub": None, "whirl": None, "amplitude": None, "status": r.status}
@@ -186,7 +186,7 @@ def describe(params: Params, speed: float, attractor: Attractor, *, solver: Solv
         return out
     pts = r.poincare
     mle = unc = math.nan
-    regime, period = classify_motion(pts)
+    regime, period_n = classify_motion(pts)
     if regime != "period-n" and lyapunov_periods >= 20:
         from .exponents import rotor_lyapunov
 
@@ -194,10 +194,10 @@ def describe(params: Params, speed: float, attractor: Attractor, *, solver: Solv
         if ly.status == "ok":
             mle, unc = ly.mle, ly.uncertainty
             pts = np.concatenate([pts, ly.result.samples])
-            regime, period = classify_motion(pts, mle, unc)
+            regime, period_n = classify_motion(pts, mle, unc)
     out.update({
         "regime": regime,
-        "period": int(period) if regime == "period-n" else None,
+        "period": int(period_n) if regime == "period-n" else None,
         "mle": finite_or_none(mle),
         "uncertainty": finite_or_none(unc),
         "zero_one": finite_or_none(zero_one_test(pts[:, 0])),

@@ -22,6 +22,7 @@ these distances from the threshold.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -65,11 +66,11 @@ class HopfCharacter:
                 f"{100 * self.below:g} % below it, started on that orbit, at {self.amplitude_below:.3g} c.")
 
 
-def _whirl_amplitude(params: Params, speed: float, y0: np.ndarray, revolutions: int):
+def _whirl_amplitude(params: Params, speed: float, y0: np.ndarray, transient: int):
     from ..simulation import simulate
 
     eq = equilibrium(params, speed)
-    sim = simulate(params, speed, transient=revolutions, periods=20, samples_per_period=32, y0=y0)
+    sim = simulate(params, speed, transient=transient, periods=20, samples_per_period=32, y0=y0)
     if sim.status != "ok":
         return math.nan, math.nan, None
     dev = sim.time_series[:, [4, 6]] - eq.state[[4, 6]]
@@ -78,12 +79,17 @@ def _whirl_amplitude(params: Params, speed: float, y0: np.ndarray, revolutions: 
 
 
 def hopf_character(params: Params, threshold: float, *, above: tuple[float, float] = (0.01, 0.02), below: float = 0.02,
-                   revolutions: int = 2500) -> HopfCharacter:
+                   transient: int = 2500, revolutions: int | None = None) -> HopfCharacter:
     """Classify the bifurcation at ``threshold`` [rad/s] by simulation (module docs); a few seconds per call.
 
     Needs an oil-film bearing (a pinned journal has no oil whip: ValueError).
-    ``revolutions`` is the transient allowed for the whirl to settle.
+    ``transient`` is the revolutions allowed for the whirl to settle
+    (``revolutions=`` is its deprecated spelling).
     """
+    if revolutions is not None:
+        warnings.warn("hopf_character(revolutions=...) is deprecated; use transient=... (a count of revolutions)",
+                      DeprecationWarning, stacklevel=2)
+        transient = revolutions
     if params.bearing == "rigid":
         raise ValueError("hopf_character: a pinned bearing has no oil-film instability")
     p = params.replace(em=0.0, r0=0.0)
@@ -92,10 +98,10 @@ def hopf_character(params: Params, threshold: float, *, above: tuple[float, floa
         w = (1.0 + d) * threshold
         y0 = equilibrium(p, w).state.copy()
         y0[4] += 0.01 * p.c / p.h
-        amps[d], rubs[d], last = _whirl_amplitude(p, w, y0, revolutions)
+        amps[d], rubs[d], last = _whirl_amplitude(p, w, y0, transient)
     a_below = math.nan
     if last is not None:
-        a_below, _, _ = _whirl_amplitude(p, (1.0 - below) * threshold, last, max(revolutions // 5, 100))
+        a_below, _, _ = _whirl_amplitude(p, (1.0 - below) * threshold, last, max(transient // 5, 100))
     (d1, a1), (d2, a2) = sorted(amps.items())
     kind = "undetermined"
     if all(math.isfinite(a) for a in (a1, a2, a_below)):
