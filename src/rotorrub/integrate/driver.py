@@ -322,6 +322,8 @@ def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc,
         explicit_kind = method
     ex = 1 if explicit_kind == METHOD_DOP853 else 0  # index of the switching constants
     kind = METHOD_RODAS if stiff else explicit_kind  # the method taking the next step
+    evals = EVALS_PER_STEP[kind]  # its traits, looked up when it changes
+    implicit = needs_jacobian(kind)
     beta_explicit = cfg[C_BETA] if cfg[C_BETA] >= 0.0 else PI_BETA[explicit_kind]
     beta_rodas = cfg[C_BETA] if cfg[C_BETA] >= 0.0 else PI_BETA[METHOD_RODAS]
     beta = beta_rodas if stiff else beta_explicit
@@ -364,7 +366,7 @@ def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc,
             hit = t + h_try >= t_target - 1e-12 * period
             if hit:
                 h_try = t_target - t
-        if needs_jacobian(kind) and not jac_fresh:
+        if implicit and not jac_fresh:
             if on_surface:
                 # The step starts on a kink of f: take the one-sided
                 # Jacobian of the side the flow enters (a hair along f0),
@@ -377,7 +379,7 @@ def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc,
             n_jac += 1
             jac_fresh = True
         err2 = attempt(kind, rhs, p, t, y, f0, h_try, y1, f1, w, second_order, rtol, atol)
-        n_rhs += EVALS_PER_STEP[kind]
+        n_rhs += evals
 
         if not math.isfinite(err2):
             n_rej += 1
@@ -535,6 +537,8 @@ def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc,
                 streak = 0
                 n_switch += 1
                 kind = METHOD_RODAS if stiff else explicit_kind
+                evals = EVALS_PER_STEP[kind]
+                implicit = needs_jacobian(kind)
                 expo = 1.0 / (ORDER[kind] + 1)
                 beta = beta_rodas if stiff else beta_explicit
                 pi_c = PI_C[kind]

@@ -56,13 +56,13 @@ Work = namedtuple("Work", ["k1", "k2", "k3", "k4", "k5", "k6", "ytmp", "stages",
 @jit(inline="always")
 def attempt(kind, rhs, p, t, y, f0, h, y1, f1, w, second_order, rtol, atol):
     """One trial step of method ``kind``; see the module docstring. RODAS needs ``w.J``, ``w.dfdt`` at ``(t, y)``."""
+    if kind == METHOD_RODAS:
+        return rodas_step(rhs, p, t, y, f0, h, w.J, w.dfdt, w.lu, w.piv, second_order, w.lin,
+                          w.k1, w.k2, w.k3, w.k4, w.k5, w.k6, w.ytmp, y1, f1, rtol, atol)
     if kind == METHOD_DOP853:
         return dop853_step(rhs, p, t, y, f0, h, w.stages, w.ytmp, y1, f1, rtol, atol)
     if kind == METHOD_DOPRI5:
         return dopri5_step(rhs, p, t, y, f0, h, w.k2, w.k3, w.k4, w.k5, w.k6, w.ytmp, y1, f1, rtol, atol)
-    if kind == METHOD_RODAS:
-        return rodas_step(rhs, p, t, y, f0, h, w.J, w.dfdt, w.lu, w.piv, second_order, w.lin,
-                          w.k1, w.k2, w.k3, w.k4, w.k5, w.k6, w.ytmp, y1, f1, rtol, atol)
     rk4_step(rhs, p, t, y, f0, h, w.k2, w.k3, w.k4, w.ytmp, y1, f1)
     return 0.0
 
