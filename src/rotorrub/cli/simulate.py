@@ -18,7 +18,7 @@ from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_fig
 @click.option("--transient", type=int, default=jobs.DEFAULT_TRANSIENT, show_default=True, help="Revolutions discarded before sampling.")
 @click.option("--periods", type=int, default=jobs.DEFAULT_PERIODS, show_default=True, help="Revolutions sampled (one Poincare point each).")
 @click.option("--samples-per-period", type=int, default=jobs.DEFAULT_SAMPLES_PER_PERIOD, show_default=True, help="Dense samples per revolution.")
-@solver_options(rtol=1e-7, atol=1e-9)
+@solver_options(rtol=jobs.default_solver().rtol, atol=jobs.default_solver().atol)
 @click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE", help="Initial state entry (default all zero: at rest, centred), repeatable: --initial x1=0.5 --initial dy1=-0.2 (lengths / h, derivatives d/dtau).")
 @click.option("--coord", default="x1", show_default=True, help="State plotted in the figure (x1, y1, x2, ...).")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure file (.png, .pdf, .svg).")

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import click
 
-from ..jobs import DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods
+from ..jobs import CLASSIFY_LYAPUNOV_PERIODS, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods, sweep_solver
 from ..params import ParameterError
 from .app import SWEEP_EXIT_HELP, announce_long, as_option, check_budget, check_figure, cli, deprecated, fail, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
 
@@ -71,7 +71,7 @@ def _sweep_options(f):
         click.option("--max-transient", type=int, default=DEFAULT_MAX_TRANSIENT, show_default=True, help="Most revolutions discarded by --transient auto."),
         click.option("--settle-tol", type=float, default=1e-6, show_default=True, help="--transient auto: relative tolerance of the repeat test."),
         click.option("--periods", type=int, default=DEFAULT_PERIODS, show_default=True, help="Revolutions sampled per point (one Poincare point each)."),
-        solver_options(rtol=1e-6, atol=1e-8),
+        solver_options(rtol=sweep_solver().rtol, atol=sweep_solver().atol),
         click.option("--block", type=int, help="Points per task and store chunk (default 8; 32 with continuation)."),
         click.option("--workers", type=int, help="Local worker processes (default: all cores)."),
         click.option("--scheduler", metavar="ADDRESS", help="Run on a Dask distributed scheduler, e.g. tcp://10.0.0.5:8786."),
@@ -365,7 +365,7 @@ def bifurcation(coord, out, amplitude_out, as_json, **options):
 
 @cli.command(epilog=SWEEP_EXIT_HELP)
 @_sweep_options
-@click.option("--lyapunov-periods", type=int, default=300, show_default=True,
+@click.option("--lyapunov-periods", type=int, default=CLASSIFY_LYAPUNOV_PERIODS, show_default=True,
               help="Revolutions of the Lyapunov estimate at each non-periodic point.")
 @click.option("--out", type=click.Path(dir_okay=False), help="Bifurcation figure coloured by regime.")
 def classify(lyapunov_periods, out, as_json, **options):
@@ -440,8 +440,8 @@ def plot(store, out, kind, coord, by_regime):
 @click.option("--transient", "transient_text", default="auto", show_default=True, help="Revolutions discarded: a number, or auto.")
 @click.option("--max-transient", type=int, default=DEFAULT_MAX_TRANSIENT, show_default=True, help="Most revolutions discarded by --transient auto.")
 @click.option("--periods", type=int, default=DEFAULT_PERIODS, show_default=True, help="Revolutions sampled per point.")
-@click.option("--lyapunov-periods", type=int, default=300, show_default=True, help="Revolutions of the Lyapunov estimate at non-periodic points.")
-@solver_options(rtol=1e-6, atol=1e-8)
+@click.option("--lyapunov-periods", type=int, default=CLASSIFY_LYAPUNOV_PERIODS, show_default=True, help="Revolutions of the Lyapunov estimate at non-periodic points.")
+@solver_options(rtol=sweep_solver().rtol, atol=sweep_solver().atol)
 @click.option("--workers", type=int, help="Local worker processes (default: all cores).")
 @click.option("--scheduler", metavar="ADDRESS", help="Run on a Dask distributed scheduler.")
 @click.option("--dask", "dask_mode", type=click.Choice(["local"]), help="Run on a Dask LocalCluster started here.")

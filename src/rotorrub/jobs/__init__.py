@@ -38,6 +38,7 @@ DEFAULT_SAMPLES_PER_PERIOD = 128  # dense samples per revolution
 LYAPUNOV_TRANSIENT = 500  # revolutions before an exponent is measured
 LYAPUNOV_PERIODS = 1000  # revolutions measured (renormalised once each)
 MIN_LYAPUNOV_PERIODS = 20  # the batch-means uncertainty needs at least this many revolutions
+CLASSIFY_LYAPUNOV_PERIODS = 300  # revolutions of the exponent at a sweep's non-periodic points (classify, design)
 
 
 def check_count(field_name: str, value: object, low: int, hint: str = "") -> int:
@@ -93,6 +94,20 @@ def check_state(value: object | None) -> tuple[float, ...] | None:
 def default_solver() -> Solver:
     """The method of ``simulate`` when none is given: ``auto`` at rtol 1e-7, atol 1e-9 (see benchmarks/integrate.py)."""
     return Auto(rtol=1e-7, atol=1e-9)
+
+
+def sweep_solver() -> Solver:
+    """Default method of sweeps: ``auto`` with DOPRI5 for the explicit part, at rtol 1e-6, atol 1e-8.
+
+    Ten times looser than :func:`default_solver`: the contract is that
+    period-n Poincare points agree with rtol 1e-7 to about 1e-6 h (three
+    orders below what a bifurcation diagram resolves) and the noise floor
+    stays below the settle tolerance (1e-6), so transients still end early.
+    DOPRI5 is the explicit partner because at this accuracy it is the
+    cheaper one (the work-precision table of ``benchmarks/integrate.py``
+    compares the methods at these tolerances).
+    """
+    return Auto(rtol=1e-6, atol=1e-8, explicit="dopri5")
 
 
 def lyapunov_solver() -> Solver:

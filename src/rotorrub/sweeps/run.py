@@ -19,7 +19,7 @@ from ..integrate.settle import Settle
 from ..integrate.solvers import Solver
 from ..outputs import FolderLock, OutputError
 from ..params import ParameterError, Params
-from ..integrate.solvers import Auto
+from ..jobs import sweep_solver
 from . import store as st
 from .executors import Executor, LocalPool, Serial
 from .grid import Axis
@@ -56,20 +56,6 @@ class SweepRun:
             "settled_early_share": float(settled[ok].mean()) if ok.any() and self.spec.settle is not None else None,
             "wall_s": round(self.wall_s, 3),
         }
-
-
-def sweep_solver() -> Solver:
-    """Default method of sweeps: ``auto`` with DOPRI5 for the explicit part, at rtol 1e-6, atol 1e-8.
-
-    Ten times looser than :func:`rotorrub.simulation.default_solver`: the
-    contract is that period-n Poincare points agree with rtol 1e-7 to about
-    1e-6 h (three orders below what a bifurcation diagram resolves) and the
-    noise floor stays below the settle tolerance (1e-6), so transients still
-    end early. DOPRI5 is the explicit partner because at this accuracy it
-    is the cheaper one (the work-precision table of ``benchmarks/integrate.py``
-    compares the methods at these tolerances).
-    """
-    return Auto(rtol=1e-6, atol=1e-8, explicit="dopri5")
 
 
 def run_sweep(
