@@ -29,14 +29,14 @@ from .dop853 import N_STAGES as DOP853_STAGES
 from .dop853 import dop853_dense_eval, dop853_dense_prepare, dop853_step
 from .dopri5 import dopri5_dense, dopri5_step, stiffness_ratio
 from .fdjac import fd_jacobian
-from .layout import EMBEDDED_ORDER, METHOD_DOP853, METHOD_DOPRI5, METHOD_RK4, METHOD_RODAS
+from .layout import EMBEDDED_ORDER, METHOD_DOP853, METHOD_DOPRI5, METHOD_RODAS
 from .rk4 import rk4_step
 from .rodas import rodas_step
 
 # Method traits, indexed by the method code (DOPRI5 0, RODAS 1, RK4 2, AUTO 3 never acts itself, DOP853 4).
 EVALS_PER_STEP = (6, 6, 4, 0, DOP853_STAGES)
 DENSE_PREPARE_EVALS = (0, 0, 0, 0, 3)  # evaluations to ready a step's dense output (DOP853's extra stages)
-ORDER = (EMBEDDED_ORDER[METHOD_DOPRI5], EMBEDDED_ORDER[METHOD_RODAS], 4, 0, EMBEDDED_ORDER[METHOD_DOP853])
+ORDER = (EMBEDDED_ORDER[METHOD_DOPRI5], EMBEDDED_ORDER[METHOD_RODAS], 0, 0, EMBEDDED_ORDER[METHOD_DOP853])  # RK4: no estimate
 # PI step-size control, err**-(1/(q+1) - c beta) * err_prev**beta: Hairer's DOPRI5
 # (beta 0.04, c 0.75, also used for RODAS) and DOP853 conventions (c 0.2). For
 # DOP853 Hairer's code defaults to beta = 0 (plain I control, like scipy's) and
@@ -107,5 +107,5 @@ def explicit_stiffness(kind, h, y1, f1, w):
     return stiffness_ratio(h, y1, w.ytmp, f1, w.k6)
 
 
-__all__ = ["EVALS_PER_STEP", "ORDER", "PI_BETA", "PI_C", "Work", "attempt", "dense_at", "explicit_stiffness",
-           "jacobian_at", "needs_jacobian", "prepare_dense", "METHOD_RK4"]
+__all__ = ["DENSE_PREPARE_EVALS", "EVALS_PER_STEP", "ORDER", "PI_BETA", "PI_C", "Work", "attempt", "dense_at",
+           "explicit_stiffness", "jacobian_at", "needs_jacobian", "prepare_dense"]
