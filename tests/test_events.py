@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from rotorrub.integrate import RK4, Crossing, Dop853, Dopri5, Output, Plane, Rodas, integrate
-from rotorrub.system import EVENTS_SIG, JAC_SIG, RHS_SIG, System
+from rotorrub.system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, System
 
 PERIODS = 3  # of 2 pi
 
@@ -88,22 +88,38 @@ def test_several_events_in_one_run_are_each_located_and_recorded(solver):
     assert tr.n_events >= len(ALL_UP) + len(ALL_DOWN) + len(expected) + len(V_CROSS)
 
 
-def test_recording_refines_only_the_recorded_zeros():
-    """Events are located whether recorded or not; a recorded one's retake is repeated until the step ends on the zero.
-
-    So the run with records takes a few more retakes, and agrees with the plain run to the tolerance.
-    """
+def test_recording_an_event_does_not_change_the_trajectory():
+    """The system's events are located (and refined onto their zeros) whether recorded or not: the same steps, bit for bit."""
     solver = Dopri5(rtol=1e-9, atol=1e-11)
     plain = integrate(oscillator(), np.array([1.0, 0.0]), solver, transient=0, periods=PERIODS)
     recorded = integrate(oscillator(), np.array([1.0, 0.0]), solver, transient=0, periods=PERIODS,
                          output=Output(crossings=(Crossing(0), Crossing(1))))
     assert plain.crossing_t.size == 0 and recorded.crossing_t.size == 4 * PERIODS
-    assert plain.n_events >= 4 * PERIODS  # the plain run ends steps on the same zeros
-    assert recorded.n_events >= plain.n_events
-    np.testing.assert_allclose(recorded.samples, plain.samples, atol=1e-8)
-    exact = np.array([math.cos(6 * math.pi), -math.sin(6 * math.pi)])
-    np.testing.assert_allclose(plain.y_final, exact, atol=1e-8)
-    np.testing.assert_allclose(recorded.y_final, exact, atol=1e-8)
+    assert recorded.n_accepted == plain.n_accepted and recorded.n_rhs == plain.n_rhs and recorded.n_events == plain.n_events
+    np.testing.assert_array_equal(recorded.y_final, plain.y_final)
+    np.testing.assert_array_equal(recorded.samples, plain.samples)
+
+
+@nb.njit(MONITOR_SIG, cache=True)
+def straddle_monitor(t, dt, y_old, y_new, p, acc, record):
+    """acc[0]: the largest overshoot of a step whose ends lie on both sides of x = 1/2 (0 if none straddles)."""
+    g_old = y_old[0] - 0.5
+    g_new = y_new[0] - 0.5
+    if g_old * g_new < 0.0:
+        acc[0] = max(acc[0], min(abs(g_old), abs(g_new)))
+    return 0
+
+
+def test_a_step_ends_on_the_kink_not_next_to_it():
+    """A zero found on the step's Hermite interpolant is off by that interpolant's error (~1e-6 of x on DOP853's
+    long steps here); the retaken step is checked again, so no accepted step crosses x = 1/2 by more than the
+    event tolerance (1e-9 of a period in time, |v| <= 1: 7e-9 in x)."""
+    system = System(rhs=oscillator_rhs, jac=oscillator_jac, p=np.zeros(1), state_names=("x", "v"), events=oscillator_events,
+                    n_events=2, monitor=straddle_monitor, acc_init=(0.0,), period=2 * math.pi)
+    for solver in (Dop853(rtol=1e-6, atol=1e-9), Dopri5(rtol=1e-6, atol=1e-9), Rodas(rtol=1e-6, atol=1e-9)):
+        tr = integrate(system, np.array([1.0, 0.0]), solver, transient=0, periods=PERIODS)
+        assert tr.ok and tr.n_events >= 4 * PERIODS
+        assert tr.acc[0] < 2e-8, (solver, tr.acc[0])
 
 
 def test_a_stopping_crossing_ends_the_run_with_status_done():

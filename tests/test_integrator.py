@@ -181,13 +181,15 @@ def test_dopri5_with_event_location_keeps_order_5(case700_pinned):
 def test_dop853_with_event_location_keeps_its_high_order(case700_pinned):
     """DOP853 with step ends on the contact surface: observed order > 7 on the rubbing orbit.
 
-    The surface is located on the cubic Hermite interpolant, whose O(h^4) error in the crossing
-    time leaves a straddle of O(h^4) and a local error of O(h^8). Measured 8.6 (N = 20..66
-    steps per period, errors 4e-8..3e-12); without location the error stays above 1e-7.
+    The surface is located on the cubic Hermite interpolant and the step retaken until it ends on
+    the zero (:mod:`rotorrub.integrate.driver`), so no step straddles the kink. Measured 8.4
+    (N = 10..30 steps per period, errors 3e-8..2e-11; at 40 the error meets the reference's
+    7e-13). With a single retake the crossing stayed off by the interpolant's error: errors
+    4e-8 at N = 20, 400 times larger. Without location the error stays above 1e-6.
     """
     p, y0, ref = case700_pinned
     s = rotor_system(p, 700.0)
-    N = np.geomspace(20, 66, 7)
+    N = np.geomspace(10, 30, 7)
     errs, steps = uniform_step_study(s, y0, ref[-1], capped(Dop853, True), N)
     assert errs.min() > 1e-12  # above the reference's own error
     assert observed_order(errs, steps) > 7.0

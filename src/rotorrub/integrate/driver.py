@@ -32,10 +32,14 @@ of :mod:`rotorrub.system`, through the common step interface of
   output's planes (:mod:`.output`) form one list. With ``locate_events``
   the sign of each is compared across each passing trial step; where some
   change sign, their zeros are found on the interpolant
-  (:func:`.dense.locate_zero`), the trial is rejected, and the step is
-  retaken to end on the earliest. So no step straddles a kink of the
-  right-hand side, and the method keeps its order. A zero within
-  ``1e-9 * period`` of either end is accepted as is. Retaken steps are
+  (:func:`.events.locate_zero`), the trial is rejected, and the step is
+  retaken to end on the earliest. The retaken step is checked in turn and
+  retaken again until its end lies within ``1e-9 * period`` of the zero
+  (the interpolant is exact at a step's end, so this converges in a step
+  or two; one pass alone leaves the zero off by the interpolant's error,
+  O(h^4), which DOP853's long steps make ~1e-4 of a revolution). So no step
+  straddles a kink of the right-hand side, and the method keeps its order.
+  A zero within ``1e-9 * period`` of either end is accepted as is. Retaken steps are
   counted in ``stats[S_EVENTS]`` and their discarded trials as rejections.
   A RODAS step that starts on such a zero takes its Jacobian 1e-7 (in units
   of period / 2 pi) along the flow, i.e. on the side the step moves into:
@@ -404,8 +408,8 @@ def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc,
         t_new = t_target if hit else t + h_try
         ends_on_surface = h_event > 0.0
         # Zeros of this step. An interior one is retaken (the earliest); one within the event tolerance of
-        # either end is accepted. A retaken step is checked again only for the events that are recorded:
-        # its end lies on the zero to the interpolant's error, and a crossing must lie on its surface.
+        # either end is accepted. A retaken step is checked again: one retake puts its end on the zero only
+        # to the interpolant's error, and the next, on an interval ending next to the zero, converges.
         k_first = -1
         theta_first = 2.0
         any_end = False
@@ -417,7 +421,7 @@ def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc,
                 recorded_k = table[k, E_MAX_POINTS] > 0.0
                 # A sign change, or a zero reached exactly at the end (the next step, starting at 0, sees none).
                 changed = g0[k] != 0.0 and (g1[k] == 0.0 or (g0[k] > 0.0) != (g1[k] > 0.0))
-                if changed and (recorded_k or (locate and h_event == 0.0)):
+                if changed and (locate or recorded_k):
                     if g1[k] == 0.0:
                         theta = 1.0
                     else:

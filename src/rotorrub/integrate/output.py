@@ -11,13 +11,11 @@ an :class:`Output` adds, over the recorded window (after the transient):
   system's events. Any number of them: every event is located (the step is
   retaken to end on its zero) whether it is recorded or not, so adding a
   section never removes the system's own events or its monitor's checks.
-  The zero is found on the step's cubic Hermite interpolant; for a recorded
-  event the retaken step is checked again and retaken until it ends on the
-  zero to within ``1e-9 * period`` in time (the interpolant is exact at the
-  step's end, so this converges in a step or two), so a crossing lies on its
-  surface to the integrator's accuracy, not the interpolant's. A run that
-  records an event can therefore take a few more retakes than one that
-  does not;
+  The zero is found on the step's cubic Hermite interpolant and the step
+  retaken until it ends on the zero to within ``1e-9 * period`` in time
+  (:mod:`.driver`), so a crossing lies on its surface to the integrator's
+  accuracy, not the interpolant's, and recording an event of the system
+  does not change the trajectory;
 * ``extremes``: the smallest and largest value of every state component,
   at the step ends and at the interior extremes of each step's cubic
   Hermite interpolant (error O(h^4) of the step, not the coarseness of the
