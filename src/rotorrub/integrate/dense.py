@@ -3,9 +3,11 @@
 Every method in this package has the same cubic Hermite interpolant on a
 step ``[t0, t0 + h]`` from ``y0, f0 = f(t0, y0)`` and ``y1, f1 = f(t1, y1)``
 (all methods have ``f1`` anyway: it starts the next step). Its error is
-O(h^4), which is ample for placing step ends on a contact surface (a zero
-misplaced by O(h^4) leaves a kink straddled by that much, an error of
-O(h^8)): events are located on it for every method (:mod:`.events`). Dense output uses it
+O(h^4), but it matches the step's end exactly: events are located on it
+for every method (:mod:`.events`), and a step retaken to end on a zero is
+checked again on its own interpolant, whose error near its end vanishes
+like the square of the distance, so the retakes converge onto the zero
+(:mod:`.driver`). Dense output uses it
 for RODAS and RK4; DOPRI5 and DOP853 have their own continuous extensions
 (:func:`.dopri5.dopri5_dense`, :func:`.dop853.dop853_dense_prepare`).
 """

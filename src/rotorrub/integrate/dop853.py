@@ -12,9 +12,11 @@ end (a thirteenth evaluation) is not part of the estimate; it is the next
 step's first stage (so a step costs twelve evaluations). Dense output uses
 Hairer's continuous extension of order 7 (:func:`dop853_dense_prepare`: three
 more evaluations, made only for steps that hold a dense sample); events are
-located on the driver's cubic Hermite interpolant, which suffices there (a
-zero misplaced by O(h^4) straddles the kink by that much, an error of
-O(h^8)).
+located on the driver's cubic Hermite interpolant, and the step is retaken
+until it ends on the zero (:mod:`.driver`): on DOP853's long steps one
+retake alone left the zero off by up to 1.6e-4 h, and the error at a kink
+then fell only as the straddle did (``tests/test_integrator.py`` measures
+the order with and without).
 
 The coefficients are Hairer's (``dop853.f``), as scipy tabulates them.
 """
