@@ -16,9 +16,10 @@ always). Against it, best of N wall time and right-hand-side evaluations
 * ``extremes``: each component's extremes kept.
 
 It also prints the largest difference of the period samples against the
-plain run (located events whose crossings are recorded are refined until
-the step ends on the zero, which can move a chaotic trajectory by more than
-its tolerance over 300 revolutions; see :mod:`rotorrub.integrate.output`).
+plain run: none for ``contact`` and ``extremes`` (recording changes no
+step), and for ``section`` the effect of the plane's extra step ends, which
+a chaotic or unsettled trajectory can grow beyond its tolerance over 300
+revolutions.
 """
 
 from __future__ import annotations
