@@ -59,24 +59,28 @@ def check_lyapunov_periods(value: object, field_name: str = "lyapunov_periods", 
     return n
 
 
+def _real(value: object) -> float:
+    """``value`` as a float, NaN if it is not a real number (a bool is not one)."""
+    if isinstance(value, bool):
+        return math.nan
+    try:
+        return float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return math.nan
+
+
 def check_positive(field_name: str, value: object) -> float:
     """A finite real number > 0 (a bool is not one)."""
-    try:
-        v = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        v = math.nan
-    if isinstance(value, bool) or not (math.isfinite(v) and v > 0):
+    v = _real(value)
+    if not (math.isfinite(v) and v > 0):
         raise ParameterError(f"{field_name}: must be a finite number > 0, got {value!r}")
     return v
 
 
 def check_finite(field_name: str, value: object) -> float:
     """A finite real number."""
-    try:
-        v = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        v = math.nan
-    if isinstance(value, bool) or not math.isfinite(v):
+    v = _real(value)
+    if not math.isfinite(v):
         raise ParameterError(f"{field_name}: must be a finite number, got {value!r}")
     return v
 
