@@ -22,6 +22,7 @@ load and the library calls again.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -29,7 +30,7 @@ import numpy as np
 
 from ..integrate.settle import Settle
 from ..integrate.solvers import Auto, Solver
-from ..params.schema import ParameterError, check_speed
+from ..params.schema import ParameterError, check_speed, real_number
 
 DEFAULT_TRANSIENT = 200  # revolutions discarded by simulate with a fixed transient
 DEFAULT_MAX_TRANSIENT = 500  # the most revolutions transient="auto" discards
@@ -60,20 +61,25 @@ def check_lyapunov_periods(value: object, field_name: str = "lyapunov_periods", 
 
 
 def _real(value: object) -> float:
-    """``value`` as a float, NaN if it is not a real number (a bool is not one)."""
-    if isinstance(value, bool):
-        return math.nan
-    try:
-        return float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        return math.nan
+    """``value`` as a float, NaN if it is not a real number (a bool or a string is not one)."""
+    v = real_number(value)
+    return math.nan if v is None else v
 
 
-def check_positive(field_name: str, value: object) -> float:
-    """A finite real number > 0 (a bool is not one)."""
+def check_positive(field_name: str, value: object, at_most: float | None = None, unit: str = "") -> float:
+    """A finite real number > 0, not subnormal (a bool is not one), at most ``at_most`` where given.
+
+    A subnormal value (below 2.2e-308) is refused: its reciprocal, or any
+    quantity derived from it, overflows.
+    """
     v = _real(value)
     if not (math.isfinite(v) and v > 0):
         raise ParameterError(f"{field_name}: must be a finite number > 0, got {value!r}")
+    if v < sys.float_info.min:
+        raise ParameterError(f"{field_name}: {value!r} is a subnormal number; give a value >= {sys.float_info.min:.3g}")
+    if at_most is not None and v > at_most:
+        suffix = f" {unit}" if unit else ""
+        raise ParameterError(f"{field_name}: must be at most {at_most:g}{suffix}, got {value!r}")
     return v
 
 

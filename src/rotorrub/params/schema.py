@@ -180,20 +180,49 @@ def from_mapping(values: dict[str, Any], source: str) -> Params:
     return Params(**coerced)
 
 
-def check_speed(speed: Any, name: str = "speed") -> float:
-    """A shaft speed as a float [rad/s]: a real number > 0 and finite, else :class:`ParameterError`.
+# The fastest rotors built spin at about 5e4 rad/s (micro gas turbines, ultracentrifuges); a speed 20 times
+# that is no machine, and past it the dimensionless equations (divided by m speed^2 h) lose every force
+# but inertia to rounding, so the answer would be a number without a meaning.
+MAX_SPEED = 1.0e6  # rad/s
 
-    ``True``/``False`` are refused although Python counts them as 1 and 0:
-    a flag is not a speed. Every entry point that takes a speed uses this.
+
+def real_number(value: Any) -> float | None:
+    """``value`` as a float when it is a real number (int, float, numpy integer or floating), else None.
+
+    A bool (Python's or numpy's) is a flag, and a string is text: neither is
+    a number here, although ``float()`` would take them.
     """
-    if isinstance(speed, bool):
+    import numbers
+
+    if isinstance(value, (bool, str, bytes)) or type(value).__name__ == "bool_":
+        return None
+    if not isinstance(value, numbers.Real):
+        return None
+    return float(value)
+
+
+def check_speed(speed: Any, name: str = "speed") -> float:
+    """A shaft speed as a float [rad/s]: a real number in (0, :data:`MAX_SPEED`], else :class:`ParameterError`.
+
+    ``True``/``False`` (and numpy's bools) are refused although Python counts
+    them as 1 and 0: a flag is not a speed; so is a string such as ``"800"``.
+    A subnormal speed (below 2.2e-308) is refused as well: nothing derived
+    from it can be computed. Every entry point that takes a speed uses this.
+    """
+    import sys
+
+    if isinstance(speed, bool) or type(speed).__name__ == "bool_":
         raise ParameterError(f"{name}: {speed!r} is a flag, not a speed; give the shaft speed in rad/s, e.g. 361.0")
-    try:
-        value = float(speed)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name}: {speed!r} is not a number; give the shaft speed in rad/s") from None
+    value = real_number(speed)
+    if value is None:
+        raise ParameterError(f"{name}: {speed!r} is not a number; give the shaft speed in rad/s, e.g. 361.0")
     if not (value > 0.0 and math.isfinite(value)):
         raise ParameterError(f"{name}: must be a finite number > 0 rad/s, got {speed!r}")
+    if value < sys.float_info.min:
+        raise ParameterError(f"{name}: {speed!r} rad/s is a subnormal number, not a shaft speed; give a speed in rad/s")
+    if value > MAX_SPEED:
+        raise ParameterError(f"{name}: {value:g} rad/s is beyond any rotor (at most {MAX_SPEED:g} rad/s); "
+                             "give the shaft speed in rad/s")
     return value
 
 
