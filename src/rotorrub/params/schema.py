@@ -186,6 +186,10 @@ def from_mapping(values: dict[str, Any], source: str) -> Params:
 MAX_SPEED = 1.0e6  # rad/s
 
 
+def _is_numpy_bool(value: Any) -> bool:
+    return type(value).__module__ == "numpy" and type(value).__name__ in ("bool", "bool_")
+
+
 def real_number(value: Any) -> float | None:
     """``value`` as a float when it is a real number (int, float, numpy integer or floating), else None.
 
@@ -194,7 +198,7 @@ def real_number(value: Any) -> float | None:
     """
     import numbers
 
-    if isinstance(value, (bool, str, bytes)) or type(value).__name__ == "bool_":
+    if isinstance(value, (bool, str, bytes)) or _is_numpy_bool(value):
         return None
     if not isinstance(value, numbers.Real):
         return None
@@ -211,7 +215,7 @@ def check_speed(speed: Any, name: str = "speed") -> float:
     """
     import sys
 
-    if isinstance(speed, bool) or type(speed).__name__ == "bool_":
+    if isinstance(speed, bool) or _is_numpy_bool(speed):
         raise ParameterError(f"{name}: {speed!r} is a flag, not a speed; give the shaft speed in rad/s, e.g. 361.0")
     value = real_number(speed)
     if value is None:
