@@ -341,7 +341,10 @@ def test_full_disk_leaves_nothing_half_written(capsys, tmp_path, monkeypatch):
         raise OSError(errno.ENOSPC, "No space left on device")
 
     nc, fig = tmp_path / "run.nc", tmp_path / "fig.png"
-    nc.write_bytes(b"old results")
+    from rotorrub.io import write_netcdf
+
+    write_netcdf(xr.Dataset({"old": ("x", [1.0, 2.0])}), nc)  # an earlier run's results: rotorrub's to replace
+    old = nc.read_bytes()
     monkeypatch.setattr(xr.Dataset, "to_netcdf", lambda self, path, *a, **k: full(path))
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda self, path, *a, **k: full(path))
     base = ["simulate", "--speed", "300", "--transient", "5", "--periods", "2"]
@@ -349,7 +352,7 @@ def test_full_disk_leaves_nothing_half_written(capsys, tmp_path, monkeypatch):
     assert code == 2 and "no space left" in one_error_line(err)
     code, _, err = cli(capsys, *base, "--out", str(fig))
     assert code == 2 and "no space left" in one_error_line(err)
-    assert nc.read_bytes() == b"old results" and not fig.exists()
+    assert nc.read_bytes() == old and not fig.exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.nc"]
 
 

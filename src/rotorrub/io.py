@@ -79,16 +79,30 @@ def simulation_dataset(result: Any) -> xr.Dataset:
 
 
 def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> None:
-    """Write ``ds`` to a NetCDF file atomically (:func:`rotorrub.outputs.atomic_path`).
+    """Write ``ds`` to a NetCDF file atomically (:func:`rotorrub.outputs.atomic_path`), with rotorrub's mark.
 
     A failure while writing (full disk, permissions) raises
     :class:`~rotorrub.outputs.OutputError` naming ``path`` and leaves no
-    partial file: the old file, if any, stays as it was.
+    partial file: the old file, if any, stays as it was. A device
+    (``/dev/null``, a pipe) gets the file's bytes, written in place: HDF5
+    cannot write to a stream, so the file is made in a temporary folder first.
     """
-    from .outputs import OutputError, atomic_path
+    import shutil
+    import tempfile
 
+    from .outputs import OutputError, atomic_path, is_regular_or_absent, software_tag
+
+    ds = ds.copy(deep=False)
+    ds.attrs["software"] = software_tag()  # the marker by which a later run knows the file as its own
     with atomic_path(path) as tmp:
         try:
-            ds.to_netcdf(tmp)
+            if is_regular_or_absent(tmp):
+                ds.to_netcdf(tmp)
+            else:
+                with tempfile.TemporaryDirectory() as folder:
+                    made = os.path.join(folder, "result.nc")
+                    ds.to_netcdf(made)
+                    with open(made, "rb") as src, open(tmp, "wb") as dst:
+                        shutil.copyfileobj(src, dst)
         except RuntimeError as exc:  # netCDF4 reports HDF5 I/O failures (a full disk) as RuntimeError
             raise OutputError(f"{path}: cannot write ({str(exc).splitlines()[0] if str(exc) else type(exc).__name__})") from None

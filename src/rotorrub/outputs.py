@@ -50,7 +50,10 @@ def check_writable(path: str | os.PathLike, label: str) -> Path:
     """``path`` can be created or replaced: its folder exists, is a folder, and is writable.
 
     Raises :class:`OutputError` ("LABEL: ...") otherwise; an existing
-    folder at ``path`` is refused (a file was asked for). Returns the path.
+    folder at ``path`` is refused (a file was asked for), and so is an
+    existing file that rotorrub did not write (:func:`written_by_rotorrub`):
+    rotorrub replaces only its own files. A device such as ``/dev/null`` is
+    written in place. Returns the path.
     """
     target = Path(path)
     parent = target.absolute().parent
@@ -69,7 +72,66 @@ def check_writable(path: str | os.PathLike, label: str) -> Path:
         return target
     if not os.access(parent, os.W_OK | os.X_OK):
         raise OutputError(f"{label}: folder {str(parent)!r} is not writable; choose another folder")
+    if target.is_file() and not written_by_rotorrub(target):
+        raise OutputError(f"{label}: will not replace {str(target)!r}: rotorrub did not write it; choose another "
+                          "name, or move it away yourself")
     return target
+
+
+# Every file rotorrub writes carries this word where its format keeps text: a figure's Software or
+# Creator metadata, a NetCDF file's `software` attribute, a text file's first lines (TOML, Markdown, HTML).
+# It is how a later run knows the file is its own to replace.
+SOFTWARE = "rotorrub"
+_SCAN_BYTES = 1 << 20  # where a marker is looked for: the first and last MiB (metadata sit at either end)
+
+
+def software_tag() -> str:
+    """``"rotorrub VERSION"``: the value of the marker rotorrub writes into its files."""
+    try:
+        from importlib.metadata import version
+
+        return f"{SOFTWARE} {version('rotorrub')}"
+    except Exception:  # noqa: BLE001 - running from a source tree without metadata
+        return SOFTWARE
+
+
+def written_by_rotorrub(path: str | os.PathLike) -> bool:
+    """Whether the regular file ``path`` is one rotorrub wrote (so it may be replaced), by its marker.
+
+    An empty file holds nothing to lose and counts as replaceable. A NetCDF
+    file is recognised by its ``software`` (or, for files of earlier
+    versions, ``rotorrub_version``) attribute; any other file by the word
+    ``rotorrub`` in its first or last MiB, where figures keep their
+    metadata and text files their header.
+    """
+    target = Path(path)
+    try:
+        size = target.stat().st_size
+    except OSError:
+        return False
+    if size == 0:
+        return True
+    if target.suffix.lower() in (".nc", ".nc4", ".netcdf"):
+        try:
+            import netCDF4
+
+            with netCDF4.Dataset(target, "r") as ds:
+                attrs = set(ds.ncattrs())
+                return "rotorrub_version" in attrs or str(getattr(ds, "software", "")).startswith(SOFTWARE)
+        except Exception:  # noqa: BLE001 - not a NetCDF file: not ours
+            return False
+    marker = SOFTWARE.encode()
+    try:
+        with open(target, "rb") as f:
+            head = f.read(_SCAN_BYTES)
+            if marker in head:
+                return True
+            if size > _SCAN_BYTES:
+                f.seek(max(size - _SCAN_BYTES, _SCAN_BYTES - len(marker)))
+                return marker in f.read()
+    except OSError:
+        return False
+    return False
 
 
 @contextmanager
@@ -342,19 +404,27 @@ def is_regular_or_absent(path: str | os.PathLike) -> bool:
         return True
 
 
+# Figure formats whose files keep rotorrub's marker (metadata), so a later run knows them as its own.
+FIGURE_FORMATS = ("png", "pdf", "svg", "eps", "ps")
+_METADATA_KEY = {"png": "Software", "pdf": "Creator", "svg": "Creator", "eps": "Creator", "ps": "Creator"}
+
+
 def save_figure(fig, path: str | os.PathLike, **savefig_kwargs) -> Path:
     """``fig.savefig`` through :func:`atomic_path`: a full disk leaves no 0-byte or partial figure.
 
-    A name without a suffix gets matplotlib's default format and suffix
-    (``savefig.format``, usually ``.png``), as ``savefig`` itself would.
+    The figure carries rotorrub's marker in its metadata (one of
+    :data:`FIGURE_FORMATS`). A name without a suffix gets PNG, as
+    ``savefig`` would; a device (``/dev/null``) is written in place as PNG.
     Returns the path written.
     """
-    import matplotlib
-
     target = Path(path)
     if not target.suffix and is_regular_or_absent(target):
-        target = target.with_name(f"{target.name}.{matplotlib.rcParams['savefig.format']}")
-    fmt = savefig_kwargs.pop("format", None) or (target.suffix.lstrip(".").lower() or None)
+        target = target.with_name(f"{target.name}.png")
+    fmt = savefig_kwargs.pop("format", None) or (target.suffix.lstrip(".").lower() or "png")
+    if fmt not in FIGURE_FORMATS:
+        raise OutputError(f"{target}: cannot write a .{fmt} figure; use one of "
+                          f"{', '.join('.' + f for f in FIGURE_FORMATS)}")
+    savefig_kwargs.setdefault("metadata", {_METADATA_KEY[fmt]: software_tag()})
     with atomic_path(target) as tmp:
         try:
             fig.savefig(tmp, format=fmt, **savefig_kwargs)

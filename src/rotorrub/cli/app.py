@@ -5,10 +5,12 @@ Every usage or parameter error is one line on stderr and exit code 2.
 
 from __future__ import annotations
 
+import json
 import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import click
@@ -36,12 +38,83 @@ SWEEP_EXIT_HELP = ("Exit codes: 0 the sweep completed, whatever its points' stat
 
 
 def run_exit_code(failure_kind: str | None, settled: bool | None = True) -> int:
-    """The exit code of a completed run from its ``failure_kind`` and ``settled`` flag (codes above)."""
+    """The exit code of one completed run from its ``failure_kind`` and ``settled`` flag (codes above).
+
+    ``settled`` False is "not settled" for a simulation and "not converged"
+    for an orbit: both exit 5. A command over many points or starts exits 0
+    once complete (:func:`finish` with ``code=EXIT_OK``): its output records
+    each point's status.
+    """
     if failure_kind == "physical":
         return EXIT_PHYSICAL
     if failure_kind is not None:
         return EXIT_NUMERICAL
     return EXIT_UNSETTLED if settled is False else EXIT_OK
+
+
+@dataclass
+class Invocation:
+    """The command being run: whether it prints JSON, and what it has finished so far.
+
+    What a command records in :attr:`done` (blocks stored, speeds finished,
+    the store it writes) is the JSON object printed when it is interrupted,
+    with ``"status": "interrupted"``: ``--json`` prints exactly one object in
+    every case.
+    """
+
+    command: str | None = None
+    as_json: bool = False
+    done: dict = field(default_factory=dict)  # values or callables (read when the interrupt comes)
+    printed: bool = False
+
+    def reset(self) -> None:
+        self.command, self.as_json, self.done, self.printed = None, False, {}, False
+
+
+INVOCATION = Invocation()
+
+
+def emit_json(doc: dict) -> None:
+    """Print the command's one JSON object on stdout (NaN and infinity are not JSON: refused)."""
+    click.echo(json.dumps(doc, allow_nan=False))
+    INVOCATION.printed = True
+
+
+def finish(summary: dict | None, code: int = EXIT_OK, *, as_json: bool | None = None, text=None) -> None:
+    """End a command that ran: its JSON object (``--json``) or its text, then its exit code.
+
+    ``code``: :func:`run_exit_code` of a single run, ``EXIT_OK`` for a
+    command over many points. ``text``: a function printing the plain
+    summary (called without ``--json``).
+    """
+    if INVOCATION.as_json if as_json is None else as_json:
+        emit_json(summary if summary is not None else {})
+    elif text is not None:
+        text()
+    click.get_current_context().exit(code)
+
+
+def report_interrupt(code: int) -> None:
+    """Say that the command was interrupted: one line on stderr and, with ``--json``, its one object."""
+    if INVOCATION.as_json and not INVOCATION.printed:
+        done = {}
+        for key, value in INVOCATION.done.items():
+            try:  # a callable reads what is finished now (a store's finished points)
+                done[key] = value() if callable(value) else value
+            except Exception:  # noqa: BLE001 - a half-written store: what it holds is unknown
+                done[key] = None
+        emit_json({"command": INVOCATION.command, "status": "interrupted", "exit_code": code, **done})
+
+
+def _remember_json(ctx: click.Context, param: click.Parameter, value: bool) -> bool:
+    INVOCATION.command = ctx.command.name
+    INVOCATION.as_json = bool(value)
+    return value
+
+
+def json_option(help: str = "Print one JSON object on stdout (also when interrupted: its \"status\" is \"interrupted\").") -> object:
+    """``--json``: the command prints exactly one object on stdout, whatever happens after parsing."""
+    return click.option("--json", "as_json", is_flag=True, is_eager=True, callback=_remember_json, help=help)
 
 
 class UserError(click.ClickException):
@@ -75,6 +148,7 @@ def one_line_errors(interrupted_hint: str = "") -> Iterator[None]:
         fail(str(exc))
     except KeyboardInterrupt as exc:
         code = Terminated.exit_code if isinstance(exc, Terminated) else 130
+        report_interrupt(code)
         click.echo(f"rotorrub: {'terminated' if code != 130 else 'interrupted'}{interrupted_hint}", err=True)
         raise SystemExit(code) from None
 
@@ -260,20 +334,25 @@ def check_folder(label: str, path) -> None:
 
 
 def check_figure(label: str, path) -> None:
-    """A figure path: its folder exists, it has a suffix and matplotlib can write that format (checked before computing)."""
+    """A figure path: its folder exists, it has a suffix rotorrub can mark (checked before computing).
+
+    A device (``/dev/null``) needs no suffix: it is written in place, as PNG.
+    """
     check_folder(label, path)
     if not path:
+        return
+    from ..outputs import FIGURE_FORMATS, is_regular_or_absent
+
+    if not is_regular_or_absent(path):
         return
     suffix = Path(path).suffix.lower().lstrip(".")
     if not suffix:
         # matplotlib would silently write PATH.png while the command printed PATH: refuse instead.
         fail(f"{label}: {str(path)!r} has no suffix, so its format is unknown; give one, e.g. {Path(path).name}.png "
              "(or .pdf, .svg)")
-    from matplotlib.backend_bases import FigureCanvasBase
-
-    formats = FigureCanvasBase.get_supported_filetypes()
-    if suffix not in formats:
-        fail(f"{label}: cannot write a .{suffix} figure; use one of {', '.join('.' + f for f in sorted(formats))}")
+    if suffix not in FIGURE_FORMATS:
+        fail(f"{label}: cannot write a .{suffix} figure; use one of {', '.join('.' + f for f in FIGURE_FORMATS)} "
+             "(formats that keep rotorrub's mark, so a later run may replace the file)")
 
 
 def initial_state(items: tuple[str, ...], names: tuple[str, ...], params=None):

@@ -13,6 +13,7 @@ from ..jobs import check_count, default_solver
 from ..jobs.basins import BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
 from ..params import ParameterError
 from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
+from .app import json_option
 
 
 def _number(text: str, option: str, what: str) -> float:
@@ -109,7 +110,7 @@ def _stable_branch(p, res) -> list[dict]:
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure: basin image (one speed) or stacked fractions (--speeds).")
 @click.option("--store", type=click.Path(), help="Zarr store of the result (over --speeds: written speed by speed, resumable).")
 @click.option("--resume", is_flag=True, help="Continue the --speeds store given (computes only the speeds not stored).")
-@click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
+@json_option()
 @click.option("--progress/--no-progress", default=True, show_default=True, help="Progress bar on stderr.")
 @click.option("--branches", "with_branches", is_flag=True,
               help="--speeds: also follow the period-1 orbit by continuation over the range, draw its stable part on the "

@@ -9,6 +9,7 @@ import click
 from ..jobs.linear import CampbellSpec, ResponseSpec
 from ..params import ParameterError
 from .app import build_spec, check_figure, check_folder, cli, fail, fmt_num, load_kernels, one_line_errors, param_options, params_from_options
+from .app import json_option
 
 
 def _speeds(text: str):
@@ -85,7 +86,7 @@ def _coefficient_table(r):
 _SPEEDS = click.option("--speeds", metavar="START:STOP:STEP", required=True, help="Shaft speeds [rad/s]; STOP included when on the grid.")
 _OUT = click.option("--out", type=click.Path(dir_okay=False), help="Figure file (.png, .pdf, .svg).")
 _DATA = click.option("--data", type=click.Path(dir_okay=False), help="NetCDF file with every number (SI units, parameters in the attributes).")
-_JSON = click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout (SI units).")
+_JSON = json_option("Print one JSON object on stdout (SI units).")
 _QUIET = click.option("--quiet", is_flag=True, help="No progress bar.")
 
 

@@ -10,7 +10,7 @@ import click
 
 from . import basins, linear, orbits, presets, reproduce, runup, simulate, store, sweeps  # noqa: F401  (each registers its commands on the group)
 from ..outputs import OutputError
-from .app import Terminated, cli
+from .app import INVOCATION, Terminated, cli, report_interrupt
 
 
 def _terminate(signum, frame) -> None:
@@ -23,6 +23,7 @@ def main(argv: list[str] | None = None) -> int:
     SIGTERM ends a command like Ctrl-C (a sweep keeps its finished blocks),
     with exit code 143 (128 + 15) instead of 130.
     """
+    INVOCATION.reset()
     previous = None
     if threading.current_thread() is threading.main_thread():
         previous = signal.signal(signal.SIGTERM, _terminate)
@@ -34,9 +35,11 @@ def main(argv: list[str] | None = None) -> int:
         return exc.exit_code
     except click.exceptions.Abort as exc:
         if isinstance(exc.__cause__, Terminated):
+            report_interrupt(Terminated.exit_code)
             click.echo("rotorrub: terminated", err=True)
             return Terminated.exit_code
-        click.echo("rotorrub: aborted", err=True)
+        report_interrupt(130)
+        click.echo("rotorrub: interrupted" if isinstance(exc.__cause__, KeyboardInterrupt) else "rotorrub: aborted", err=True)
         return 130
     except click.ClickException as exc:
         msg = exc.format_message().replace("\n", " ")

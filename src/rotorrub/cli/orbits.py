@@ -12,6 +12,7 @@ import click
 from ..jobs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, ORBIT_MAX_ITER, ORBIT_TOL, SHOOTING_RTOL, BranchSpec, CurveSpec, OrbitSpec, shooting_solver
 from ..params import ParameterError
 from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, param_options, params_from_options
+from .app import json_option
 
 
 def _check_rtol(rtol: float):
@@ -83,7 +84,7 @@ def _open_store(option: str, path: str):
 @click.option("--max-iter", type=int, default=ORBIT_MAX_ITER, show_default=True, help="Most Newton steps.")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure of the multipliers in the complex plane.")
 @click.option("--data", type=click.Path(dir_okay=False), help="NetCDF file with the orbit and its multipliers.")
-@click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
+@json_option()
 def floquet(preset, params_file, sets, speed, n, initial, from_store, rtol, tol, max_iter, out, data, as_json):
     """A periodic orbit at one speed by shooting, with its Floquet multipliers and stability."""
     p = params_from_options(preset, params_file, sets)
@@ -166,7 +167,7 @@ def _orbit_dataset(r, solver):
 @click.option("--curve-out", type=click.Path(dir_okay=False), help="Figure of the bifurcation curve in the (--param, --param2) plane.")
 @click.option("--map", "map_store", type=click.Path(), help="A two-parameter map store (rotorrub design/bifurcation --param2 --store) drawn under the curve.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
-@click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
+@json_option()
 def continue_(preset, params_file, sets, param, start, to, speed, n, initial, step, max_points, max_period, rtol, coord,
               background, out, multipliers_out, store, data, param2, from2, to2, bif_index, curve_out, map_store, quiet,
               as_json):

@@ -11,6 +11,7 @@ import click
 from ..outputs import write_text
 from ..params import ParameterError
 from .app import as_option, cli, fail, load_kernels, one_line_errors
+from .app import emit_json, json_option
 
 
 CALIBRATE_OPTIONS = {"c_values": "--c", "mu_values": "--mu", "rigid_step": "--rigid-step",
@@ -53,7 +54,7 @@ def _floats(text: str, option: str) -> tuple[float, ...]:
 @click.option("--stator-step", type=float, default=25.0, show_default=True, help="Speed step of the stator-dynamics regime sweep [rad/s].")
 @click.option("--workers", type=int, help="Local worker processes (default: all cores).")
 @click.option("--presets-dir", type=click.Path(file_okay=False), help="Write paper-rigid-calibrated.toml and paper-stator-calibrated.toml here.")
-@click.option("--json", "as_json", is_flag=True, help="Print the ranked candidates as one JSON object.")
+@json_option("Print the ranked candidates as one JSON object.")
 def calibrate(out, c_text, mu_text, top, rigid_step, stator_step, workers, presets_dir, as_json):
     """Search the bearing clearance c and oil viscosity mu that best reproduce the paper.
 
@@ -85,6 +86,15 @@ def calibrate(out, c_text, mu_text, top, rigid_step, stator_step, workers, prese
     _own(out, "calibration", "calibration.json")
     if presets_dir:
         _own(presets_dir, None, None, label="--presets-dir")
+        from ..outputs import OutputError, check_writable
+
+        for base in ("paper-rigid", "paper-stator"):  # a file of the user's under a preset's name stays theirs
+            if not Path(presets_dir).is_dir():
+                break
+            try:
+                check_writable(Path(presets_dir) / f"{base}-calibrated.toml", "--presets-dir")
+            except OutputError as exc:
+                fail(str(exc))
     load_kernels()
     try:
         with one_line_errors(f"; the finished candidates are in {str(Path(out) / 'calibration.json')!r}: "
@@ -102,7 +112,7 @@ def calibrate(out, c_text, mu_text, top, rigid_step, stator_step, workers, prese
         for base in ("paper-rigid", "paper-stator"):
             write_text(folder / f"{base}-calibrated.toml", calibrated_preset(base, best, "Same bearing for both models."))
     if as_json:
-        click.echo(json.dumps({"best": asdict(best), "ranked": [asdict(c) for c in ranked]}, allow_nan=False))
+        emit_json({"best": asdict(best), "ranked": [asdict(c) for c in ranked]})
         return
     for c in ranked:
         click.echo(f"c {c.c * 1e3:.3g} mm  mu {c.mu:.3g} Pa s  J {c.objective:.3f}  rub mismatch {c.rub_mismatch:.2f}  "

@@ -14,6 +14,7 @@ from ..jobs import default_solver
 from ..jobs.runup import RUNUP_SAMPLES_PER_REV, RunupSpec
 from ..params import ParameterError
 from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, param_options, params_from_options, solver_from_options, solver_options
+from .app import json_option
 
 KINDS = ("overview", "bode", "polar", "waterfall", "full-spectrum", "spectrogram", "orbit", "keyphasor", "centreline")
 _OPTION = {"speed": "--from"}  # this command's one override of cli.app.OPTION_NAMES (a profile's speed is its start)
@@ -102,7 +103,7 @@ def _load_runup_kernels():
 @click.option("--steady", "steady_store", metavar="STORE.zarr", help="A bifurcation store (a speed sweep) drawn under --kind keyphasor: "
               "does the run follow the steady branches?")
 @click.option("--data", type=click.Path(dir_okay=False), help="NetCDF file: tracking per revolution, keyphasor and dense samples.")
-@click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
+@json_option()
 @click.option("--both", is_flag=True, help="Then run the profile back (a run-up's coast-down, from where it ended) and overlay the two: "
               "jumps and hysteresis show; --json adds it as 'reverse', --data writes it beside (NAME-reverse.nc).")
 @click.option("--quiet", is_flag=True, help="No progress bar.")

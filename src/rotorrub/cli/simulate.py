@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import json
-
 import click
 
 from .. import jobs
 from ..jobs import LyapunovSpec, SimulationSpec
 from ..params import ParameterError
 from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, check_scaling, cli, deprecated, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
+from .app import INVOCATION, finish, json_option
 
 
 @cli.command(epilog=EXIT_CODES_HELP)
@@ -23,7 +22,7 @@ from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_fig
 @click.option("--coord", default="x1", show_default=True, help="State plotted in the figure (x1, y1, x2, ...).")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure file (.png, .pdf, .svg).")
 @click.option("--data", type=click.Path(dir_okay=False), help="NetCDF file for the full result.")
-@click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
+@json_option()
 @yes_option
 def simulate(preset, params_file, sets, speed, transient, periods, samples_per_period, method, rtol, atol, rk4_steps, initial, coord, out, data, as_json, yes):
     """Simulate one shaft speed: figure, NetCDF data, JSON summary.
@@ -47,6 +46,7 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
     check_scaling(p, spec.speed)
     estimate = simulate_estimate(transient, periods, samples_per_period, p.n_states)
     check_budget(estimate, "--periods/--transient/--samples-per-period", yes)
+    INVOCATION.done.update({"speed": spec.speed})
     with one_line_errors():  # Ctrl-C: one line, exit 130 (the run checks for it between compiled calls)
         load_kernels()
         from ..simulation import run_simulation
@@ -60,21 +60,21 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
     if data:
         result.to_netcdf(data)
     s = result.summary()
-    if as_json:
-        click.echo(json.dumps(s, allow_nan=False))
-    else:
+
+    def text() -> None:
         click.echo(f"speed {speed:g} rad/s, {p.stator} stator: status {s['status']}" + (f" ({s['message']})" if result.message else ""))
         click.echo(f"  distinct Poincare points {result.distinct_poincare_points()}, rub fraction {fmt_num(s['rub_fraction'])}, max |r|/h {fmt_num(s['max_relative_radius'])}")
         click.echo(f"  max contact force {fmt_num(s['max_contact_force'], 'N')}, min film thickness {fmt_num(s['min_film_thickness'], 'm')}")
         for label, path in (("figure", out), ("data", data)):
             if path:
                 click.echo(f"  {label}: {path}")
+
     if result.settled is False:
         click.echo(f"rotorrub: warning: the sampled window had not settled (the Poincare samples still drift after "
                    f"{result.transient_used} revolutions); raise --transient", err=True)
     if result.failure_kind is not None and as_json:
         click.echo(f"rotorrub: {result.message}", err=True)
-    click.get_current_context().exit(run_exit_code(result.failure_kind, result.settled))
+    finish(s, run_exit_code(result.failure_kind, result.settled), text=text)
 
 
 @cli.command(epilog=EXIT_CODES_HELP)
@@ -89,7 +89,7 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
 @click.option("--exponents", "n_exponents", type=int, default=1, show_default=True, help="Number of exponents (QR; tangent only).")
 @click.option("--rtol", type=float, default=jobs.lyapunov_solver().rtol, show_default=True, help="Relative tolerance of the integration.")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure of the running estimate (the paper's Figs 12-13).")
-@click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
+@json_option()
 @yes_option
 def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, estimator_alias, n_exponents, rtol, out, as_json, yes):
     """Maximum Lyapunov exponent at one speed, per revolution and per second.
@@ -131,13 +131,13 @@ def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, es
 
     s = r.summary()
     s["failure_kind"] = failure_kind(r.status, solver)
-    if as_json:
-        click.echo(json.dumps(s, allow_nan=False))
-    else:
+
+    def text() -> None:
         click.echo(f"speed {speed:g} rad/s: MLE {fmt_num(s['mle'])} +- {fmt_num(s['uncertainty'])} per revolution "
                    f"({fmt_num(s['mle_per_second'])} per second), status {s['status']}")
         if out:
             click.echo(f"  figure: {out}")
+
     if s["failure_kind"] is not None:
         click.echo(f"rotorrub: {s['failure_kind']} failure: {s.get('message', s['status'])}", err=True)
-    click.get_current_context().exit(run_exit_code(s["failure_kind"]))
+    finish(s, run_exit_code(s["failure_kind"]), text=text)

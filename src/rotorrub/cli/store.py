@@ -8,13 +8,14 @@ from pathlib import Path
 import click
 
 from .app import cli, fail
+from .app import json_option
 
 EXIT_DAMAGED = 1  # the store's metadata, or a block marked done, is damaged
 
 
 @cli.command()
 @click.argument("store", type=click.Path(file_okay=False))
-@click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
+@json_option()
 def check(store, as_json):
     """Check a sweep store's integrity: which blocks are done, pending, damaged.
 

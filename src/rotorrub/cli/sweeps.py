@@ -13,6 +13,7 @@ import click
 from ..jobs import CLASSIFY_LYAPUNOV_PERIODS, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods, sweep_solver
 from ..params import ParameterError
 from .app import SWEEP_EXIT_HELP, announce_long, as_option, check_budget, check_figure, cli, deprecated, fail, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
+from .app import INVOCATION, emit_json, json_option
 
 
 FOLLOW = ("none", "up", "down", "both")  # --follow; the sweep spec's continuation calls "none" "fresh"
@@ -79,7 +80,7 @@ def _sweep_options(f):
         click.option("--store", type=click.Path(file_okay=False), help="Zarr store written block by block (resumable)."),
         click.option("--resume", is_flag=True, help="Continue an interrupted run of the same command in --store."),
         click.option("--overwrite", is_flag=True, help="Replace an existing --store (only a rotorrub sweep store holding nothing else)."),
-        click.option("--json", "as_json", is_flag=True, help="Print one JSON summary object on stdout."),
+        json_option("Print one JSON summary object on stdout."),
         click.option("--quiet", is_flag=True, help="No progress bar."),
         click.option("--yes", is_flag=True, help="Start even when the estimate exceeds this machine's memory or a day of its cores."),
     ]
@@ -237,6 +238,8 @@ def _run_sweep(o: SweepOptions):
     except ParameterError as exc:
         fail(str(exc))
     where = f"; the finished blocks are in {o.store!r}: rerun the same command with --resume" if o.store else ""
+    INVOCATION.done.update({"store": o.store, "points": spec.n_points,
+                            "finished_points": (lambda: _finished_points(o.store)) if o.store else 0})
     try:
         with one_line_errors(where):
             run = run_sweep(spec, o.store, resume=resume, overwrite=o.overwrite, executor=executor, progress=not o.quiet,
@@ -244,6 +247,14 @@ def _run_sweep(o: SweepOptions):
     finally:
         executor.close()
     return run
+
+
+def _finished_points(store: str) -> int:
+    """Points of ``store`` whose block is marked done (what an interrupted sweep kept)."""
+    from ..sweeps.store import open_dataset, status_counts
+
+    counts = status_counts(open_dataset(store))
+    return int(sum(v for k, v in counts.items() if k != "not-computed"))
 
 
 def _span_size(text: str | None, num: int | None) -> int | None:
@@ -394,7 +405,7 @@ def classify(lyapunov_periods, out, as_json, **options):
 
         plot_bifurcation(run.dataset, "x1", out, by_regime=True)
     if as_json:
-        click.echo(json.dumps(records, allow_nan=False))
+        emit_json({"command": "classify", "axis": run.spec.axis.name, "unit": run.spec.axis.unit, "points": records})
         return
     name = run.spec.axis.name
     for line in regime_table(records, name, run.spec.axis.unit):
@@ -448,7 +459,7 @@ def plot(store, out, kind, coord, by_regime):
 @click.option("--store", type=click.Path(file_okay=False), help="Zarr store (resumable; continued when it exists).")
 @click.option("--overwrite", is_flag=True, help="Replace an existing --store (only a rotorrub sweep store holding nothing else).")
 @click.option("--out", type=click.Path(dir_okay=False), help="Regime map figure.")
-@click.option("--json", "as_json", is_flag=True, help="Print one JSON object: per value, the chaotic count, and the sentence.")
+@json_option("Print one JSON object: per value, the chaotic count, and the sentence.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @click.option("--yes", is_flag=True, help="Start even when the estimate exceeds this machine's memory or a day of its cores.")
 def design(preset, params_file, sets, speeds, param, values, num, log, transient_text, max_transient, periods,
