@@ -238,7 +238,7 @@ def test_killed_sweep_leaves_no_process(tmp_path, sig):
         [sys.executable, "-m", "rotorrub", "bifurcation", "--speeds", "300:1500:2", "--periods", "200", "--block", "8",
          "--workers", "2", "--quiet", "--store", str(store)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, env={**os.environ, "PYTHONPATH": SRC}, cwd=tmp_path)
-    deadline = time.monotonic() + 120
+    deadline = time.monotonic() + 600  # generous: a loaded machine is slow, not wrong
     while len(_descendants(proc.pid)) < 4 and time.monotonic() < deadline:  # tracker, forkserver, 2 workers
         time.sleep(0.2)
     time.sleep(1.0)

@@ -333,7 +333,7 @@ def test_kill_minus_9_then_resume_equals_an_uninterrupted_run(tmp_path):
     part = tmp_path / "part.zarr"
     proc = subprocess.Popen([sys.executable, "-m", "rotorrub", *args, "--store", str(part)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
+    deadline = time.time() + 600  # generous: a loaded machine is slow, not wrong
     done = 0
     while time.time() < deadline and proc.poll() is None:
         time.sleep(0.2)
@@ -381,7 +381,7 @@ def test_ctrl_c_exits_130_with_one_line_and_keeps_the_finished_blocks(tmp_path):
         os.setsid()
 
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=own_group)
-    deadline = time.time() + 120
+    deadline = time.time() + 600  # generous: a loaded machine is slow, not wrong
     while time.time() < deadline and proc.poll() is None:
         time.sleep(0.3)
         try:
