@@ -345,3 +345,145 @@ def test_api_refuses_a_dict_a_flag_for_a_speed_and_a_journal_outside_the_bearing
     r = rotorrub.simulate(p, 300.0, transient=0, periods=2, samples_per_period=4, y0=y0)
     rest = rotorrub.simulate(p, 300.0, transient=0, periods=2, samples_per_period=4)
     assert r.status == rest.status == "ok" and not np.allclose(r.poincare[0], rest.poincare[0])
+
+
+# ---- the generated matrix: every numeric and choice option of every command ---------------------
+#
+# For each command, a valid base invocation; for each of its options of type float or int, four
+# values that must be refused while the options are checked (one line naming the option, exit 2):
+# a bad value (-1), an overflow (1e308, or 10**20 for an integer), a subnormal number (1e-320) and a
+# wrong type (text). A choice gets a value outside it. Every other option (text, paths) must appear
+# in a MATRIX row of its command, or in NOT_GENERATED with the reason. So a new command or a new
+# option without rows fails the suite.
+
+BASES = {
+    "simulate": ["simulate", "--speed", "300"],
+    "lyapunov": ["lyapunov", "--speed", "300"],
+    "bifurcation": ["bifurcation", "--speeds", "300:320:10"],
+    "classify": ["classify", "--speeds", "300:320:10"],
+    "design": ["design", "--preset", "paper-stator", "--speeds", "300:320:10", "--values", "1e6:1e8", "--num", "2"],
+    "floquet": ["floquet", "--speed", "300"],
+    "continue": ["continue", "--from", "300", "--to", "400"],
+    "basins": ["basins", "--speed", "300", "--samples", "10"],
+    "campbell": ["campbell", "--speeds", "100:200:10"],
+    "response": ["response", "--speeds", "100:200:10"],
+    "runup": ["runup", "--from", "100", "--to", "200", "--rate", "20"],
+    "calibrate": ["calibrate", "--out", "cal-out"],
+    "reproduce": ["reproduce", "--out", "rep-out"],
+    "plot": ["plot", "no-store.zarr"],
+    "check": ["check", "no-store.zarr"],
+    "presets": ["presets"],
+    "show-preset": ["show-preset", "paper-rigid"],
+}
+
+# Options whose value is not a number of their own (flags need none; these are read as text or paths,
+# and their bad values are rows of MATRIX or of the store and output tests): named with the reason.
+NOT_GENERATED = {
+    "--preset": "a name: MATRIX rows", "--params": "a path: MATRIX rows", "--set": "KEY=VALUE: MATRIX rows",
+    "--out": "a path: test_safety, test_pipeline", "--data": "a path: test_safety, test_pipeline",
+    "--amplitude": "a path: test_safety", "--multipliers-out": "a path: test_orbits", "--curve-out": "a path",
+    "--store": "a store: test_safety, test_stores", "--from-store": "a store: test_stores",
+    "--background": "a store: test_stores", "--map": "a store: test_stores", "--steady": "a store: test_stores",
+    "--presets-dir": "a folder: test_pipeline", "--scheduler": "an address: test_sweeps",
+    "--coord": "a state name: MATRIX rows", "--initial": "STATE=VALUE: MATRIX rows",
+    "--param": "a key: MATRIX rows", "--param2": "a key: MATRIX rows", "--profile": "a profile or file: test_runup",
+    "--rigid-preset": "a preset name: MATRIX rows", "--stator-preset": "a preset name: MATRIX rows",
+}
+# Text options that hold numbers (ranges, lists): their generated cases, spelled per option.
+NUMBER_TEXT = {
+    "--speeds": ["300:1e308:10", "1e-320:1e-319:1e-320", "300:200:10", "a:b:c"],
+    "--values": ["1e6:1e308", "1e-320:1e-319", "1e8:1e6", "a:b"],
+    "--values2": ["1e6:1e308", "1e-320:1e-319", "1e8:1e6", "a:b"],
+    "--transient": ["-1", "100000000000000000000", "1e-320", "abc"],
+    "--grid": ["x1=-2:2:100000000000", "x1=1e-320:2e-320:3", "x1=2:-2:11", "x1=a:b:c"],
+    "--box": ["x1=-1e308:1e308", "x1=1e-320:2e-320", "x1=2:-2", "x1=a:b"],
+    "--operating": ["1e300:1e301", "1e-320:2e-320", "900:100", "a:b"],
+    "--c": ["1e308", "1e-320", "-1", "abc"],
+    "--mu": ["1e308", "1e-320", "-1", "abc"],
+}
+
+
+def _generated_rows():
+    import click
+
+    from rotorrub.cli.app import cli
+
+    rows = []
+    for name, command in sorted(cli.commands.items()):
+        base = BASES[name]
+        for param in command.params:
+            if not isinstance(param, click.Option) or param.is_flag or param.hidden:
+                continue
+            option = param.opts[0]
+            if isinstance(param.type, click.Choice):
+                values = ["no-such-choice"]
+            elif option in NUMBER_TEXT:
+                values = NUMBER_TEXT[option]
+            elif isinstance(param.type, click.types.FloatParamType):
+                values = ["-1", "1e308", "1e-320", "abc"]
+            elif isinstance(param.type, click.types.IntParamType):
+                values = ["-1", "100000000000000000000", "1e-320", "abc"]
+            else:
+                continue
+            for value in values:
+                argv = list(base)
+                if option in argv:
+                    argv[argv.index(option) + 1] = value
+                else:
+                    argv += [option, value]
+                rows.append((argv, option))
+    return rows
+
+
+GENERATED = _generated_rows()
+
+
+class ReachedComputing(Exception):
+    """The command got past its checks: the generated bad value was accepted."""
+
+
+@pytest.fixture
+def no_computing(monkeypatch):
+    """Any command that gets as far as loading its kernels stops there (a bad value let through)."""
+    import importlib
+
+    def boom(*args, **kwargs):
+        raise ReachedComputing
+
+    for module in ("app", "simulate", "sweeps", "orbits", "basins", "linear", "runup", "reproduce", "store"):
+        mod = importlib.import_module(f"rotorrub.cli.{module}")
+        for attr in ("load_kernels", "_load_runup_kernels"):
+            if hasattr(mod, attr):
+                monkeypatch.setattr(mod, attr, boom)
+
+
+@pytest.mark.parametrize("argv, option", GENERATED, ids=[" ".join(a[:1] + a[-2:])[:70] for a, _ in GENERATED])
+def test_generated_bad_values_are_refused_naming_the_option(argv, option, workdir, capfd, no_computing):
+    try:
+        code = main(list(argv))
+    except ReachedComputing:
+        pytest.fail(f"{' '.join(argv)}: accepted; it must be refused naming {option}")
+    line = one_error_line(capfd)
+    assert code == 2, line
+    assert option in line or option.lstrip("-") in line, line
+
+
+def test_every_option_of_every_command_has_rows():
+    """A new command needs a base invocation; a new option a generated kind or MATRIX rows."""
+    import click
+
+    from rotorrub.cli.app import cli
+
+    assert set(cli.commands) == set(BASES), sorted(set(cli.commands) ^ set(BASES))
+    generated = {(argv[0], option) for argv, option in GENERATED}
+    in_matrix = {(argv[0], word) for argv, _ in MATRIX for word in argv if word.startswith("--")}
+    missing = []
+    for name, command in cli.commands.items():
+        for param in command.params:
+            if not isinstance(param, click.Option) or param.is_flag or param.hidden:
+                continue
+            option = param.opts[0]
+            if (name, option) in generated or (name, option) in in_matrix or option in NOT_GENERATED:
+                continue
+            missing.append(f"{name} {option}")
+    assert not missing, missing

@@ -282,7 +282,8 @@ def solver_from_options(method: str, rtol: float, atol: float, rk4_steps: int):
     from ..integrate import RK4, make_solver  # the solver objects, not the compiled loop
 
     try:
-        return RK4(steps_per_period=rk4_steps) if method == "rk4" else make_solver(method, rtol=rtol, atol=atol)
+        fixed = RK4(steps_per_period=rk4_steps)  # checked with any method: a bad value is never silently unused
+        return fixed if method == "rk4" else make_solver(method, rtol=rtol, atol=atol)
     except ValueError as exc:
         fail(f"--method/--rtol/--atol/--rk4-steps: {exc}")
 
@@ -293,6 +294,18 @@ def check_scaling(params, speed: float) -> None:
 
     try:
         coefficients(params, speed)
+    except ParameterError as exc:
+        fail(as_option(exc))
+
+
+def check_workers_option(workers: int | None) -> None:
+    """--workers: None (all cores) or a number of processes this machine can run (exit 2 otherwise)."""
+    if workers is None:
+        return
+    from ..sweeps.executors import check_workers
+
+    try:
+        check_workers(workers)
     except ParameterError as exc:
         fail(as_option(exc))
 

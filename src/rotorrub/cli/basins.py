@@ -13,7 +13,7 @@ from ..jobs import check_count, default_solver
 from ..jobs.basins import BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
 from ..params import ParameterError
 from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
-from .app import json_option
+from .app import check_workers_option, json_option
 
 
 def _number(text: str, option: str, what: str) -> float:
@@ -152,8 +152,7 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
         box_spec = box_spec or DEFAULT_BOX
     if stability_id is not None and (stability_samples < 1 or not (stability_size > 0 and math.isfinite(stability_size))):
         fail("--stability-samples/--stability-size: need >= 1 disturbance of a finite size > 0")
-    if workers is not None and workers < 1:
-        fail(f"--workers: must be >= 1, got {workers}")
+    check_workers_option(workers)
     if scheduler and dask_mode:
         fail("give --scheduler or --dask local, not both")
     check_figure("--out", out)

@@ -11,7 +11,7 @@ import click
 from ..outputs import write_text
 from ..params import ParameterError
 from .app import as_option, cli, fail, load_kernels, one_line_errors
-from .app import emit_json, json_option
+from .app import check_workers_option, emit_json, json_option
 
 
 CALIBRATE_OPTIONS = {"c_values": "--c", "mu_values": "--mu", "rigid_step": "--rigid-step",
@@ -49,7 +49,7 @@ def _floats(text: str, option: str) -> tuple[float, ...]:
 @click.option("--out", type=click.Path(file_okay=False), required=True, help="Folder of calibration.json (resumed when it exists; a new, empty or rotorrub-made folder).")
 @click.option("--c", "c_text", metavar="LIST", help="Bearing clearances c to search [m], comma-separated (default 0.04-0.13 mm, 9 values).")
 @click.option("--mu", "mu_text", metavar="LIST", help="Oil viscosities mu to search [Pa s], comma-separated (default 0.006-0.06, 7 values).")
-@click.option("--top", type=int, default=6, show_default=True, help="Candidates of the rub stage carried to the regime stage.")
+@click.option("--top", type=int, help="Candidates of the rub stage carried to the regime stage (default 6, or all of a smaller grid).")
 @click.option("--rigid-step", type=float, default=20.0, show_default=True, help="Speed step of the rigid-stator regime sweep [rad/s].")
 @click.option("--stator-step", type=float, default=25.0, show_default=True, help="Speed step of the stator-dynamics regime sweep [rad/s].")
 @click.option("--workers", type=int, help="Local worker processes (default: all cores).")
@@ -64,6 +64,7 @@ def calibrate(out, c_text, mu_text, top, rigid_step, stator_step, workers, prese
     the paper's statements. About 3 minutes with the defaults on 2 cores;
     see rotorrub.reproduce.calibrate for the objective.
     """
+    check_workers_option(workers)
     from dataclasses import asdict
 
     from ..reproduce.calibrate import Calibration, CalibrationPlan, preset_text as calibrated_preset
@@ -73,6 +74,8 @@ def calibrate(out, c_text, mu_text, top, rigid_step, stator_step, workers, prese
         kw["c_values"] = _floats(c_text, "--c")
     if mu_text is not None:
         kw["mu_values"] = _floats(mu_text, "--mu")
+    if top is None:  # the default carries six, or every candidate of a smaller grid
+        top = min(CalibrationPlan.top, len(kw.get("c_values", CalibrationPlan.c_values)) * len(kw.get("mu_values", CalibrationPlan.mu_values)))
     try:
         plan = CalibrationPlan(top=top, rigid_step=rigid_step, stator_step=stator_step, **kw)
     except ParameterError as exc:
@@ -136,6 +139,7 @@ def reproduce(out, quick, workers, rigid_preset, stator_preset, quiet):
     numerical robustness checks, the central claim and the design map.
     Sweeps are kept under OUT/data and resumed if the run is repeated.
     """
+    check_workers_option(workers)
     from ..reproduce.plan import make_plan
 
     try:

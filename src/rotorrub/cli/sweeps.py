@@ -13,7 +13,7 @@ import click
 from ..jobs import CLASSIFY_LYAPUNOV_PERIODS, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods, sweep_solver
 from ..params import ParameterError
 from .app import SWEEP_EXIT_HELP, announce_long, as_option, check_budget, check_figure, cli, deprecated, fail, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
-from .app import INVOCATION, emit_json, json_option
+from .app import INVOCATION, check_workers_option, emit_json, json_option
 
 
 FOLLOW = ("none", "up", "down", "both")  # --follow; the sweep spec's continuation calls "none" "fresh"
@@ -185,8 +185,7 @@ def _check_run_options(o: SweepOptions, p) -> bool:
     if o.coord not in (names := p.state_names):
         fail(f"--coord: unknown state {o.coord!r}; states are {', '.join(names)}")
     _check_store(o.store, resume, o.overwrite, o.continue_existing)
-    if o.workers is not None and o.workers < 1:
-        fail(f"--workers: must be >= 1, got {o.workers}")
+    check_workers_option(o.workers)
     return resume
 
 
@@ -279,8 +278,16 @@ def _check_size(p, o: SweepOptions, option: str, option2: str):
     """Estimate the sweep from its options before building any grid: refuse a huge one (unless
     --yes). Returns the estimate (None when the ranges do not parse), announced once all checks passed."""
     from ..budget import SWEEP_POINT_ARRAYS, sweep_estimate
+    from ..jobs import check_count
     from ..sweeps.executors import default_workers
+    from ..sweeps.grid import MAX_POINTS
 
+    check_workers_option(o.workers)  # the estimate trusts these two
+    if o.block is not None:
+        try:
+            check_count("block", o.block, 1, high=MAX_POINTS)
+        except ParameterError as exc:
+            fail(as_option(exc))
     values = o.values if o.param else None
     values2 = o.values2 if o.param2 else None
     n1 = _span_size(o.speeds if o.speeds else values, None if o.speeds else o.num)
@@ -297,8 +304,10 @@ def _check_size(p, o: SweepOptions, option: str, option2: str):
     revs = max(transient, 0) + max(o.periods, 0) + max(o.lyapunov_periods, 0)
     cores = o.workers if o.workers else default_workers()
     estimate = sweep_estimate(points, revs, max(o.periods, 0), p.n_states, SWEEP_POINT_ARRAYS, o.block or 32, cores)
-    names = option + (f" x {option2}" if values2 is not None else "")
-    check_budget(estimate, f"{names}/--periods/--max-transient", o.yes, time_limited=not o.scheduler, announce=False)
+    names = option + ("/--num" if values is not None and o.num else "")
+    names += (f" x {option2}" + ("/--num2" if o.num2 else "")) if values2 is not None else ""
+    counts = "/--periods/--max-transient" + ("/--lyapunov-periods" if o.lyapunov_periods else "")
+    check_budget(estimate, f"{names}{counts}", o.yes, time_limited=not o.scheduler, announce=False)
     if o.store and not o.yes and not Path(o.store).exists():
         from ..budget import disk_refusal
 

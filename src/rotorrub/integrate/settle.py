@@ -56,8 +56,8 @@ class Settle:
     min_transient: int = 0
 
     def __post_init__(self) -> None:
-        if not (0.0 < self.tol < 1.0) or not math.isfinite(self.tol):
-            raise ValueError(f"settle tolerance must lie in (0, 1), got {self.tol!r}")
+        if not (1e-15 <= self.tol < 1.0) or not math.isfinite(self.tol):
+            raise ValueError(f"settle tolerance must lie in [1e-15, 1) (below it no integrator's noise settles), got {self.tol!r}")
         if int(self.max_order) < 1:
             raise ValueError(f"settle max_order must be >= 1, got {self.max_order!r}")
         if int(self.min_transient) < 0:

@@ -10,6 +10,7 @@ not global error).
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -64,6 +65,8 @@ class _Adaptive:
             raise ValueError(f"rtol and atol must be positive numbers, got rtol={self.rtol!r}, atol={self.atol!r}")
         if not (RTOL_MIN <= self.rtol <= RTOL_MAX):
             raise ValueError(f"rtol={self.rtol!r} is outside what the methods can honour; use {RTOL_MIN:g} <= rtol <= {RTOL_MAX:g}")
+        if self.atol < sys.float_info.min:
+            raise ValueError(f"atol={self.atol!r} is a subnormal number; use atol >= {sys.float_info.min:.3g} (or a sane 1e-9)")
         if self.atol > ATOL_MAX:
             raise ValueError(f"atol={self.atol!r} is looser than the methods can honour on the dimensionless state; use atol <= {ATOL_MAX:g}")
 
@@ -156,6 +159,11 @@ class Auto(_Adaptive):
     name = "auto"
 
 
+# A fixed step of 1e-7 of a period: past it, the run's step budget (max_steps) ends every run in its
+# first transient revolutions, and round-off in t + h dominates the truncation error.
+RK4_MAX_STEPS_PER_PERIOD = 10_000_000
+
+
 @dataclass(frozen=True)
 class RK4:
     """Classical fixed-step RK4, ``steps_per_period`` equal steps per sampling period.
@@ -170,8 +178,8 @@ class RK4:
     name = "rk4"
 
     def __post_init__(self) -> None:
-        if int(self.steps_per_period) < 1:
-            raise ValueError(f"steps_per_period must be >= 1, got {self.steps_per_period!r}")
+        if isinstance(self.steps_per_period, bool) or not 1 <= int(self.steps_per_period) <= RK4_MAX_STEPS_PER_PERIOD:
+            raise ValueError(f"steps_per_period must be an integer in 1..{RK4_MAX_STEPS_PER_PERIOD:,}, got {self.steps_per_period!r}")
 
 
 Solver = Auto | Dopri5 | Dop853 | Rodas | RK4

@@ -42,10 +42,12 @@ MIN_LYAPUNOV_PERIODS = 20  # the batch-means uncertainty needs at least this man
 CLASSIFY_LYAPUNOV_PERIODS = 300  # revolutions of the exponent at a sweep's non-periodic points (classify, design)
 
 
-def check_count(field_name: str, value: object, low: int, hint: str = "") -> int:
-    """An integer count >= ``low`` (a bool is not a count); else ParameterError naming the field."""
+def check_count(field_name: str, value: object, low: int, hint: str = "", high: int | None = None) -> int:
+    """An integer count >= ``low`` (and <= ``high`` where given; a bool is not a count); else ParameterError naming the field."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
         raise ParameterError(f"{field_name}: must be an integer >= {low}{hint}, got {value!r}")
+    if high is not None and value > high:
+        raise ParameterError(f"{field_name}: must be an integer <= {high:,}{hint}, got {value!r}")
     return int(value)
 
 

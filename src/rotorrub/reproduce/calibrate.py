@@ -46,6 +46,12 @@ from .claims import RIGID_CLAIMS, STATOR_CLAIMS, rub_mismatch, rub_onset, score
 RESULT_FILE = "calibration.json"
 
 
+# The largest candidate values that describe a journal bearing at all: a clearance of the journal's
+# own radius (R = 25 mm in the paper's presets) leaves no film, and a viscosity of 10 Pa s is a
+# bitumen, not a lubricating oil (ISO VG 1500 gear oil is about 1.5 Pa s at 40 C).
+CANDIDATE_BOUND = {"c_values": 25e-3, "mu_values": 10.0}
+
+
 @dataclass(frozen=True)
 class CalibrationPlan:
     """The search: grids (SI units) and the numerical settings of each stage."""
@@ -64,15 +70,18 @@ class CalibrationPlan:
     stator_preset: str = "paper-stator"
 
     def __post_init__(self) -> None:
-        for name in ("c_values", "mu_values"):
+        from ..jobs import check_count, check_positive
+
+        for name, unit in (("c_values", "m"), ("mu_values", "Pa s")):
             v = getattr(self, name)
-            if not v or any(not (math.isfinite(x) and x > 0) for x in v):
-                raise ParameterError(f"{name}: need positive values, got {v!r}")
-        for name in ("rub_step", "rigid_step", "stator_step"):
-            if not getattr(self, name) > 0:
-                raise ParameterError(f"{name}: must be > 0 rad/s")
-        if self.top < 1:
-            raise ParameterError(f"top: must be >= 1, got {self.top}")
+            if not v:
+                raise ParameterError(f"{name}: need at least one value [{unit}]")
+            for x in v:
+                check_positive(name, x, at_most=CANDIDATE_BOUND[name], unit=unit)
+        for name, span in (("rub_step", 300.0), ("rigid_step", 2400.0), ("stator_step", 2350.0)):
+            check_positive(name, getattr(self, name), at_most=span, unit="rad/s (the width of its speed range)")
+        check_count("top", self.top, 1, high=len(self.c_values) * len(self.mu_values),
+                    hint=" (at most the number of candidates, len(--c) x len(--mu))")
 
     def settings(self) -> dict[str, Any]:
         """Everything but the grids: results made with other settings are not mixed."""

@@ -23,6 +23,17 @@ from typing import Any
 from ..params import ParameterError
 
 
+# More processes than this compete for any one machine's cores instead of using them.
+MAX_WORKERS = 1024
+
+
+def check_workers(workers: object) -> int:
+    """A number of worker processes: an integer in 1..:data:`MAX_WORKERS` (ParameterError naming ``workers``)."""
+    from ..jobs import check_count
+
+    return check_count("workers", workers, 1, high=MAX_WORKERS)
+
+
 def default_workers() -> int:
     """The CPU cores this process may use."""
     try:
@@ -104,9 +115,7 @@ class LocalPool:
     name = "processes"
 
     def __init__(self, workers: int | None = None) -> None:
-        self.workers = default_workers() if workers is None else int(workers)
-        if self.workers < 1:
-            raise ParameterError(f"workers: must be >= 1, got {workers!r}")
+        self.workers = default_workers() if workers is None else check_workers(workers)
         self._pool: ProcessPoolExecutor | None = None
         self._warming: threading.Thread | None = None
 
@@ -221,7 +230,7 @@ class DaskCluster:
         self._cluster = None
         try:
             if address is None:
-                n = default_workers() if workers is None else int(workers)
+                n = default_workers() if workers is None else check_workers(workers)
                 self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
                 self.client = Client(self._cluster)
             else:

@@ -9,11 +9,12 @@ the grid) and ``START:STOP`` with a number of points, linear or logarithmic.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..params.schema import FIELDS, NUMERIC_KEYS, ParameterError
+from ..params.schema import FIELDS, MAX_SPEED, NUMERIC_KEYS, ParameterError
 
 MAX_POINTS = 10_000_000
 
@@ -40,6 +41,8 @@ class Axis:
             raise ParameterError(f"{self.name}: sweep values must be strictly increasing (give START < STOP)")
         if self.name == "speed" and v[0] <= 0:
             raise ParameterError(f"speed: sweep values must be > 0 rad/s, got {v[0]:g}")
+        if self.name == "speed" and v[-1] > MAX_SPEED:
+            raise ParameterError(f"speed: {v[-1]:g} rad/s is beyond any rotor (at most {MAX_SPEED:g} rad/s)")
         object.__setattr__(self, "values", v)
 
     @property
@@ -61,6 +64,8 @@ def _number(text: str, option: str, what: str) -> float:
         raise ParameterError(f"{option}: {what} {text!r} is not a number") from None
     if not math.isfinite(v):
         raise ParameterError(f"{option}: {what} must be finite, got {text!r}")
+    if v != 0.0 and abs(v) < sys.float_info.min:
+        raise ParameterError(f"{option}: {what} {text!r} is a subnormal number; give 0 or a value of at least {sys.float_info.min:.3g}")
     return v
 
 
@@ -103,6 +108,8 @@ def parse_span(text: str, num: int | None, log: bool = False, option: str = "--v
     start, stop = (_number(p, option, w) for p, w in zip(parts, ("START", "STOP"), strict=True))
     if num is None or int(num) < 1:
         raise ParameterError(f"{option}: give the number of points with {num_option} N (N >= 1), got {num!r}")
+    if int(num) > MAX_POINTS:
+        raise ParameterError(f"{num_option}: {num} points is more than {MAX_POINTS}; ask for fewer")
     if stop < start or (stop == start and num > 1):
         raise ParameterError(f"{option}: the range runs backwards or is empty ({start:g} to {stop:g}); give START < STOP")
     if log:

@@ -35,7 +35,7 @@ from ..integrate.solvers import Solver
 from ..integrate.solvers import describe as describe_solver
 from ..jobs import DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_count, check_lyapunov_periods
 from ..params import ParameterError, Params, check_params, check_speed
-from .grid import Axis
+from .grid import MAX_POINTS, Axis
 
 CONTINUATIONS = ("fresh", "up", "down", "both")
 DEFAULT_BLOCK = {"fresh": 8, "continued": 32}
@@ -112,7 +112,7 @@ class SweepSpec:
         check_lyapunov_periods(self.lyapunov_periods, allow_off=True)
         if self.block is None:
             object.__setattr__(self, "block", DEFAULT_BLOCK["fresh" if self.continuation == "fresh" else "continued"])
-        check_count("block", self.block, 1)
+        check_count("block", self.block, 1, high=MAX_POINTS)
         if self.y0 is not None:
             y0 = tuple(float(v) for v in self.y0)
             if len(y0) != self.params.n_states or not all(math.isfinite(v) for v in y0):
