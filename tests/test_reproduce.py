@@ -227,3 +227,13 @@ def test_report_lists_the_branch_bifurcations_beside_the_papers_transitions(tiny
             bounds = [c.lo for c in (RIGID_CLAIMS if "rigid" in name else STATOR_CLAIMS) if c.lo not in (100.0, 150.0)]
             assert b["paper_transition"] == min(bounds, key=lambda x: abs(x - b["value"]))
     assert "basins" not in findings  # the quick plan leaves the basins out (the report says so)
+
+
+def test_the_table_names_every_regime_found_in_a_range():
+    """A stated range where five regimes were found lists all five (a period-3 speed was once dropped)."""
+    from rotorrub.reproduce.report import found_text
+
+    found = {"quasi-periodic": 40, "period-1": 30, "chaotic": 2, "unsettled": 2, "period-3": 1}
+    text = found_text(found)
+    assert text == "quasi-periodic 40, period-1 30, chaotic 2, unsettled 2, period-3 1"
+    assert sum(int(part.rsplit(" ", 1)[1]) for part in text.split(", ")) == sum(found.values())

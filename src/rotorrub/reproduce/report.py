@@ -131,8 +131,10 @@ def _fmt(v: Any, spec: str = ".4g") -> str:
     return str(v)
 
 
-def _found(found: dict[str, int]) -> str:
-    return ", ".join(f"{k} {v}" for k, v in list(found.items())[:4]) or "-"
+def found_text(found: dict[str, int]) -> str:
+    """Every regime found over a stated range with its count of speeds, the most frequent first."""
+    ranked = sorted(found.items(), key=lambda kv: (-kv[1], kv[0]))
+    return ", ".join(f"{k} {v}" for k, v in ranked) or "-"
 
 
 def _onset(t: dict) -> str:
@@ -333,7 +335,7 @@ def build_blocks(f: dict[str, Any], folder: Path) -> list[Block]:
             head.append("uncalibrated presets agree")
         rows = []
         for i, r in enumerate(t["rows"]):
-            row = [r["range"], r["paper"], r["scored"], _pct(r["agree"], r["scored"]), _found(r["found"])]
+            row = [r["range"], r["paper"], r["scored"], _pct(r["agree"], r["scored"]), found_text(r["found"])]
             if assumed:
                 a = assumed["rows"][i]
                 row.append(_pct(a["agree"], a["scored"]))
