@@ -12,6 +12,7 @@ import pytest
 import xarray as xr
 
 import rotorrub
+from messages import own_lines
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:
@@ -125,21 +126,21 @@ def test_options_are_checked_before_the_kernels_load(args):
     res = subprocess.run([sys.executable, "-c", CHECK_BEFORE_COMPILING, *args], capture_output=True, text=True,
                          timeout=120)
     assert res.stdout.strip() == "2 []", (res.stdout, res.stderr)
-    assert len(res.stderr.strip().splitlines()) == 1 and "Traceback" not in res.stderr, res.stderr
+    assert len(own_lines(res.stderr)) == 1 and "Traceback" not in res.stderr, res.stderr
 
 
 def test_malformed_toml_is_one_line(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("m1 = = 3\n")
     res = run_cli("simulate", "--params", str(bad), "--speed", "300")
-    assert res.returncode == 2 and "malformed TOML" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    assert res.returncode == 2 and "malformed TOML" in res.stderr and len(own_lines(res.stderr)) == 1
 
 
 def test_parameter_file_that_is_not_utf8_is_one_line(tmp_path):
     bad = tmp_path / "latin1.toml"
     bad.write_bytes("# viscosity in \u00b5Pa s\nm1 = 32.0\n".encode("latin-1"))
     res = run_cli("simulate", "--params", str(bad), "--speed", "300")
-    assert res.returncode == 2 and "not UTF-8" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    assert res.returncode == 2 and "not UTF-8" in res.stderr and len(own_lines(res.stderr)) == 1
 
 
 @pytest.mark.parametrize(

@@ -27,6 +27,7 @@ from rotorrub.integrate import RK4, Auto, Dop853, Dopri5, Rodas
 from rotorrub.params import load_params
 from rotorrub.plots.sweep import cell_edges, plot_bifurcation, plot_map
 from rotorrub.simulation import simulate
+from messages import own_lines
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:
@@ -113,7 +114,7 @@ def run_main(capsys, *args: str) -> tuple[int, str, str]:
 
 def test_exit_codes_of_completed_runs_with_their_json(capsys):
     code, out, err = run_main(capsys, "simulate", "--speed", "300", "--rtol", "1", "--json")
-    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1
+    assert code == 2 and out == "" and len(own_lines(err)) == 1
     assert "--rtol" in err and "1e-13 <= rtol <= 0.01" in err
     code, out, err = run_main(capsys, "simulate", "--speed", "361", "--method", "rk4", "--rk4-steps", "20",
                               "--transient", "5", "--periods", "10", "--json")

@@ -201,3 +201,15 @@ def test_the_exit_code_rule():
     assert run_exit_code(None, False) == EXIT_UNSETTLED
     assert run_exit_code("physical", True) == EXIT_PHYSICAL
     assert run_exit_code("numerical", False) == EXIT_NUMERICAL
+
+
+@pytest.mark.parametrize("preset", ["paper-rigid", "paper-stator", "paper-rigid-calibrated"])
+def test_show_preset_makes_a_parameter_file_of_your_own(capsys, tmp_path, preset):
+    """The README's way to start a machine file: `show-preset NAME > my-machine.toml` loads as the preset."""
+    from rotorrub import load_params
+
+    code, out, _ = cli(capsys, "show-preset", preset)
+    assert code == 0
+    mine = tmp_path / "my-machine.toml"
+    mine.write_text(out)
+    assert load_params(mine).to_dict() == load_params(preset).to_dict()

@@ -22,6 +22,7 @@ from rotorrub.reproduce.claims import (RIGID_CLAIMS, STATOR_CLAIMS, Claim, gover
                                        score)
 from rotorrub.reproduce.plan import FIGURES, make_plan
 from rotorrub.reproduce.run import Reproduction, robustness_verdict
+from messages import own_lines
 
 
 def test_claim_labels_match_by_the_rules():
@@ -184,7 +185,7 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path, args, message):
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]
     r = subprocess.run([sys.executable, "-m", "rotorrub", *args], capture_output=True, text=True)
     assert r.returncode == 2, r.stderr
-    assert message in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert message in r.stderr and len(own_lines(r.stderr)) == 1
 
 
 def test_robustness_verdicts():

@@ -27,6 +27,7 @@ from rotorrub.integrate import Auto, Settle
 from rotorrub.params import ParameterError, load_params
 from rotorrub.simulation import simulate
 from rotorrub.sweeps import Axis, DaskCluster, LocalPool, Serial, StoreError, SweepSpec, parse_range, parse_span, run_sweep, sweep
+from messages import own_lines
 
 FAST = {"transient": 20, "periods": 6, "solver": Auto(rtol=1e-6, atol=1e-8)}
 
@@ -301,7 +302,7 @@ def _cli(*args, **kw):
 def test_cli_bad_input_is_one_line_exit_2(args, fragment):
     res = _cli("bifurcation", "--quiet", *args)
     assert res.returncode == 2, res.stderr
-    assert fragment in res.stderr and len(res.stderr.strip().splitlines()) == 1 and "Traceback" not in res.stderr
+    assert fragment in res.stderr and len(own_lines(res.stderr)) == 1 and "Traceback" not in res.stderr
 
 
 def test_cli_bifurcation_json_figure_and_store(tmp_path):
