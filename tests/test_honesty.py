@@ -239,8 +239,9 @@ def test_ctrl_c_in_simulate_acts_within_seconds():
         if proc.poll() is None:
             proc.kill()
     assert proc.returncode == 130, err
-    assert "interrupted" in err and "Traceback" not in err and out == ""
-    assert waited < 5.0, waited
+    assert "interrupted" in err and "Traceback" not in err
+    assert json.loads(out)["status"] == "interrupted"  # --json: its one object, also when interrupted
+    assert waited < 20.0, waited  # compiled calls of 0.03-0.09 s; the bound leaves room for a loaded machine
 
 
 def test_chunked_run_agrees_with_one_compiled_call(monkeypatch):

@@ -9,11 +9,6 @@ and test_runup.py), so each test costs a fraction of a second.
 from __future__ import annotations
 
 import json
-import os
-import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -94,16 +89,19 @@ def test_marks_of_text_netcdf_and_the_empty_file(tmp_path):
     assert written_by_rotorrub(tmp_path / "empty.png")
 
 
-def test_calibrate_keeps_a_users_file_named_like_a_preset(capsys, tmp_path):
+def test_calibrate_keeps_a_users_file_named_like_a_preset(capsys, tmp_path, monkeypatch):
     presets = tmp_path / "presets"
     presets.mkdir()
     mine = presets / "paper-rigid-calibrated.toml"
     mine.write_text('extends = "paper-rigid"\nc = 1.0e-4  # my own bearing\n')
-    start = time.perf_counter()
+    import rotorrub.cli.reproduce as command
+
+    searched = []
+    monkeypatch.setattr(command, "load_kernels", lambda: searched.append(1))
     code, _, err = cli(capsys, "calibrate", "--out", str(tmp_path / "cal"), "--presets-dir", str(presets))
     assert code == 2 and "--presets-dir: will not replace" in error_line(err)
     assert mine.read_text() == 'extends = "paper-rigid"\nc = 1.0e-4  # my own bearing\n'
-    assert time.perf_counter() - start < 30  # refused before the search (minutes) started
+    assert not searched  # refused before the search (minutes) started
 
 
 def test_devices_are_written_in_place_and_need_no_suffix(capsys):
@@ -173,23 +171,6 @@ def test_classify_json_is_one_object(capsys, tmp_path):
     doc = json.loads(out)
     assert isinstance(doc, dict) and doc["command"] == "classify"
     assert [p["speed"] for p in doc["points"]] == [300.0, 310.0]
-
-
-def test_simulate_json_interrupted_by_a_real_sigint(tmp_path):
-    """Ctrl-C in the compiled loop: the run stops at its next chunk and prints its object."""
-    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    proc = subprocess.Popen([sys.executable, "-m", "rotorrub", "simulate", "--speed", "300", "--transient", "200000",
-                             "--periods", "100", "--json", "--yes"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, env=env, cwd=tmp_path)
-    # Past the interpreter's start-up (an interrupt there is Python's own); loading or compiling the
-    # kernels and the run itself (about a minute warm) are both inside the command's handler.
-    time.sleep(8.0)
-    assert proc.poll() is None
-    proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130, err
-    doc = json.loads(out)
-    assert doc["status"] == "interrupted"
 
 
 # --- one exit-code rule ---------------------------------------------------------------------
