@@ -77,7 +77,7 @@ def test_overwrite_refuses_what_is_not_a_store(capsys, tmp_path, monkeypatch, st
     work.mkdir()
     (work / "keep.txt").write_text("x")
     monkeypatch.chdir(work)
-    for target, reason in ((str(user), "not a rotorrub sweep store"), ("..", "'..'"), (str(work), "current folder"),
+    for target, reason in ((str(user), "not a rotorrub store"), ("..", "'..'"), (str(work), "current folder"),
                            (str(tmp_path), "parent of the current folder"), ("/", "root folder"),
                            (str(Path.home()), "home folder"),
                            (str(store), "notes.txt")):
@@ -155,13 +155,13 @@ def test_damaged_blocks_found_by_check_and_recomputed_by_resume(capsys, store, p
     code, out, _ = cli(capsys, "check", str(store), "--json")
     doc = json.loads(out)
     assert code == 0 and doc["intact"] and doc["complete"] and doc["done"] == 2 and doc["consolidated"]
-    (store / "poincare" / "c" / "1" / "0" / "0").unlink()  # a deleted chunk reads as NaN: "0 computed, ok" before this fix
+    (store / "poincare" / "c" / "1" / "0" / "0").unlink()  # a deleted chunk reads as NaN: only its missing file shows it
     (store / "rub_fraction" / "c" / "0").write_bytes(b"garbage")  # does not decode
     code, out, _ = cli(capsys, "check", str(store), "--json")
     doc = json.loads(out)
     assert code == 1 and not doc["intact"] and doc["damaged"] == 2
     reasons = {tuple(d["block"]): d["reason"] for d in doc["damaged_blocks"]}
-    assert "unreadable" in reasons[(0, 0, 0)] and "NaN" in reasons[(1, 0, 0)]
+    assert "unreadable" in reasons[(0, 0, 0)] and "missing chunk" in reasons[(1, 0, 0)]
     code, out, err = cli(capsys, *SWEEP, "--store", str(store), "--resume", "--json")
     assert code == 0, err
     assert json.loads(out)["recomputed_damaged"] == 8 and "damaged" in err

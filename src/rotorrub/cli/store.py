@@ -18,8 +18,9 @@ EXIT_DAMAGED = 1  # the store's metadata, or a block marked done, is damaged
 def check(store, as_json):
     """Check a sweep store's integrity: which blocks are done, pending, damaged.
 
-    Every block marked done is read back: its chunks must decode and its
-    computed points must have their data (a deleted chunk reads as NaN).
+    Every block marked done is read back, in every variable: its chunk
+    files must exist and decode, and its computed points must have their
+    data; every array's own zarr.json must parse.
     A store that a run is writing is reported as in use by that process.
     Exit code 0: intact (possibly incomplete: `--resume` finishes it);
     1: damaged (metadata or done blocks; `--resume` recomputes damaged
@@ -28,9 +29,15 @@ def check(store, as_json):
     path = Path(store)
     if not path.is_dir():
         fail(f"store {store!r} does not exist (give the folder of a sweep store)")
+    from ..stores import metadata_damage
     from ..sweeps.store import DamagedStoreError, StoreError, layout_of, open_store, status_counts, verify
 
     try:
+        broken = metadata_damage(path)  # read from each node's own zarr.json: the consolidated copy hides them
+        if broken and (path / "zarr.json").is_file() and "." not in broken:
+            open_store(str(path), mode="r")  # not a sweep store at all: exit 2 below, not "damaged"
+            raise DamagedStoreError(f"store {str(path)!r}: the metadata (zarr.json) of {', '.join(broken)} are damaged; "
+                                    "start it again with --overwrite")
         group, settings = open_store(str(path), mode="r")
     except DamagedStoreError as exc:
         _report({"store": str(path), "intact": False, "complete": False, "error": str(exc)}, as_json)
@@ -74,7 +81,10 @@ def _report(doc: dict, as_json: bool) -> None:
                + (f" (in use by process {doc['in_use_by']})" if doc.get("in_use_by") else ""))
     for item in doc["damaged_blocks"]:
         click.echo(f"  block {tuple(item['block'])}: {item['reason']}")
-    if doc["damaged"]:
+    for name, why in doc["damaged_coordinates"].items():
+        click.echo(f"  coordinate {name}: {why}")
+    if not doc["intact"]:
+        click.echo(f"  damaged variables: {', '.join(doc['damaged_variables'])}")
         click.echo("  rerun the sweep with --resume to recompute the damaged blocks")
     axes = " x ".join(f"{a.get('name')} {a.get('first'):g}..{a.get('last'):g} ({a.get('size')})" for a in doc["settings"].get("axes", []))
     if axes:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from dataclasses import dataclass, fields
 from pathlib import Path
 
@@ -298,34 +297,17 @@ def _check_size(p, o: SweepOptions, option: str, option2: str):
 
 
 def _check_store(store: str | None, resume: bool, overwrite: bool, adopt: bool) -> None:
-    """--store before any computing: its folder is writable; an existing one is resumed or, with
-    --overwrite, is a rotorrub store (nothing else is ever deleted); in use by another run: refused."""
+    """--store before any computing (:meth:`rotorrub.stores.Store.check`): a new one can be written, an
+    existing one is resumed or, with --overwrite, is a rotorrub store; in use by another run: refused."""
     if not store:
         if overwrite:
             fail("--overwrite needs --store (the store to replace)")
         return
-    from ..outputs import FolderLock, OutputError, check_replaceable
+    from ..stores import Store, StoreError
 
-    path = Path(store)
     try:
-        if path.exists() or path.is_symlink():
-            if overwrite:
-                from ..sweeps.store import ownership
-
-                check_replaceable(path, "--overwrite", ownership)
-            elif not (resume or adopt):
-                fail(f"--store: {store!r} exists; pass --resume to continue it, or --overwrite to replace it")
-            if not path.is_dir():
-                fail(f"--store: {store!r} is a file, not a store folder")
-        else:
-            parent = path.absolute().parent
-            if not parent.is_dir():
-                fail(f"--store: folder {str(parent)!r} does not exist; create it first")
-            if not os.access(parent, os.W_OK | os.X_OK):
-                fail(f"--store: folder {str(parent)!r} is not writable; choose another folder")
-        with FolderLock(path):  # refused now rather than after the kernels load
-            pass
-    except OutputError as exc:
+        Store(Path(store), "sweep").check(resume=resume, overwrite=overwrite)
+    except StoreError as exc:
         fail(str(exc))
 
 

@@ -64,7 +64,7 @@ class Reproduction:
 
     def _sweep(self, name: str, params, values, *, solver=None, param2=None, values2=None, log2=False):
         from ..sweeps import StoreError, sweep
-        from ..sweeps.store import ownership as store_ownership
+        from ..stores import ownership as store_ownership
 
         path = self.data / f"{self.plan.name}-{name}.zarr"
         kw = dict(transient="auto", max_transient=self.plan.max_transient, periods=self.plan.periods,

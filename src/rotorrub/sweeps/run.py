@@ -17,7 +17,7 @@ import xarray as xr
 
 from ..integrate.settle import Settle
 from ..integrate.solvers import Solver
-from ..outputs import FolderLock, OutputError
+from ..stores import Store
 from ..params import ParameterError, Params
 from ..jobs import sweep_solver
 from . import store as st
@@ -95,12 +95,9 @@ def run_sweep(
         parent = Path(store).absolute().parent
         if not parent.is_dir():
             raise st.StoreError(f"store {str(store)!r}: folder {str(parent)!r} does not exist")
-        lock = FolderLock(store)
-        try:
-            lock.acquire()
-        except OutputError as exc:
-            raise st.StoreError(str(exc)) from None
-        st.remove_leftovers(Path(store))
+        target = Store(Path(store), "sweep")
+        lock = target.lock()
+        target.remove_leftovers()
     try:
         return _run_locked(spec, store, resume, overwrite, executor, progress, adopt_bifurcation, say)
     finally:
@@ -128,6 +125,11 @@ def _run_locked(spec: SweepSpec, store: Any, resume: bool, overwrite: bool, exec
             if resume:
                 group = st.open_for_resume(store_obj, spec, adopt_bifurcation=adopt_bifurcation)
                 check = st.verify(group, spec)
+                if check.coordinates:
+                    if say is not None:
+                        say(f"rotorrub: coordinates {', '.join(check.coordinates)} of {str(store)!r} are damaged; "
+                            "writing them again from the settings")
+                    st.rewrite_coordinates(group, spec, list(check.coordinates))
                 if check.damaged:
                     repaired = sum(_block_points(spec, key) for key in check.damaged)
                     first = next(iter(check.damaged.values()))

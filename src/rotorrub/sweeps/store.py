@@ -24,9 +24,6 @@ from __future__ import annotations
 
 import asyncio
 import json
-import os
-import shutil
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -38,8 +35,7 @@ from zarr.core.sync import sync
 
 from ..io import provenance_attrs
 from ..models.rotor import STATUS_CODES
-from ..outputs import OutputError, check_replaceable
-from ..params import ParameterError
+from ..stores import MARK, DamagedStoreError, Store, StoreError, consolidate, metadata_damage, quiet_zarr, read_checked
 from .plan import SweepSpec, differences
 from ..analysis.classify import REGIMES
 from .worker import POINT_VARIABLES, BlockResult
@@ -78,14 +74,6 @@ _ATTRS: dict[str, dict[str, Any]] = {
         "flag_meanings": " ".join(STATUS_LABELS.values()),
     },
 }
-
-
-class StoreError(ParameterError):
-    """A store that cannot be used for this sweep (message is one line)."""
-
-
-class DamagedStoreError(StoreError):
-    """A sweep store whose metadata (attributes, array definitions) are damaged or incomplete."""
 
 
 @dataclass(frozen=True)
@@ -200,113 +188,31 @@ def _add_poincare(group: zarr.Group, spec: SweepSpec, state_names: tuple[str, ..
 def create(store: Any, spec: SweepSpec, state_names: tuple[str, ...], *, overwrite: bool = False) -> zarr.Group:
     """Write the empty store (metadata, coordinates, 'not computed' markers), consolidated.
 
-    A directory store is written under a temporary name and renamed into
-    place, so a store that exists is always complete: zarr reads unwritten
-    integer chunks as 0, which for ``status`` would mean "ok". With
-    ``overwrite`` an existing folder is replaced only if :func:`ownership`
-    recognises it as a sweep store (otherwise :class:`StoreError`); the old
-    store is renamed aside before the new one takes its name. The caller
-    holds the store's lock (a leftover ``NAME.creating`` is then stale).
+    A directory store is created by :meth:`rotorrub.stores.Store.create`:
+    written aside and renamed into place, so a store that exists is always
+    complete (zarr reads unwritten integer chunks as 0, which for
+    ``status`` would mean "ok"); ``overwrite`` replaces only a store
+    rotorrub wrote. The caller holds the store's lock.
     """
     encoding = {name: {"chunks": _chunks(spec)} for name in POINT_VARIABLES}
     encoding["final_state"] = {"chunks": (*_chunks(spec), len(state_names))}
     template = _template(spec, state_names)
+
+    def write(target: Any) -> None:
+        with quiet_zarr():
+            template.to_zarr(target, mode="w", consolidated=False, encoding=encoding)
+            _add_poincare(zarr.open_group(target, mode="r+", use_consolidated=False), spec, state_names)
+
     if not isinstance(store, (str, Path)):
-        template.to_zarr(store, mode="w", consolidated=False, encoding=encoding)
-        group = zarr.open_group(store, mode="r+")
-        _add_poincare(group, spec, state_names)
-        return group
-    path = Path(store)
-    if path.exists() or path.is_symlink():
-        if not overwrite:
-            raise StoreError(f"store {str(path)!r} exists; pass --resume to continue it, or --overwrite to replace it")
-        try:
-            check_replaceable(path, "--overwrite", ownership)
-        except OutputError as exc:
-            raise StoreError(str(exc)) from None
-    if not path.absolute().parent.is_dir():
-        raise StoreError(f"store {str(path)!r}: folder {str(path.absolute().parent)!r} does not exist")
-    partial = _partial(path)
-    if partial.exists():
-        if ownership(partial, partial=True) is not None:
-            raise StoreError(f"store {str(path)!r}: {str(partial)!r} is in the way and is not a partial rotorrub store; move it away")
-        shutil.rmtree(partial)
-    try:
-        template.to_zarr(str(partial), mode="w", consolidated=False, encoding=encoding)
-        _add_poincare(zarr.open_group(str(partial), mode="r+"), spec, state_names)
-        consolidate(partial)
-    except BaseException as exc:
-        shutil.rmtree(partial, ignore_errors=True)
-        if isinstance(exc, OSError):
-            raise StoreError(f"store {str(path)!r}: cannot write it ({exc.strerror or exc}); nothing was left behind") from None
-        raise
-    if not path.exists():
-        partial.rename(path)
-        return zarr.open_group(str(path), mode="r+")
-    aside = path.with_name(f".{path.name}.deleting-{os.getpid()}")
-    if aside.exists():
-        shutil.rmtree(aside)
-    os.rename(path, aside)
-    try:
-        partial.rename(path)
-    except BaseException:
-        os.rename(aside, path)  # the old store back under its name: an interrupted overwrite loses nothing
-        shutil.rmtree(partial, ignore_errors=True)
-        raise
-    shutil.rmtree(aside, ignore_errors=True)  # what an interruption leaves here, the next run removes
-    return zarr.open_group(str(path), mode="r+")
+        write(store)
+        return zarr.open_group(store, mode="r+")
+    Store(Path(store), "sweep").create(write, overwrite=overwrite)
+    return zarr.open_group(str(store), mode="r+")
 
 
 def remove_leftovers(path: Path) -> None:
-    """Remove what an interrupted run left beside the store: the old copy being deleted by an
-    overwrite (``.NAME.deleting-PID``). Only under the store's lock: then no other run owns them."""
-    for aside in path.absolute().parent.glob(f".{path.name}.deleting-*"):
-        if aside.is_dir() and ownership(aside, partial=True) is None:
-            shutil.rmtree(aside, ignore_errors=True)
-
-
-def _partial(path: Path) -> Path:
-    return path.with_name(path.name + ".creating")
-
-
-def ownership(path: Path, partial: bool = False) -> str | None:
-    """None when ``path`` is a rotorrub sweep store holding only what rotorrub wrote; else why not.
-
-    A sweep store is a Zarr group whose ``zarr.json`` carries the
-    ``sweep_json`` attribute, and whose folder holds nothing but that file
-    and Zarr arrays (folders with their own ``zarr.json``): a file the user
-    put inside makes it not ours to delete. ``partial``: a store being
-    created (an empty folder, or a group without its attributes yet) counts too.
-    """
-    path = Path(path)
-    meta = path / "zarr.json"
-    try:
-        doc = json.loads(meta.read_text())
-        ours = "sweep_json" in doc.get("attributes", {})
-    except FileNotFoundError:
-        if partial and path.is_dir() and not any(path.iterdir()):
-            return None
-        return "it is not a rotorrub sweep store (no zarr.json)"
-    except (OSError, ValueError, AttributeError):
-        return "it is not a readable rotorrub sweep store (zarr.json is damaged)"
-    if not ours and not partial:
-        return "it is a Zarr store, but not a rotorrub sweep store"
-    foreign = sorted(p.name for p in path.iterdir() if p.name != "zarr.json" and not (p.is_dir() and (p / "zarr.json").is_file()))
-    if foreign:
-        return f"it holds files rotorrub did not write ({', '.join(foreign[:3])}{', ...' if len(foreign) > 3 else ''})"
-    return None
-
-
-def consolidate(store: Any) -> None:
-    """Consolidate the store's metadata into its root ``zarr.json`` (what ``xr.open_zarr`` reads first).
-
-    zarr 3 warns that consolidated metadata is not yet part of the v3
-    specification; xarray, its reader here, supports it, so the warning
-    would only alarm users.
-    """
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", category=UserWarning)
-        zarr.consolidate_metadata(str(store) if isinstance(store, Path) else store)
+    """Remove what an interrupted run left beside the store (see :meth:`rotorrub.stores.Store.remove_leftovers`)."""
+    Store(Path(path), "sweep").remove_leftovers()
 
 
 def open_for_resume(store: Any, spec: SweepSpec, *, adopt_bifurcation: bool = False) -> zarr.Group:
@@ -322,10 +228,11 @@ def open_for_resume(store: Any, spec: SweepSpec, *, adopt_bifurcation: bool = Fa
     if isinstance(store, (str, Path)):
         path = Path(store)
         if not path.exists():
-            if _partial(path).exists():
-                raise StoreError(f"--resume: store {str(store)!r} was never completed (its creation was interrupted); "
-                                 "run without --resume to start it")
-            raise StoreError(f"--resume: store {str(store)!r} does not exist; run without --resume to start it")
+            Store(path, "sweep").check(resume=True)  # says why: missing, or its creation was interrupted
+        damaged = metadata_damage(path)
+        if damaged:
+            raise DamagedStoreError(f"--resume: store {str(store)!r}: the metadata of {', '.join(damaged[:4])} are damaged; "
+                                    "start it again with --overwrite")
         store = str(store)
     group, stored = open_store(store)
     wanted = spec.fingerprint()
@@ -403,97 +310,108 @@ _FINITE_WHEN_OK = ("poincare", "final_state", "rub_fraction", "max_relative_radi
 
 @dataclass
 class Integrity:
-    """What :func:`verify` found: blocks by state, and why each damaged one is damaged."""
+    """What :func:`verify` found: blocks by state, and why each damaged one is damaged (every variable named)."""
 
     blocks: int
     done: list[tuple[int, int, int]] = field(default_factory=list)
     pending: list[tuple[int, int, int]] = field(default_factory=list)
     damaged: dict[tuple[int, int, int], str] = field(default_factory=dict)
+    coordinates: dict[str, str] = field(default_factory=dict)  # damaged arrays outside the blocks, and why
 
     @property
     def intact(self) -> bool:
-        """Every block marked done has all its data, readable (pending blocks are allowed)."""
-        return not self.damaged
+        """Every block marked done has all its data, readable (pending blocks are allowed), and so do the coordinates."""
+        return not self.damaged and not self.coordinates
+
+    @property
+    def damaged_variables(self) -> list[str]:
+        """The variables with a damaged block or chunk, sorted."""
+        return sorted({part.split(":")[0] for why in self.damaged.values() for part in why.split("; ")} | set(self.coordinates))
 
     def summary(self) -> dict:
-        """Plain-JSON counts and the first damaged blocks with their reasons."""
+        """Plain-JSON counts and every damaged block with its reasons."""
         return {"blocks": self.blocks, "done": len(self.done), "pending": len(self.pending),
                 "damaged": len(self.damaged), "intact": self.intact, "complete": self.intact and not self.pending,
-                "damaged_blocks": [{"block": list(k), "reason": why} for k, why in list(self.damaged.items())[:20]]}
+                "damaged_variables": self.damaged_variables,
+                "damaged_blocks": [{"block": list(k), "reason": why} for k, why in self.damaged.items()],
+                "damaged_coordinates": dict(self.coordinates)}
 
 
-def _read(array: zarr.Array, sel: tuple) -> np.ndarray:
-    return np.asarray(array[sel])
-
-
-def _read_blocks(array: zarr.Array, spec: SweepSpec | Layout, keys: list) -> tuple[np.ndarray | None, dict]:
-    """The whole array when it decodes; otherwise None and, per block, the error that its chunk raises."""
-    try:
-        return _read(array, (...,)), {}
-    except Exception:  # noqa: BLE001 - any decoder or I/O error marks the chunk, found below
-        pass
-    bad = {}
-    for key in keys:
-        try:
-            _read(array, _select(spec, key))
-        except Exception as exc:  # noqa: BLE001
-            bad[key] = f"{array.basename}: unreadable chunk ({type(exc).__name__})"
-    return None, bad
-
-
-async def _read_all(arrays: list) -> list:
-    """Each array whole, as ``(values, {})``, or None for one that does not decode (read per block then)."""
-    async def one(array):
-        try:
-            return np.asarray(await array.getitem(...)), {}
-        except Exception:  # noqa: BLE001 - any decoder or I/O error
-            return None
-
-    return list(await asyncio.gather(*(one(a) for a in arrays)))
+def _chunk(spec: SweepSpec | Layout, key: tuple[int, int, int], array: zarr.Array) -> tuple[int, ...]:
+    """The chunk of ``array`` that holds block ``key`` (one block is one chunk of every array)."""
+    b, j, d = key
+    coords: tuple = (b,) + ((j,) if spec.axis2 is not None else ()) + ((d,) if spec.has_direction_dim else ())
+    return coords + (0,) * (array.ndim - len(coords))
 
 
 def verify(group: zarr.Group, spec: SweepSpec | Layout) -> Integrity:
-    """Check every block: pending (a point not computed), done, or damaged.
+    """Check every block of every variable: pending (a point not computed), done, or damaged.
 
-    Damaged: a chunk of the block that does not decode (garbage, truncated,
-    empty file), or, at points whose ``status`` is ok, data that a computed
-    point always has but reads as missing: NaN in the Poincare samples,
-    final state or per-point diagnostics (a deleted chunk reads as NaN), or
-    0 integration steps (a deleted ``steps`` chunk reads as 0). Cost: one
-    read of each array (per block only for an array that fails to decode).
+    Damaged: a chunk of the block, in any variable, that does not decode
+    (garbage, truncated, empty file) or whose file is missing (a missing
+    chunk reads as the fill value: NaN, or 0 for the integers, which for
+    ``status`` would mean "ok"); or, at points whose ``status`` is ok, data
+    that a computed point always has but reads as missing: NaN in the
+    Poincare samples, final state or per-point diagnostics, or 0 steps.
+    Missing chunk files count only in stores that write every chunk (those
+    carrying :data:`rotorrub.stores.MARK`; older ones are checked for the
+    rest). Cost: one listing and one read of each array.
     """
     keys = spec.keys()
     report = Integrity(blocks=len(keys))
-    names = ["status", "steps", *_FINITE_WHEN_OK, *(n for n in POINT_VARIABLES if n not in ("status", "steps", *_FINITE_WHEN_OK))]
-    whole = sync(_read_all([group[name].async_array for name in names]))  # one event-loop round trip for all
-    status, bad = whole[0] if whole[0] is not None else _read_blocks(group["status"], spec, keys)
-    report.damaged.update(bad)
+    must_exist = MARK in group.attrs
+    reasons: dict[tuple[int, int, int], list[str]] = {}
+    status_array = group["status"]
+    status, bad = read_checked(status_array, [_chunk(spec, k, status_array) for k in keys], must_exist=must_exist)
     for key in keys:
-        if key in report.damaged:
-            continue
-        st = status[_select(spec, key)]
-        (report.pending if np.any(st == NOT_COMPUTED) else report.done).append(key)
-    done = list(report.done)
-    arrays = {name: whole[i] if whole[i] is not None else _read_blocks(group[name], spec, done)
-              for i, name in enumerate(names) if name != "status"}
-    for key in done:
-        sel = _select(spec, key)
-        ok = status[sel] == 0
-        why = next((bad[key] for _, bad in arrays.values() if key in bad), None)
-        if why is None and ok.any():
-            steps = arrays["steps"][0]
-            if steps is not None and np.any(steps[sel][ok] <= 0):
-                why = "steps: missing data at computed points"
-            for name in _FINITE_WHEN_OK:
-                values = arrays[name][0]
-                if why is None and values is not None:
-                    v = values[sel][ok]
-                    if not np.all(np.isfinite(v)):
-                        why = f"{name}: missing (NaN) data at computed points"
+        why = bad.get(_chunk(spec, key, status_array))
         if why is not None:
-            report.done.remove(key)
-            report.damaged[key] = why
+            reasons.setdefault(key, []).append(f"status: {why}")
+        elif np.any(status[_select(spec, key)] == NOT_COMPUTED):
+            report.pending.append(key)
+        else:
+            report.done.append(key)
+    # A block whose status chunk is lost is checked like a done one, so every damaged variable is named.
+    done = [*report.done, *reasons]
+    for name in REQUIRED:
+        if name == "status":
+            continue
+        array = group[name]
+        values, bad = read_checked(array, [_chunk(spec, k, array) for k in done], must_exist=must_exist)
+        for key in done:
+            why = bad.get(_chunk(spec, key, array))
+            if why is not None:
+                reasons.setdefault(key, []).append(f"{name}: {why}")
+                continue
+            sel = _select(spec, key)
+            ok = status[sel] == 0
+            if key not in report.done or not ok.any():
+                continue
+            if name == "steps" and np.any(values[sel][ok] <= 0):
+                reasons.setdefault(key, []).append("steps: missing data at computed points")
+            elif name in _FINITE_WHEN_OK and not np.all(np.isfinite(values[sel][ok])):
+                reasons.setdefault(key, []).append(f"{name}: missing (NaN) data at computed points")
+    for name, array in group.arrays():
+        if name not in REQUIRED:  # the coordinates, written whole at creation
+            _, bad = read_checked(array, must_exist=must_exist)
+            if bad:
+                report.coordinates[name] = next(iter(bad.values()))
+    for key in keys:
+        if key in reasons:
+            if key in report.done:
+                report.done.remove(key)
+            report.damaged[key] = "; ".join(reasons[key])
     return report
+
+
+def _writable(group: zarr.Group, name: str) -> zarr.Array:
+    """The array, writing every chunk even when it equals the fill value: a missing chunk is then damage.
+
+    zarr skips chunks equal to the fill value by default, and a deleted
+    integer chunk reads back as that value (0: "ok" for ``status``), so
+    without every chunk on disk a lost one could not be told from data.
+    """
+    return group[name].with_config({"write_empty_chunks": True})
 
 
 def mark_pending(group: zarr.Group, spec: SweepSpec | Layout, keys: list[tuple[int, int, int]]) -> None:
@@ -503,14 +421,20 @@ def mark_pending(group: zarr.Group, spec: SweepSpec | Layout, keys: list[tuple[i
     (the last block) makes zarr read the old chunk, which may not decode.
     """
     store = group.store
+    status = _writable(group, "status")
     for key in keys:
-        b, j, d = key
-        coords: tuple = (b,) + ((j,) if spec.axis2 is not None else ()) + ((d,) if spec.has_direction_dim else ())
         for name in REQUIRED:
             array = group[name]
-            chunk = coords + (0,) * (array.ndim - len(coords))
-            sync(store.delete(f"{array.path}/{array.metadata.encode_chunk_key(chunk)}"))
-        group["status"][_select(spec, key)] = NOT_COMPUTED
+            sync(store.delete(f"{array.path}/{array.metadata.encode_chunk_key(_chunk(spec, key, array))}"))
+        status[_select(spec, key)] = NOT_COMPUTED
+
+
+def rewrite_coordinates(group: zarr.Group, spec: SweepSpec, names: list[str]) -> None:
+    """Write the coordinate arrays ``names`` again from the sweep's settings (they are the spec's, not computed)."""
+    template = _template(spec, spec.params.state_names)
+    with quiet_zarr():
+        for name in names:
+            _writable(group, name)[...] = np.asarray(template[name].values)
 
 
 def unclassified(group: zarr.Group, spec: SweepSpec) -> dict[tuple[int, int, int], list[int]]:
@@ -545,9 +469,10 @@ def write_classification(group: zarr.Group, spec: SweepSpec, key: tuple[int, int
     i0 = spec.block_range(key[0])[0]
     rows = [i - i0 for i in indices]
     for name in ("mle", "uncertainty", "zero_one", "period", "regime"):
-        current = np.asarray(group[name][sel])
+        array = _writable(group, name)
+        current = np.asarray(array[sel])
         current[rows] = values[name]
-        group[name][sel] = current
+        array[sel] = current
 
 
 def _select(spec: SweepSpec | Layout, key: tuple[int, int, int]) -> tuple:
@@ -572,8 +497,8 @@ class BlockWriter:
     def __init__(self, group: zarr.Group, spec: SweepSpec) -> None:
         self.spec = spec
         names = ["poincare", "final_state", *(name for name in POINT_VARIABLES if name != "status")]
-        self._arrays = {name: group[name].async_array for name in names}
-        self._status = group["status"]
+        self._arrays = {name: _writable(group, name).async_array for name in names}
+        self._status = _writable(group, "status")
 
     def write(self, result: BlockResult) -> None:
         i0, _ = self.spec.block_range(result.key[0])
