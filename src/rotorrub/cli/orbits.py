@@ -32,12 +32,8 @@ def _check_params(spec, params) -> None:
 def _start_from_store(path: str, speed: float, names: tuple[str, ...], params):
     """The final state of the sweep point at ``speed`` in a bifurcation store."""
     import numpy as np
-    import xarray as xr
 
-    try:
-        ds = xr.open_zarr(path, consolidated=False)
-    except Exception as exc:  # any unreadable store: one line naming the option
-        fail(f"--from-store: cannot open {path!r} as a bifurcation store ({type(exc).__name__}: {exc})")
+    ds = _open_store("--from-store", path)
     if "final_state" not in ds or "speed" not in ds["final_state"].dims:
         fail(f"--from-store: {path!r} is not a speed sweep with final states (rotorrub bifurcation --speeds ... --store)")
     speeds = ds["speed"].values
@@ -62,13 +58,13 @@ def _start_state(initial, names):
 
 
 def _open_store(option: str, path: str):
-    """A sweep store's Dataset for drawing, or one line naming ``option``."""
-    import xarray as xr
+    """A sweep store's Dataset, verified in full, or one line naming ``option``."""
+    from ..sweeps.store import StoreError, open_input_store
 
     try:
-        return xr.open_zarr(path, consolidated=False)
-    except Exception as exc:  # any unreadable store: one line naming the option
-        fail(f"{option}: cannot open {path!r} as a store ({type(exc).__name__}: {exc})")
+        return open_input_store(path, option)
+    except StoreError as exc:
+        fail(str(exc))
 
 
 @cli.command()

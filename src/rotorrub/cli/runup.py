@@ -54,14 +54,12 @@ def _open_steady(path: str, kind: str, out: str | None):
     """The bifurcation store of --steady, checked: a speed sweep of rotorrub."""
     if kind != "keyphasor" or not out:
         fail("--steady: draws under the keyphasor plot; add --kind keyphasor --out FILE")
-    if not Path(path).is_dir():
-        fail(f"--steady: {path!r} is not a Zarr store (a folder written by `rotorrub bifurcation --store`)")
-    import xarray as xr
+    from ..sweeps.store import StoreError, open_input_store
 
     try:
-        ds = xr.open_zarr(path, consolidated=False)
-    except Exception as exc:  # zarr raises several types for a folder that is not a store
-        fail(f"--steady: cannot open {path!r} as a Zarr store ({type(exc).__name__})")
+        ds = open_input_store(path, "--steady")
+    except StoreError as exc:
+        fail(str(exc))
     if "poincare" not in ds or "speed" not in ds.dims:
         fail(f"--steady: {path!r} is not a bifurcation store over speed (no 'poincare' over a 'speed' dimension)")
     if any(d not in ("speed", "direction", "sample", "state") for d in ds["poincare"].dims):

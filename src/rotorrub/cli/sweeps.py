@@ -395,12 +395,13 @@ def plot(store, out, kind, coord, by_regime):
     if not Path(store).is_dir():
         fail(f"store {store!r} does not exist")
     from ..plots import plot_amplitude, plot_bifurcation, plot_map, plot_sweep
-    from ..sweeps.store import open_dataset
+    from ..sweeps.store import StoreError, open_input_store
 
     try:
-        ds = open_dataset(store)
-        if "sweep_json" not in ds.attrs:
-            raise ValueError("not a rotorrub sweep store")
+        ds = open_input_store(store, "STORE")
+    except StoreError as exc:
+        fail(str(exc))
+    try:
         draw = {"auto": lambda: plot_sweep(ds, out, coord, by_regime=by_regime),
                 "bifurcation": lambda: plot_bifurcation(ds, coord, out, by_regime=by_regime),
                 "amplitude": lambda: plot_amplitude(ds, out), "map": lambda: plot_map(ds, out)}[kind]

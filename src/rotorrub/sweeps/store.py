@@ -35,7 +35,7 @@ from zarr.core.sync import sync
 
 from ..io import provenance_attrs
 from ..models.rotor import STATUS_CODES
-from ..stores import MARK, DamagedStoreError, Store, StoreError, consolidate, metadata_damage, quiet_zarr, read_checked
+from ..stores import MARK, DamagedStoreError, Store, StoreError, array_damage, consolidate, metadata_damage, quiet_zarr, read_checked
 from .plan import SweepSpec, differences
 from ..analysis.classify import REGIMES
 from .worker import POINT_VARIABLES, BlockResult
@@ -208,11 +208,6 @@ def create(store: Any, spec: SweepSpec, state_names: tuple[str, ...], *, overwri
         return zarr.open_group(store, mode="r+")
     Store(Path(store), "sweep").create(write, overwrite=overwrite)
     return zarr.open_group(str(store), mode="r+")
-
-
-def remove_leftovers(path: Path) -> None:
-    """Remove what an interrupted run left beside the store (see :meth:`rotorrub.stores.Store.remove_leftovers`)."""
-    Store(Path(path), "sweep").remove_leftovers()
 
 
 def open_for_resume(store: Any, spec: SweepSpec, *, adopt_bifurcation: bool = False) -> zarr.Group:
@@ -530,6 +525,38 @@ def open_dataset(store: Any) -> xr.Dataset:
         return xr.open_zarr(target, consolidated=consolidated)
     except (ValueError, KeyError, TypeError, OSError, zarr.errors.BaseZarrError) as exc:
         raise StoreError(f"store {str(store)!r}: cannot read it ({type(exc).__name__}: {str(exc)[:80]})") from None
+
+
+def open_input_store(path: str | Path, label: str) -> xr.Dataset:
+    """A sweep store given as an input (``--from-store``, ``--background``, ``--map``, ``--steady``,
+    ``plot``), verified in full before use; its lazily loaded Dataset.
+
+    Every node's ``zarr.json`` must parse, every chunk of every array must
+    decode, and every block marked done must have all its chunk files and
+    data (:func:`verify`); pending blocks are allowed (a partial sweep is
+    drawn as far as it got). Raises :class:`StoreError`: one line naming
+    ``label`` and the store, saying how to repair it.
+    """
+    where = repr(str(path))
+    target = Path(path)
+    if not target.is_dir():
+        raise StoreError(f"{label}: {where} is not a store (a folder written by `rotorrub bifurcation --store`)")
+    try:
+        broken = metadata_damage(target)
+        if broken:
+            raise DamagedStoreError(f"the metadata (zarr.json) of {', '.join(broken[:4])} are damaged")
+        group, _ = open_store(str(target), mode="r")
+        report = verify(group, layout_of(group))
+        unreadable = array_damage(group, must_exist=False)  # chunks of pending blocks must decode too
+        ds = open_dataset(target)
+    except StoreError as exc:
+        text = str(exc).replace(f"store {where}", "").replace(f"store {str(path)!r}", "").strip(" :")
+        raise StoreError(f"{label}: store {where}: {text}") from None
+    if not report.intact or unreadable:
+        names = sorted(set(report.damaged_variables) | set(unreadable))
+        raise StoreError(f"{label}: store {where} is damaged ({len(report.damaged)} block(s); variables "
+                         f"{', '.join(names)}); `rotorrub check {path}` lists them, rerunning its sweep with --resume repairs them")
+    return ds
 
 
 def status_counts(group_or_ds: Any) -> dict[str, int]:
