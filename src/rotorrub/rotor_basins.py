@@ -19,6 +19,7 @@ from __future__ import annotations
 import json
 import math
 import os
+from pathlib import Path
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -333,14 +334,12 @@ class RotorBasins:
         )
         return ds
 
-    def to_zarr(self, path: str | os.PathLike) -> None:
-        """Write :meth:`to_dataset` to a Zarr store (replacing one there)."""
-        import warnings
+    def to_zarr(self, path: str | os.PathLike, *, overwrite: bool = False) -> None:
+        """Write :meth:`to_dataset` to a new Zarr store (:meth:`rotorrub.stores.Store.write_dataset`:
+        locked, atomic; ``overwrite`` replaces only a store rotorrub wrote, else :class:`~rotorrub.stores.StoreError`)."""
+        from .stores import Store
 
-        with warnings.catch_warnings():
-            # zarr 3 warns that consolidated metadata is not in its v3 spec; xarray reads it either way.
-            warnings.simplefilter("ignore")  # zarr 3: consolidated metadata and string coordinates lack a v3 spec
-            self.to_dataset().to_zarr(path, mode="w")
+        Store(Path(path), "basins").write_dataset(self.to_dataset(), overwrite=overwrite)
 
     def plot(self, path: str | os.PathLike | None = None) -> Figure:
         """Basin image coloured by attractor (2-D grid), or the starts' scatter; saved to ``path`` if given."""
@@ -503,6 +502,7 @@ def rotor_fractions(
     progress: Callable[[int], None] | None = None,
     store: str | os.PathLike | None = None,
     resume: bool = False,
+    overwrite: bool = False,
 ) -> RotorFractions:
     """Basin fractions at each of ``speeds`` [rad/s], the same random starts at every speed.
 
@@ -511,20 +511,38 @@ def rotor_fractions(
     so one id follows one attractor over speed. With ``store`` (a Zarr
     path) each speed is written as soon as it is done (group
     ``speed_NNNN``); ``resume`` reads the speeds stored there (same
-    settings, else ParameterError naming them) and computes the rest,
-    continuing from the last stored speed's attractors. The rules are
+    settings, else ParameterError naming them; every chunk of every stored
+    speed verified, the first damaged speed and those after it computed
+    again) and computes the rest, continuing from the last stored speed's
+    attractors; ``overwrite`` replaces a store rotorrub wrote. The store is
+    locked while the run writes it. The rules are
     :class:`~rotorrub.jobs.basins.FractionsSpec`'s.
     """
     spec = FractionsSpec(speeds=tuple(np.ravel(speeds)), box=box, samples=samples, seed=seed, initial=initial,
                          transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, threshold=threshold,
                          solver=solver)
-    return run_fractions(params, spec, executor=executor, progress=progress, store=store, resume=resume)
+    return run_fractions(params, spec, executor=executor, progress=progress, store=store, resume=resume,
+                         overwrite=overwrite)
 
 
 def run_fractions(params: Params, spec: FractionsSpec, *, executor: Any | None = None,
                   progress: Callable[[int], None] | None = None, store: str | os.PathLike | None = None,
-                  resume: bool = False) -> RotorFractions:
-    """Run a validated :class:`~rotorrub.jobs.basins.FractionsSpec` (what :func:`rotor_fractions` does after building one)."""
+                  resume: bool = False, overwrite: bool = False,
+                  say: Callable[[str], None] | None = None) -> RotorFractions:
+    """Run a validated :class:`~rotorrub.jobs.basins.FractionsSpec` (what :func:`rotor_fractions` does after building one).
+
+    ``say``: where a resume reports the stored speeds it found damaged (e.g. a print to stderr).
+    """
+    if store is None:
+        return _run_fractions(params, spec, executor, progress, None, resume, overwrite, say)
+    from .stores import Store
+
+    with Store(Path(store), "fractions").locked():
+        return _run_fractions(params, spec, executor, progress, store, resume, overwrite, say)
+
+
+def _run_fractions(params: Params, spec: FractionsSpec, executor, progress, store, resume: bool, overwrite: bool,
+                   say) -> RotorFractions:
     speeds = np.array(spec.speeds)
     box, samples, seed, initial, solver = spec.box, spec.samples, spec.seed, spec.initial, spec.solver
     settings = _settings(spec.transient, spec.periods, True)
@@ -535,7 +553,7 @@ def run_fractions(params: Params, spec: FractionsSpec, *, executor: Any | None =
                    "parameters": params.to_dict(), "solver": _describe_solver(solver)}
     results: list[RotorBasins] = []
     if store is not None:
-        results = _open_fractions(store, fingerprint, resume, params, starts, settings, solver, seed, box)
+        results = _open_fractions(store, fingerprint, resume, overwrite, say, params, starts, settings, solver, seed, box)
     done = len(results)
 
     def finish(step) -> None:
@@ -559,40 +577,57 @@ def _describe_solver(solver: Solver) -> dict:
     return describe_solver(solver)
 
 
-def _open_fractions(store, fingerprint: dict, resume: bool, params, starts, settings, solver, seed, box) -> list[RotorBasins]:
-    """Create the store (refusing to overwrite one without ``resume``) or read its finished speeds."""
+def _open_fractions(store, fingerprint: dict, resume: bool, overwrite: bool, say, params, starts, settings, solver, seed,
+                    box) -> list[RotorBasins]:
+    """Create the store (:class:`rotorrub.stores.Store`) or read its finished, verified speeds."""
     import zarr
 
     from .io import provenance_attrs
+    from .stores import Store, StoreError, array_damage, metadata_damage, settings_differences
 
+    target = Store(Path(store), "fractions")
     path = os.fspath(store)
-    exists = os.path.exists(path)
-    if exists and not resume:
-        raise ParameterError(f"store: {path!r} exists; add --resume to continue it, or remove it")
-    if not exists:
-        root = zarr.open_group(path, mode="w")
-        root.attrs.update({"finished": 0, "title": "rotorrub basin fractions over speed", "fractions_json": json.dumps(fingerprint, sort_keys=True),
-                           **provenance_attrs(params, solver)})
+    if not resume:
+        attrs = {"finished": 0, "title": "rotorrub basin fractions over speed",
+                 "fractions_json": json.dumps(fingerprint, sort_keys=True), **provenance_attrs(params, solver)}
+        # Not consolidated: the speeds are added group by group, and a consolidated root would hide them.
+        target.create(lambda folder: zarr.open_group(folder, mode="w").attrs.update(attrs), overwrite=overwrite,
+                      consolidated=False)
         return []
-    root = zarr.open_group(path, mode="r", use_consolidated=False)
+    target.check_resumable()  # the caller holds the lock
+    broken = metadata_damage(path)
+    if broken:
+        raise StoreError(f"--resume: store {path!r}: the metadata (zarr.json) of {', '.join(broken[:4])} are damaged; "
+                         "start it again with --overwrite")
+    root = zarr.open_group(path, mode="r+", use_consolidated=False)
     stored = json.loads(root.attrs.get("fractions_json", "{}"))
-    here = json.loads(json.dumps(fingerprint, sort_keys=True))
-    diff = sorted(k for k in set(stored) | set(here) if stored.get(k) != here.get(k))
+    diff = settings_differences(stored, json.loads(json.dumps(fingerprint, sort_keys=True)))
     if diff:
-        raise ParameterError(f"resume: the store was made with other settings ({', '.join(diff)}); use the same options or a new --store")
-    # Only speeds marked finished count: a group being written when the run stopped is redone.
+        raise StoreError(f"--resume: store {path!r} was made with other settings ({', '.join(diff)}); "
+                         "use the same options, or a new --store")
+    # Only speeds marked finished count: a group being written when the run stopped is redone. Each speed
+    # continues from the one before, so a damaged speed is computed again with every speed after it.
     finished = int(root.attrs.get("finished", 0))
+    for i in range(finished):
+        name = f"speed_{i:04d}"
+        why = array_damage(root[name]) if name in root else {"": "missing"}
+        if why:
+            if say is not None:
+                say(f"rotorrub: speed {i + 1} of {path!r} is damaged ({'; '.join(f'{k}: {v}' for k, v in why.items())}); "
+                    f"computing it and the {finished - i - 1} after it again")
+            root.attrs["finished"] = finished = i
+            break
     return [_read_step(path, i, params, starts, settings, solver, seed, box) for i in range(finished)]
 
 
 def _write_step(store, index: int, r: RotorBasins) -> None:
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # zarr 3: string coordinates lack a v3 spec (xarray reads them)
-        r.to_dataset().to_zarr(os.fspath(store), group=f"speed_{index:04d}", mode="w", consolidated=False)
     import zarr
 
+    from .stores import quiet_zarr
+
+    with quiet_zarr():
+        r.to_dataset().to_zarr(os.fspath(store), group=f"speed_{index:04d}", mode="w", consolidated=False,
+                               write_empty_chunks=True)  # every chunk on disk, so a lost one shows on resume
     # Marked after the group is complete, so an interrupted write is never read back as finished.
     zarr.open_group(os.fspath(store), mode="a", use_consolidated=False).attrs["finished"] = index + 1
 

@@ -147,7 +147,7 @@ class Store:
         exists = self.path.exists() or self.path.is_symlink()
         try:
             if resume:
-                self._check_resumable()
+                self.check_resumable()
             elif exists:
                 if not overwrite:
                     fix = "pass --resume to continue it, or --overwrite to replace it" if resumable else \
@@ -166,7 +166,8 @@ class Store:
             raise StoreError(str(exc)) from None
         return resume
 
-    def _check_resumable(self) -> None:
+    def check_resumable(self) -> None:
+        """The store to resume exists, is complete and of this kind (a :class:`StoreError` saying why not); takes no lock."""
         o, where = self.option, repr(str(self.path))
         if not self.path.exists():
             if self.partial.exists():
@@ -188,8 +189,27 @@ class Store:
         except OutputError as exc:
             raise StoreError(str(exc)) from None
 
-    def create(self, write: Callable[[str], None], *, overwrite: bool = False) -> None:
+    @contextmanager
+    def locked(self) -> Iterator[None]:
+        """Hold the store's lock for the block (what an interrupted overwrite left beside it is removed)."""
+        lock = self.lock()
+        try:
+            self.remove_leftovers()
+            yield
+        finally:
+            lock.release()
+
+    def write_dataset(self, ds: Any, *, overwrite: bool = False) -> None:
+        """Write an xarray Dataset as a whole new store (locked, atomic; every chunk written, so a lost one shows)."""
+        with self.locked():
+            self.create(lambda folder: ds.to_zarr(folder, mode="w", consolidated=False, write_empty_chunks=True),
+                        overwrite=overwrite)
+
+    def create(self, write: Callable[[str], None], *, overwrite: bool = False, consolidated: bool = True) -> None:
         """Write a new store: ``write(folder)`` fills ``NAME.creating``, which is marked, consolidated and renamed.
+
+        ``consolidated=False`` for a store that grows by whole groups after
+        its creation (a consolidated root would not list them).
 
         With ``overwrite`` an existing store is replaced only when
         :func:`ownership` recognises it; the old one is renamed aside
@@ -217,7 +237,8 @@ class Store:
             with quiet_zarr():
                 write(str(partial))
                 zarr.open_group(str(partial), mode="r+", use_consolidated=False).attrs[MARK] = self.kind
-            consolidate(partial)
+            if consolidated:
+                consolidate(partial)
         except BaseException as exc:
             shutil.rmtree(partial, ignore_errors=True)
             if isinstance(exc, OSError):

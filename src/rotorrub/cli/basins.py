@@ -6,13 +6,14 @@ import json
 import math
 import os
 import sys
+from pathlib import Path
 
 import click
 
 from ..jobs import check_count, default_solver
 from ..jobs.basins import BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
 from ..params import ParameterError
-from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
+from .app import as_option, build_spec, check_figure, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
 
 
 def _number(text: str, option: str, what: str) -> float:
@@ -108,7 +109,8 @@ def _stable_branch(p, res) -> list[dict]:
 @click.option("--dask", "dask_mode", type=click.Choice(["local"]), help="Run on a Dask LocalCluster started here (--workers processes).")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure: basin image (one speed) or stacked fractions (--speeds).")
 @click.option("--store", type=click.Path(), help="Zarr store of the result (over --speeds: written speed by speed, resumable).")
-@click.option("--resume", is_flag=True, help="Continue the --speeds store given (computes only the speeds not stored).")
+@click.option("--resume", is_flag=True, help="Continue the --speeds store given (verified; computes only the speeds not stored or damaged).")
+@click.option("--overwrite", is_flag=True, help="Replace an existing --store (only a store rotorrub wrote, holding nothing else).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
 @click.option("--progress/--no-progress", default=True, show_default=True, help="Progress bar on stderr.")
 @click.option("--branches", "with_branches", is_flag=True,
@@ -117,7 +119,7 @@ def _stable_branch(p, res) -> list[dict]:
 def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, initial, transient, periods, no_early_stop, eps,
            lyapunov_periods, stability_id, stability_size, stability_samples, method, rtol, atol, rk4_steps, workers,
            scheduler, dask_mode, out,
-           store, resume, as_json, progress, with_branches):
+           store, resume, overwrite, as_json, progress, with_branches):
     """Coexisting attractors: basins at one speed, or basin fractions over a speed range.
 
     One speed: `--speed W --grid x1=-2:2:101 --grid y1=-2:2:101` (basin
@@ -156,11 +158,18 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
     if scheduler and dask_mode:
         fail("give --scheduler or --dask local, not both")
     check_figure("--out", out)
-    check_folder("--store", store)
     if resume and (speed_list is None or not store):
         fail("--resume: continues a --store of a --speeds run; give both")
-    if speed_list is not None and store and os.path.exists(store) and not resume:
-        fail(f"--store: {store!r} exists; add --resume to continue it, or remove it")
+    if overwrite and not store:
+        fail("--overwrite needs --store (the store to replace)")
+    if store:
+        from ..stores import Store, StoreError
+
+        try:
+            Store(Path(store), "basins" if speed_list is None else "fractions").check(
+                resume=resume, overwrite=overwrite, resumable=speed_list is not None)
+        except StoreError as exc:
+            fail(str(exc))
     solver = solver_from_options(method, rtol, atol, rk4_steps)
     y0 = initial_state(initial, names)
     init = {k.partition("=")[0].strip(): float(y0[names.index(k.partition("=")[0].strip())]) for k in initial}
@@ -205,7 +214,8 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
                 if speed_list is None:
                     res = run_basins(p, spec, executor=executor, progress=tick)
                 else:
-                    res = run_fractions(p, spec, executor=executor, progress=tick, store=store, resume=resume)
+                    res = run_fractions(p, spec, executor=executor, progress=tick, store=store, resume=resume,
+                                        overwrite=overwrite, say=lambda text: click.echo(text, err=True))
                 summary = res.summary()
                 if with_branches and speed_list is not None:
                     res.branches = _stable_branch(p, res)
@@ -226,7 +236,8 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
     if out:
         res.plot(out)
     if store and speed_list is None:
-        res.to_zarr(store)
+        with one_line_errors():
+            res.to_zarr(store, overwrite=overwrite)
     if as_json:
         click.echo(json.dumps(summary, allow_nan=False))
         return

@@ -6,6 +6,7 @@ import dataclasses
 import json
 import math
 import sys
+from pathlib import Path
 
 import click
 
@@ -51,6 +52,19 @@ def _start_from_store(path: str, speed: float, names: tuple[str, ...], params):
     if ds.attrs.get("parameters_json") and json.loads(ds.attrs["parameters_json"]) != params.to_dict():
         click.echo("rotorrub: --from-store: the store was made with other parameters; its state is only the start", err=True)
     return y
+
+
+def _check_store(store: str | None, overwrite: bool) -> None:
+    """--store before computing (:meth:`rotorrub.stores.Store.check`): new, or --overwrite of a store rotorrub wrote."""
+    if overwrite and not store:
+        fail("--overwrite needs --store (the store to replace)")
+    if store:
+        from ..stores import Store, StoreError
+
+        try:
+            Store(Path(store), "branches").check(overwrite=overwrite, resumable=False)
+        except StoreError as exc:
+            fail(str(exc))
 
 
 def _start_state(initial, names):
@@ -152,7 +166,8 @@ def _orbit_dataset(r, solver):
 @click.option("--background", type=click.Path(), help="A bifurcation store drawn under the branches (rotorrub bifurcation --store).")
 @click.option("--out", type=click.Path(dir_okay=False), help="Branch diagram (stable solid, unstable dashed, bifurcations labelled).")
 @click.option("--multipliers-out", type=click.Path(dir_okay=False), help="Figure of every point's multipliers in the complex plane.")
-@click.option("--store", type=click.Path(), help="Zarr store of the branches.")
+@click.option("--store", type=click.Path(), help="Zarr store of the branches (a new one, or see --overwrite).")
+@click.option("--overwrite", is_flag=True, help="Replace an existing --store (only a store rotorrub wrote, holding nothing else).")
 @click.option("--data", type=click.Path(dir_okay=False), help="NetCDF file of the branches.")
 @click.option("--param2", help="Trace the curve of a bifurcation in (--param, KEY): a numeric key (SI).")
 @click.option("--from2", type=float, help="First value of --param2 (default: its value in the parameters).")
@@ -164,7 +179,7 @@ def _orbit_dataset(r, solver):
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
 def continue_(preset, params_file, sets, param, start, to, speed, n, initial, step, max_points, max_period, rtol, coord,
-              background, out, multipliers_out, store, data, param2, from2, to2, bif_index, curve_out, map_store, quiet,
+              background, out, multipliers_out, store, overwrite, data, param2, from2, to2, bif_index, curve_out, map_store, quiet,
               as_json):
     """Follow a branch of periodic orbits in speed or any parameter: multipliers, folds, period doublings, tori, grazing."""
     p = params_from_options(preset, params_file, sets)
@@ -187,7 +202,7 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
         fail("--map: draws under the curve figure; give --curve-out FILE too")
     for label, path in (("--out", out), ("--multipliers-out", multipliers_out), ("--curve-out", curve_out)):
         check_figure(label, path)
-    check_folder("--store", store)
+    _check_store(store, overwrite)
     check_folder("--data", data)
     bg = _open_store("--background", background) if background else None
     design_map = None
@@ -234,7 +249,12 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
     if store or data:
         ds = r.to_dataset()
         if store:
-            ds.to_zarr(store, mode="w")
+            from ..stores import Store, StoreError
+
+            try:
+                Store(Path(store), "branches").write_dataset(ds, overwrite=overwrite)
+            except StoreError as exc:
+                fail(str(exc))
         if data:
             ds.to_netcdf(data)
     s = r.summary()

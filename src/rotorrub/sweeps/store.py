@@ -223,7 +223,7 @@ def open_for_resume(store: Any, spec: SweepSpec, *, adopt_bifurcation: bool = Fa
     if isinstance(store, (str, Path)):
         path = Path(store)
         if not path.exists():
-            Store(path, "sweep").check(resume=True)  # says why: missing, or its creation was interrupted
+            Store(path, "sweep").check_resumable()  # says why: missing, or its creation was interrupted
         damaged = metadata_damage(path)
         if damaged:
             raise DamagedStoreError(f"--resume: store {str(store)!r}: the metadata of {', '.join(damaged[:4])} are damaged; "
