@@ -117,13 +117,14 @@ def test_a_corrupt_array_definition_is_damage(capsys, sweep_store):
     ([*BRANCH, "--param2", "mu", "--to2", "0.2", "--map", "{s}", "--curve-out", "{tmp}/c.png"], "--map"),
     (["runup", "--from", "300", "--to", "310", "--rate", "100", "--steady", "{s}", "--kind", "keyphasor",
       "--out", "{tmp}/k.png"], "--steady"),
-    (["plot", "{s}", "--out", "{tmp}/p.png"], "STORE"),
+    (["plot", "{s}", "--out", "{tmp}/p.png"], "{s}"),
 ], ids=["from-store", "background", "map", "steady", "plot"])
 def test_an_input_store_with_one_junk_chunk_is_one_line(capsys, sweep_store, tmp_path, args, option):
     (sweep_store / "final_state" / "c" / "1" / "0").write_bytes(b"junk")
     argv = [a.format(s=sweep_store, tmp=tmp_path) for a in args]
     code, _, err = cli(capsys, *argv)
     line = one_error_line(err)
+    option = option.format(s=sweep_store)
     assert code == 2 and line.startswith(f"rotorrub: error: {option}: store {str(sweep_store)!r} is damaged")
     assert "final_state" in line and "rotorrub check" in line
 

@@ -54,6 +54,8 @@ def _open_steady(path: str, kind: str, out: str | None):
     """The bifurcation store of --steady, checked: a speed sweep of rotorrub."""
     if kind != "keyphasor" or not out:
         fail("--steady: draws under the keyphasor plot; add --kind keyphasor --out FILE")
+    if not Path(path).is_dir():  # before importing the store layer, which imports the model
+        fail(f"--steady: {path!r} is not a Zarr store (a folder written by `rotorrub bifurcation --store`)")
     from ..sweeps.store import StoreError, open_input_store
 
     try:

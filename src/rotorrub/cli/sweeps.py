@@ -398,7 +398,7 @@ def plot(store, out, kind, coord, by_regime):
     from ..sweeps.store import StoreError, open_input_store
 
     try:
-        ds = open_input_store(store, "STORE")
+        ds = open_input_store(store, store)
     except StoreError as exc:
         fail(str(exc))
     try:

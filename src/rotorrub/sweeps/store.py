@@ -550,8 +550,8 @@ def open_input_store(path: str | Path, label: str) -> xr.Dataset:
         unreadable = array_damage(group, must_exist=False)  # chunks of pending blocks must decode too
         ds = open_dataset(target)
     except StoreError as exc:
-        text = str(exc).replace(f"store {where}", "").replace(f"store {str(path)!r}", "").strip(" :")
-        raise StoreError(f"{label}: store {where}: {text}") from None
+        text = str(exc)
+        raise StoreError(f"{label}: {text if text.startswith('store ') else f'store {where}: {text}'}") from None
     if not report.intact or unreadable:
         names = sorted(set(report.damaged_variables) | set(unreadable))
         raise StoreError(f"{label}: store {where} is damaged ({len(report.damaged)} block(s); variables "
