@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import warnings
 
 import numpy as np
 import pytest
@@ -198,10 +199,19 @@ def test_one_speed_basins_store(capsys, tmp_path):
     assert not list(tmp_path.glob(".b.zarr*")) and not (tmp_path / "b.zarr.creating").exists()
 
 
+def zarr_warnings(caught) -> list[str]:
+    return [str(w.message) for w in caught if "zarr" in w.category.__module__ or "Zarr" in str(w.message)]
+
+
 def test_branch_store_create_overwrite_lock_and_no_zarr_warnings(capsys, tmp_path):
     store = tmp_path / "br.zarr"
-    code, _, err = cli(capsys, *BRANCH, "--store", str(store))
-    assert code == 0 and "Warning" not in err and "warn" not in err, err
+    with warnings.catch_warnings(record=True) as caught:  # pytest would otherwise swallow them
+        warnings.simplefilter("always")
+        code, _, err = cli(capsys, *BRANCH, "--store", str(store))
+        assert code == 0, err
+        assert cli(capsys, *ONE_SPEED, "--store", str(tmp_path / "one.zarr"))[0] == 0
+        assert cli(capsys, *FRACTIONS, "--store", str(tmp_path / "f.zarr"))[0] == 0
+    assert zarr_warnings(caught) == []
     first = xr.open_zarr(store).load()
     code, _, err = cli(capsys, *BRANCH, "--store", str(store))
     line = one_error_line(err)
