@@ -124,7 +124,7 @@ MATRIX = [
     ([*BIF, "--resume"], "--resume needs --store"),
     ([*BIF, "--store", "s.zarr", "--resume", "--overwrite"], "give --resume or --overwrite, not both"),
     ([*BIF, "--scheduler", "tcp://x:1", "--dask", "local"], "give --scheduler or --dask local, not both"),
-    ([*BIF, "--workers", "0"], "--workers: must be >= 1"),
+    ([*BIF, "--workers", "0"], "--workers: must be an integer >= 1"),
     ([*BIF, "--out", "bif"], "--out: 'bif' has no suffix"),
     ([*BIF, "--amplitude", "amp.xyz"], "--amplitude: cannot write a .xyz figure"),
     ([*BIF, "--param2", "ks", "--values2", "1e6:1e8", "--num2", "3", "--amplitude", "a.png", "--preset", "paper-stator"], "--amplitude: a response-amplitude figure needs a one-parameter sweep"),
@@ -143,7 +143,7 @@ MATRIX = [
     (["design", "--speeds", "300:320:10", "--values", "1e6:1e10"], "--num N"),
     ([*DES, "--lyapunov-periods", "5"], "--lyapunov-periods: must be >= 20 revolutions"),
     ([*DES, "--out", "map"], "--out: 'map' has no suffix"),
-    ([*DES, "--workers", "0"], "--workers: must be >= 1"),
+    ([*DES, "--workers", "0"], "--workers: must be an integer >= 1"),
     ([*DES, "--set", "h=-1"], "--set h: must be > 0"),
     (["design", "--values", "1e6:1e8", "--num", "2"], "Missing option '--speeds'"),
     # ---- plot ---------------------------------------------------------------------------------------
