@@ -260,7 +260,9 @@ def test_speed_rule(speed):
 
 
 def test_speed_rule_accepts_numbers():
-    assert check_speed(361) == 361.0 and check_speed(np.float32(2.5)) == 2.5 and check_speed("100") == 100.0
+    assert check_speed(361) == 361.0 and check_speed(np.float32(2.5)) == 2.5
+    with pytest.raises(ParameterError, match="'100' is not a number"):  # text is not a speed, although float() takes it
+        check_speed("100")
     p = load_params("paper-rigid")
     with pytest.raises(ParameterError, match="flag, not a speed"):
         coefficients(p, True)
@@ -295,8 +297,32 @@ def test_a_speed_too_low_to_scale_is_refused_by_the_library_itself():
     from rotorrub.params.nondim import coefficients
 
     p = load_params("paper-rigid")
+    with pytest.raises(ParameterError, match=r"^speed: .*too slow to scale .*\(k / \(m1 speed\^2\) grows"):
+        coefficients(p, 1e-200)
     with pytest.raises(ParameterError, match="^speed: .*too slow to scale"):
+        rotorrub.simulate(p, 1e-200)
+    with pytest.raises(ParameterError, match="^speed: .*subnormal"):
         coefficients(p, 1e-320)
-    with pytest.raises(ParameterError, match="^speed: .*too slow to scale"):
-        rotorrub.simulate(p, 1e-320)
     assert np.all(np.isfinite(coefficients(p, 1e-3)))  # slow but representable: accepted
+
+
+@pytest.mark.parametrize("key, value, needle", [
+    ("h", 1e-320, "h: 1e-320 is a subnormal number (radial rub clearance"),
+    ("c", 1e-320, "c: 1e-320 is a subnormal number (journal bearing radial clearance"),
+    ("c1", 5e-324, "c1: 5e-324 is a subnormal number (disk (shaft) viscous damping [N s/m]); give a value of at least 2.23e-308 (or 0"),
+    ("em", 1e308, "em: 1e+308 makes the dimensionless coefficient em / h"),
+    ("c", 1e-300, "c: 1e-300 makes the dimensionless coefficient mu R L (R/c)^2"),
+])
+def test_a_parameter_that_cannot_be_scaled_is_named_not_the_speed(key, value, needle):
+    """A subnormal value, or one whose ratio in the equations overflows at every speed, is the parameter's
+    fault: Params names it (the message used to blame the speed: "361 rad/s is too slow")."""
+    with pytest.raises(ParameterError) as exc:
+        load_params("paper-rigid", {key: value})
+    assert str(exc.value).startswith(needle), str(exc.value)
+    assert "speed" not in str(exc.value).split(":")[0]
+
+
+def test_a_tiny_clearance_that_still_scales_is_accepted():
+    """Small but normal values whose coefficients are floats at every speed stay allowed."""
+    p = load_params("paper-rigid", {"h": 1e-305, "c1": 0.0})
+    assert np.all(np.isfinite(coefficients(p, 361.0)))

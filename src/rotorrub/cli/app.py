@@ -166,6 +166,12 @@ def params_from_options(preset: str | None, params_file: str | None, sets: tuple
     if params_file is not None:
         if not params_file.strip():
             fail("--params: give the path of a .toml parameter file")
+        if params_file in preset_names() and not Path(params_file).is_file():
+            fail(f"--params: {params_file} is a preset: use --preset {params_file} (--params takes a .toml file)")
+        if not Path(params_file).expanduser().exists():
+            # The library's message offers a preset name too; --params takes only files.
+            fail(f"--params: parameter file {params_file!r} not found; give an existing .toml path "
+                 "(a packaged preset: --preset NAME)")
         source: str | Path = Path(params_file)
     else:
         source = preset or "paper-rigid"

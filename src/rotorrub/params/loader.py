@@ -11,6 +11,7 @@ or a ``.toml`` suffix, is a file; any other string is a packaged preset
 
 from __future__ import annotations
 
+import math
 import os
 import tomllib
 from collections.abc import Iterable
@@ -100,9 +101,22 @@ def _check_file_values(values: dict[str, Any], source: str) -> None:
             raise ParameterError(f"{source}: unknown parameter {key!r}; known keys: {', '.join(FIELDS)}")
         if key in NUMERIC_KEYS and isinstance(value, str):
             raise ParameterError(
-                f"{source}: {key} = {value!r} is a string; write the number without quotes ({key} = {value.strip()}), "
+                f"{source}: {key} = {value!r} is a string; write the number without quotes ({_toml_number(key, value)}), "
                 f"SI units: {describe(key)}"
             )
+
+
+def _toml_number(key: str, text: str) -> str:
+    """The TOML line a quoted value meant: ``m1 = 32.0`` for "32", ``m1 = 32.0  # kg`` for "32 kg"
+    (a unit after the number is not TOML: it goes into a comment)."""
+    number, _, rest = text.strip().partition(" ")
+    try:
+        value = float(number)
+    except ValueError:
+        return f"{key} = <a number>"
+    if not math.isfinite(value):
+        return f"{key} = <a finite number>"
+    return f"{key} = {value!r}" + (f"  # {rest.strip()}" if rest.strip() else "")
 
 
 def _read_source(source: str | Path, referrer: str | None = None, seen: tuple[str, ...] = ()) -> dict[str, Any]:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 from dataclasses import dataclass, field
 from collections.abc import Iterable
 from typing import Any
@@ -73,6 +74,11 @@ class Params:
     def __post_init__(self) -> None:
         for fl in dataclasses.fields(self):
             _check(fl.name, getattr(self, fl.name), fl.metadata["rule"])
+        # Each value may be fine alone while a ratio the equations use (em / h, h / c) is not a float:
+        # refused here, naming the key, so no entry point blames the speed for it.
+        from .nondim import check_scalable
+
+        check_scalable(self)
 
     def replace(self, **overrides: Any) -> Params:
         """A copy with some keys changed (validated like the original)."""
@@ -139,6 +145,12 @@ def _check(name: str, value: Any, rule: str) -> None:
     v = float(value)
     if not math.isfinite(v):
         raise ParameterError(f"{name}: must be a finite number ({describe(name)}), got {value!r}")
+    if v != 0.0 and abs(v) < sys.float_info.min:
+        # A subnormal value has lost its precision, and its reciprocal (every length and mass is divided
+        # by somewhere) overflows: it cannot be a physical input.
+        zero = " (or 0 to switch it off)" if rule == "nonneg" else ""
+        raise ParameterError(f"{name}: {value!r} is a subnormal number ({describe(name)}); give a value of at least "
+                             f"{sys.float_info.min:.3g}{zero} in SI units")
     if rule == "positive" and v <= 0.0:
         raise ParameterError(f"{name}: must be > 0 ({describe(name)}), got {value!r}; give a positive SI value")
     if rule == "nonneg" and v < 0.0:
@@ -213,8 +225,6 @@ def check_speed(speed: Any, name: str = "speed") -> float:
     A subnormal speed (below 2.2e-308) is refused as well: nothing derived
     from it can be computed. Every entry point that takes a speed uses this.
     """
-    import sys
-
     if isinstance(speed, bool) or _is_numpy_bool(speed):
         raise ParameterError(f"{name}: {speed!r} is a flag, not a speed; give the shaft speed in rad/s, e.g. 361.0")
     value = real_number(speed)
