@@ -197,7 +197,7 @@ MATRIX = [
     (["campbell"], "Missing option '--speeds'"),
     (["campbell", "--speeds", "500:100:10"], "--speeds: the range runs backwards (500 > 100); give START <= STOP"),
     (["campbell", "--speeds", "100:500:10", "--set", "m1=-1"], "--set m1: must be > 0 (disk mass [kg])"),
-    (["response", "--speeds", "0:500:10"], "--speeds: every speed must be > 0 rad/s"),
+    (["response", "--speeds", "0:500:10"], "--speeds: must be a finite number > 0 rad/s"),
     (["response", "--speeds", "100:500:10", "--operating", "300:200"], "--operating: need 0 < A <= B rad/s"),
     (["nosuch"], "No such command 'nosuch'"),
 ]

@@ -302,7 +302,7 @@ print(code, loaded)
 
 @pytest.mark.parametrize("args, needle", [
     (("campbell", "--speeds", "100:50:10"), "--speeds: the range runs backwards"),
-    (("campbell", "--speeds", "0:100:10"), "--speeds: every speed must be > 0"),
+    (("campbell", "--speeds", "0:100:10"), "--speeds: must be a finite number > 0"),
     (("campbell", "--speeds", "abc"), "--speeds: expected START:STOP:STEP"),
     (("campbell", "--speeds", "100:200:10", "--set", "k=-1"), "k: must be > 0"),
     (("campbell", "--speeds", "100:200:10", "--out", "x.nope"), "--out: cannot write a .nope figure"),

@@ -142,3 +142,55 @@ def disk_refusal(points: int, periods: int, n_states: int, folder: str | os.Path
         return (f"{options}: the store needs about {_bytes(need)} on disk, more than the {_bytes(free)} free "
                 f"in {str(folder)!r}; ask for less, or pass --yes to start it anyway")
     return None
+
+
+# ---- basins, periodic orbits ----------------------------------------------------------------------
+
+BASIN_ATTRACTORS = 4  # attractors described per speed in the estimate (each: a simulation and, if not periodic, an exponent)
+BASIN_DESCRIBE_PERIODS = 100  # revolutions simulated to describe an attractor (rotorrub.rotor_basins.DESCRIBE_PERIODS)
+SHOOTING_S_PER_REV = LYAPUNOV_S_PER_REV  # one revolution with the monodromy's tangents (about 3 ms at rtol 1e-9)
+SHOOTING_EVALUATIONS = 9  # the most period-map evaluations of one continuation point (corrector, 8 steps + 1)
+ORBIT_START_TRANSIENT = 500  # revolutions from rest before shooting, at most (rotorrub.rotor_orbits.START_TRANSIENT)
+
+
+def basins_estimate(starts: int, speeds: int, transient: int, periods: int, lyapunov_periods: int, n_states: int,
+                    cores: int) -> Estimate:
+    """Basins: every start of every speed may run its ``transient + periods`` revolutions (the early stop
+    only shortens that), and :data:`BASIN_ATTRACTORS` attractors per speed are described (a simulation and
+    an exponent over ``lyapunov_periods``). Memory: the starts, their labels, status and revolution counts
+    of every speed kept, and one start's ``transient + periods`` samples per core, twice over."""
+    per_start = float(transient) + float(periods)
+    per_speed_described = BASIN_ATTRACTORS * (BASIN_DESCRIBE_PERIODS + float(lyapunov_periods))
+    revs = float(starts) * float(speeds) * per_start + float(speeds) * per_speed_described
+    seconds = (float(starts) * float(speeds) * per_start * SIMULATE_S_PER_REV / max(cores, 1)
+               + float(speeds) * BASIN_ATTRACTORS * (BASIN_DESCRIBE_PERIODS * SIMULATE_S_PER_REV
+                                                     + float(lyapunov_periods) * LYAPUNOV_S_PER_REV))
+    memory = (float(starts) * (n_states + 3 * float(speeds)) * _F8
+              + 2.0 * max(cores, 1) * per_start * n_states * _F8)
+    return Estimate(int(starts) * int(speeds), revs, memory, seconds, max(cores, 1))
+
+
+def orbit_estimate(n: int, max_iter: int, n_states: int, from_rest: bool) -> Estimate:
+    """One periodic orbit by shooting: the transient from rest (when no start is given), then at most
+    ``max_iter`` Newton steps of ``n`` revolutions with the tangents (plus the first evaluation)."""
+    rest = float(ORBIT_START_TRANSIENT) if from_rest else 0.0
+    shooting = (float(max_iter) + 1.0) * float(n)
+    return Estimate(1, rest + shooting, float(n_states) * (n_states + 1) * 4 * _F8,
+                    rest * SIMULATE_S_PER_REV + shooting * SHOOTING_S_PER_REV, 1)
+
+
+def branch_estimate(n: int, max_points: int, max_period: int, n_states: int, curve_points: int = 0) -> Estimate:
+    """A continuation: each branch of the cascade of period doublings from period ``n`` up to
+    ``max_period`` (n, 2n, 4n, ...: one branch per period, as in a cascade) takes at most ``max_points``
+    points of :data:`SHOOTING_EVALUATIONS` period-map evaluations each; a bifurcation curve adds
+    ``curve_points`` points at period ``n``. Memory: each point keeps its state, multipliers and tangent."""
+    periods = []
+    m = max(int(n), 1)
+    while m <= max(int(max_period), int(n)):
+        periods.append(m)
+        m *= 2
+    points = float(max_points) * len(periods) + float(curve_points)
+    revs = (float(max_points) * sum(periods) + float(curve_points) * n) * SHOOTING_EVALUATIONS + ORBIT_START_TRANSIENT
+    memory = 4.0 * points * (n_states + 1) * (n_states + 3) * _F8
+    seconds = (revs - ORBIT_START_TRANSIENT) * SHOOTING_S_PER_REV + ORBIT_START_TRANSIENT * SIMULATE_S_PER_REV
+    return Estimate(int(points), revs, memory, seconds, 1)

@@ -69,7 +69,25 @@ def check_writable(path: str | os.PathLike, label: str) -> Path:
         return target
     if not os.access(parent, os.W_OK | os.X_OK):
         raise OutputError(f"{label}: folder {str(parent)!r} is not writable; choose another folder")
+    _probe(parent, label)
     return target
+
+
+def _probe(folder: Path, label: str) -> None:
+    """Create and remove a file in ``folder``: permission bits do not tell (root may write everywhere by
+    them, yet not into /proc or a read-only mount), so a run would otherwise fail at its last step."""
+    probe = folder / f".rotorrub-probe-{os.getpid()}"
+    try:
+        fd = os.open(probe, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600)
+    except FileExistsError:
+        return
+    except OSError as exc:
+        raise OutputError(f"{label}: cannot write into folder {str(folder)!r} ({_why(exc)}); choose another folder") from None
+    os.close(fd)
+    try:
+        probe.unlink()
+    except OSError:
+        pass
 
 
 @contextmanager

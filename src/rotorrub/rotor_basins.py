@@ -61,6 +61,7 @@ from .jobs.basins import (
 )
 from .numbers import finite_or_none
 from .params import ParameterError, Params
+from .params.schema import check_params
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -386,6 +387,7 @@ def rotor_basins(
     no samples, starts beyond the bearing wall: the rules of
     :class:`~rotorrub.jobs.basins.BasinsSpec`).
     """
+    params = check_params(params, "rotor_basins")
     spec = BasinsSpec(speed=speed, grid=grid, box=box, samples=samples, seed=seed, initial=initial, transient=transient,
                       periods=periods, early_stop=early_stop, eps=eps, lyapunov_periods=lyapunov_periods, solver=solver)
     return run_basins(params, spec, executor=executor, progress=progress, known=known)
@@ -398,6 +400,7 @@ def run_basins(params: Params, spec: BasinsSpec, *, executor: Any | None = None,
     ``executor``: where the blocks of starts run (None: here); ``progress(k)``
     after each block of ``k`` starts; ``known`` attractors prime the early stop.
     """
+    params = check_params(params, "run_basins")
     settings = _settings(spec.transient, spec.periods, spec.early_stop)
     names: tuple[str, ...] = ()
     axes: list[np.ndarray] = []
@@ -515,6 +518,7 @@ def rotor_fractions(
     continuing from the last stored speed's attractors. The rules are
     :class:`~rotorrub.jobs.basins.FractionsSpec`'s.
     """
+    params = check_params(params, "rotor_fractions")
     spec = FractionsSpec(speeds=tuple(np.ravel(speeds)), box=box, samples=samples, seed=seed, initial=initial,
                          transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, threshold=threshold,
                          solver=solver)
@@ -525,6 +529,7 @@ def run_fractions(params: Params, spec: FractionsSpec, *, executor: Any | None =
                   progress: Callable[[int], None] | None = None, store: str | os.PathLike | None = None,
                   resume: bool = False) -> RotorFractions:
     """Run a validated :class:`~rotorrub.jobs.basins.FractionsSpec` (what :func:`rotor_fractions` does after building one)."""
+    params = check_params(params, "run_fractions")
     speeds = np.array(spec.speeds)
     box, samples, seed, initial, solver = spec.box, spec.samples, spec.seed, spec.initial, spec.solver
     settings = _settings(spec.transient, spec.periods, True)

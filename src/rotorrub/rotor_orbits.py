@@ -33,13 +33,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .integrate import Solver
-from .jobs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, CURVE_MAX_POINTS, ORBIT_MAX_ITER, ORBIT_TOL, BranchSpec, CurveSpec, OrbitSpec
+from .jobs import default_solver
+from .jobs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, CURVE_MAX_POINTS, ORBIT_MAX_ITER, ORBIT_TOL, BranchSpec, CurveSpec, OrbitSpec, shooting_solver
 from .models import rotor_system
 from .models.rotor import ACC_MAX_RADIUS, ACC_MIN_AMPLITUDE
 from .orbits import Branch, Orbit, continue_branch, find_orbit
 from .params import ParameterError, Params
+from .params.schema import check_params
 from .params.nondim import coefficients
-from .simulation import check_speed, initial_state, simulate
+from .simulation import check_speed, failure_kind, initial_state, simulate
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -81,6 +83,7 @@ class RotorOrbit:
     speed: float
     orbit: Orbit
     start: str  # "transient from rest" or "given"
+    solver: Solver | None = None  # the shooting runs' method: whether a bearing failure is trusted depends on its rtol
 
     state = property(lambda self: self.orbit.state)
     multipliers = property(lambda self: self.orbit.multipliers)
@@ -90,6 +93,20 @@ class RotorOrbit:
     stable = property(lambda self: self.orbit.stable)
     max_abs = property(lambda self: self.orbit.max_abs)
     n = property(lambda self: self.orbit.n)
+
+    @property
+    def converged(self) -> bool:
+        """Newton reached the tolerance: the orbit is one (``status`` ``ok``)."""
+        return self.orbit.status == "ok"
+
+    @property
+    def failure_kind(self) -> str | None:
+        """How the runs failed, as :func:`rotorrub.simulation.failure_kind` says for a simulation:
+        ``"physical"`` (bearing failure at a trusted tolerance), ``"numerical"`` (the integrator's failures);
+        None when nothing failed (``ok``, or Newton stopping short: ``not-converged``, see :attr:`converged`)."""
+        if self.orbit.status in ("ok", "not-converged"):
+            return None
+        return failure_kind(self.orbit.status, self.solver or shooting_solver())
 
     @property
     def max_relative_radius(self) -> float:
@@ -109,6 +126,8 @@ class RotorOrbit:
             "stable": o.stable,
             "residual": _num(o.residual),
             "status": o.status,
+            "converged": self.converged,
+            "failure_kind": self.failure_kind,
             "start": self.start,
             "max_relative_radius": _num(self.max_relative_radius),
             "newton_steps": o.iterations,
@@ -146,6 +165,7 @@ def rotor_orbit(
     status. Raises ParameterError for a bad speed, ``n`` or ``y0``
     (the rules of :class:`~rotorrub.jobs.orbits.OrbitSpec`).
     """
+    params = check_params(params, "rotor_orbit")
     spec = OrbitSpec(speed=speed, n=n, y0=None if y0 is None else tuple(np.ravel(y0)), solver=solver, tol=tol,
                      max_iter=max_iter)
     return run_orbit(params, spec)
@@ -153,6 +173,7 @@ def rotor_orbit(
 
 def run_orbit(params: Params, spec: OrbitSpec) -> RotorOrbit:
     """Run a validated :class:`~rotorrub.jobs.orbits.OrbitSpec` (what :func:`rotor_orbit` does after building one)."""
+    params = check_params(params, "run_orbit")
     speed, n = spec.speed, spec.n
     system = rotor_system(params, speed)
     if spec.y0 is None:
@@ -162,11 +183,13 @@ def run_orbit(params: Params, spec: OrbitSpec) -> RotorOrbit:
             nan = np.full(params.n_states - len(_frozen(params)), np.nan + 0j)
             orbit = Orbit(state=y, multipliers=nan, eigenvectors=np.diag(nan), residual=math.nan, status=st, n=n,
                           p=system.p, message=f"the transient from rest failed: {msg}")
-            return RotorOrbit(params, speed, orbit, start)
+            # The failed run is the transient (simulate's method), not a shooting run: its tolerance says
+            # whether a bearing failure is trusted.
+            return RotorOrbit(params, speed, orbit, start, default_solver())
     else:
         y, start = initial_state(params, spec.y0), "given"
     orbit = find_orbit(system, y, n=n, solver=spec.solver, tol=spec.tol, max_iter=spec.max_iter, frozen=_frozen(params))
-    return RotorOrbit(params, speed, orbit, start)
+    return RotorOrbit(params, speed, orbit, start, spec.solver)
 
 
 def _parameter_function(params: Params, spec: BranchSpec) -> Callable[[float], np.ndarray]:
@@ -314,6 +337,7 @@ def rotor_branch(
     ignores, an unknown one, or a bad range (the rules of
     :class:`~rotorrub.jobs.orbits.BranchSpec`).
     """
+    params = check_params(params, "rotor_branch")
     spec = BranchSpec(param=param, to=to, start=start, speed=speed, n=n, y0=None if y0 is None else tuple(np.ravel(y0)),
                       step=step, max_points=max_points, max_period=max_period, switch=switch, tol=tol, solver=solver)
     return run_branch(params, spec, progress=progress)
@@ -324,6 +348,7 @@ def run_branch(params: Params, spec: BranchSpec, progress: Callable[[int, float]
 
     ``progress(n, value)`` is called after each point (``n``: the branch's period).
     """
+    params = check_params(params, "run_branch")
     spec.check_params(params)
     param, n, solver = spec.param, spec.n, spec.solver
     p_of = _parameter_function(params, spec)
@@ -455,6 +480,7 @@ def rotor_curve(
     ignored or unknown key or a bad range (the rules of
     :class:`~rotorrub.jobs.orbits.CurveSpec`).
     """
+    params = check_params(params, "rotor_curve")
     spec = CurveSpec(param=param, param2=param2, to2=to2, start2=start2, speed=speed, step=step, max_points=max_points,
                      solver=solver)
     return run_curve(params, bifurcation, spec, progress=progress)

@@ -12,7 +12,7 @@ import click
 from ..jobs import check_count, default_solver
 from ..jobs.basins import BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
 from ..params import ParameterError
-from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
+from .app import announce_long, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options, yes_option
 
 
 def _number(text: str, option: str, what: str) -> float:
@@ -85,6 +85,19 @@ def _stable_branch(p, res) -> list[dict]:
              "points": [o["state"] for o in found], "stable": [True] * len(found)}]
 
 
+def _check_basins_budget(spec, n_speeds: int, n_states: int, workers: int | None, distributed: bool, yes: bool):
+    """Estimate the run from its options alone (nothing allocated yet: a 1e5 x 1e5 grid is refused, not built);
+    returns the estimate, announced once the starts have passed their checks."""
+    from ..budget import basins_estimate
+
+    starts = math.prod(n for _, _, n in spec.grid.values()) if getattr(spec, "grid", None) else spec.samples
+    cores = workers or os.cpu_count() or 1
+    estimate = basins_estimate(starts, n_speeds, spec.transient, spec.periods, spec.lyapunov_periods, n_states, cores)
+    check_budget(estimate, "--grid/--samples/--speeds/--transient/--periods", yes, time_limited=not distributed,
+                 announce=False)
+    return estimate
+
+
 @cli.command()
 @param_options
 @click.option("--speed", type=float, help="Shaft speed Omega [rad/s] (one speed: basins on --grid or --box).")
@@ -114,10 +127,12 @@ def _stable_branch(p, res) -> list[dict]:
 @click.option("--branches", "with_branches", is_flag=True,
               help="--speeds: also follow the period-1 orbit by continuation over the range, draw its stable part on the "
                    "fractions and check each of its stable orbits against the attractors found there.")
+@yes_option
 def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, initial, transient, periods, no_early_stop, eps,
            lyapunov_periods, stability_id, stability_size, stability_samples, method, rtol, atol, rk4_steps, workers,
            scheduler, dask_mode, out,
-           store, resume, as_json, progress, with_branches):
+           store, resume, as_json, progress, with_branches,
+           yes):
     """Coexisting attractors: basins at one speed, or basin fractions over a speed range.
 
     One speed: `--speed W --grid x1=-2:2:101 --grid y1=-2:2:101` (basin
@@ -125,7 +140,11 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
     (fractions with their standard error). A range: `--speeds 700:1000:10
     --samples 500 [--box ...]`, attractors matched from speed to speed.
     Every start stops as soon as it has settled on an attractor already
-    found (at most --transient + --periods revolutions).
+    found (at most --transient + --periods revolutions). The run is
+    estimated from these before it starts: one over a minute is announced,
+    one beyond the machine's memory or a day of its cores refused (--yes
+    runs it anyway). Exit 0 once complete, whatever single starts did (the
+    summary's `failed` and `unresolved` record them).
     """
     p = params_from_options(preset, params_file, sets)
     names = p.state_names
@@ -143,6 +162,8 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
             fail("--grid: a basin image is for one --speed; over --speeds use --samples N with --box")
         if stability_id is not None:
             fail("--stability: needs one --speed")
+    elif with_branches:
+        fail("--branches: follows the period-1 orbit over a speed range; give --speeds START:STOP:STEP, not --speed")
     grid_spec = parse_grid(grid) if grid else None
     box_spec = parse_box(box) if box else None
     if not grid_spec:
@@ -176,6 +197,8 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
             check_count("eps", eps, 1)
         except ParameterError as exc:
             fail(as_option(exc))
+    estimate = _check_basins_budget(spec, 1 if speed_list is None else len(speed_list), len(names), workers, scheduler or dask_mode,
+                         yes)
     from ..rotor_basins import rotor_box, rotor_grid
 
     try:  # the starts (known states, inside the bearing wall) before the kernels load
@@ -183,6 +206,7 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
                     else rotor_box(p, spec.box, spec.samples, spec.seed, spec.initial).shape[0])
     except ParameterError as exc:
         fail(as_option(exc))
+    announce_long(estimate)
     load_kernels()
     from ..rotor_basins import run_basins, run_fractions
     from ..sweeps.executors import DaskCluster, LocalPool, Serial
@@ -224,7 +248,8 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
             bar.close()
         executor.close()
     if out:
-        res.plot(out)
+        with one_line_errors():
+            res.plot(out)
     if store and speed_list is None:
         res.to_zarr(store)
     if as_json:

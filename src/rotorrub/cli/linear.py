@@ -57,10 +57,11 @@ def _run(fn, *args, **kwargs):
 
 
 def _output(result, out, data, as_json, text_lines, extra=None):
-    if out:
-        result.plot(out)
-    if data:
-        result.to_netcdf(data)
+    with one_line_errors():  # both paths were checked before computing; a disk that fills now is still one line
+        if out:
+            result.plot(out)
+        if data:
+            result.to_netcdf(data)
     if as_json:
         click.echo(json.dumps({**result.to_dict(), **(extra or {})}, allow_nan=False))
     else:

@@ -11,7 +11,7 @@ import click
 
 from ..jobs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, ORBIT_MAX_ITER, ORBIT_TOL, SHOOTING_RTOL, BranchSpec, CurveSpec, OrbitSpec, shooting_solver
 from ..params import ParameterError
-from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, param_options, params_from_options
+from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, yes_option
 
 
 def _check_rtol(rtol: float):
@@ -71,7 +71,10 @@ def _open_store(option: str, path: str):
         fail(f"{option}: cannot open {path!r} as a store ({type(exc).__name__}: {exc})")
 
 
-@cli.command()
+FLOQUET_EXIT_HELP = EXIT_CODES_HELP.replace("5 ok but not settled (simulate only)", "5 Newton did not converge")
+
+
+@cli.command(epilog=FLOQUET_EXIT_HELP)
 @param_options
 @click.option("--speed", type=float, required=True, help="Shaft speed Omega [rad/s].")
 @click.option("--n", "n", type=int, default=1, show_default=True, help="Period of the orbit in revolutions.")
@@ -84,8 +87,14 @@ def _open_store(option: str, path: str):
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure of the multipliers in the complex plane.")
 @click.option("--data", type=click.Path(dir_okay=False), help="NetCDF file with the orbit and its multipliers.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
-def floquet(preset, params_file, sets, speed, n, initial, from_store, rtol, tol, max_iter, out, data, as_json):
-    """A periodic orbit at one speed by shooting, with its Floquet multipliers and stability."""
+@yes_option
+def floquet(preset, params_file, sets, speed, n, initial, from_store, rtol, tol, max_iter, out, data, as_json, yes):
+    """A periodic orbit at one speed by shooting, with its Floquet multipliers and stability.
+
+    The summary says how a run that found no orbit ended (``failure_kind``:
+    physical for a bearing failure, numerical for the integrator's failures,
+    null otherwise; ``converged``), and so does the exit code.
+    """
     p = params_from_options(preset, params_file, sets)
     solver = _check_rtol(rtol)
     spec = build_spec(OrbitSpec, speed=speed, n=n, solver=solver, tol=tol, max_iter=max_iter)
@@ -98,29 +107,39 @@ def floquet(preset, params_file, sets, speed, n, initial, from_store, rtol, tol,
         y0 = _start_from_store(from_store, spec.speed, p.state_names, p)
     if y0 is not None:
         spec = dataclasses.replace(spec, y0=tuple(y0))
-    load_kernels()
-    from ..rotor_orbits import run_orbit
+    from ..budget import orbit_estimate
 
-    if y0 is None:
-        click.echo("rotorrub: no --initial: starting from the end of a transient from rest", err=True)
-    try:
-        r = run_orbit(p, spec)
-    except ParameterError as exc:
-        fail(as_option(exc))
-    if out:
-        r.plot(out)
-    if data:
-        _orbit_dataset(r, solver).to_netcdf(data)
+    check_budget(orbit_estimate(spec.n, spec.max_iter, p.n_states, y0 is None), "--n/--max-iter", yes)
+    with one_line_errors():
+        load_kernels()
+        from ..io import write_netcdf
+        from ..rotor_orbits import run_orbit
+
+        if y0 is None:
+            click.echo("rotorrub: no --initial: starting from the end of a transient from rest", err=True)
+        try:
+            r = run_orbit(p, spec)
+        except ParameterError as exc:
+            fail(as_option(exc))
+        if out:
+            r.plot(out)
+        if data:
+            write_netcdf(_orbit_dataset(r, solver), data)
     s = r.summary()
     if as_json:
         click.echo(json.dumps(s, allow_nan=False))
-        return
-    click.echo(f"speed {speed:g} rad/s, period-{n} orbit: status {s['status']}" + (f" ({s['message']})" if s.get("message") else ""))
-    click.echo(f"  residual {fmt_num(s['residual'])}, max |multiplier| {fmt_num(s['max_abs'])}: {'stable' if s['stable'] else 'not stable'}")
-    click.echo("  state " + " ".join(f"{k}={fmt_num(v)}" for k, v in s["state"].items()))
-    for label, path in (("figure", out), ("data", data)):
-        if path:
-            click.echo(f"  {label}: {path}")
+    else:
+        click.echo(f"speed {speed:g} rad/s, period-{n} orbit: status {s['status']}" + (f" ({s['message']})" if s.get("message") else ""))
+        click.echo(f"  residual {fmt_num(s['residual'])}, max |multiplier| {fmt_num(s['max_abs'])}: {'stable' if s['stable'] else 'not stable'}")
+        click.echo("  state " + " ".join(f"{k}={fmt_num(v)}" for k, v in s["state"].items()))
+        for label, path in (("figure", out), ("data", data)):
+            if path:
+                click.echo(f"  {label}: {path}")
+    if s["failure_kind"] is not None:
+        click.echo(f"rotorrub: {s['failure_kind']} failure: {s.get('message', s['status'])}", err=True)
+    elif not s["converged"]:
+        click.echo(f"rotorrub: Newton did not converge: {s.get('message', s['status'])}", err=True)
+    click.get_current_context().exit(run_exit_code(s["failure_kind"], s["converged"]))
 
 
 def _orbit_dataset(r, solver):
@@ -167,10 +186,18 @@ def _orbit_dataset(r, solver):
 @click.option("--map", "map_store", type=click.Path(), help="A two-parameter map store (rotorrub design/bifurcation --param2 --store) drawn under the curve.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
+@yes_option
 def continue_(preset, params_file, sets, param, start, to, speed, n, initial, step, max_points, max_period, rtol, coord,
               background, out, multipliers_out, store, data, param2, from2, to2, bif_index, curve_out, map_store, quiet,
-              as_json):
-    """Follow a branch of periodic orbits in speed or any parameter: multipliers, folds, period doublings, tori, grazing."""
+              as_json, yes):
+    """Follow a branch of periodic orbits in speed or any parameter: multipliers, folds, period doublings, tori, grazing.
+
+    The run is estimated before it starts (--max-points points on each
+    branch of the period-doubling cascade up to --max-period): one over a
+    minute is announced, one beyond a day refused (--yes runs it anyway).
+    Exit 0 once complete, whatever the branches ended in (each branch's
+    status and message record it).
+    """
     p = params_from_options(preset, params_file, sets)
     solver = _check_rtol(rtol)
     spec = build_spec(BranchSpec, param=param, to=to, start=start, speed=speed, n=n, step=step, max_points=max_points,
@@ -203,7 +230,13 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
     y0 = _start_state(initial, p.state_names)
     if y0 is not None:
         spec = dataclasses.replace(spec, y0=tuple(y0))
+    from ..budget import branch_estimate
+
+    check_budget(branch_estimate(spec.n, spec.max_points, spec.max_period if spec.switch else spec.n, p.n_states,
+                                 curve_spec.max_points if curve_spec is not None else 0),
+                 "--max-points/--max-period/--n", yes)
     load_kernels()
+    from ..io import write_netcdf
     from ..rotor_orbits import run_branch
 
     if y0 is None:
@@ -220,27 +253,31 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
             bar.set_postfix_str(f"period-{n_branch} at {param} = {value:.6g}")
 
     try:
-        r = run_branch(p, spec, progress=progress)
-    except ParameterError as exc:
-        fail(as_option(exc))
+        with one_line_errors():
+            try:
+                r = run_branch(p, spec, progress=progress)
+            except ParameterError as exc:
+                fail(as_option(exc))
     finally:
         if bar is not None:
             bar.close()
-    if out:
-        r.plot(out, coordinate=coord, background=bg)
-    if multipliers_out:
-        import numpy as np
+    with one_line_errors():
+        if out:
+            r.plot(out, coordinate=coord, background=bg)
+        if multipliers_out:
+            import numpy as np
 
-        from ..plots.orbits import plot_multipliers
+            from ..plots.orbits import plot_multipliers
 
-        allm = np.concatenate([br.multipliers.ravel() for br in r.branches if br.points] or [np.zeros(0, complex)])
-        plot_multipliers(allm, multipliers_out, title=f"Floquet multipliers along the branch ({param})")
+            allm = np.concatenate([br.multipliers.ravel() for br in r.branches if br.points] or [np.zeros(0, complex)])
+            plot_multipliers(allm, multipliers_out, title=f"Floquet multipliers along the branch ({param})")
     if store or data:
         ds = r.to_dataset()
         if store:
             ds.to_zarr(store, mode="w")
         if data:
-            ds.to_netcdf(data)
+            with one_line_errors():
+                write_netcdf(ds, data)
     s = r.summary()
     if curve_spec is not None:
         bifs = r.bifurcations
@@ -266,7 +303,8 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
                 from ..plots.sweep import plot_map
 
                 ax = plot_map(design_map, by_regime="regime" in design_map).axes[0]
-            plot_curve(curve, curve_out, param=param, param2=param2, ax=ax)
+            with one_line_errors():
+                plot_curve(curve, curve_out, param=param, param2=param2, ax=ax)
     if as_json:
         click.echo(json.dumps(s, allow_nan=False))
         return

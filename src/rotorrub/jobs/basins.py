@@ -41,9 +41,12 @@ def _span(field_name: str, key: str, lo: Any, hi: Any) -> tuple[float, float]:
 
 
 def check_grid(grid: Mapping[str, tuple[float, float, int]]) -> dict[str, tuple[float, float, int]]:
-    """``{state: (lo, hi, n)}``: at least one axis, lo < hi finite, n an integer >= 2 (both ends included)."""
+    """``{state: (lo, hi, n)}``: one or two axes, lo < hi finite, n an integer >= 2 (both ends included)."""
     if not grid:
         raise ParameterError("grid: give at least one KEY=LO:HI:N")
+    if len(grid) > 2:
+        raise ParameterError(f"grid: a basin image has one or two axes, got {len(grid)} ({', '.join(grid)}); "
+                             "give at most two; the other states are fixed by initial (--initial)")
     out = {}
     for key, span in grid.items():
         lo, hi, n = span

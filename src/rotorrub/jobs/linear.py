@@ -8,20 +8,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..params.schema import ParameterError
+from ..params.schema import ParameterError, check_speed
 
 
 def check_speed_grid(speeds: object) -> tuple[float, ...]:
-    """Shaft speeds [rad/s]: at least one, each finite and > 0, strictly increasing."""
+    """Shaft speeds [rad/s]: at least one, each a speed by :func:`~rotorrub.params.schema.check_speed`
+    (a real number in (0, 1e6], not a flag or a string), strictly increasing."""
+    if isinstance(speeds, (str, bytes)):
+        raise ParameterError(f"speeds: give shaft speeds in rad/s, got {speeds!r}")
     try:
-        s = np.atleast_1d(np.asarray(speeds, dtype=float))
+        items = list(np.atleast_1d(np.asarray(speeds, dtype=object)).ravel()) if np.ndim(speeds) <= 1 else None
     except (TypeError, ValueError):
-        raise ParameterError(f"speeds: give shaft speeds in rad/s, got {speeds!r}") from None
-    if s.ndim != 1 or s.size == 0:
+        items = None
+    if items is None:
+        raise ParameterError(f"speeds: give one row of shaft speeds in rad/s, got {speeds!r}")
+    if not items:
         raise ParameterError("speeds: give at least one speed [rad/s]")
-    bad = ~(np.isfinite(s) & (s > 0))
-    if bad.any():
-        raise ParameterError(f"speeds: every speed must be > 0 rad/s and finite, got {s[np.argmax(bad)]:g}")
+    s = np.array([check_speed(v, "speeds") for v in items])
     if np.any(np.diff(s) <= 0):
         raise ParameterError("speeds: must increase strictly")
     return tuple(float(v) for v in s)

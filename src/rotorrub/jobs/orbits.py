@@ -44,6 +44,15 @@ def check_orbit_period(value: object, field_name: str = "n") -> int:
     return int(value)
 
 
+def check_tolerance(field_name: str, value: object) -> float:
+    """Newton's tolerance: a number in (0, 1). It is relative to max(1, max|y|): at 1 or more any start
+    "converges" at once, and the orbit reported would be the start itself."""
+    v = check_positive(field_name, value)
+    if not v < 1.0:
+        raise ParameterError(f"{field_name}: must be < 1 (a relative tolerance such as {ORBIT_TOL:g}), got {value!r}")
+    return v
+
+
 def check_key(field_name: str, key: str, params: Params) -> None:
     """``key`` is a numeric parameter ``params``' model uses."""
     if key not in NUMERIC_KEYS:
@@ -82,7 +91,7 @@ class OrbitSpec:
         set_ = object.__setattr__
         set_(self, "speed", check_speed(self.speed))
         set_(self, "n", check_orbit_period(self.n))
-        set_(self, "tol", check_positive("tol", self.tol))
+        set_(self, "tol", check_tolerance("tol", self.tol))
         set_(self, "max_iter", check_count("max_iter", self.max_iter, 1))
         set_(self, "y0", check_state(self.y0))
         if self.solver is None:
@@ -140,7 +149,7 @@ class BranchSpec:
         set_(self, "step", check_positive("step", self.step))
         set_(self, "max_points", check_count("max_points", self.max_points, 2))
         set_(self, "max_period", check_count("max_period", self.max_period, 1))
-        set_(self, "tol", check_positive("tol", self.tol))
+        set_(self, "tol", check_tolerance("tol", self.tol))
         set_(self, "y0", check_state(self.y0))
         if self.solver is None:
             set_(self, "solver", shooting_solver())

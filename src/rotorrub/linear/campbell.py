@@ -12,6 +12,7 @@ import numpy as np
 
 from ..jobs.linear import CampbellSpec, check_speed_grid
 from ..params import Params
+from ..params.schema import check_params
 from .coefficients import NAMES
 from .modes import BODIES, CriticalSpeed, ModalPoint, Threshold, find_critical_speeds, find_threshold, modal_point
 
@@ -125,7 +126,10 @@ class CampbellResult:
         return xr.Dataset(data, coords={"speed": ("speed", self.speeds, {"units": "rad/s"}), "mode": np.arange(nm), "body": list(BODIES)}, attrs=attrs)
 
     def to_netcdf(self, path: str | os.PathLike) -> None:
-        self.to_dataset().to_netcdf(path)
+        """Write :meth:`to_dataset` to ``path`` atomically (:func:`rotorrub.io.write_netcdf`)."""
+        from ..io import write_netcdf
+
+        write_netcdf(self.to_dataset(), path)
 
     def plot(self, path: str | os.PathLike | None = None) -> Figure:
         from ..plots.linear import plot_campbell
@@ -142,12 +146,14 @@ def campbell(params: Params, speeds, *, progress: bool = False) -> CampbellResul
     (naming the speed) where the bearing cannot carry its load,
     ParameterError (a ValueError) for a bad grid (:class:`~rotorrub.jobs.linear.CampbellSpec`).
     """
+    params = check_params(params, "campbell")
     return run_campbell(params, CampbellSpec(speeds=speeds), progress=progress)
 
 
 def run_campbell(params: Params, spec: CampbellSpec, *, progress: bool = False) -> CampbellResult:
     """Run a validated :class:`~rotorrub.jobs.linear.CampbellSpec` (what :func:`campbell` does after building one);
     ``progress``: a progress bar on stderr."""
+    params = check_params(params, "run_campbell")
     s = np.array(spec.speeds)
     it = s
     if progress:

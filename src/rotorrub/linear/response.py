@@ -37,6 +37,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 from ..jobs.linear import ResponseSpec
 from ..params import Params
+from ..params.schema import check_params
 from .campbell import provenance
 from .equilibrium import Equilibrium, equilibrium
 from .modes import _bodies, state_matrix
@@ -295,7 +296,10 @@ class ResponseResult:
         return xr.Dataset(data, coords={"speed": ("speed", self.speeds, {"units": "rad/s"})}, attrs=attrs)
 
     def to_netcdf(self, path: str | os.PathLike) -> None:
-        self.to_dataset().to_netcdf(path)
+        """Write :meth:`to_dataset` to ``path`` atomically (:func:`rotorrub.io.write_netcdf`)."""
+        from ..io import write_netcdf
+
+        write_netcdf(self.to_dataset(), path)
 
     def plot(self, path: str | os.PathLike | None = None) -> Figure:
         from ..plots.linear import plot_response
@@ -310,12 +314,14 @@ def unbalance_response(params: Params, speeds, *, operating: tuple[float, float]
     the speed) where the bearing cannot carry its load, ParameterError (a
     ValueError) for a bad grid or operating range (:class:`~rotorrub.jobs.linear.ResponseSpec`).
     """
+    params = check_params(params, "unbalance_response")
     return run_response(params, ResponseSpec(speeds=speeds, operating=operating), progress=progress)
 
 
 def run_response(params: Params, spec: ResponseSpec, *, progress: bool = False) -> ResponseResult:
     """Run a validated :class:`~rotorrub.jobs.linear.ResponseSpec` (what :func:`unbalance_response` does after building one);
     ``progress``: a progress bar on stderr."""
+    params = check_params(params, "run_response")
     s = np.array(spec.speeds)
     it = s
     if progress:

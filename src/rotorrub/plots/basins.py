@@ -13,6 +13,8 @@ from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgb
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
+from ..outputs import save_figure
+
 from .sweep import REGIME_COLOURS
 
 _CYCLE = ["tab:blue", "tab:green", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "navy", "teal", "maroon"]
@@ -87,7 +89,7 @@ def plot_basins(result: Any, path: str | os.PathLike | None = None) -> Figure:
     ax.set(xlabel=f"{xlab} / h (start)", ylabel=f"{ylab} / h (start)" if ylab else "", title=title)
     ax.set_aspect("auto")
     if path is not None:
-        fig.savefig(path, dpi=150)
+        save_figure(fig, path, dpi=150)
     return fig
 
 
@@ -142,5 +144,5 @@ def plot_fractions(result: Any, path: str | os.PathLike | None = None, branches:
         ax.set_xlim(speeds[0], speeds[-1])
     ax.legend(fontsize=7, loc="lower left", framealpha=0.85)
     if path is not None:
-        fig.savefig(path, dpi=150)
+        save_figure(fig, path, dpi=150)
     return fig

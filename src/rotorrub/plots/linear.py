@@ -9,6 +9,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..outputs import save_figure
+
 
 _WHIRL_STYLE = {"forward": ("tab:red", "^", "forward whirl"), "backward": ("tab:blue", "v", "backward whirl")}
 _RPM = 60.0 / (2.0 * np.pi)
@@ -96,7 +98,7 @@ def plot_campbell(result: Any, path: str | os.PathLike | None = None) -> Figure:
     p = result.params
     fig.suptitle(f"Linearised rotor ({p.stator} stator, {p.bearing} bearing) about its static equilibrium, rub left out")
     if path is not None:
-        fig.savefig(path, dpi=150)
+        save_figure(fig, path, dpi=150)
     return fig
 
 
@@ -144,5 +146,5 @@ def plot_response(result: Any, path: str | os.PathLike | None = None) -> Figure:
     p = result.params
     fig.suptitle(f"Unbalance response (em = {p.em:g} m, r0 = {p.r0:g} m), {p.stator} stator, {p.bearing} bearing")
     if path is not None:
-        fig.savefig(path, dpi=150)
+        save_figure(fig, path, dpi=150)
     return fig

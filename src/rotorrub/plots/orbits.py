@@ -10,6 +10,8 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from ..outputs import save_figure
+
 if TYPE_CHECKING:
     import xarray as xr
 
@@ -81,7 +83,7 @@ def plot_branches(result: Any, path: str | os.PathLike | None = None, *, coordin
     ax.set(xlabel=f"{result.param}{unit}", ylabel=f"{coordinate} / h at tau = 2 pi k",
            title=f"Periodic orbits of the {result.params.stator}-stator rotor: stable solid, unstable dashed")
     if path is not None:
-        fig.savefig(path, dpi=150)
+        save_figure(fig, path, dpi=150)
     return fig
 
 
@@ -101,7 +103,7 @@ def plot_multipliers(multipliers, path: str | os.PathLike | None = None, *, titl
     ax.axvline(0, color="0.85", lw=0.6)
     ax.legend(fontsize=8, loc="upper right")
     if path is not None:
-        fig.savefig(path, dpi=150)
+        save_figure(fig, path, dpi=150)
     return fig
 
 
@@ -117,5 +119,5 @@ def plot_curve(curve, path: str | os.PathLike | None = None, *, param: str = "sp
            title=f"{curve.kind} curve: the exact boundary in ({param}, {param2})")
     ax.legend(fontsize=8)
     if path is not None:
-        fig.savefig(path, dpi=150)
+        save_figure(fig, path, dpi=150)
     return fig
