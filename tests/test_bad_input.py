@@ -30,7 +30,12 @@ FILES = {
     "partial.toml": "m1 = 3.0\n",
     "cycle.toml": 'extends = "cycle.toml"\n',
     "empty-folder/.keep": "",
+    "unit.toml": 'extends = "paper-rigid"\nm1 = "32 kg"\n',
+    "tiny-h.toml": 'extends = "paper-rigid"\nh = 1e-320\n',
 }
+
+# Non-root: /proc is not writable by its mode; root: by its mode it is, and only a real write tells.
+PROC = "folder '/proc' is not writable"
 
 SIM = ["simulate", "--speed", "300"]
 BIF = ["bifurcation", "--speeds", "300:320:10"]
@@ -200,6 +205,45 @@ MATRIX = [
     (["response", "--speeds", "0:500:10"], "--speeds: must be a finite number > 0 rad/s"),
     (["response", "--speeds", "100:500:10", "--operating", "300:200"], "--operating: need 0 < A <= B rad/s"),
     (["nosuch"], "No such command 'nosuch'"),
+    # ---- parameters the equations cannot scale, and hints (issue 22, items 10 and 12) ---------------
+    ([*SIM, "--set", "h=1e-320"], "--set h: 1e-320 is a subnormal number (radial rub clearance"),
+    ([*SIM, "--set", "em=1e308"], "--set em: 1e+308 makes the dimensionless coefficient em / h"),
+    ([*SIM, "--params", "tiny-h.toml"], "--params tiny-h.toml: h: 1e-320 is a subnormal number"),
+    ([*SIM, "--params", "unit.toml"], "write the number without quotes (m1 = 32.0  # kg)"),
+    ([*SIM, "--params", "paper-rigid"], "--params: paper-rigid is a preset: use --preset paper-rigid"),
+    ([*SIM, "--params", "paper-rigid-calibrated"], "--params: paper-rigid-calibrated is a preset: use --preset paper-rigid-calibrated"),
+    # ---- floquet: budget, outputs, numbers (issue 22) -----------------------------------------------------
+    (["floquet", "--speed", "1e308"], "--speed: 1e+308 rad/s is beyond any rotor (at most 1e+06 rad/s)"),
+    (["floquet", "--speed", "800", "--tol", "1e308"], "--tol: must be < 1 (a relative tolerance"),
+    (["floquet", "--speed", "800", "--tol", "1"], "--tol: must be < 1"),
+    (["floquet", "--speed", "800", "--tol", "1e-320"], "--tol: 1e-320 is a subnormal number"),
+    (["floquet", "--speed", "800", "--max-iter", "1000000000"], "--n/--max-iter: this run needs 1e+09 revolutions"),
+    (["floquet", "--speed", "800", "--out", "/proc/x.png"], f"--out: {PROC}"),
+    (["floquet", "--speed", "800", "--data", "/proc/x.nc"], f"--data: {PROC}"),
+    (["floquet", "--speed", "361", "--set", "h=1e-320"], "--set h: 1e-320 is a subnormal number"),
+    # ---- continue: budget, outputs --------------------------------------------------------------------------
+    (["continue", "--from", "300", "--to", "400", "--max-points", "1000000000"], "--max-points/--max-period/--n: this run needs"),
+    (["continue", "--from", "300", "--to", "400", "--data", "/proc/b.nc"], f"--data: {PROC}"),
+    (["continue", "--from", "300", "--to", "400", "--out", "/proc/b.png"], f"--out: {PROC}"),
+    (["continue", "--from", "300", "--to", "400", "--speed", "300", "--param", "c", "--set", "c=1e-320"], "--set c: 1e-320 is a subnormal"),
+    # ---- basins: budget, outputs, options that would be ignored --------------------------------------------
+    (["basins", "--speed", "800", "--grid", "x1=-2:2:3000", "--grid", "y1=-2:2:3000"], "--grid/--samples/--speeds/--transient/--periods: this run needs 9000000 points"),
+    (["basins", "--speeds", "100:2500:0.001", "--samples", "100"], "pass --yes to run it anyway"),
+    (["basins", "--speed", "800", "--grid", "x1=-2:2:100000", "--grid", "y1=-2:2:100000"], "--grid/--samples/--speeds/--transient/--periods: this run needs 10000000000 points"),
+    (["basins", "--speed", "800", "--samples", "1000000000"], "--grid/--samples/--speeds/--transient/--periods: this run needs 1000000000 points"),
+    (["basins", "--speed", "800", "--samples", "1e9"], "Invalid value for '--samples': '1e9' is not a valid integer"),
+    (["basins", "--speed", "800", "--samples", "10", "--transient", "1000000000"], "--grid/--samples/--speeds/--transient/--periods: this run needs 10 points, 1e+10 revolutions"),
+    (["basins", "--speed", "800", "--samples", "10", "--branches"], "--branches: follows the period-1 orbit over a speed range; give --speeds"),
+    (["basins", "--speed", "800", "--grid", "x1=-1:1:3", "--grid", "y1=-1:1:3", "--grid", "dx1=-1:1:3"], "--grid: a basin image has one or two axes, got 3"),
+    (["basins", "--speed", "800", "--samples", "10", "--out", "/proc/x.png"], f"--out: {PROC}"),
+    (["basins", "--speeds", "700:800:50", "--samples", "10", "--set", "h=1e-320"], "--set h: 1e-320 is a subnormal"),
+    # ---- campbell / response: speeds, outputs, parameters ----------------------------------------------------
+    (["campbell", "--speeds", "1e300:1e301:1e300"], "--speeds: 1e+300 rad/s is beyond any rotor"),
+    (["campbell", "--speeds", "100:200:50", "--out", "/proc/x.png"], f"--out: {PROC}"),
+    (["campbell", "--speeds", "100:200:50", "--set", "c=1e-320"], "--set c: 1e-320 is a subnormal number (journal bearing radial clearance"),
+    (["campbell", "--speeds", "100:200:50", "--params", "tiny-h.toml"], "--params tiny-h.toml: h: 1e-320 is a subnormal"),
+    (["response", "--speeds", "100:200:50", "--data", "/proc/x.nc"], f"--data: {PROC}"),
+    (["response", "--speeds", "1e300:1e301:1e300"], "--speeds: 1e+300 rad/s is beyond any rotor"),
 ]
 
 

@@ -82,7 +82,7 @@ def _probe(folder: Path, label: str) -> None:
     except FileExistsError:
         return
     except OSError as exc:
-        raise OutputError(f"{label}: cannot write into folder {str(folder)!r} ({_why(exc)}); choose another folder") from None
+        raise OutputError(f"{label}: folder {str(folder)!r} is not writable ({_why(exc)}); choose another folder") from None
     os.close(fd)
     try:
         probe.unlink()

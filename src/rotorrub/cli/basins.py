@@ -191,7 +191,7 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
                           periods=periods, early_stop=not no_early_stop, eps=eps, lyapunov_periods=lyapunov_periods,
                           solver=solver)
     else:
-        spec = build_spec(FractionsSpec, speeds=tuple(speed_list), box=box_spec, samples=samples, seed=seed, initial=init,
+        spec = build_spec(FractionsSpec, speeds=speed_list, box=box_spec, samples=samples, seed=seed, initial=init,
                           transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, solver=solver)
         try:  # --eps has no use over a speed range, but a bad one is refused as at one speed
             check_count("eps", eps, 1)

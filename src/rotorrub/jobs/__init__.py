@@ -30,7 +30,7 @@ import numpy as np
 
 from ..integrate.settle import Settle
 from ..integrate.solvers import Auto, Solver
-from ..params.schema import ParameterError, check_speed, real_number
+from ..params.schema import MAX_SPEED, ParameterError, check_speed, real_number
 
 DEFAULT_TRANSIENT = 200  # revolutions discarded by simulate with a fixed transient
 DEFAULT_MAX_TRANSIENT = 500  # the most revolutions transient="auto" discards
@@ -81,6 +81,22 @@ def check_positive(field_name: str, value: object, at_most: float | None = None,
         suffix = f" {unit}" if unit else ""
         raise ParameterError(f"{field_name}: must be at most {at_most:g}{suffix}, got {value!r}")
     return v
+
+
+def check_speeds(values: object, field_name: str = "speeds") -> tuple[float, ...]:
+    """Each of ``values`` a shaft speed by :func:`~rotorrub.params.schema.check_speed` (the same messages).
+
+    A float array is checked at once (a grid of millions of speeds is checked in milliseconds, so a
+    budget refusal of it is quick); anything else speed by speed, so a flag or a string is refused.
+    """
+    arr = np.asarray(values) if isinstance(values, np.ndarray) else None
+    if arr is not None and arr.dtype.kind == "f":
+        flat = arr.ravel().astype(float)
+        good = np.isfinite(flat) & (flat >= sys.float_info.min) & (flat <= MAX_SPEED)
+        if not good.all():
+            check_speed(float(flat[np.argmin(good)]), field_name)
+        return tuple(flat.tolist())
+    return tuple(check_speed(v, field_name) for v in np.ravel(np.asarray(values, dtype=object)))
 
 
 def check_finite(field_name: str, value: object) -> float:

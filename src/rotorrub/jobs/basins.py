@@ -17,7 +17,7 @@ import numpy as np
 
 from ..integrate.solvers import Solver
 from ..params.schema import ParameterError, check_speed
-from . import check_count, check_lyapunov_periods, check_positive, default_solver
+from . import check_count, check_lyapunov_periods, check_positive, check_speeds, default_solver
 
 BASIN_TRANSIENT = 500  # revolutions at most before a start must have settled (as the sweeps')
 BASIN_PERIODS = 100  # revolutions sampled for a new attractor
@@ -168,7 +168,7 @@ class FractionsSpec:
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
-        speeds = tuple(check_speed(s, "speeds") for s in np.ravel(np.asarray(self.speeds, dtype=object)))
+        speeds = check_speeds(self.speeds)
         if not speeds:
             raise ParameterError("speeds: no speeds")
         set_(self, "speeds", speeds)

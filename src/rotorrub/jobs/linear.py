@@ -8,7 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..params.schema import ParameterError, check_speed
+from ..params.schema import ParameterError
+from . import check_speeds
 
 
 def check_speed_grid(speeds: object) -> tuple[float, ...]:
@@ -24,7 +25,7 @@ def check_speed_grid(speeds: object) -> tuple[float, ...]:
         raise ParameterError(f"speeds: give one row of shaft speeds in rad/s, got {speeds!r}")
     if not items:
         raise ParameterError("speeds: give at least one speed [rad/s]")
-    s = np.array([check_speed(v, "speeds") for v in items])
+    s = np.array(check_speeds(np.asarray(speeds) if isinstance(speeds, np.ndarray) else items))
     if np.any(np.diff(s) <= 0):
         raise ParameterError("speeds: must increase strictly")
     return tuple(float(v) for v in s)
