@@ -389,3 +389,17 @@ def test_api_refuses_a_dict_a_flag_for_a_speed_and_a_journal_outside_the_bearing
     r = rotorrub.simulate(p, 300.0, transient=0, periods=2, samples_per_period=4, y0=y0)
     rest = rotorrub.simulate(p, 300.0, transient=0, periods=2, samples_per_period=4)
     assert r.status == rest.status == "ok" and not np.allclose(r.poincare[0], rest.poincare[0])
+
+
+def test_api_refuses_numpy_flags_and_text_for_a_speed():
+    """numpy's bool is a flag like Python's, and text is not a number, although float() takes both."""
+    import numpy as np
+
+    import rotorrub
+    from rotorrub.params import ParameterError, load_params
+
+    p = load_params("paper-rigid")
+    with pytest.raises(ParameterError, match=r"^speed: np.True_ is a flag, not a speed"):
+        rotorrub.simulate(p, speed=np.bool_(True))
+    with pytest.raises(ParameterError, match=r"^speed: '800' is not a number"):
+        rotorrub.simulate(p, speed="800")

@@ -440,3 +440,64 @@ def test_a_block_where_every_start_fails_is_reported_not_raised():
     res = assign(blow_up, SOLVER, starts)
     assert res.attractors == [] and np.all(res.labels == FAILED)
     assert basin_fractions(res.labels, res.ids)[FAILED].fraction == 1.0
+
+
+# ---- issue 22: budget, library input, exit code -----------------------------------------------------------
+
+
+def test_basins_budget_counts_every_start_and_speed_before_anything_is_allocated():
+    """The estimate is made from the options: a 3000 x 3000 grid or 2.4e6 speeds exceed a day of 2 cores,
+    a 1e5 x 1e5 grid or a 1e9-revolution transient exceed the memory; a 101 x 101 grid is announced, not refused."""
+    from rotorrub.budget import DAY_S, LONG_S, basins_estimate, refusal
+
+    image = basins_estimate(3000 * 3000, 1, 500, 100, 300, 8, 2)
+    assert image.points == 9_000_000 and image.seconds > DAY_S
+    assert basins_estimate(100, 2_400_001, 500, 100, 300, 8, 2).seconds > DAY_S
+    assert basins_estimate(10**10, 1, 500, 100, 300, 8, 2).memory_bytes > 1e11
+    assert basins_estimate(10, 1, 10**9, 100, 300, 8, 2).memory_bytes > 1e11  # each worker holds a start's samples
+    small = basins_estimate(101 * 101, 1, 500, 100, 300, 8, 2)
+    assert small.seconds > LONG_S and refusal(small, "--grid") is None
+    # More cores: shorter, never longer; more starts or revolutions: longer.
+    assert basins_estimate(1000, 1, 500, 100, 300, 8, 8).seconds < basins_estimate(1000, 1, 500, 100, 300, 8, 2).seconds
+    assert basins_estimate(1000, 1, 1000, 100, 300, 8, 2).revolutions > basins_estimate(1000, 1, 500, 100, 300, 8, 2).revolutions
+
+
+def test_basins_big_runs_are_refused_in_one_line_unless_yes(capfd, monkeypatch):
+    """Refused without --yes (exit 2, one line naming the options), and with --yes let through to the run
+    (stopped here by a stand-in that raises, so nothing is computed)."""
+    from rotorrub.cli.main import main
+
+    argv = ["basins", "--speed", "800", "--grid", "x1=-2:2:3000", "--grid", "y1=-2:2:3000"]
+    assert main(argv) == 2
+    err = capfd.readouterr().err
+    assert err.count("\n") == 1 and "--grid/--samples/--speeds/--transient/--periods: this run needs" in err
+    import rotorrub.rotor_basins as rb
+    from rotorrub.params import ParameterError
+
+    def stop(*args, **kwargs):
+        raise ParameterError("grid: stopped by the test")
+
+    monkeypatch.setattr(rb, "rotor_grid", stop)
+    assert main([*argv, "--yes"]) == 2
+    err = capfd.readouterr().err
+    assert "stopped by the test" in err and "this run needs" not in err
+
+
+def test_basins_library_refuses_a_dict_and_a_third_grid_axis():
+    from rotorrub.jobs.basins import BasinsSpec
+    from rotorrub.params import ParameterError, load_params
+    from rotorrub.rotor_basins import rotor_basins, rotor_fractions, run_basins
+
+    p = load_params("paper-rigid")
+    with pytest.raises(TypeError, match="rotor_basins: params must be a rotorrub Params, got a dict"):
+        rotor_basins(p.to_dict(), 800.0, samples=2, box={"x1": (-1, 1)})
+    with pytest.raises(TypeError, match="run_basins: params must be a rotorrub Params"):
+        run_basins(p.to_dict(), BasinsSpec(speed=800.0, samples=2, box={"x1": (-1, 1)}))
+    with pytest.raises(TypeError, match="rotor_fractions: params must be a rotorrub Params"):
+        rotor_fractions(p.to_dict(), [700.0, 800.0], box={"x1": (-1, 1)}, samples=2)
+    with pytest.raises(ParameterError, match="grid: a basin image has one or two axes, got 3"):
+        BasinsSpec(speed=800.0, grid={"x1": (-1, 1, 3), "y1": (-1, 1, 3), "dx1": (-1, 1, 3)})
+    with pytest.raises(ParameterError, match="speed: '800' is not a number"):
+        rotor_basins(p, "800", samples=2, box={"x1": (-1, 1)})
+    with pytest.raises(ParameterError, match="speeds: 1e\\+300 rad/s is beyond any rotor"):
+        rotor_fractions(p, np.array([700.0, 1e300]), box={"x1": (-1, 1)}, samples=2)

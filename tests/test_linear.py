@@ -373,3 +373,55 @@ def test_eigenvalues_equal_the_classical_assembly_from_the_bearing_coefficients(
     got = sorted((m.lam for m in mp.modes), key=lambda z: (round(z.imag, 6), z.real))
     assert len(got) == len(ref)
     np.testing.assert_allclose(np.array(got), np.array(ref), rtol=1e-8, atol=1e-8 * max(abs(z) for z in ref))
+
+
+# ---- issue 22: library input, atomic writes ----------------------------------------------------------------
+
+
+def test_linear_library_refuses_a_dict_a_flag_and_an_impossible_speed():
+    from rotorrub.params import ParameterError
+
+    p = rotorrub.load_params("paper-rigid")
+    for fn, name in ((lin.campbell, "campbell"), (lin.unbalance_response, "unbalance_response")):
+        with pytest.raises(TypeError, match=f"{name}: params must be a rotorrub Params, got a dict"):
+            fn(p.to_dict(), [300.0, 400.0])
+    from rotorrub.jobs.linear import CampbellSpec, ResponseSpec
+    from rotorrub.linear.campbell import run_campbell
+    from rotorrub.linear.response import run_response
+
+    with pytest.raises(TypeError, match="run_campbell: params must be a rotorrub Params"):
+        run_campbell(p.to_dict(), CampbellSpec(speeds=[300.0]))
+    with pytest.raises(TypeError, match="run_response: params must be a rotorrub Params"):
+        run_response(p.to_dict(), ResponseSpec(speeds=[300.0]))
+    with pytest.raises(ParameterError, match="speeds: True is a flag, not a speed"):
+        lin.campbell(p, [True])
+    with pytest.raises(ParameterError, match="speeds: np.True_ is a flag"):
+        lin.unbalance_response(p, np.array([np.bool_(True)], dtype=object))
+    with pytest.raises(ParameterError, match="speeds: '300' is not a number"):
+        lin.campbell(p, ["300"])
+    with pytest.raises(ParameterError, match="speeds: 1e\\+300 rad/s is beyond any rotor"):
+        lin.campbell(p, np.arange(1e300, 1.01e301, 1e300))
+
+
+def test_linear_results_are_written_atomically(tmp_path, monkeypatch):
+    """A NetCDF or figure write that fails half-way (a full disk) leaves nothing behind, not a partial file."""
+    import errno
+
+    from matplotlib.figure import Figure
+
+    from rotorrub.outputs import OutputError
+
+    r = lin.campbell(rotorrub.load_params(CAL), [1500.0, 1600.0])
+
+    def partial(self, path, *args, **kwargs):
+        with open(path, "wb") as f:
+            f.write(b"partial")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", partial)
+    monkeypatch.setattr(Figure, "savefig", partial)
+    with pytest.raises(OutputError, match="no space left on the device"):
+        r.to_netcdf(tmp_path / "c.nc")
+    with pytest.raises(OutputError, match="no space left on the device"):
+        r.plot(tmp_path / "c.png")
+    assert list(tmp_path.iterdir()) == []

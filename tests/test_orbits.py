@@ -477,3 +477,125 @@ def test_branch_findings_compare_the_orbit_at_the_sweep_speed_itself():
     ds = rotorrub.sweep(p, "speed", np.array([213.0, 277.0, 351.0]), periods=20)
     assert (ds.distinct_points.values == 1).all()
     assert branch_findings(br, ds)["coexisting"] == []
+
+
+# ---- issue 22: exit codes, budget, writes, library input ------------------------------------------------
+
+
+def _floquet(argv, capfd):
+    from rotorrub.cli.main import main
+
+    code = main(["floquet", *argv, "--json"])
+    out, err = capfd.readouterr()
+    return code, json.loads(out), err
+
+
+def test_floquet_exit_code_follows_failure_kind_and_convergence(capfd, monkeypatch):
+    """0 an orbit; 3 a bearing failure (the transient from rest, at simulate's trusted tolerance, even with a
+    loose --rtol for the shooting); 5 Newton stopping short; 4 a numerical failure. The JSON is printed in
+    every case, with ``failure_kind`` and ``converged`` (as simulate's summary)."""
+    code, s, _ = _floquet(["--speed", "361"], capfd)
+    assert code == 0 and s["status"] == "ok" and s["converged"] is True and s["failure_kind"] is None
+    for rtol in ("1e-9", "1e-4"):
+        code, s, err = _floquet(["--speed", "361", "--set", "max_eccentricity=0.05", "--rtol", rtol], capfd)
+        assert (code, s["status"], s["failure_kind"], s["converged"]) == (3, "bearing-failure", "physical", False), (rtol, err)
+        assert "physical failure" in err
+    code, s, err = _floquet(["--speed", "800", "--max-iter", "1", "--initial", "x1=0.3"], capfd)
+    assert (code, s["status"], s["failure_kind"], s["converged"]) == (5, "not-converged", None, False)
+    assert "did not converge" in err
+
+    import rotorrub.rotor_orbits as ro
+
+    real = ro.find_orbit
+
+    def underflow(*args, **kwargs):
+        orbit = real(*args, **kwargs)
+        orbit.status, orbit.message = "step-underflow", "step size underflow at tau = 1"
+        return orbit
+
+    monkeypatch.setattr(ro, "find_orbit", underflow)
+    code, s, err = _floquet(["--speed", "361", "--initial", "x1=0.1"], capfd)
+    assert (code, s["status"], s["failure_kind"]) == (4, "step-underflow", "numerical") and "numerical failure" in err
+
+
+def test_continue_over_a_deep_cascade_is_announced_and_a_huge_one_refused(capfd, monkeypatch):
+    """--max-period 1000 over 100-2500 rad/s: a cascade of ten periods (1 .. 512), announced before it
+    starts; a million points per branch is refused without --yes, one line, exit 2."""
+    from rotorrub.budget import LONG_S, branch_estimate, refusal
+    from rotorrub.cli.main import main
+
+    deep = branch_estimate(1, 300, 1000, 8)
+    assert deep.seconds > LONG_S and refusal(deep, "x") is None
+    assert branch_estimate(1, 300, 1000, 8).revolutions > 100 * branch_estimate(1, 300, 1, 8).revolutions / 2
+
+    import rotorrub.rotor_orbits as ro
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(ro, "run_branch", interrupted)
+    with pytest.raises(SystemExit) as stopped:  # an interrupt leaves through SystemExit(130), as from the console
+        main(["continue", "--from", "100", "--to", "2500", "--max-period", "1000", "--quiet"])
+    err = capfd.readouterr().err
+    assert stopped.value.code == 130 and "rotorrub: estimated" in err and "(Ctrl-C stops it)" in err, err
+    assert "Traceback" not in err
+    code = main(["continue", "--from", "100", "--to", "2500", "--max-points", "1000000", "--quiet"])
+    err = capfd.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "--max-points/--max-period/--n: this run needs" in err
+
+
+def test_orbit_library_refuses_a_dict_a_string_speed_and_a_tolerance_of_one():
+    from rotorrub.rotor_orbits import rotor_branch, rotor_orbit, run_orbit
+    from rotorrub.jobs.orbits import OrbitSpec
+
+    p = rotorrub.load_params("paper-rigid")
+    with pytest.raises(TypeError, match="rotor_orbit: params must be a rotorrub Params, got a dict"):
+        rotor_orbit(p.to_dict(), 800.0)
+    with pytest.raises(TypeError, match="run_orbit: params must be a rotorrub Params"):
+        run_orbit(p.to_dict(), OrbitSpec(speed=800.0))
+    with pytest.raises(TypeError, match="rotor_branch: params must be a rotorrub Params"):
+        rotor_branch(p.to_dict(), "speed", start=300.0, to=400.0)
+    with pytest.raises(rotorrub.ParameterError, match="speed: '800' is not a number"):
+        rotor_orbit(p, speed="800")
+    with pytest.raises(rotorrub.ParameterError, match="speed: np.True_ is a flag"):
+        rotor_orbit(p, np.bool_(True))
+    with pytest.raises(rotorrub.ParameterError, match="tol: must be < 1"):
+        rotor_orbit(p, 800.0, tol=1e308)
+    with pytest.raises(rotorrub.ParameterError, match="tol: must be < 1"):
+        rotor_branch(p, "speed", start=300.0, to=400.0, tol=2.0)
+
+
+def test_orbit_figures_and_data_are_written_atomically(tmp_path, monkeypatch):
+    """A write that fails half-way (a full disk) leaves no partial figure or NetCDF file behind."""
+    import errno
+
+    import matplotlib
+    import xarray as xr
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from rotorrub.outputs import OutputError
+    from rotorrub.plots.orbits import plot_multipliers
+
+    def full_disk(self, fname, *args, **kwargs):
+        with open(fname, "wb") as f:
+            f.write(b"partial")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(Figure, "savefig", full_disk)
+    target = tmp_path / "m.png"
+    with pytest.raises(OutputError, match="no space left on the device"):
+        plot_multipliers(np.array([0.5 + 0.1j]), target)
+    assert list(tmp_path.iterdir()) == []
+
+    def partial_netcdf(self, path, *args, **kwargs):
+        with open(path, "wb") as f:
+            f.write(b"CDF")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", partial_netcdf)
+    from rotorrub.cli.main import main
+
+    code = main(["continue", "--from", "300", "--to", "301", "--max-points", "2", "--quiet", "--data", str(tmp_path / "b.nc")])
+    assert code == 2 and list(tmp_path.iterdir()) == []
