@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .schema import MAX_SPEED, ParameterError, Params, check_speed, describe
+from .schema import ParameterError, Params, check_scalable, check_speed, scaling_overflow
 
 I_C1 = 0  # c1 / (m1 W)                    disk damping
 I_K1 = 1  # k / (m1 W^2)                   shaft stiffness on the disk
@@ -33,110 +33,51 @@ I_EMAX = 15  # journal eccentricity ratio at which the bearing has failed
 N_COEFFS = 16
 
 
-# Each coefficient that can leave the floating-point range: its formula (for messages), the keys that
-# raise it (numerators) and lower it (denominators), and the power of 1/speed it carries. A coefficient
-# that overflows at MAX_SPEED overflows at every speed: then a parameter is at fault, not the speed.
-_TERMS = (
-    (I_C1, "c1 / (m1 speed)", ("c1",), ("m1",), 1),
-    (I_K1, "k / (m1 speed^2)", ("k",), ("m1",), 2),
-    (I_KR1, "ks1 / (m1 speed^2)", ("ks1",), ("m1",), 2),
-    (I_FA, "em / h + k r0 / (m1 speed^2 h)", ("em", "k", "r0"), ("h", "m1"), 2),
-    (I_FB, "k r0 / (m1 speed^2 h)", ("k", "r0"), ("h", "m1"), 2),
-    (I_G, "g / (speed^2 h)", ("g",), ("h",), 2),
-    (I_C2, "c2 / (m2 speed)", ("c2",), ("m2",), 1),
-    (I_K2, "k / (2 m2 speed^2)", ("k",), ("m2",), 2),
-    (I_FILM, "mu R L (R/c)^2 (L/2R)^2 / (m2 speed h)", ("mu", "R", "L"), ("c", "m2", "h"), 1),
-    (I_HC, "h / c", ("h",), ("c",), 0),
-    (I_CS, "cs / (ms speed)", ("cs",), ("ms",), 1),
-    (I_KS, "ks / (ms speed^2)", ("ks",), ("ms",), 2),
-    (I_KRS, "ks1 / (ms speed^2)", ("ks1",), ("ms",), 2),
-)
-
-
 def coefficients(params: Params, speed: float) -> np.ndarray:
     """Dimensionless coefficient vector for shaft speed ``speed`` [rad/s] (:func:`check_speed`: > 0, finite, not a bool).
 
     Raises ParameterError (``speed: ...``) when the speed is so low that the
     coefficients, which grow as 1/speed^2, leave the floating-point range,
-    naming the coefficient; a parameter that overflows one at every speed
-    is named instead (``h: ...``; :class:`Params` refuses such values itself).
+    naming the coefficient (:func:`~rotorrub.params.schema.scaling_overflow`);
+    parameters that overflow one at every speed are refused by
+    :class:`Params` itself, naming the key.
     """
     W = check_speed(speed)
-    q = _filled(params, W)
-    bad = _overflowing(params, q)
-    if bad is not None:
-        if _overflowing(params, _filled(params, MAX_SPEED)) is not None:
-            check_scalable(params)
-        raise ParameterError(f"speed: {speed:g} rad/s is too slow to scale the equations with these parameters "
-                             f"({bad[1]} grows as 1/speed^{bad[4]} and overflows); give a larger speed")
-    return q
-
-
-def check_scalable(params: Params) -> None:
-    """Refuse parameters for which a dimensionless coefficient overflows at every speed (even
-    :data:`MAX_SPEED`), naming the key at fault: the one that pushes the coefficient furthest, in
-    orders of magnitude, towards overflow (``em = 1e308`` over ``h = 1e-3``: em)."""
-    bad = _overflowing(params, _filled(params, MAX_SPEED))
-    if bad is None:
-        return
-    _, formula, up, down, _ = bad
-    values = params.to_dict()
-
-    def push(key: str, sign: float) -> float:
-        v = abs(float(values[key]))
-        return -math.inf if v == 0.0 else sign * math.log10(v)
-
-    key = max([(push(k, 1.0), k) for k in up] + [(push(k, -1.0), k) for k in down])[1]
-    raise ParameterError(f"{key}: {values[key]!r} makes the dimensionless coefficient {formula} overflow at every "
-                         f"shaft speed ({', '.join(f'{k} = {values[k]:g}' for k in (*up, *down))}); give a physical "
-                         f"value in SI units ({describe(key)})")
-
-
-def _overflowing(params: Params, q: np.ndarray):
-    """The first entry of :data:`_TERMS` whose coefficient in ``q`` is not finite (None: all are)."""
-    if np.all(np.isfinite(q)):
-        return None
-    unused = params.unused_keys
-    for term in _TERMS:
-        if not math.isfinite(q[term[0]]) and not any(k in unused for k in (*term[2], *term[3])):
-            return term
-    return next(term for term in _TERMS if not math.isfinite(q[term[0]]))
-
-
-def _filled(params: Params, W: float) -> np.ndarray:
+    p = params
     q = np.zeros(N_COEFFS)
-    for i, value in enumerate(_terms(params, W)):
-        with np.errstate(all="ignore"):
-            try:
-                q[i] = value()
-            except (ZeroDivisionError, OverflowError):
-                q[i] = math.inf
+    with np.errstate(all="ignore"):
+        try:
+            _fill(q, p, W)
+        except (ZeroDivisionError, OverflowError):
+            q[:] = math.inf
+    if not np.all(np.isfinite(q)):
+        check_scalable(p)
+        term = scaling_overflow(p, W)
+        which = f" ({term[0]} grows as 1/speed^{term[3]} and overflows)" if term is not None else ""
+        raise ParameterError(f"speed: {speed:g} rad/s is too slow to scale the equations with these parameters{which}; "
+                             "give a larger speed")
     return q
 
 
-def _terms(p: Params, W: float):
-    """One function per coefficient, in the layout's order (each evaluated alone, so an overflow is traced to it)."""
-    def bow() -> float:
-        return p.k * p.r0 / (p.m1 * W * W * p.h)
-
-    return (
-        lambda: p.c1 / (p.m1 * W),
-        lambda: p.k / (p.m1 * W * W),
-        lambda: p.ks1 / (p.m1 * W * W),
-        lambda: p.em / p.h + bow() * math.cos(p.beta),
-        lambda: bow() * math.sin(p.beta),
-        lambda: p.g / (W * W * p.h),
-        lambda: p.f,
-        lambda: p.c2 / (p.m2 * W),
-        lambda: p.k / (2.0 * p.m2 * W * W),
-        lambda: film_scale(p) / (p.m2 * W * p.h),
-        lambda: p.h / p.c,
-        lambda: p.cs / (p.ms * W),
-        lambda: p.ks / (p.ms * W * W),
-        lambda: p.ks1 / (p.ms * W * W),
-        lambda: 1.0 if p.bearing == "rigid" else 0.0,
-        lambda: p.max_eccentricity,
-    )
+def _fill(q: np.ndarray, p: Params, W: float) -> None:
+    # Every ratio here is listed, with the keys it depends on, in schema.SCALED_TERMS (for the messages).
+    bow = p.k * p.r0 / (p.m1 * W * W * p.h)
+    q[I_C1] = p.c1 / (p.m1 * W)
+    q[I_K1] = p.k / (p.m1 * W * W)
+    q[I_KR1] = p.ks1 / (p.m1 * W * W)
+    q[I_FA] = p.em / p.h + bow * math.cos(p.beta)
+    q[I_FB] = bow * math.sin(p.beta)
+    q[I_G] = p.g / (W * W * p.h)
+    q[I_FRIC] = p.f
+    q[I_C2] = p.c2 / (p.m2 * W)
+    q[I_K2] = p.k / (2.0 * p.m2 * W * W)
+    q[I_FILM] = film_scale(p) / (p.m2 * W * p.h)
+    q[I_HC] = p.h / p.c
+    q[I_CS] = p.cs / (p.ms * W)
+    q[I_KS] = p.ks / (p.ms * W * W)
+    q[I_KRS] = p.ks1 / (p.ms * W * W)
+    q[I_PINNED] = 1.0 if p.bearing == "rigid" else 0.0
+    q[I_EMAX] = p.max_eccentricity
 
 
 def film_scale(params: Params) -> float:

@@ -76,8 +76,6 @@ class Params:
             _check(fl.name, getattr(self, fl.name), fl.metadata["rule"])
         # Each value may be fine alone while a ratio the equations use (em / h, h / c) is not a float:
         # refused here, naming the key, so no entry point blames the speed for it.
-        from .nondim import check_scalable
-
         check_scalable(self)
 
     def replace(self, **overrides: Any) -> Params:
@@ -238,6 +236,67 @@ def check_speed(speed: Any, name: str = "speed") -> float:
         raise ParameterError(f"{name}: {value:g} rad/s is beyond any rotor (at most {MAX_SPEED:g} rad/s); "
                              "give the shaft speed in rad/s")
     return value
+
+
+def _film(p: Params) -> float:
+    return p.mu * p.R * p.L * (p.R / p.c) ** 2 * (p.L / (2.0 * p.R)) ** 2
+
+
+# The ratios of the dimensionless equations (params.nondim), each with the keys that raise it (numerators)
+# and lower it (denominators), the power of 1/speed it carries, and its value at speed W. A ratio that
+# overflows at MAX_SPEED overflows at every speed: then a parameter is at fault, not the speed.
+SCALED_TERMS = (
+    ("c1 / (m1 speed)", ("c1",), ("m1",), 1, lambda p, W: p.c1 / (p.m1 * W)),
+    ("k / (m1 speed^2)", ("k",), ("m1",), 2, lambda p, W: p.k / (p.m1 * W * W)),
+    ("ks1 / (m1 speed^2)", ("ks1",), ("m1",), 2, lambda p, W: p.ks1 / (p.m1 * W * W)),
+    ("em / h", ("em",), ("h",), 0, lambda p, W: p.em / p.h),
+    ("k r0 / (m1 speed^2 h)", ("k", "r0"), ("m1", "h"), 2, lambda p, W: p.k * p.r0 / (p.m1 * W * W * p.h)),
+    ("g / (speed^2 h)", ("g",), ("h",), 2, lambda p, W: p.g / (W * W * p.h)),
+    ("c2 / (m2 speed)", ("c2",), ("m2",), 1, lambda p, W: p.c2 / (p.m2 * W)),
+    ("k / (2 m2 speed^2)", ("k",), ("m2",), 2, lambda p, W: p.k / (2.0 * p.m2 * W * W)),
+    ("mu R L (R/c)^2 (L/2R)^2 / (m2 speed h)", ("mu", "R", "L"), ("c", "m2", "h"), 1,
+     lambda p, W: _film(p) / (p.m2 * W * p.h)),
+    ("h / c", ("h",), ("c",), 0, lambda p, W: p.h / p.c),
+    ("cs / (ms speed)", ("cs",), ("ms",), 1, lambda p, W: p.cs / (p.ms * W)),
+    ("ks / (ms speed^2)", ("ks",), ("ms",), 2, lambda p, W: p.ks / (p.ms * W * W)),
+    ("ks1 / (ms speed^2)", ("ks1",), ("ms",), 2, lambda p, W: p.ks1 / (p.ms * W * W)),
+)
+
+
+def scaling_overflow(params: Params, speed: float) -> tuple | None:
+    """The first of :data:`SCALED_TERMS` that is not a finite float at ``speed`` [rad/s] (None: all are);
+    the terms of a model left out (the stator's with ``stator = rigid``) do not count."""
+    unused = params.unused_keys
+    for term in SCALED_TERMS:
+        if any(k in unused for k in (*term[1], *term[2])):
+            continue
+        try:
+            value = term[4](params, speed)
+        except (ZeroDivisionError, OverflowError):
+            value = math.inf
+        if not math.isfinite(value):
+            return term
+    return None
+
+
+def check_scalable(params: Params) -> None:
+    """Refuse parameters for which a ratio of the dimensionless equations overflows at every speed (even
+    :data:`MAX_SPEED`), naming the key at fault: the one that pushes the ratio furthest, in orders of
+    magnitude, towards overflow (``em = 1e308`` over ``h = 1e-3``: em)."""
+    term = scaling_overflow(params, MAX_SPEED)
+    if term is None:
+        return
+    formula, up, down = term[0], term[1], term[2]
+    values = params.to_dict()
+
+    def push(key: str, sign: float) -> float:
+        v = abs(float(values[key]))
+        return -math.inf if v == 0.0 else sign * math.log10(v)
+
+    key = max([(push(k, 1.0), k) for k in up] + [(push(k, -1.0), k) for k in down])[1]
+    raise ParameterError(f"{key}: {values[key]!r} makes the dimensionless coefficient {formula} overflow at every "
+                         f"shaft speed ({', '.join(f'{k} = {values[k]:g}' for k in (*up, *down))}); give a physical "
+                         f"value in SI units ({describe(key)})")
 
 
 def check_params(params: Any, where: str) -> Params:
