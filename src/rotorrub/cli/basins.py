@@ -197,8 +197,8 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
             check_count("eps", eps, 1)
         except ParameterError as exc:
             fail(as_option(exc))
-    estimate = _check_basins_budget(spec, 1 if speed_list is None else len(speed_list), len(names), workers, scheduler or dask_mode,
-                         yes)
+    n_speeds = 1 if speed_list is None else len(speed_list)
+    estimate = _check_basins_budget(spec, n_speeds, len(names), workers, bool(scheduler or dask_mode), yes)
     from ..rotor_basins import rotor_box, rotor_grid
 
     try:  # the starts (known states, inside the bearing wall) before the kernels load
