@@ -62,6 +62,7 @@ from .jobs.basins import (
 )
 from .numbers import finite_or_none
 from .params import ParameterError, Params
+from .params.schema import check_params
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -385,6 +386,7 @@ def rotor_basins(
     no samples, starts beyond the bearing wall: the rules of
     :class:`~rotorrub.jobs.basins.BasinsSpec`).
     """
+    params = check_params(params, "rotor_basins")
     spec = BasinsSpec(speed=speed, grid=grid, box=box, samples=samples, seed=seed, initial=initial, transient=transient,
                       periods=periods, early_stop=early_stop, eps=eps, lyapunov_periods=lyapunov_periods, solver=solver)
     return run_basins(params, spec, executor=executor, progress=progress, known=known)
@@ -397,6 +399,7 @@ def run_basins(params: Params, spec: BasinsSpec, *, executor: Any | None = None,
     ``executor``: where the blocks of starts run (None: here); ``progress(k)``
     after each block of ``k`` starts; ``known`` attractors prime the early stop.
     """
+    params = check_params(params, "run_basins")
     settings = _settings(spec.transient, spec.periods, spec.early_stop)
     names: tuple[str, ...] = ()
     axes: list[np.ndarray] = []
@@ -518,6 +521,7 @@ def rotor_fractions(
     locked while the run writes it. The rules are
     :class:`~rotorrub.jobs.basins.FractionsSpec`'s.
     """
+    params = check_params(params, "rotor_fractions")
     spec = FractionsSpec(speeds=tuple(np.ravel(speeds)), box=box, samples=samples, seed=seed, initial=initial,
                          transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, threshold=threshold,
                          solver=solver)
@@ -533,6 +537,7 @@ def run_fractions(params: Params, spec: FractionsSpec, *, executor: Any | None =
 
     ``say``: where a resume reports the stored speeds it found damaged (e.g. a print to stderr).
     """
+    params = check_params(params, "run_fractions")
     if store is None:
         return _run_fractions(params, spec, executor, progress, None, resume, overwrite, say)
     from .stores import Store

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..integrate.solvers import Solver
 from ..params.schema import ParameterError, check_speed
-from . import check_count, check_lyapunov_periods, check_positive, default_solver
+from . import check_count, check_lyapunov_periods, check_positive, check_speeds, default_solver
 
 BASIN_TRANSIENT = 500  # revolutions at most before a start must have settled (as the sweeps')
 BASIN_PERIODS = 100  # revolutions sampled for a new attractor
@@ -41,9 +41,12 @@ def _span(field_name: str, key: str, lo: Any, hi: Any) -> tuple[float, float]:
 
 
 def check_grid(grid: Mapping[str, tuple[float, float, int]]) -> dict[str, tuple[float, float, int]]:
-    """``{state: (lo, hi, n)}``: at least one axis, lo < hi finite, n an integer >= 2 (both ends included)."""
+    """``{state: (lo, hi, n)}``: one or two axes, lo < hi finite, n an integer >= 2 (both ends included)."""
     if not grid:
         raise ParameterError("grid: give at least one KEY=LO:HI:N")
+    if len(grid) > 2:
+        raise ParameterError(f"grid: a basin image has one or two axes, got {len(grid)} ({', '.join(grid)}); "
+                             "give at most two; the other states are fixed by initial (--initial)")
     out = {}
     for key, span in grid.items():
         lo, hi, n = span
@@ -165,7 +168,7 @@ class FractionsSpec:
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
-        speeds = tuple(check_speed(s, "speeds") for s in np.ravel(np.asarray(self.speeds, dtype=object)))
+        speeds = check_speeds(self.speeds)
         if not speeds:
             raise ParameterError("speeds: no speeds")
         set_(self, "speeds", speeds)

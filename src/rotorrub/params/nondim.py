@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .schema import ParameterError, Params, check_speed
+from .schema import ParameterError, Params, check_scalable, check_speed, scaling_overflow
 
 I_C1 = 0  # c1 / (m1 W)                    disk damping
 I_K1 = 1  # k / (m1 W^2)                   shaft stiffness on the disk
@@ -37,7 +37,10 @@ def coefficients(params: Params, speed: float) -> np.ndarray:
     """Dimensionless coefficient vector for shaft speed ``speed`` [rad/s] (:func:`check_speed`: > 0, finite, not a bool).
 
     Raises ParameterError (``speed: ...``) when the speed is so low that the
-    coefficients, which grow as 1/speed^2, leave the floating-point range.
+    coefficients, which grow as 1/speed^2, leave the floating-point range,
+    naming the coefficient (:func:`~rotorrub.params.schema.scaling_overflow`);
+    parameters that overflow one at every speed are refused by
+    :class:`Params` itself, naming the key.
     """
     W = check_speed(speed)
     p = params
@@ -48,12 +51,16 @@ def coefficients(params: Params, speed: float) -> np.ndarray:
         except (ZeroDivisionError, OverflowError):
             q[:] = math.inf
     if not np.all(np.isfinite(q)):
-        raise ParameterError(f"speed: {speed:g} rad/s is too slow to scale the equations (their coefficients grow as "
-                             "1/speed^2 and overflow); give a larger speed")
+        check_scalable(p)
+        term = scaling_overflow(p, W)
+        which = f" ({term[0]} grows as 1/speed^{term[3]} and overflows)" if term is not None else ""
+        raise ParameterError(f"speed: {speed:g} rad/s is too slow to scale the equations with these parameters{which}; "
+                             "give a larger speed")
     return q
 
 
 def _fill(q: np.ndarray, p: Params, W: float) -> None:
+    # Every ratio here is listed, with the keys it depends on, in schema.SCALED_TERMS (for the messages).
     bow = p.k * p.r0 / (p.m1 * W * W * p.h)
     q[I_C1] = p.c1 / (p.m1 * W)
     q[I_K1] = p.k / (p.m1 * W * W)
