@@ -8,7 +8,6 @@ every crossing time is known: x = 1/2 at t = pi/3 (decreasing), 5 pi/3
 from __future__ import annotations
 
 import math
-import warnings
 
 import numba as nb
 import numpy as np
@@ -208,21 +207,12 @@ def test_bad_output_specifications_are_refused():
         Output(samples_per_period=-1)
 
 
-def test_the_old_spellings_still_work_and_warn():
+def test_the_removed_keyword_spellings_are_refused():
+    """Renamed outright (CHANGELOG.md): ``integrate(dense_per_period=K)`` is ``output=Output(samples_per_period=K)``,
+    ``poincare_section(transient=T)`` is ``t_transient=T``."""
     from rotorrub.analysis.section import poincare_section
 
-    y0 = np.array([1.0, 0.0])
-    new = integrate(oscillator(), y0, Dopri5(rtol=1e-9), transient=0, periods=2, output=Output(samples_per_period=8))
-    with pytest.warns(DeprecationWarning, match="samples_per_period"):
-        old = integrate(oscillator(), y0, Dopri5(rtol=1e-9), transient=0, periods=2, dense_per_period=8)
-    np.testing.assert_array_equal(old.dense, new.dense)
-
-    def spiral(t, y, p):
-        return np.array([-0.1 * y[0] - y[1], y[0] - 0.1 * y[1]])
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        new_p = poincare_section(spiral, [1.0, 0.0], normal=[0.0, 1.0], n_points=3, t_transient=1.0)
-    with pytest.warns(DeprecationWarning, match="t_transient"):
-        old_p = poincare_section(spiral, [1.0, 0.0], normal=[0.0, 1.0], n_points=3, transient=1.0)
-    np.testing.assert_array_equal(old_p, new_p)
+    with pytest.raises(TypeError, match="dense_per_period"):
+        integrate(oscillator(), np.array([1.0, 0.0]), Dopri5(), transient=0, periods=2, dense_per_period=8)
+    with pytest.raises(TypeError, match="transient"):
+        poincare_section(lambda t, y, p: -y, [1.0, 0.0], normal=[0.0, 1.0], n_points=3, transient=1.0)

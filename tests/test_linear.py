@@ -340,6 +340,12 @@ def test_hopf_at_the_threshold_is_subcritical_in_the_nonlinear_model(h):
     assert (max(hc.rub_above.values()) > 0.5) == (h is None)
 
 
+def test_hopf_character_refuses_revolutions_for_the_transient():
+    """Renamed outright (CHANGELOG.md): a transient is a count of revolutions everywhere, ``transient=``."""
+    with pytest.raises(TypeError, match="revolutions"):
+        lin.hopf_character(rotorrub.load_params(CAL), 1700.0, revolutions=600)
+
+
 def test_summary_and_report_section_agree_with_the_results(tmp_path):
     p = rotorrub.load_params(CAL)
     speeds = np.arange(1000.0, 2401.0, 100.0)

@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 import rotorrub
+from rotorrub.analysis import lyapunov as lyap
 from rotorrub.analysis.lyapunov import N_BATCHES, batch_standard_error, max_lyapunov
 from rotorrub.params import ParameterError, load_params
 
@@ -84,14 +85,16 @@ def test_henon_map_matches_sprott(jac):
     assert sum(r2.exponents) == pytest.approx(math.log(0.3), rel=1e-6)  # |det J| = b
 
 
-@pytest.mark.parametrize("method", ["tangent", "benettin"])
-def test_forced_damped_oscillator_is_exactly_minus_zeta_omega(method):
+@pytest.mark.parametrize("estimator", ["tangent", "benettin"])
+def test_forced_damped_oscillator_is_exactly_minus_zeta_omega(estimator):
     """The tangent norm in (x, v) wobbles within a cycle by a bounded factor (about w), so
     the estimate over a time T is exact up to log(w) / T."""
     zeta, w = 0.1, 1.5
     T = 2000.0
-    r = max_lyapunov(oscillator, [0.3, 0.0], [zeta, w], T, t_transient=10.0, interval=2 * np.pi, estimator=method)
+    r = max_lyapunov(oscillator, [0.3, 0.0], [zeta, w], T, t_transient=10.0, interval=2 * np.pi, estimator=estimator)
     assert r.mle == pytest.approx(-zeta * w, abs=math.log(w) / T)
+    assert r.estimator == estimator and r.summary()["estimator"] == estimator
+    assert not hasattr(r, "method") and "method" not in r.summary()
 
 
 def test_bad_input_is_one_clear_error():
@@ -165,6 +168,7 @@ def test_cli_lyapunov_json(tmp_path):
     assert res.returncode == 0, res.stderr
     d = json.loads(res.stdout)
     assert set(["speed", "mle", "mle_per_second", "uncertainty"]) <= set(d)
+    assert d["estimator"] == "tangent" and "method" not in d
     assert d["speed"] == 900.0 and d["mle_per_second"] == pytest.approx(d["mle"] * 900 / (2 * math.pi))
     assert out.stat().st_size > 10_000
     bad = subprocess.run([sys.executable, "-m", "rotorrub", "lyapunov", "--speed", "-3"], capture_output=True, text=True)
@@ -204,8 +208,29 @@ def test_rossler_and_lorenz_sections_lie_on_their_planes():
         poincare_section(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3], normal=[0, 0], n_points=3)
 
 
-def test_rotor_lyapunov_method_keyword_is_a_deprecated_alias():
+def test_rotor_lyapunov_refuses_a_bad_estimator():
     p = load_params("paper-rigid")
-    with pytest.warns(DeprecationWarning, match="estimator"):
-        with pytest.raises(ParameterError, match="estimator"):
-            rotorrub.rotor_lyapunov(p, 361.0, method="qr")
+    with pytest.raises(ParameterError, match="estimator"):
+        rotorrub.rotor_lyapunov(p, 361.0, estimator="qr")
+
+
+@pytest.mark.parametrize("call", [
+    lambda: rotorrub.rotor_lyapunov(load_params("paper-rigid"), 361.0, method="benettin"),
+    lambda: max_lyapunov(henon, [0.1, 0.1], [1.4, 0.3], 300, discrete=True, method="benettin"),
+    lambda: max_lyapunov(henon, [0.1, 0.1], [1.4, 0.3], 300, discrete=True, transient=50),
+    lambda: lyap.lyapunov_system(None, None, intervals=20, method="benettin"),
+    lambda: lyap.map_lyapunov(None, None, intervals=300, method="benettin"),
+], ids=["rotor_lyapunov(method=)", "max_lyapunov(method=)", "max_lyapunov(transient=)", "lyapunov_system(method=)",
+        "map_lyapunov(method=)"])
+def test_the_removed_keyword_spellings_are_refused(call):
+    """Renamed outright (CHANGELOG.md): ``method=`` is ``estimator=``, ``max_lyapunov(transient=)`` is ``t_transient=``."""
+    with pytest.raises(TypeError, match="unexpected keyword argument"):
+        call()
+
+
+def test_cli_lyapunov_refuses_method_for_the_estimator(capfd):
+    from rotorrub.cli.main import main
+
+    assert main(["lyapunov", "--speed", "361", "--method", "benettin"]) == 2
+    out, err = capfd.readouterr()
+    assert out == "" and "No such option '--method'" in err

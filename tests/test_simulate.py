@@ -91,6 +91,16 @@ def test_bad_api_input():
             rotorrub.simulate(p, **kwargs)
 
 
+def test_integrate_in_chunks_refuses_dense_per_period():
+    """Renamed outright (CHANGELOG.md): ``samples_per_period=``, as ``simulate`` and ``--samples-per-period`` spell it."""
+    from rotorrub.simulation import default_solver, integrate_in_chunks
+
+    with pytest.raises(TypeError, match="dense_per_period"):
+        integrate_in_chunks(None, np.zeros(8), default_solver(), transient=2, periods=2, dense_per_period=4)
+    with pytest.raises(TypeError, match="samples_per_period"):
+        integrate_in_chunks(None, np.zeros(8), default_solver(), transient=2, periods=2)
+
+
 def test_rk4_beyond_its_stability_bound_reports_a_blow_up():
     """Fixed-step RK4 on the stiff film at 30 rad/s with 400 steps per revolution goes unstable.
 

@@ -297,6 +297,7 @@ def _cli(*args, **kw):
     (["--speeds", "100:120:10", "--scheduler", "notanaddress"], "--scheduler"),
     (["--speeds", "100:120:10", "--out", "fig.xyz"], "cannot write a .xyz figure"),
     (["--speeds", "100:120:10", "--block", "0"], "--block"),
+    (["--speeds", "100:120:10", "--continuation", "up"], "No such option '--continuation'"),  # renamed --follow outright
 ])
 def test_cli_bad_input_is_one_line_exit_2(args, fragment):
     res = _cli("bifurcation", "--quiet", *args)

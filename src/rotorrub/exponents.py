@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 import os
-import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -78,7 +77,7 @@ class RotorLyapunov:
             "transient": self.transient,
             "periods": self.periods,
             "periods_measured": int(self.result.running.size),
-            "method": self.result.method,
+            "estimator": self.result.estimator,
             "status": self.status,
         }
         if self.result.message:
@@ -102,14 +101,12 @@ def rotor_lyapunov(
     estimator: str = "tangent",
     solver: Solver | None = None,
     y0: np.ndarray | None = None,
-    method: str | None = None,
 ) -> RotorLyapunov:
     """Largest Lyapunov exponent of the rotor at ``speed`` [rad/s].
 
     ``transient`` revolutions from ``y0`` (default: at rest, centred) are
     discarded, then the tangent equations (``estimator="tangent"``, the
-    default; ``"benettin"`` for two trajectories; ``method=`` is the
-    deprecated spelling of ``estimator``) are integrated for
+    default; ``"benettin"`` for two trajectories) are integrated for
     ``periods`` revolutions and renormalised once per revolution. Defaults:
     500 + 1000 revolutions, enough for the paper's cases at 361 and 900
     rad/s (the running estimate is flat over the last half; the batch-means
@@ -119,9 +116,6 @@ def rotor_lyapunov(
     ParameterError for ``transient < 0``, ``periods < 20`` (the uncertainty
     needs batches), a bad ``n_exponents`` or ``estimator``.
     """
-    if method is not None:
-        warnings.warn("rotor_lyapunov(method=...) is deprecated; use estimator=...", DeprecationWarning, stacklevel=2)
-        estimator = method
     spec = LyapunovSpec(speed=speed, transient=transient, periods=periods, n_exponents=n_exponents, estimator=estimator,
                         solver=solver, y0=None if y0 is None else tuple(np.ravel(y0)))
     return run_lyapunov(params, spec)

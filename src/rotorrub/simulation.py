@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 import os
-import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -417,8 +416,8 @@ def _chunk(done: int, rhs: int, remaining: int) -> int:
 
 
 def integrate_in_chunks(
-    system, y0: np.ndarray, solver: Solver, *, transient: int, periods: int, samples_per_period: int | None = None,
-    settle: Settle | None = None, dense_per_period: int | None = None,
+    system, y0: np.ndarray, solver: Solver, *, transient: int, periods: int, samples_per_period: int,
+    settle: Settle | None = None,
 ) -> Trajectory:
     """:func:`~rotorrub.integrate.integrate` of the rotor, in calls Ctrl-C can interrupt between.
 
@@ -428,21 +427,12 @@ def integrate_in_chunks(
     :class:`~rotorrub.integrate.Settle` test after every transient
     revolution, on the same ring buffer as the compiled loop's);
     ``transient`` and ``periods`` are counts of revolutions.
-    ``dense_per_period=`` is the deprecated spelling of ``samples_per_period``.
     Each call starts its step-size sequence afresh from the state at a
     sampling time, so results agree with a single call to the tolerance
     (measured: 1e-8 at 100 rad/s, 1e-12 at 361 rad/s, rtol 1e-7), not
     bit for bit; chaotic runs then diverge like any perturbed chaotic run.
     A KeyboardInterrupt propagates within one call's time.
     """
-    if dense_per_period is not None:
-        warnings.warn("integrate_in_chunks(dense_per_period=...) is deprecated; use samples_per_period=...",
-                      DeprecationWarning, stacklevel=2)
-        if samples_per_period is not None:
-            raise TypeError("integrate_in_chunks(): give samples_per_period only (dense_per_period is its old spelling)")
-        samples_per_period = dense_per_period
-    if samples_per_period is None:
-        raise TypeError("integrate_in_chunks() missing required keyword argument: 'samples_per_period'")
     period = system.period  # the sampling period T (one revolution: 2 pi in tau)
     n = system.n_states
     y = np.array(y0, dtype=float)

@@ -31,7 +31,6 @@ Units: per unit of the system's time (for the rotor, per unit tau; use
 from __future__ import annotations
 
 import math
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -70,14 +69,9 @@ class LyapunovResult:
             "exponents": [finite_or_none(v) for v in self.exponents],
             "measuring_time": finite_or_none(self.times[-1]) if self.times.size else 0.0,
             "interval": self.interval,
-            "method": self.estimator,  # the JSON key users read (frozen); the estimator
+            "estimator": self.estimator,
             "status": self.status,
         }
-
-    @property
-    def method(self) -> str:
-        """The estimator (its old name; the JSON summary keeps the key ``"method"``)."""
-        return self.estimator
 
 
 def batch_standard_error(rates: np.ndarray, batches: int = N_BATCHES) -> float:
@@ -118,15 +112,6 @@ def _intervals(t_total: float, interval: float) -> int:
     return m
 
 
-def _estimator(estimator: str, method: str | None, function: str) -> str:
-    """``estimator``, or the deprecated ``method=`` spelling of it (with a warning)."""
-    if method is None:
-        return estimator
-    warnings.warn(f"{function}(method=...) is deprecated; use estimator=... (method is the integrator elsewhere)",
-                  DeprecationWarning, stacklevel=3)
-    return method
-
-
 def map_lyapunov(
     step_map: DiscreteMap,
     y0: np.ndarray,
@@ -138,7 +123,6 @@ def map_lyapunov(
     t0: float = 0.0,
     d0: float = 1e-8,
     seed: int = 1,
-    method: str | None = None,
 ) -> LyapunovResult:
     """Exponents of any :class:`~.maps.DiscreteMap`, renormalising after every iteration.
 
@@ -150,7 +134,6 @@ def map_lyapunov(
     A failed iteration (the map's ``status``, e.g. the rotor's bearing
     failure) ends the run with the intervals done so far and that status.
     """
-    estimator = _estimator(estimator, method, "map_lyapunov")
     n = step_map.n_states
     y = np.array(y0, dtype=float)
     T = step_map.step_time
@@ -216,7 +199,6 @@ def lyapunov_system(
     solver: Solver | None = None,
     d0: float = 1e-8,
     seed: int = 1,
-    method: str | None = None,
 ) -> LyapunovResult:
     """Exponents of a compiled system, renormalising every ``system.period``: :func:`map_lyapunov` of its :class:`~.maps.PeriodMap`.
 
@@ -225,7 +207,6 @@ def lyapunov_system(
     bearing failure) ends the run with the intervals done so far and the
     status in the result. Solver default: ``auto`` at rtol 1e-8, atol 1e-10.
     """
-    estimator = _estimator(estimator, method, "lyapunov_system")
     return map_lyapunov(PeriodMap(system, solver), y0, intervals=intervals, transient_intervals=transient_intervals,
                         k=k, estimator=estimator, d0=d0, seed=seed)
 
@@ -245,8 +226,6 @@ def max_lyapunov(
     solver: Solver | None = None,
     d0: float = 1e-8,
     seed: int = 1,
-    transient: float | None = None,
-    method: str | None = None,
 ) -> LyapunovResult:
     """Largest Lyapunov exponent (``.mle``, per unit time of ``f``) of any flow or map.
 
@@ -259,24 +238,19 @@ def max_lyapunov(
     ``jac(t, y, p)`` (maps: ``jac(y, p)``) returns the Jacobian; without it
     tangent vectors use directional differences. ``t_transient`` (the time
     discarded first) and ``t_total`` (the measuring time after it) are in
-    the time units of ``f`` (maps: iterations); ``transient=`` is the
-    deprecated spelling of ``t_transient``. Vectors are renormalised every
-    ``interval`` (maps: every iteration; ``interval`` is not used). ``d0``
-    is the initial separation of the two trajectories of ``benettin``, in
-    the units of ``y``; ``seed`` seeds the random initial tangent
-    directions. ``n_exponents > 1`` gives the leading spectrum
+    the time units of ``f`` (maps: iterations). Vectors are renormalised
+    every ``interval`` (maps: every iteration; ``interval`` is not used).
+    ``d0`` is the initial separation of the two trajectories of
+    ``benettin``, in the units of ``y``; ``seed`` seeds the random initial
+    tangent directions. ``n_exponents > 1`` gives the leading spectrum
     (``.exponents``, QR). ``estimator="benettin"`` uses two nearby
-    trajectories instead (``method=`` is its deprecated spelling). Integration: ``solver`` (default ``auto`` at rtol
+    trajectories instead. Integration: ``solver`` (default ``auto`` at rtol
     1e-8, atol 1e-10). See the module docstring for the uncertainty.
     Raises ParameterError for a function of the wrong shape, a non-finite
     start, a non-finite or non-positive ``t_total`` or ``interval``, a
     negative ``t_transient``, ``t_total`` shorter than one ``interval``, or a
     bad ``n_exponents`` or ``estimator``.
     """
-    estimator = _estimator(estimator, method, "max_lyapunov")
-    if transient is not None:
-        warnings.warn("max_lyapunov(transient=...) is deprecated; use t_transient=...", DeprecationWarning, stacklevel=2)
-        t_transient = transient
     for label, v in (("t_total", t_total), ("t_transient", t_transient), ("interval", interval)):
         if not isinstance(v, (int, float)) or not math.isfinite(v):
             raise ParameterError(f"{label}: must be a finite number, got {v!r}")

@@ -16,7 +16,6 @@ failure checks.
 from __future__ import annotations
 
 import math
-import warnings
 from collections.abc import Callable
 
 import numpy as np
@@ -68,18 +67,13 @@ def poincare_section(
     t_max: float = 1e5,
     jac: Callable | None = None,
     solver: Solver | None = None,
-    transient: float | None = None,
 ) -> np.ndarray:
     """States where the flow of ``f(t, y, p)`` crosses ``normal . y = offset``; shape (points, states).
 
-    ``t_transient`` time units are integrated first (``transient=`` is its
-    deprecated spelling); then crossings are recorded until ``n_points`` or
-    ``t_max`` time units (fewer rows if the flow stops crossing). Default
-    solver: DOPRI5 at rtol 1e-10, atol 1e-12.
+    ``t_transient`` time units are integrated first; then crossings are
+    recorded until ``n_points`` or ``t_max`` time units (fewer rows if the
+    flow stops crossing). Default solver: DOPRI5 at rtol 1e-10, atol 1e-12.
     """
-    if transient is not None:
-        warnings.warn("poincare_section(transient=T) is deprecated: the time is t_transient=T", DeprecationWarning, stacklevel=2)
-        t_transient = transient
     if isinstance(n_points, bool) or int(n_points) < 1:
         raise ParameterError(f"n_points: must be >= 1, got {n_points!r}")
     if not (t_max > 0 and math.isfinite(t_max)) or not (t_transient >= 0 and math.isfinite(t_transient)):

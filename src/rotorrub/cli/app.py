@@ -121,11 +121,6 @@ class UserError(click.ClickException):
     exit_code = 2
 
 
-def deprecated(old: str, new: str) -> None:
-    """Say on stderr (never stdout) that an option spelling is deprecated (listed in CHANGELOG.md)."""
-    click.echo(f"rotorrub: warning: {old} is deprecated; use {new}", err=True)
-
-
 def fail(message: str) -> None:
     raise UserError(message)
 

@@ -7,7 +7,7 @@ import click
 from .. import jobs
 from ..jobs import LyapunovSpec, SimulationSpec
 from ..params import ParameterError
-from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, check_scaling, cli, deprecated, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
+from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, check_scaling, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
 from .app import INVOCATION, finish, json_option
 
 
@@ -84,22 +84,17 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
 @click.option("--periods", type=int, default=jobs.LYAPUNOV_PERIODS, show_default=True, help="Revolutions measured (renormalised once each).")
 @click.option("--estimator", type=click.Choice(["tangent", "benettin"]), default="tangent", show_default=True,
               help="tangent: variational equations with the analytic Jacobian; benettin: two nearby trajectories.")
-@click.option("--method", "estimator_alias", type=click.Choice(["tangent", "benettin"]), hidden=True,
-              help="Deprecated spelling of --estimator.")
 @click.option("--exponents", "n_exponents", type=int, default=1, show_default=True, help="Number of exponents (QR; tangent only).")
 @click.option("--rtol", type=float, default=jobs.lyapunov_solver().rtol, show_default=True, help="Relative tolerance of the integration.")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure of the running estimate (the paper's Figs 12-13).")
 @json_option()
 @yes_option
-def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, estimator_alias, n_exponents, rtol, out, as_json, yes):
+def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, n_exponents, rtol, out, as_json, yes):
     """Maximum Lyapunov exponent at one speed, per revolution and per second.
 
     Defaults (500 revolutions discarded, 1000 measured) are long enough for
     the paper's cases at 361 and 900 rad/s.
     """
-    if estimator_alias is not None:
-        deprecated("--method", "--estimator")
-        estimator = estimator_alias
     p = params_from_options(preset, params_file, sets)
     check_figure("--out", out)
     from ..integrate import Auto

@@ -12,7 +12,7 @@ import click
 
 from ..jobs import CLASSIFY_LYAPUNOV_PERIODS, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods, sweep_solver
 from ..params import ParameterError
-from .app import SWEEP_EXIT_HELP, announce_long, as_option, check_budget, check_figure, cli, deprecated, fail, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
+from .app import SWEEP_EXIT_HELP, announce_long, as_option, check_budget, check_figure, cli, fail, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
 from .app import INVOCATION, check_workers_option, emit_json, json_option
 
 
@@ -66,8 +66,6 @@ def _sweep_options(f):
         click.option("--log2", is_flag=True, help="Space --values2 logarithmically."),
         click.option("--follow", type=click.Choice(FOLLOW), default="none", show_default=True,
                      help="none: every point from rest; up/down: from the previous point's final state (blocks); both: up and down overlaid."),
-        click.option("--continuation", "follow_alias", type=click.Choice(["fresh", "up", "down", "both"]), hidden=True,
-                     help="Deprecated spelling of --follow (fresh = none)."),
         click.option("--transient", "transient_text", default="auto", show_default=True, help="Revolutions discarded: a number, or auto (until the Poincare points repeat)."),
         click.option("--max-transient", type=int, default=DEFAULT_MAX_TRANSIENT, show_default=True, help="Most revolutions discarded by --transient auto."),
         click.option("--settle-tol", type=float, default=1e-6, show_default=True, help="--transient auto: relative tolerance of the repeat test."),
@@ -114,7 +112,6 @@ class SweepOptions:
     num2: int | None = None
     log2: bool = False
     follow: str = "none"
-    follow_alias: str | None = None
     transient_text: str = "auto"
     max_transient: int = DEFAULT_MAX_TRANSIENT
     settle_tol: float = 1e-6
@@ -144,9 +141,7 @@ class SweepOptions:
 
     @property
     def continuation(self) -> str:
-        """--follow as the sweep spec spells it (``none`` is ``fresh``); the deprecated --continuation wins if given."""
-        if self.follow_alias is not None:
-            return self.follow_alias
+        """--follow as the sweep spec spells it (``none`` is ``fresh``)."""
         return "fresh" if self.follow == "none" else self.follow
 
 
@@ -195,8 +190,6 @@ def _sweep_spec(o: SweepOptions):
     Returns (spec, resume, estimate): whether an existing store is continued,
     and the size estimate announced before a long run.
     """
-    if o.follow_alias is not None:
-        deprecated("--continuation", "--follow")
     p = params_from_options(o.preset, o.params_file, o.sets)
     if o.speeds and o.param:
         fail("give either --speeds or --param/--values, not both (for a map add --param2)")

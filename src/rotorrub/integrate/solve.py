@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -81,7 +80,6 @@ def integrate(
     t0: float = 0.0,
     settle: Settle | None = None,
     output: Output | None = None,
-    dense_per_period: int | None = None,
 ) -> Trajectory:
     """Integrate ``system`` from ``y0`` at ``t0`` for ``transient + periods`` periods.
 
@@ -91,19 +89,12 @@ def integrate(
     codes). ``output`` (:class:`.output.Output`) says what else to keep:
     dense samples, event crossings, extremes; the period samples are always
     kept. A crossing with ``stop`` ends the run with status ``"done"``.
-    ``dense_per_period=K`` is the deprecated spelling of
-    ``output=Output(samples_per_period=K)``. Never raises for a numerical
-    failure: the trajectory's ``status`` says what happened and when. Raises
-    ValueError for unusable input: ``y0`` of the wrong shape or not finite,
-    a second-order system of odd size, ``transient < 0`` or ``periods < 1``,
-    an output that names an event the system does not have.
+    Never raises for a numerical failure: the trajectory's ``status`` says
+    what happened and when. Raises ValueError for unusable input: ``y0`` of
+    the wrong shape or not finite, a second-order system of odd size,
+    ``transient < 0`` or ``periods < 1``, an output that names an event the
+    system does not have.
     """
-    if dense_per_period is not None:
-        warnings.warn("integrate(dense_per_period=K) is deprecated; use output=Output(samples_per_period=K)",
-                      DeprecationWarning, stacklevel=2)
-        if output is not None:
-            raise ValueError("give the dense samples once: output=Output(samples_per_period=...), not also dense_per_period")
-        output = Output(samples_per_period=int(dense_per_period))
     output = output or Output()
     samples_per_period = output.samples_per_period
     n = system.n_states

@@ -22,7 +22,6 @@ these distances from the threshold.
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,17 +78,12 @@ def _whirl_amplitude(params: Params, speed: float, y0: np.ndarray, transient: in
 
 
 def hopf_character(params: Params, threshold: float, *, above: tuple[float, float] = (0.01, 0.02), below: float = 0.02,
-                   transient: int = 2500, revolutions: int | None = None) -> HopfCharacter:
+                   transient: int = 2500) -> HopfCharacter:
     """Classify the bifurcation at ``threshold`` [rad/s] by simulation (module docs); a few seconds per call.
 
     Needs an oil-film bearing (a pinned journal has no oil whip: ValueError).
-    ``transient`` is the revolutions allowed for the whirl to settle
-    (``revolutions=`` is its deprecated spelling).
+    ``transient`` is the revolutions allowed for the whirl to settle.
     """
-    if revolutions is not None:
-        warnings.warn("hopf_character(revolutions=...) is deprecated; use transient=... (a count of revolutions)",
-                      DeprecationWarning, stacklevel=2)
-        transient = revolutions
     if params.bearing == "rigid":
         raise ValueError("hopf_character: a pinned bearing has no oil-film instability")
     p = params.replace(em=0.0, r0=0.0)
