@@ -310,7 +310,8 @@ def test_a_speed_too_low_to_scale_is_refused_by_the_library_itself():
     ("h", 1e-320, "h: 1e-320 is a subnormal number (radial rub clearance"),
     ("c", 1e-320, "c: 1e-320 is a subnormal number (journal bearing radial clearance"),
     ("c1", 5e-324, "c1: 5e-324 is a subnormal number (disk (shaft) viscous damping [N s/m]); give a value of at least 2.23e-308 (or 0"),
-    ("em", 1e308, "em: 1e+308 makes the dimensionless coefficient em / h"),
+    ("em", 1e308, "em: 1e+308 m is beyond any machine (mass eccentricity"),
+    ("ks1", 1e300, "ks1: 1e+300 N/m is beyond any machine (disk-stator contact (rub) stiffness"),
     ("c", 1e-300, "c: 1e-300 makes the dimensionless coefficient mu R L (R/c)^2"),
 ])
 def test_a_parameter_that_cannot_be_scaled_is_named_not_the_speed(key, value, needle):

@@ -199,6 +199,14 @@ def _sweep_spec(o: SweepOptions):
     from ..integrate import Settle
     from ..sweeps.plan import SweepSpec  # import-cheap: the spec validates before the kernels load
 
+    for ax in (axis, axis2):  # the ends of a parameter's range obey its rules
+        if ax is not None and ax.name != "speed":
+            option = f"--values{o.axis2_suffix}" if ax is axis2 else "--values"
+            for value in (ax.values[0], ax.values[-1]):
+                try:
+                    p.replace(**{ax.name: float(value)})
+                except ParameterError as exc:
+                    fail(f"{option} {exc}")
     solver = solver_from_options(o.method, o.rtol, o.atol, o.rk4_steps)
     try:
         settle = Settle(tol=o.settle_tol) if transient == "auto" else None

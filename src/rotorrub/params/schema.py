@@ -132,6 +132,20 @@ def describe(key: str) -> str:
     return f"{meta['doc']} [{meta['unit']}]" if meta["unit"] else meta["doc"]
 
 
+# The largest value of each kind a rotor can have, an order of magnitude or more above the largest built:
+# past these a number is a typo or a unit slip (mm for m), and the equations, though they may still
+# be floats, describe no machine.
+CEILINGS = {
+    "kg": (1e7, "ten times the heaviest turbine-generator rotor"),
+    "N/m": (1e14, "a thousand times the stiffest stator of the paper"),
+    "N s/m": (1e12, "far beyond any bearing or support damping"),
+    "m": (100.0, "a rotor part longer than any machine"),
+    "m/s^2": (1e4, "a thousand times gravity"),
+    "Pa s": (1e3, "a thousand times a heavy gear oil"),
+    "-": (100.0, "a friction coefficient is of order 1"),
+}
+
+
 def _check(name: str, value: Any, rule: str) -> None:
     if rule.startswith("choice:"):
         choices = rule.split(":", 1)[1].split(",")
@@ -155,6 +169,11 @@ def _check(name: str, value: Any, rule: str) -> None:
         raise ParameterError(f"{name}: must be >= 0 ({describe(name)}), got {value!r}; use 0 to switch it off")
     if rule == "unit-open" and not 0.0 < v < 1.0:
         raise ParameterError(f"{name}: must lie strictly between 0 and 1, got {value!r}")
+    unit = FIELDS[name].metadata["unit"] if name in FIELDS else ""
+    if unit in CEILINGS and abs(v) > CEILINGS[unit][0]:
+        ceiling, what = CEILINGS[unit]
+        raise ParameterError(f"{name}: {v:g} {unit} is beyond any machine ({describe(name)}; at most {ceiling:g} {unit}, "
+                             f"{what}); give the value in SI units")
 
 
 def coerce(name: str, raw: Any) -> Any:
