@@ -10,11 +10,15 @@ from pathlib import Path
 
 import click
 
-from ..jobs import check_count, default_solver
-from ..jobs.basins import BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
+from ..jobs import check_count, check_positive, default_solver
+from ..jobs.basins import MAX_EPS, MAX_START, BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
 from ..params import ParameterError
 from .app import announce_long, as_option, build_spec, check_budget, check_figure, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options, yes_option
 from .app import check_workers_option, json_option
+
+
+MAX_ATTRACTOR_ID = 1_000_000  # ids count the attractors a run found: far fewer than this
+MAX_STARTS = 10_000_000  # disturbances of a basin-stability estimate (its budget is the starts')
 
 
 def _number(text: str, option: str, what: str) -> float:
@@ -95,8 +99,8 @@ def _check_basins_budget(spec, n_speeds: int, n_states: int, workers: int | None
     starts = math.prod(n for _, _, n in spec.grid.values()) if getattr(spec, "grid", None) else spec.samples
     cores = workers or os.cpu_count() or 1
     estimate = basins_estimate(starts, n_speeds, spec.transient, spec.periods, spec.lyapunov_periods, n_states, cores)
-    check_budget(estimate, "--grid/--samples/--speeds/--transient/--periods", yes, time_limited=not distributed,
-                 announce=False)
+    counts = "--grid/--samples/--speeds/--transient/--periods" + ("/--lyapunov-periods" if spec.lyapunov_periods else "")
+    check_budget(estimate, counts, yes, time_limited=not distributed, announce=False)
     return estimate
 
 
@@ -173,8 +177,14 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
         if samples is None:
             fail("--samples: give the number of random starts (or --grid KEY=LO:HI:N for a basin image)")
         box_spec = box_spec or DEFAULT_BOX
-    if stability_id is not None and (stability_samples < 1 or not (stability_size > 0 and math.isfinite(stability_size))):
-        fail("--stability-samples/--stability-size: need >= 1 disturbance of a finite size > 0")
+    try:  # checked with or without --stability: a bad value is never silently unused
+        if stability_id is not None:
+            check_count("stability", stability_id, 0, high=MAX_ATTRACTOR_ID, hint=" (an attractor id of the result)")
+        check_count("stability_samples", stability_samples, 1, high=MAX_STARTS)
+        check_positive("stability_size", stability_size, at_most=MAX_START, unit="(disk positions / h and velocities)")
+    except ParameterError as exc:
+        fail(as_option(exc, {"stability_samples": "--stability-samples", "stability_size": "--stability-size",
+                             "stability": "--stability"}))
     check_workers_option(workers)
     if scheduler and dask_mode:
         fail("give --scheduler or --dask local, not both")
@@ -203,7 +213,7 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
         spec = build_spec(FractionsSpec, speeds=speed_list, box=box_spec, samples=samples, seed=seed, initial=init,
                           transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, solver=solver)
         try:  # --eps has no use over a speed range, but a bad one is refused as at one speed
-            check_count("eps", eps, 1)
+            check_count("eps", eps, 1, high=MAX_EPS, hint=" pixels")
         except ParameterError as exc:
             fail(as_option(exc))
     n_speeds = 1 if speed_list is None else len(speed_list)

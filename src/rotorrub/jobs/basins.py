@@ -9,6 +9,7 @@ has, starts inside the bearing wall) are checked where the starts are made
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -23,9 +24,17 @@ BASIN_TRANSIENT = 500  # revolutions at most before a start must have settled (a
 BASIN_PERIODS = 100  # revolutions sampled for a new attractor
 BASIN_LYAPUNOV_PERIODS = 300  # revolutions of each non-periodic attractor's exponent (as ``classify``)
 BASIN_EPS = 5  # box size [pixels] of the basin entropy (2-D grid)
+MAX_EPS = 100_000  # no basin image is wider than this many pixels
 FRACTION_THRESHOLD = 0.25  # match distance of attractors from one speed to the next (rotorrub.basins.continue_fractions)
 FRACTIONS_SEED = 0  # seed of the random starts over speed
 DEFAULT_BOX = {"x1": (-1.5, 1.5), "y1": (-1.5, 1.5)}  # random starts' box when none is given (disk position / h)
+
+
+# Starts are in units of the rub clearance h, and the stator stands at radius 1: a start a thousand
+# clearances out (or moving that fast) is outside any machine.
+MAX_START = 1e3
+# Seeds are stored as 64-bit integers (a store's attributes, the JSON).
+MAX_SEED = 2**63 - 1
 
 
 def _span(field_name: str, key: str, lo: Any, hi: Any) -> tuple[float, float]:
@@ -35,6 +44,13 @@ def _span(field_name: str, key: str, lo: Any, hi: Any) -> tuple[float, float]:
         a = b = math.nan
     if not (math.isfinite(a) and math.isfinite(b)):
         raise ParameterError(f"{field_name} {key}: LO and HI must be finite numbers")
+    for v in (a, b):
+        if v != 0.0 and abs(v) < sys.float_info.min:
+            raise ParameterError(f"{field_name} {key}: {v!r} is a subnormal number; give 0 or a value of at least "
+                                 f"{sys.float_info.min:.3g} (lengths / h, derivatives d/dtau)")
+        if abs(v) > MAX_START:
+            raise ParameterError(f"{field_name} {key}: {v:g} is beyond any start (at most {MAX_START:g} in units of "
+                                 "the rub clearance h: the stator stands at 1)")
     if not a < b:
         raise ParameterError(f"{field_name} {key}: LO must be < HI, got {a:g}:{b:g}")
     return a, b
@@ -85,8 +101,11 @@ def check_initial(initial: Mapping[str, float] | None, axes: Mapping[str, Any]) 
 
 
 def check_seed(seed: object) -> int | None:
+    """The random starts' seed: None (fresh entropy) or an integer in 0..2**63-1."""
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))):
         raise ParameterError(f"seed: an integer or None, got {seed!r}")
+    if seed is not None and not 0 <= seed <= MAX_SEED:
+        raise ParameterError(f"seed: must be an integer in 0..2**63-1, got {seed!r}")
     return None if seed is None else int(seed)
 
 
@@ -141,7 +160,7 @@ class BasinsSpec:
             set_(self, "box", check_box(self.box or {}))
             set_(self, "samples", check_samples(self.samples))
         set_(self, "initial", check_initial(self.initial, self.grid or self.box or {}))
-        set_(self, "eps", check_count("eps", self.eps, 1))
+        set_(self, "eps", check_count("eps", self.eps, 1, high=MAX_EPS, hint=" pixels"))
         set_(self, "early_stop", bool(self.early_stop))
         _check_run(self)
 
