@@ -23,6 +23,12 @@ from dataclasses import dataclass
 SIMULATE_S_PER_REV = 2.0e-4
 LYAPUNOV_S_PER_REV = 2.0e-3
 SWEEP_S_PER_REV = 1.3e-4
+# A run-up revolution: 4.7 s of CPU for the 24,829 revolutions of benchmarks/runup.py (paper-rigid-calibrated,
+# 100-2500 rad/s at 20 rad/s^2, 248 steps per revolution).
+RUNUP_S_PER_REV = 1.9e-4
+# A dense sample of a run-up, interpolated, tracked and summarised: 1.6 us measured (279 revolutions at 32 and
+# at 2048 samples per revolution, 0.9 s apart), which dominates from about 200 samples per revolution.
+RUNUP_S_PER_SAMPLE = 1.0e-6
 
 SWEEP_POINT_ARRAYS = 20  # a store's per-point arrays (18, rotorrub.sweeps.worker.POINT_VARIABLES) and coordinates
 
@@ -98,6 +104,20 @@ def sweep_estimate(points: int, revolutions_per_point: float, periods: int, n_st
     memory = 3.0 * float(points) * (n_states + n_variables) * _F8 + 2.0 * 2 * cores * block * float(periods) * n_states * _F8
     revs = float(points) * float(revolutions_per_point)
     return Estimate(int(points), revs, memory, revs * SWEEP_S_PER_REV / max(cores, 1), cores)
+
+
+def runup_estimate(revolutions: float, samples_per_revolution: int, n_states: int, settle_revolutions: float = 0.0,
+                   reverse_revolutions: float = 0.0) -> Estimate:
+    """A run-up (and, with ``reverse_revolutions``, its way back): the dense samples of every revolution
+    (state and time) held about four times over (result, tracking, spectra, Dataset or figure), both runs
+    at once; the keyphasor and tracking per revolution. Time: each revolution and each dense sample at
+    its measured cost, and the constant-speed start of ``settle_revolutions`` (at most the whole
+    maximum transient of ``simulate --transient auto``) at simulate's."""
+    revs = float(revolutions) + float(reverse_revolutions)
+    rows = revs * float(samples_per_revolution)
+    memory = 4.0 * rows * (n_states + 1) * _F8 + revs * (n_states + 1 + 40) * _F8
+    seconds = revs * RUNUP_S_PER_REV + rows * RUNUP_S_PER_SAMPLE + float(settle_revolutions) * SIMULATE_S_PER_REV
+    return Estimate(1, revs + float(settle_revolutions), memory, seconds, 1)
 
 
 def refusal(estimate: Estimate, options: str, time_limited: bool = True) -> str | None:

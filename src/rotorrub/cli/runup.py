@@ -4,19 +4,22 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import os
 import sys
+import tempfile
 import threading
 from pathlib import Path
 
 import click
 
-from ..jobs import default_solver
+from ..jobs import DEFAULT_MAX_TRANSIENT, default_solver
 from ..jobs.runup import RUNUP_SAMPLES_PER_REV, RunupSpec
 from ..params import ParameterError
-from .app import as_option, build_spec, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, param_options, params_from_options, solver_from_options, solver_options
+from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
 
 KINDS = ("overview", "bode", "polar", "waterfall", "full-spectrum", "spectrogram", "orbit", "keyphasor", "centreline")
-_OPTION = {"speed": "--from"}  # this command's one override of cli.app.OPTION_NAMES (a profile's speed is its start)
+# This command's overrides of cli.app.OPTION_NAMES: a profile's speed is its start; the RK4 bound is the spec's.
+_OPTION = {"speed": "--from", "rk4_steps": "--rk4-steps"}
 
 
 def build_profile(profile: str, start: float | None, end: float | None, rate: float | None, tau: float | None, coast_down: bool):
@@ -69,6 +72,44 @@ def _open_steady(path: str, kind: str, out: str | None):
     return ds
 
 
+def _check_creatable(label: str, path: str | None) -> None:
+    """An output file can be made: the folder checks of every command, then a file created and removed beside it.
+
+    The folder checks ask ``os.access``, which says yes to root for folders no file can be created in
+    (``/proc``); only creating one tells, and it must be told before hours of computing, not after.
+    A device such as ``/dev/null`` is written in place, so nothing is created for it.
+    """
+    check_folder(label, path)
+    if not path:
+        return
+    target = Path(path)
+    if target.exists() and not target.is_file():
+        return
+    folder = target.absolute().parent
+    try:
+        fd, probe = tempfile.mkstemp(prefix=f".{target.name}.probe-", dir=folder)
+    except OSError as exc:
+        fail(f"{label}: cannot create a file in {str(folder)!r} ({(exc.strerror or type(exc).__name__).lower()}); choose another folder")
+    os.close(fd)
+    os.unlink(probe)
+
+
+def _reverse_data(data: str) -> str:
+    """Where --both writes the run back: NAME-reverse.nc beside NAME.nc (a device takes both)."""
+    path = Path(data)
+    if path.exists() and not path.is_file():
+        return data
+    return str(path.with_name(path.stem + "-reverse" + path.suffix))
+
+
+def _budget_options(prof, both: bool) -> str:
+    """The options that set a run-up's length, as the budget's refusal names them."""
+    from ..runup.profiles import Table
+
+    names = ["--profile"] if isinstance(prof, Table) else ["--from", "--to", "--rate" if prof.kind == "linear" else "--tau"]
+    return "/".join([*names, "--samples-per-rev", *(["--both"] if both else [])])
+
+
 def _load_runup_kernels():
     """Import the run-up driver (its compiled model), saying so when the compiler runs (first run only)."""
     done = threading.Event()
@@ -84,7 +125,7 @@ def _load_runup_kernels():
     return run_runup
 
 
-@cli.command()
+@cli.command(epilog=EXIT_CODES_HELP)
 @param_options
 @click.option("--from", "start", type=float, help="Start speed [rad/s].")
 @click.option("--to", "end", type=float, help="End speed [rad/s].")
@@ -106,13 +147,19 @@ def _load_runup_kernels():
 @click.option("--both", is_flag=True, help="Then run the profile back (a run-up's coast-down, from where it ended) and overlay the two: "
               "jumps and hysteresis show; --json adds it as 'reverse', --data writes it beside (NAME-reverse.nc).")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
+@yes_option
 def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down, samples_per_rev, method, rtol, atol, rk4_steps,
-          initial, kind, out, steady_store, data, as_json, both, quiet):
+          initial, kind, out, steady_store, data, as_json, both, quiet, yes):
     """Run-up or coast-down through a speed profile: order tracking (Bode, polar), waterfall, full spectrum.
 
     Starts on the settled motion at the start speed (a constant-speed
     transient first, as `simulate --transient auto`) unless --initial is given.
+    A run that ends in a failure (of the start or on the way) is a result:
+    its JSON says so (`status`, `failure_kind`) and the exit code tells
+    which kind.
     """
+    from ..budget import LONG_S, runup_estimate
+
     p = params_from_options(preset, params_file, sets)
     prof = build_profile(profile, start, end, rate, tau, coast_down)
     solver = solver_from_options(method, rtol, atol, rk4_steps)
@@ -120,58 +167,73 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
     spec = build_spec(RunupSpec, _OPTION, profile=prof, initial=None if y0 is None else tuple(y0),
                       samples_per_revolution=samples_per_rev, solver=solver)
     check_figure("--out", out)
+    _check_creatable("--out", out)
     if kind == "centreline" and p.bearing == "rigid":
         fail("--kind centreline: the journal is pinned (bearing = rigid), so it has no centreline; pick another --kind")
     steady = _open_steady(steady_store, kind, out) if steady_store else None
-    check_folder("--data", data)
+    _check_creatable("--data", data)
     back = prof.reverse() if both else None
+    if data and back is not None:
+        _check_creatable("--data", _reverse_data(data))
     total = prof.revolutions + (back.revolutions if back else 0)
-    click.echo(f"rotorrub: integrating {total:,} revolutions ({prof.duration:.4g} s simulated, {prof.start:g} -> {prof.end:g} rad/s, "
-               f"{prof.kind} profile{', and back' if back else ''})", err=True)
-    load_kernels()
-    run_runup = _load_runup_kernels()
-
-    bar = None
-    if not quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(total=total, unit="rev", file=sys.stderr, dynamic_ncols=True, smoothing=0.05, desc="runup")
-
-    offset = 0
-
-    def progress(done: int) -> None:
-        bar.n = offset + done
-        bar.refresh()
+    estimate = runup_estimate(prof.revolutions, spec.samples_per_revolution, p.n_states,
+                              settle_revolutions=DEFAULT_MAX_TRANSIENT + 1 if spec.settle else 0,
+                              reverse_revolutions=back.revolutions if back else 0)
+    check_budget(estimate, _budget_options(prof, both), yes, announce=False)
+    simulated = prof.duration + (back.duration if back else 0.0)
+    line = (f"rotorrub: integrating {total:,} revolutions ({simulated:.4g} s simulated, {prof.start:g} -> {prof.end:g} rad/s, "
+            f"{prof.kind} profile{', and back' if back else ''})")
+    if estimate.seconds > LONG_S:
+        line += f"; estimated {estimate.describe()} (Ctrl-C stops it)"
+    click.echo(line, err=True)
 
     reverse = None
-    try:
-        result = run_runup(p, spec, progress=progress if bar else None)
-        if back is not None and result.status == "ok":
-            offset = result.revolutions
-            # From where the first run ended (a whole revolution, phase 0, at the profile's end speed).
-            back_spec = dataclasses.replace(spec, profile=back, initial=tuple(result.keyphasor[-1, : p.n_states]), settle=False)
-            reverse = run_runup(p, back_spec, progress=progress if bar else None)
-    except ParameterError as exc:
-        fail(as_option(exc, _OPTION))
-    finally:
-        if bar is not None:
-            bar.close()
-    runs = [result] + ([reverse] if reverse is not None else [])
-    if out:
-        from ..plots.runup import plot_runup
+    with one_line_errors():  # Ctrl-C, SIGTERM: one line, 130 / 143 (the run returns to Python between compiled calls)
+        load_kernels()
+        run_runup = _load_runup_kernels()
+        bar = None
+        if not quiet:
+            from tqdm import tqdm
 
-        plot_runup(runs, out, kind=kind, steady=steady)
-    if data:
-        result.to_netcdf(data)
-        if reverse is not None:
-            reverse.to_netcdf(str(Path(data).with_name(Path(data).stem + "-reverse" + Path(data).suffix)))
+            bar = tqdm(total=total, unit="rev", file=sys.stderr, dynamic_ncols=True, smoothing=0.05, desc="runup")
+        offset = 0
+
+        def progress(done: int) -> None:
+            bar.n = offset + done
+            bar.refresh()
+
+        try:
+            result = run_runup(p, spec, progress=progress if bar else None)
+            if back is not None and result.status == "ok":
+                offset = result.revolutions
+                # From where the first run ended (a whole revolution, phase 0, at the profile's end speed).
+                back_spec = dataclasses.replace(spec, profile=back, initial=tuple(result.keyphasor[-1, : p.n_states]), settle=False)
+                reverse = run_runup(p, back_spec, progress=progress if bar else None)
+        except ParameterError as exc:
+            fail(as_option(exc, _OPTION))
+        finally:
+            if bar is not None:
+                bar.close()
+        runs = [result] + ([reverse] if reverse is not None else [])
+        if out:
+            from ..plots.runup import plot_runup
+
+            plot_runup(runs, out, kind=kind, steady=steady)
+        if data:
+            result.to_netcdf(data)
+            if reverse is not None:
+                reverse.to_netcdf(_reverse_data(data))
     s = result.summary(tracking=as_json)
     if reverse is not None:
         s["reverse"] = reverse.summary(tracking=as_json)
+    failed = next((r for r in runs if r.failure_kind is not None), None)
     if as_json:
         click.echo(json.dumps(s, allow_nan=False))
-        return
-    click.echo(f"{prof.kind} {prof.direction} {prof.start:g} -> {prof.end:g} rad/s, {s['duration']:.4g} s, {s['revolutions']} revolutions: status {s['status']}")
+        if failed is not None:
+            click.echo(f"rotorrub: {failed.message}", err=True)
+        click.get_current_context().exit(run_exit_code(failed.failure_kind if failed else None))
+    click.echo(f"{prof.kind} {prof.direction} {prof.start:g} -> {prof.end:g} rad/s, {s['duration']:.4g} s, {s['revolutions']} revolutions: status {s['status']}"
+               + (f" ({result.message})" if result.message else ""))
     click.echo(f"  max 1X amplitude {fmt_num(s['max_amplitude'], 'm')} at {fmt_num(s['speed_at_max'], 'rad/s')}; "
                f"max |r|/h {fmt_num(s['max_relative_radius'])}; {s['steps']['per_revolution']:.0f} steps per revolution")
     for a, b, whirl in s["rub_intervals"][:20]:
@@ -180,11 +242,13 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
         click.echo(f"  ... {len(s['rub_intervals']) - 20} more rub intervals (--json lists them all)")
     if reverse is not None:
         r = s["reverse"]
-        click.echo(f"  back {back.start:g} -> {back.end:g} rad/s: status {r['status']}, max 1X amplitude {fmt_num(r['max_amplitude'], 'm')} "
-                   f"at {fmt_num(r['speed_at_max'], 'rad/s')}, {len(r['rub_intervals'])} rub intervals")
+        click.echo(f"  back {back.start:g} -> {back.end:g} rad/s: status {r['status']}"
+                   + (f" ({reverse.message})" if reverse.message else "")
+                   + f", max 1X amplitude {fmt_num(r['max_amplitude'], 'm')} at {fmt_num(r['speed_at_max'], 'rad/s')}, "
+                   f"{len(r['rub_intervals'])} rub intervals")
     elif back is not None:
         click.echo("  back: not run (the first run did not finish)")
     for label, path in (("figure", out), ("data", data)):
         if path:
             click.echo(f"  {label}: {path}")
-
+    click.get_current_context().exit(run_exit_code(failed.failure_kind if failed else None))

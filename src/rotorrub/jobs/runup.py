@@ -19,6 +19,10 @@ from . import check_state, default_solver
 
 RUNUP_SAMPLES_PER_REV = 32  # dense samples per revolution, uniform in shaft angle
 MIN_SAMPLES_PER_REV = 8
+# The most trial steps one compiled call of a run-up may take (0.3-2 s; the time Ctrl-C waits at most):
+# about 1600 times the 250 steps per revolution a run-up takes, so one revolution needing more is a
+# numerical failure (max-steps), not a run to wait for.
+MAX_STEPS_PER_CALL = 400_000
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -49,6 +53,10 @@ class RunupSpec:
             raise ParameterError(f"samples_per_revolution: must be an even integer >= {MIN_SAMPLES_PER_REV} "
                                  f"(the mid-revolution sample), got {k!r}")
         set_(self, "samples_per_revolution", int(k))
+        rk4 = getattr(self.solver, "steps_per_period", None)  # RK4 takes exactly this many steps per revolution
+        if rk4 is not None and rk4 > MAX_STEPS_PER_CALL:
+            raise ParameterError(f"rk4_steps: at most {MAX_STEPS_PER_CALL} steps per revolution (one revolution is one "
+                                 f"uninterruptible call), got {rk4}; use an adaptive method for tight tolerances")
         set_(self, "initial", check_state(self.initial))
         set_(self, "settle", self.initial is None if self.settle is None else bool(self.settle))
         if self.solver is None:

@@ -16,6 +16,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..outputs import save_figure
+
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
@@ -24,6 +26,7 @@ ORDER_LINES = ((1.0, "1X"), (2.0, "2X"), (0.5, "½X"), (-1.0, "-1X"))
 _UM = 1e6
 _WHIRL_COLOUR = {"forward": "tab:red", "backward": "tab:blue"}
 _MAX_CASCADE_LINES = 40
+KINDS = ("overview", "bode", "polar", "waterfall", "full-spectrum", "spectrogram", "orbit", "keyphasor", "centreline")
 
 
 def _shade_rub(ax: Axes, result: Any, vertical: bool = True, sides: bool = False) -> None:
@@ -211,7 +214,11 @@ def plot_runup(result: Any | Sequence[Any], path: str | os.PathLike | None = Non
     under the ``keyphasor`` plot. Written to ``path`` if given."""
     results = [result] if not isinstance(result, (list, tuple)) else list(result)
     first = results[0]
-    if kind == "overview":
+    if kind not in KINDS:
+        raise ValueError(f"kind must be one of {', '.join(KINDS)}; got {kind!r}")
+    if first.revolutions == 0:
+        fig = _nothing_run(first)
+    elif kind == "overview":
         fig, axes = plt.subplots(2, 2, figsize=(14, 9), constrained_layout=True)
         plot_bode(results, axes[0, 0], axes[1, 0])
         plot_waterfall(first, axes[0, 1])
@@ -242,9 +249,18 @@ def plot_runup(result: Any | Sequence[Any], path: str | os.PathLike | None = Non
             raise ValueError("centreline: the journal is pinned (bearing = rigid); there is no centreline to draw")
         fig, (a, b) = plt.subplots(1, 2, figsize=(13, 6), constrained_layout=True)
         plot_centreline(results, a, b)
-    else:
-        raise ValueError(f"kind must be one of overview, bode, polar, waterfall, full-spectrum, spectrogram, orbit, keyphasor, centreline; got {kind!r}")
     fig.suptitle(f"{first.params.stator} stator, {first.params.bearing} bearing: {_label(first)}, status {first.status}")
     if path is not None:
-        fig.savefig(path, dpi=130)
+        save_figure(fig, path, dpi=130)
+    return fig
+
+
+def _nothing_run(result: Any) -> Figure:
+    """The figure of a run that failed before its first revolution (its starting run failed): the reason, in words."""
+    import textwrap
+
+    fig, ax = plt.subplots(figsize=(9, 4), constrained_layout=True)
+    ax.set_axis_off()
+    ax.text(0.5, 0.5, "\n".join(textwrap.wrap(result.message or f"status {result.status}", 80)), ha="center", va="center",
+            transform=ax.transAxes, fontsize=10)
     return fig

@@ -31,25 +31,33 @@ from __future__ import annotations
 import csv
 import math
 import os
+import sys
 from dataclasses import dataclass, field
 from types import ModuleType
 from typing import Any
 
 import numpy as np
 
-from ..params.schema import ParameterError
+from ..jobs import check_positive
+from ..params.schema import MAX_SPEED, ParameterError, check_speed, real_number
 
 EXPONENTIAL_END = 1e-3  # an exponential approach ends within this share of its end speed
+# A run of more whole revolutions than this is no run-up (2000 years at 100 rad/s); below it the
+# budget (rotorrub.budget.runup_estimate) decides, so the count is always a finite int to allocate by.
+MAX_REVOLUTIONS = 1e12
+# |dOmega/dt| / Omega^2 = (1/Omega) dOmega/dphi: the share by which the speed changes per radian of shaft
+# angle, the extra damping the variable speed adds to the equations. Real machines stay far below 0.1;
+# at 1 the speed doubles within a radian, a jump rather than a run-up, and beyond it the terms overflow.
+MAX_RELATIVE_ACCELERATION = 1.0
 
 
 def _speed(name: str, value: Any) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name}: {value!r} is not a number; give a shaft speed in rad/s") from None
-    if not (math.isfinite(v) and v > 0.0):
-        raise ParameterError(f"{name}: must be a finite speed > 0 rad/s, got {value!r}")
-    return v
+    return check_speed(value, name)
+
+
+def _num(v: float) -> str:
+    """A number as people write it (``nan``, ``1.5``), not numpy's ``np.float64(nan)``."""
+    return repr(float(v))
 
 
 def _check_direction(start: float, end: float, direction: str | None) -> str:
@@ -96,6 +104,27 @@ class Profile:
         """Whole revolutions integrated: the first at or after ``duration``."""
         return max(1, int(math.ceil(float(self.angle(self.duration)) / (2 * math.pi) - 1e-9)))
 
+    def max_relative_acceleration(self) -> float:
+        """The largest ``|dOmega/dt| / Omega^2`` over the profile [1/rad]."""
+        raise NotImplementedError
+
+    def _check_derived(self, field_name: str, fix: str) -> None:
+        """Refuse, naming ``field_name``, a profile whose duration, revolution count or acceleration is not
+        a usable number: each is computed from the fields, and an extreme field overflows one of them."""
+        d = self.duration
+        what = f"{self.start:g} -> {self.end:g} rad/s"
+        if not (math.isfinite(d) and d > 0.0):
+            raise ParameterError(f"{field_name}: {what} would last {d:g} s, not a finite time; {fix}")
+        turns = float(self.angle(d)) / (2 * math.pi)
+        if not (math.isfinite(turns) and turns <= MAX_REVOLUTIONS):
+            raise ParameterError(f"{field_name}: {what} over {d:.3g} s is {turns:.3g} revolutions, more than any run "
+                                 f"(at most {MAX_REVOLUTIONS:.0e}); {fix}")
+        a = self.max_relative_acceleration()
+        if not (math.isfinite(a) and a <= MAX_RELATIVE_ACCELERATION):
+            raise ParameterError(f"{field_name}: {what} in {d:.3g} s changes the speed by {a:.3g} of itself per radian of the "
+                                 f"shaft's turn (|dOmega/dt| / Omega^2; at most {MAX_RELATIVE_ACCELERATION:g}): a jump, "
+                                 f"not a run-up; {fix}")
+
     @property
     def direction(self) -> str:
         return "up" if self.end > self.start else ("down" if self.end < self.start else "constant")
@@ -133,15 +162,16 @@ class Linear(Profile):
     def __post_init__(self) -> None:
         s, e = _speed("from", self.start), _speed("to", self.end)
         _check_direction(s, e, self.direction_asked)
-        try:
-            r = float(self.rate)
-        except (TypeError, ValueError):
-            raise ParameterError(f"rate: {self.rate!r} is not a number; give the angular acceleration in rad/s^2") from None
+        r = real_number(self.rate)
+        if r is None:
+            raise ParameterError(f"rate: {self.rate!r} is not a number; give the angular acceleration in rad/s^2")
         if not (math.isfinite(r) and r != 0.0):
             raise ParameterError(f"rate: must be a finite nonzero angular acceleration in rad/s^2, got {self.rate!r}")
+        check_positive("rate", abs(r))
         object.__setattr__(self, "start", s)
         object.__setattr__(self, "end", e)
         object.__setattr__(self, "rate", math.copysign(abs(r), e - s))
+        self._check_derived("rate", "give a rate that ramps the speed over seconds to hours")
 
     @property
     def duration(self) -> float:  # type: ignore[override]
@@ -159,6 +189,9 @@ class Linear(Profile):
         t = np.asarray(t, dtype=float)
         tc = np.minimum(t, self.duration)
         return self.start * tc + 0.5 * self.rate * tc * tc + self.end * (t - tc)
+
+    def max_relative_acceleration(self) -> float:
+        return abs(self.rate) / min(self.start, self.end) ** 2
 
     def block(self) -> np.ndarray:
         b, lay = self._header()
@@ -184,9 +217,8 @@ class Constant(Profile):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "speed_value", _speed("speed", self.speed_value))
-        d = float(self.duration_s)
-        if not (math.isfinite(d) and d > 0):
-            raise ParameterError(f"duration: must be > 0 s, got {self.duration_s!r}")
+        object.__setattr__(self, "duration_s", check_positive("duration", self.duration_s, unit="s"))
+        self._check_derived("duration", "give a shorter duration")
 
     @property
     def start(self) -> float:  # type: ignore[override]
@@ -212,6 +244,9 @@ class Constant(Profile):
     def reverse(self) -> Constant:
         return self
 
+    def max_relative_acceleration(self) -> float:
+        return 0.0
+
     def block(self) -> np.ndarray:
         b, lay = self._header()
         b[_slot(lay, lay.R_KIND)] = lay.PROFILE_RAMP
@@ -233,17 +268,18 @@ class Exponential(Profile):
     def __post_init__(self) -> None:
         s, e = _speed("from", self.start), _speed("to", self.end)
         _check_direction(s, e, self.direction_asked)
-        try:
-            tau = float(self.tau)
-        except (TypeError, ValueError):
-            raise ParameterError(f"tau: {self.tau!r} is not a number; give the time constant in s") from None
+        tau = real_number(self.tau)
+        if tau is None:
+            raise ParameterError(f"tau: {self.tau!r} is not a number; give the time constant in s")
         if not (math.isfinite(tau) and tau > 0):
             raise ParameterError(f"tau: must be a finite time constant > 0 s, got {self.tau!r}")
+        check_positive("tau", tau)
         if abs(s - e) <= EXPONENTIAL_END * e:
             raise ParameterError(f"to: from = {s:g} rad/s is already within {EXPONENTIAL_END:.1%} of it; nothing to run")
         object.__setattr__(self, "start", s)
         object.__setattr__(self, "end", e)
         object.__setattr__(self, "tau", tau)
+        self._check_derived("tau", "give a time constant of seconds to hours")
 
     @property
     def duration(self) -> float:  # type: ignore[override]
@@ -258,6 +294,15 @@ class Exponential(Profile):
     def angle(self, t):
         t = np.asarray(t, dtype=float)
         return self.end * t + (self.start - self.end) * self.tau * (1.0 - np.exp(-t / self.tau))
+
+    def max_relative_acceleration(self) -> float:
+        # |W'| / W^2 = x / (tau (end + x)^2) with x = (start - end) exp(-t / tau). A run-up (x < 0) is
+        # fastest relative to its speed at the start; a coast-down (x > 0, shrinking) where x = end
+        # if it passes there, else at the start.
+        d = self.start - self.end
+        if d < 0:
+            return -d / (self.tau * self.start**2)
+        return (1.0 / (4.0 * self.end) if d >= self.end else d / self.start**2) / self.tau
 
     def block(self) -> np.ndarray:
         b, lay = self._header()
@@ -292,9 +337,13 @@ class Table(Profile):
     def __post_init__(self) -> None:
         from scipy.interpolate import PchipInterpolator
 
+        where = f" in {self.source}" if self.source != "table" else ""
+        for label, values in (("time", self.time), ("speed", self.speed_values)):
+            # float() would read True as 1 and "100" as 100: a flag or a text is not a time or a speed.
+            if np.asarray(values).dtype.kind not in "iuf":
+                raise ParameterError(f"profile: the {label} column{where} must hold numbers, got {np.asarray(values).dtype} values")
         t = np.asarray(self.time, dtype=float).ravel()
         w = np.asarray(self.speed_values, dtype=float).ravel()
-        where = f" in {self.source}" if self.source != "table" else ""
         if t.size != w.size or t.size < 2:
             raise ParameterError(f"profile: need at least two (time, speed) rows{where}, got {min(t.size, w.size)}")
         if not np.all(np.isfinite(t)):
@@ -302,7 +351,12 @@ class Table(Profile):
         bad = ~(np.isfinite(w) & (w > 0))
         if bad.any():
             i = int(np.argmax(bad))
-            raise ParameterError(f"profile: speed {w[i]!r} at row {i + 1}{where} is not a finite speed > 0 rad/s")
+            raise ParameterError(f"profile: speed {_num(w[i])} at row {i + 1}{where} is not a finite speed > 0 rad/s")
+        odd = (w < sys.float_info.min) | (w > MAX_SPEED)
+        if odd.any():
+            i = int(np.argmax(odd))
+            raise ParameterError(f"profile: speed {_num(w[i])} at row {i + 1}{where} is no shaft speed "
+                                 f"(give {sys.float_info.min:.3g} to {MAX_SPEED:g} rad/s)")
         dt = np.diff(t)
         if np.any(dt <= 0):
             i = int(np.argmax(dt <= 0))
@@ -317,9 +371,27 @@ class Table(Profile):
             raise ParameterError(f"profile: the speed {verb} from {w[i]:g} to {w[i + 1]:g} rad/s at rows {i + 1}-{i + 2}{where}; "
                                  f"a {'run-up' if up else 'coast-down'} must not reverse (split it into two runs)")
         t = t - t[0]
+        with np.errstate(all="ignore"):
+            steep = np.abs(dw / np.diff(t)) / np.minimum(w[:-1], w[1:]) ** 2
+        bad = ~(steep <= MAX_RELATIVE_ACCELERATION)  # NaN and inf too: a time step so short that the slope overflows
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise ParameterError(f"profile: the speed changes from {w[i]:g} to {w[i + 1]:g} rad/s within {t[i + 1] - t[i]:.3g} s "
+                                 f"at rows {i + 1}-{i + 2}{where}, by more than {MAX_RELATIVE_ACCELERATION:g} of itself per radian "
+                                 "of the shaft's turn: a jump, not a run-up; spread the change over more time")
+        turns = float(t[-1]) * float(w.min()) / (2 * math.pi)  # at least this many revolutions
+        if not turns <= MAX_REVOLUTIONS:
+            raise ParameterError(f"profile: {t[-1]:.3g} s at {w.min():g} rad/s or more is over {turns:.3g} revolutions{where}, "
+                                 f"more than any run (at most {MAX_REVOLUTIONS:.0e}); check the times (s)")
         object.__setattr__(self, "time", t)
         object.__setattr__(self, "speed_values", w)
-        object.__setattr__(self, "_pchip", PchipInterpolator(t, w, extrapolate=False))
+        try:
+            with np.errstate(all="ignore"):
+                pchip = PchipInterpolator(t, w, extrapolate=False)
+        except ValueError:  # its slopes overflow: times near the largest float
+            raise ParameterError(f"profile: the times{where} are too large to interpolate (up to {t[-1]:.3g} s); check the times (s)") from None
+        object.__setattr__(self, "_pchip", pchip)
+        self._check_derived("profile", f"check the times (s) and speeds (rad/s){where}")
 
     @classmethod
     def from_csv(cls, path: str | os.PathLike, direction: str | None = None) -> Table:
@@ -368,6 +440,15 @@ class Table(Profile):
         t = np.asarray(t, dtype=float)
         tc = np.clip(t, 0.0, self.duration)
         return self._pchip.antiderivative()(tc) + self.end * (t - tc)
+
+    def max_relative_acceleration(self) -> float:
+        # On 8 points per segment, ends included: the derivative is a quadratic per segment, so this
+        # finds its size to well within the margin of MAX_RELATIVE_ACCELERATION.
+        u = np.linspace(0.0, 1.0, 8)
+        tt = (self.time[:-1, None] + np.diff(self.time)[:, None] * u[None, :]).ravel()
+        with np.errstate(all="ignore"):
+            ratio = np.abs(self._pchip.derivative()(tt)) / self._pchip(tt) ** 2
+        return float(np.max(ratio)) if np.all(np.isfinite(ratio)) else math.inf
 
     def block(self) -> np.ndarray:
         c = self._pchip.c  # (4, m): highest power first, in (t - t_i)

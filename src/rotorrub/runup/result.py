@@ -186,6 +186,45 @@ class RunupResult:
     def steps_per_revolution(self) -> float:
         return self.counts["accepted"] / max(self.revolutions, 1)
 
+    @property
+    def failure_kind(self) -> str | None:
+        """``None`` (ok), ``"physical"`` (the rotor failed: bearing) or ``"numerical"``, as for
+        :func:`rotorrub.simulate` (:func:`rotorrub.simulation.failure_kind`)."""
+        from ..simulation import failure_kind
+
+        return failure_kind(self.status, self.solver)
+
+    @property
+    def failed_at_start(self) -> bool:
+        """True when the constant-speed run that gives the starting state failed (no revolution of the profile ran)."""
+        return self.status != "ok" and self.start.get("status", "ok") != "ok"
+
+    @property
+    def message(self) -> str | None:
+        """What failed and where, in words (None when the run is ok)."""
+        if self.status == "ok":
+            return None
+        from ..simulation import LOOSE_RTOL
+
+        if self.failed_at_start:
+            where = (f"in the constant-speed run at {self.profile.start:g} rad/s that gives the starting state, "
+                     "before the profile (start elsewhere or give an initial state)")
+        else:
+            rev = self.phi_fail / (2 * math.pi) if self.phi_fail is not None else math.nan
+            where = f"in revolution {rev:.1f} of the profile, after {self.revolutions} whole revolutions"
+        what = {
+            "bearing-failure": f"the journal eccentricity reached {self.params.max_eccentricity} of the bearing clearance {where}",
+            "blow-up": f"the state left all bounds {where}",
+            "step-underflow": f"the step size fell below its minimum {where}",
+            "max-steps": f"one call of the integrator reached its step bound {where}",
+        }.get(self.status, f"stopped with status {self.status} {where}")
+        if self.failure_kind == "physical":
+            return f"physical failure ({self.status}): {what}"
+        if self.status == "bearing-failure":
+            return (f"possibly numerical failure ({self.status}): {what}; reached at a loose tolerance (rtol > {LOOSE_RTOL:g} or RK4), "
+                    "rerun with a tighter --rtol to tell")
+        return f"numerical failure ({self.status}; the integrator, not the rotor): {what}"
+
     def summary(self, tracking: bool = True) -> dict[str, Any]:
         """Plain JSON (what ``rotorrub runup --json`` prints)."""
         tr = self.tracking
@@ -215,12 +254,14 @@ class RunupResult:
             "max_relative_radius": _f(self.max_relative_radius),
             "min_film_thickness": _f(self.min_film_thickness),
             "status": self.status,
+            "failure_kind": self.failure_kind,
             "solver": describe_solver(self.solver),
             "steps": {**self.counts, "per_revolution": _f(self.steps_per_revolution)},
         })
         if self.status != "ok":
-            out["failed_at"] = {"phi": _f(self.phi_fail), "revolution": _f(self.phi_fail / (2 * math.pi)) if self.phi_fail is not None else None}
-            out["message"] = f"the run stopped with status {self.status} after {self.revolutions} whole revolutions"
+            out["failed_at"] = {"stage": "start" if self.failed_at_start else "profile", "phi": _f(self.phi_fail),
+                                "revolution": _f(self.phi_fail / (2 * math.pi)) if self.phi_fail is not None else None}
+            out["message"] = self.message
         return out
 
     # ---- output ----------------------------------------------------------
@@ -249,6 +290,8 @@ class RunupResult:
                 "title": "rotorrub run-up / coast-down",
                 "profile_json": json.dumps(self.profile.describe()),
                 "status": self.status,
+                "failure_kind": self.failure_kind or "",  # netCDF has no null
+                "message": self.message or "",
                 "samples_per_revolution": self.samples_per_revolution,
                 "speed_ref": self.speed_ref,
                 "start_json": json.dumps(self.start),
@@ -264,8 +307,11 @@ class RunupResult:
         return ds
 
     def to_netcdf(self, path: str | os.PathLike) -> None:
-        """Write :meth:`to_dataset` to a NetCDF file."""
-        self.to_dataset().to_netcdf(path)
+        """Write :meth:`to_dataset` to a NetCDF file, atomically (:func:`rotorrub.io.write_netcdf`: a failed
+        write leaves the old file, or nothing, and raises :class:`~rotorrub.outputs.OutputError`)."""
+        from ..io import write_netcdf
+
+        write_netcdf(self.to_dataset(), path)
 
     def plot(self, path: str | os.PathLike | None = None, kind: str = "overview", steady: xr.Dataset | None = None) -> Figure:
         """A figure (``overview``: Bode, waterfall and full spectrum; or ``bode``, ``polar``,
