@@ -202,6 +202,52 @@ MATRIX = [
     (["nosuch"], "No such command 'nosuch'"),
 ]
 
+# ---- runup: every profile option a bad value, an overflow, a subnormal, a wrong type; budget; outputs ----------
+RUN = ["runup", "--from", "100", "--to", "200"]
+FILES.update({
+    "runup-long.csv": "time,speed\n0,100\n1e9,200\n",  # 1e9 s: 2.4e10 revolutions
+    "runup-nan.csv": "time,speed\n0,100\n1,nan\n2,300\n",
+    "runup-jump.csv": "time,speed\n0,100\n1e-320,200\n",
+    "runup-flat.csv": "time,speed\n0,100\n1,100\n",
+})
+MATRIX += [
+    ([*RUN, "--profile", "exponential", "--tau", "1e-320"], "--tau: 1e-320 is a subnormal number"),
+    ([*RUN, "--profile", "exponential", "--tau", "1e308"], "--tau: 100 -> 200 rad/s would last inf s, not a finite time; give a time constant"),
+    ([*RUN, "--profile", "exponential", "--tau", "1e-300"], "--tau: 100 -> 200 rad/s in 6.21e-300 s changes the speed by"),
+    ([*RUN, "--profile", "exponential", "--tau", "0"], "--tau: must be a finite time constant > 0 s"),
+    ([*RUN, "--profile", "exponential", "--tau", "nan"], "--tau: must be a finite time constant > 0 s"),
+    ([*RUN, "--profile", "exponential", "--tau", "ten"], "Invalid value for '--tau'"),
+    ([*RUN, "--profile", "exponential", "--tau", "5", "--rate", "5"], "--rate: belongs to --profile linear"),
+    ([*RUN, "--rate", "1e-320"], "--rate: 1e-320 is a subnormal number; give a value >= 2.23e-308"),
+    ([*RUN, "--rate", "1e-300"], "--rate: 100 -> 200 rad/s over 1e+302 s is 2.39e+303 revolutions, more than any run"),
+    ([*RUN, "--rate", "1e308"], "a jump, not a run-up; give a rate that ramps the speed"),
+    ([*RUN, "--rate", "inf"], "--rate: must be a finite nonzero angular acceleration"),
+    ([*RUN, "--rate", "fast"], "Invalid value for '--rate'"),
+    ([*RUN, "--rate", "5", "--tau", "5"], "--tau: belongs to --profile exponential"),
+    (["runup", "--from", "1e-320", "--to", "200", "--rate", "5"], "--from: 1e-320 rad/s is a subnormal number"),
+    (["runup", "--from", "100", "--to", "2e6", "--rate", "5"], "--to: 2e+06 rad/s is beyond any rotor"),
+    (["runup", "--from", "100", "--to", "inf", "--rate", "5"], "--to: must be a finite number > 0 rad/s"),
+    (["runup", "--to", "200", "--rate", "5"], "--from: required with --profile linear"),
+    (["runup", "--from", "100", "--to", "x", "--rate", "5"], "Invalid value for '--to'"),
+    ([*RUN, "--rate", "1e-6"], "--from/--to/--rate/--samples-per-rev: this run needs 2.39e+09 revolutions"),
+    ([*RUN, "--rate", "20", "--samples-per-rev", "100000000"], "more memory than this machine has"),
+    ([*RUN, "--rate", "20", "--samples-per-rev", "6"], "--samples-per-rev: must be an even integer >= 8"),
+    ([*RUN, "--rate", "20", "--samples-per-rev", "1e3"], "Invalid value for '--samples-per-rev'"),
+    ([*RUN, "--rate", "20", "--method", "rk4", "--rk4-steps", "1000000"], "--rk4-steps: at most 400000 steps per revolution"),
+    ([*RUN, "--rate", "20", "--rtol", "1e-320"], "--method/--rtol/--atol/--rk4-steps"),
+    ([*RUN, "--rate", "20", "--initial", "x1=nan"], "--initial x1: must be finite"),
+    (["runup", "--profile", "runup-long.csv"], "--profile/--samples-per-rev: this run needs"),
+    (["runup", "--profile", "runup-long.csv", "--both"], "pass --yes to run it anyway"),
+    (["runup", "--profile", "runup-nan.csv"], "--profile: speed nan at row 2"),
+    (["runup", "--profile", "runup-jump.csv"], "within 1e-320 s at rows 1-2 in 'runup-jump.csv'"),
+    (["runup", "--profile", "runup-flat.csv"], "--to: equals from (100 rad/s)"),
+    (["runup", "--profile", "runup-nan.csv", "--rate", "5"], "--rate: the CSV profile sets the speeds and times itself"),
+    ([*RUN, "--rate", "20", "--out", "/proc/x.png"], "'/proc'"),
+    ([*RUN, "--rate", "20", "--data", "/proc/x.nc"], "'/proc'"),
+    ([*RUN, "--rate", "20", "--both", "--data", "empty-folder"], "Invalid value for '--data'"),
+    ([*RUN, "--rate", "20", "--out", "runup"], "--out: 'runup' has no suffix"),
+]
+
 
 @pytest.fixture
 def workdir(tmp_path, monkeypatch):

@@ -494,3 +494,279 @@ def test_bode_overlay_is_the_linear_steady_response_for_any_bearing():
     wf, ampf, _ = rf.steady_linear_response(num=5)
     pts = unbalance_response(film, wf).to_dict()["points"]
     np.testing.assert_allclose(ampf, [q["disk_amplitude"] for q in pts], rtol=1e-12)
+
+
+# ---- bounds: every profile field a usable number, every compiled call bounded (issue 22) -----------------
+
+
+@pytest.mark.parametrize("make, needle", [
+    (lambda: Exponential(100, 200, tau=1e-320), "tau: 1e-320 is a subnormal number"),
+    (lambda: Exponential(100, 200, tau=1e308), "tau: 100 -> 200 rad/s would last inf s"),
+    (lambda: Exponential(100, 200, tau=1e-300), "tau: 100 -> 200 rad/s in 6.21e-300 s changes the speed by"),
+    (lambda: Exponential(100, 200, tau=1e300), "tau: 100 -> 200 rad/s over"),
+    (lambda: Linear(100, 200, rate=1e-320), "rate: 1e-320 is a subnormal number"),
+    (lambda: Linear(100, 200, rate=1e-300), "more than any run (at most 1e+12)"),
+    (lambda: Linear(100, 200, rate=1e308), "a jump, not a run-up"),
+    (lambda: Linear(1e-320, 200, rate=5), "from: 1e-320 rad/s is a subnormal number"),
+    (lambda: Linear(100, 2e6, rate=5), "to: 2e+06 rad/s is beyond any rotor"),
+    (lambda: Linear(True, 200, rate=5), "from: True is a flag, not a speed"),
+    (lambda: Linear("100", 200, rate=5), "from: '100' is not a number"),
+    (lambda: Linear(100, 200, rate=True), "rate: True is not a number"),
+    (lambda: Linear(100, 200, rate="20"), "rate: '20' is not a number"),
+    (lambda: Exponential(100, 200, tau=np.bool_(True)), "tau: True is not a number"),
+    (lambda: Constant(100, True), "duration: must be a finite number > 0, got True"),
+    (lambda: Constant(100, 1e300), "duration: 100 -> 100 rad/s over 1e+300 s is"),
+    (lambda: Table([0, 1], [True, False]), "profile: the speed column must hold numbers, got bool"),
+    (lambda: Table(["0", "1"], [100, 200]), "profile: the time column must hold numbers"),
+    (lambda: Table([0.0, 1e-320], [100.0, 200.0]), "within 1e-320 s at rows 1-2"),
+    (lambda: Table([0.0, 1e300, 1.7e308], [100.0, 200.0, 300.0]), "more than any run"),
+    (lambda: Table([0.0, 1.0, 2.0], [100.0, 1e-320, 300.0]), "profile: speed 1e-320 at row 2 is no shaft speed"),
+])
+def test_profiles_refuse_what_is_no_run_up(make, needle):
+    """A flag or a text for a number, a subnormal value, a field whose duration, revolution count or relative
+    acceleration overflows: refused on construction, naming the field (which the command line spells as its option)."""
+    with pytest.raises(rotorrub.ParameterError) as info:
+        make()
+    assert needle in str(info.value)
+    assert "np.float64" not in str(info.value)
+
+
+def test_csv_errors_show_plain_numbers(tmp_path):
+    """The row at fault is quoted as people write numbers (nan, 1.5), not as numpy's repr (np.float64(nan))."""
+    bad = tmp_path / "bad.csv"
+    for text, needle in (("time,speed\n0,100\n1,nan\n2,300\n", "speed nan at row 2"),
+                         ("time,speed\n0,100\n1,-1.5\n2,300\n", "speed -1.5 at row 2")):
+        bad.write_text(text)
+        with pytest.raises(rotorrub.ParameterError) as info:
+            Table.from_csv(bad)
+        assert needle in str(info.value) and "np." not in str(info.value)
+
+
+def test_runup_refuses_a_dict_as_simulate_does():
+    p = rotorrub.load_params("paper-rigid")
+    with pytest.raises(TypeError, match=r"runup: params must be a rotorrub Params, got a dict; build it with rotorrub.load_params"):
+        rotorrub.runup(p.to_dict(), Linear(200.0, 210.0, rate=50.0))
+    from rotorrub.jobs.runup import RunupSpec
+    from rotorrub.runup import run_runup
+
+    with pytest.raises(TypeError, match="runup: params must be a rotorrub Params"):
+        run_runup({"m1": 32.0}, RunupSpec(profile=Linear(200.0, 210.0, rate=50.0)))
+
+
+def test_every_compiled_call_is_bounded_and_retaken_shorter(monkeypatch):
+    """No call of the compiled loop takes more than MAX_STEPS_PER_CALL trial steps: with the bound lowered
+    far below the usual chunk, the run is cut into shorter calls and gives the same run (to the tolerance);
+    with it below what one revolution needs, the run ends as a numerical failure (max-steps), not a hang."""
+    import rotorrub.runup.run as rr
+
+    p = rotorrub.load_params("paper-rigid-calibrated")
+    prof = Linear(300.0, 330.0, rate=20.0)
+    free = rotorrub.runup(p, prof)
+    calls = []
+    plain = rr.integrate
+
+    def spy(*args, **kwargs):
+        tr = plain(*args, **kwargs)
+        calls.append((kwargs["periods"], tr.n_accepted + tr.n_rejected, tr.status))
+        return tr
+
+    monkeypatch.setattr(rr, "integrate", spy)
+    monkeypatch.setattr(rr, "MAX_STEPS_PER_CALL", 3000)
+    cut = rotorrub.runup(p, prof)
+    assert cut.status == "ok" and cut.revolutions == free.revolutions
+    assert max(steps for _, steps, _ in calls) <= 3000
+    assert len(calls) > 3 * free.revolutions * free.steps_per_revolution / 50_000  # cut finer than the usual chunks
+    np.testing.assert_allclose(cut.keyphasor, free.keyphasor, rtol=0, atol=1e-6)
+    calls.clear()
+    monkeypatch.setattr(rr, "MAX_STEPS_PER_CALL", 100)  # one revolution takes about 600
+    stuck = rotorrub.runup(p, prof)
+    assert stuck.status == "max-steps" and stuck.failure_kind == "numerical" and stuck.revolutions == 0
+    assert max(steps for _, steps, _ in calls) <= 100
+    assert "max-steps" in stuck.summary(tracking=False)["message"]
+
+
+# ---- failures are results: failure_kind and the exit code of simulate (issue 22) ------------------------------
+
+COAST = ["runup", "--preset", "paper-rigid-calibrated", "--from", "300", "--to", "100", "--coast-down", "--rate", "200", "--quiet"]
+
+
+@pytest.mark.parametrize("extra, code, kind, stage", [
+    (["--set", "max_eccentricity=0.94"], 3, "physical", "profile"),  # the squeezed film of the coast-down
+    (["--set", "max_eccentricity=0.05"], 3, "physical", "start"),  # the constant-speed start fails already
+    (["--set", "max_eccentricity=0.94", "--rtol", "1e-4"], 4, "numerical", "profile"),  # at a loose tolerance: possibly numerical
+    (["--method", "rk4", "--rk4-steps", "8"], 4, "numerical", "start"),
+])
+def test_a_failed_run_up_is_a_result_with_its_exit_code(extra, code, kind, stage, tmp_path, capfd):
+    from rotorrub.cli.main import main
+
+    fig, data = tmp_path / "f.png", tmp_path / "f.nc"
+    assert main([*COAST, *extra, "--json", "--out", str(fig), "--data", str(data)]) == code
+    out, err = capfd.readouterr()
+    doc = json.loads(out)
+    assert doc["status"] != "ok" and doc["failure_kind"] == kind and doc["failed_at"]["stage"] == stage
+    assert doc["message"].startswith(("physical" if kind == "physical" else ("numerical", "possibly numerical")))
+    assert (doc["revolutions"] == 0) == (stage == "start") and doc["start"]["status"] == ("ok" if stage == "profile" else doc["status"])
+    assert "Traceback" not in err and doc["message"] in err
+    assert fig.stat().st_size > 1000  # a figure that says what failed
+    import xarray as xr
+
+    with xr.open_dataset(data) as ds:
+        assert ds.attrs["failure_kind"] == kind and ds.attrs["status"] == doc["status"]
+    assert main([*COAST, *extra]) == code  # the same code without --json
+    assert doc["status"] in capfd.readouterr().out
+
+
+def test_an_ok_run_up_exits_0_with_failure_kind_null(capfd):
+    from rotorrub.cli.main import main
+
+    assert main(["runup", "--preset", "paper-rigid-calibrated", "--from", "300", "--to", "310", "--rate", "50", "--quiet", "--json"]) == 0
+    doc = json.loads(capfd.readouterr().out)
+    assert doc["status"] == "ok" and doc["failure_kind"] is None and "failed_at" not in doc
+
+
+# ---- budget and outputs: refused before computing (issue 22) ----------------------------------------------
+
+
+def test_runup_estimate_counts_samples_revolutions_the_way_back_and_the_start():
+    from rotorrub.budget import RUNUP_S_PER_REV, runup_estimate
+
+    one = runup_estimate(1000, 32, 8)
+    assert one.memory_bytes == pytest.approx(4 * 1000 * 32 * 9 * 8, rel=0.1)
+    assert runup_estimate(1000, 64, 8).memory_bytes == pytest.approx(2 * one.memory_bytes, rel=0.05)
+    both = runup_estimate(1000, 32, 8, reverse_revolutions=1000)
+    assert both.memory_bytes == pytest.approx(2 * one.memory_bytes) and both.seconds == pytest.approx(2 * one.seconds)
+    settled = runup_estimate(1000, 32, 8, settle_revolutions=501)
+    assert settled.seconds > one.seconds and settled.revolutions == 1501
+    assert one.seconds >= 1000 * RUNUP_S_PER_REV
+
+
+@pytest.mark.parametrize("args, options", [
+    (["--from", "100", "--to", "200", "--rate", "1e-6"], "--from/--to/--rate/--samples-per-rev:"),
+    (["--from", "100", "--to", "200", "--rate", "20", "--samples-per-rev", "100000000"], "--from/--to/--rate/--samples-per-rev:"),
+    (["--from", "100", "--to", "200", "--profile", "exponential", "--tau", "1e7", "--both"], "--from/--to/--tau/--samples-per-rev/--both:"),
+    (["--profile", "{long}"], "--profile/--samples-per-rev:"),
+])
+def test_huge_run_ups_are_refused_unless_yes(args, options, tmp_path, capfd):
+    from rotorrub.cli.main import main
+
+    long_csv = tmp_path / "long.csv"
+    long_csv.write_text("time,speed\n0,100\n1e9,200\n")  # 1e9 s: 2.4e10 revolutions
+    assert main(["runup", *[a.format(long=long_csv) for a in args]]) == 2
+    out, err = capfd.readouterr()
+    lines = err.strip().splitlines()
+    assert out == "" and len(lines) == 1, err
+    assert lines[0].startswith(f"rotorrub: error: {options} this run needs") and "pass --yes" in lines[0]
+
+
+def test_a_long_run_up_is_announced_with_its_estimate(monkeypatch, capfd):
+    from rotorrub import budget
+    from rotorrub.cli.main import main
+
+    argv = ["runup", "--preset", "paper-rigid-calibrated", "--from", "300", "--to", "310", "--rate", "50", "--quiet"]
+    assert main(argv) == 0
+    short = capfd.readouterr().err
+    assert "integrating" in short and "estimated" not in short
+    monkeypatch.setattr(budget, "LONG_S", 0.0)  # every run is "long" now
+    assert main(argv) == 0
+    line = [ln for ln in capfd.readouterr().err.splitlines() if "integrating" in ln]
+    assert len(line) == 1 and "estimated" in line[0] and "of memory" in line[0] and "Ctrl-C stops it" in line[0]
+
+
+@pytest.mark.parametrize("option, path", [("--out", "/proc/x.png"), ("--data", "/proc/x.nc")])
+def test_an_output_no_file_can_be_made_in_is_refused_before_computing(option, path, capfd, monkeypatch):
+    """/proc passes os.access for root; a file is tried there before the run, not after it."""
+    import rotorrub.runup.run as rr
+    from rotorrub.cli.main import main
+
+    monkeypatch.setattr(rr, "run_runup", lambda *a, **k: pytest.fail("the run started"))
+    assert main(["runup", "--from", "300", "--to", "310", "--rate", "50", option, path]) == 2
+    lines = capfd.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"rotorrub: error: {option}: ") and "'/proc'" in lines[0]
+
+
+def _full_disk(real):
+    import errno
+
+    def write(self_or_fig, target, *args, **kwargs):
+        with open(target, "wb") as f:
+            f.write(b"half a file")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    return write
+
+
+def test_figure_and_netcdf_are_written_atomically(tmp_path, monkeypatch):
+    """A full disk while writing leaves the old file as it was (and one OutputError naming the path)."""
+    import xarray as xr
+    from matplotlib.figure import Figure
+
+    from rotorrub.outputs import OutputError
+
+    r = rotorrub.runup(jeffcott_params(), Linear(500.0, 520.0, rate=2000.0))
+    fig, data = tmp_path / "r.png", tmp_path / "r.nc"
+    for path in (fig, data):
+        path.write_bytes(b"old")
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", _full_disk(xr.Dataset.to_netcdf))
+    monkeypatch.setattr(Figure, "savefig", _full_disk(Figure.savefig))
+    with pytest.raises(OutputError, match="r.nc"):
+        r.to_netcdf(data)
+    with pytest.raises(OutputError, match="r.png"):
+        r.plot(fig, kind="bode")
+    assert fig.read_bytes() == b"old" and data.read_bytes() == b"old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.nc", "r.png"]  # no temporary left
+
+
+# ---- Ctrl-C and SIGTERM stop a run-up (issue 22) ------------------------------------------------------------
+
+
+@pytest.mark.parametrize("signum, code", [(2, 130), (15, 143)])  # SIGINT, SIGTERM
+def test_ctrl_c_and_sigterm_stop_a_long_run_up(signum, code):
+    """A run-up of about 10^5 revolutions (a minute or more): the signal, sent once it integrates, ends it within
+    seconds with one line and 128 + the signal's number, as for simulate."""
+    import threading
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "rotorrub", "runup", "--preset", "paper-rigid-calibrated", "--from", "300",
+                             "--to", "400", "--rate", "0.05", "--samples-per-rev", "8"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    err = bytearray()
+    started = threading.Event()
+
+    import re
+
+    def read() -> None:
+        while chunk := proc.stderr.read1(4096):
+            err.extend(chunk)
+            if re.search(rb"\| *[1-9][0-9]*/[0-9]+ \[", err):  # the progress bar has counted revolutions: it integrates
+                started.set()
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    try:
+        assert started.wait(600), bytes(err).decode()  # a first run compiles the kernels (minutes)
+        time.sleep(2.0)
+        assert proc.poll() is None, bytes(err).decode()
+        sent = time.monotonic()
+        proc.send_signal(signum)
+        proc.wait(timeout=20)
+        waited = time.monotonic() - sent
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    reader.join(5)
+    text = bytes(err).decode()
+    assert proc.returncode == code, text
+    assert waited < 5.0, waited
+    assert "Traceback" not in text and ("interrupted" if code == 130 else "terminated") in text
+
+
+def test_parameters_that_cannot_be_scaled_are_refused_before_the_run(capfd, monkeypatch):
+    """--set h=1e-320: the dimensionless equations overflow at the run's lowest speed; one line, exit 2, nothing run."""
+    import rotorrub.runup.run as rr
+    from rotorrub.cli.main import main
+
+    monkeypatch.setattr(rr, "run_runup", lambda *a, **k: pytest.fail("the run started"))
+    assert main(["runup", "--from", "300", "--to", "100", "--coast-down", "--rate", "50", "--set", "h=1e-320"]) == 2
+    lines = capfd.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("rotorrub: error: --") and "Traceback" not in lines[0]

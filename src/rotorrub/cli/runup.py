@@ -110,6 +110,23 @@ def _budget_options(prof, both: bool) -> str:
     return "/".join([*names, "--samples-per-rev", *(["--both"] if both else [])])
 
 
+def _check_scaling(params, prof) -> None:
+    """The dimensionless equations must exist in floating point over the whole profile (before the kernels load).
+
+    Their coefficients grow as 1/speed^2, so the lowest speed of the run decides; an error about the speed
+    names the option that sets it.
+    """
+    from ..params.nondim import coefficients
+    from ..runup.profiles import Table
+
+    low = min(prof.start, prof.end)
+    option = "--profile" if isinstance(prof, Table) else ("--from" if prof.start <= prof.end else "--to")
+    try:
+        coefficients(params, low)
+    except ParameterError as exc:
+        fail(as_option(exc, {**_OPTION, "speed": option}))
+
+
 def _load_runup_kernels():
     """Import the run-up driver (its compiled model), saying so when the compiler runs (first run only)."""
     done = threading.Event()
@@ -166,6 +183,7 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
     y0 = initial_state(initial, p.state_names) if initial else None
     spec = build_spec(RunupSpec, _OPTION, profile=prof, initial=None if y0 is None else tuple(y0),
                       samples_per_revolution=samples_per_rev, solver=solver)
+    _check_scaling(p, prof)
     check_figure("--out", out)
     _check_creatable("--out", out)
     if kind == "centreline" and p.bearing == "rigid":

@@ -60,6 +60,11 @@ def _num(v: float) -> str:
     return repr(float(v))
 
 
+def _shown(value: Any) -> str:
+    """A value as typed (``True``, ``'20'``), a numpy scalar as its Python value (not ``np.True_``)."""
+    return repr(value.item() if isinstance(value, np.generic) else value)
+
+
 def _check_direction(start: float, end: float, direction: str | None) -> str:
     if start == end:
         raise ParameterError(f"to: equals from ({start:g} rad/s); a run-up or coast-down needs two different speeds")
@@ -164,9 +169,9 @@ class Linear(Profile):
         _check_direction(s, e, self.direction_asked)
         r = real_number(self.rate)
         if r is None:
-            raise ParameterError(f"rate: {self.rate!r} is not a number; give the angular acceleration in rad/s^2")
+            raise ParameterError(f"rate: {_shown(self.rate)} is not a number; give the angular acceleration in rad/s^2")
         if not (math.isfinite(r) and r != 0.0):
-            raise ParameterError(f"rate: must be a finite nonzero angular acceleration in rad/s^2, got {self.rate!r}")
+            raise ParameterError(f"rate: must be a finite nonzero angular acceleration in rad/s^2, got {_shown(self.rate)}")
         check_positive("rate", abs(r))
         object.__setattr__(self, "start", s)
         object.__setattr__(self, "end", e)
@@ -217,7 +222,8 @@ class Constant(Profile):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "speed_value", _speed("speed", self.speed_value))
-        object.__setattr__(self, "duration_s", check_positive("duration", self.duration_s, unit="s"))
+        d = self.duration_s.item() if isinstance(self.duration_s, np.generic) else self.duration_s  # shown as typed
+        object.__setattr__(self, "duration_s", check_positive("duration", d, unit="s"))
         self._check_derived("duration", "give a shorter duration")
 
     @property
@@ -270,9 +276,9 @@ class Exponential(Profile):
         _check_direction(s, e, self.direction_asked)
         tau = real_number(self.tau)
         if tau is None:
-            raise ParameterError(f"tau: {self.tau!r} is not a number; give the time constant in s")
+            raise ParameterError(f"tau: {_shown(self.tau)} is not a number; give the time constant in s")
         if not (math.isfinite(tau) and tau > 0):
-            raise ParameterError(f"tau: must be a finite time constant > 0 s, got {self.tau!r}")
+            raise ParameterError(f"tau: must be a finite time constant > 0 s, got {_shown(self.tau)}")
         check_positive("tau", tau)
         if abs(s - e) <= EXPONENTIAL_END * e:
             raise ParameterError(f"to: from = {s:g} rad/s is already within {EXPONENTIAL_END:.1%} of it; nothing to run")
