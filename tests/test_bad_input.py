@@ -195,7 +195,7 @@ MATRIX = [
     (["check", "no-such-store.zarr"], "does not exist (give the folder of a sweep store)"),
     (["check"], "Missing argument 'STORE'"),
     # runup
-    (["runup", "--from", "100", "--to", "500", "--rate", "0"], "--rate: must be a finite nonzero angular acceleration"),
+    (["runup", "--from", "100", "--to", "500", "--rate", "0"], "--rate: the magnitude of the angular acceleration, > 0 rad/s^2"),
     (["runup", "--from", "500", "--to", "100", "--rate", "5"], "--to: 100 rad/s is below from = 500 rad/s, which is a coast-down; add --coast-down"),
     (["runup", "--from", "100", "--to", "500", "--profile", "exponential"], "--tau: required with --profile exponential"),
     # campbell / response (linear rotordynamics)
@@ -207,7 +207,7 @@ MATRIX = [
     (["nosuch"], "No such command 'nosuch'"),
     # ---- parameters the equations cannot scale, and hints (issue 22, items 10 and 12) ---------------
     ([*SIM, "--set", "h=1e-320"], "--set h: 1e-320 is a subnormal number (radial rub clearance"),
-    ([*SIM, "--set", "em=1e308"], "--set em: 1e+308 makes the dimensionless coefficient em / h"),
+    ([*SIM, "--set", "em=1e308"], "--set em: 1e+308 m is beyond any machine"),
     ([*SIM, "--params", "tiny-h.toml"], "--params tiny-h.toml: h: 1e-320 is a subnormal number"),
     ([*SIM, "--params", "unit.toml"], "write the number without quotes (m1 = 32.0  # kg)"),
     ([*SIM, "--params", "paper-rigid"], "--params: paper-rigid is a preset: use --preset paper-rigid"),
@@ -227,12 +227,12 @@ MATRIX = [
     (["continue", "--from", "300", "--to", "400", "--out", "/proc/b.png"], f"--out: {PROC}"),
     (["continue", "--from", "300", "--to", "400", "--speed", "300", "--param", "c", "--set", "c=1e-320"], "--set c: 1e-320 is a subnormal"),
     # ---- basins: budget, outputs, options that would be ignored --------------------------------------------
-    (["basins", "--speed", "800", "--grid", "x1=-2:2:3000", "--grid", "y1=-2:2:3000"], "--grid/--samples/--speeds/--transient/--periods: this run needs 9000000 points"),
+    (["basins", "--speed", "800", "--grid", "x1=-2:2:3000", "--grid", "y1=-2:2:3000"], "--grid/--samples/--speeds/--transient/--periods/--lyapunov-periods: this run needs 9000000 points"),
     (["basins", "--speeds", "100:2500:0.001", "--samples", "100"], "pass --yes to run it anyway"),
-    (["basins", "--speed", "800", "--grid", "x1=-2:2:100000", "--grid", "y1=-2:2:100000"], "--grid/--samples/--speeds/--transient/--periods: this run needs 10000000000 points"),
-    (["basins", "--speed", "800", "--samples", "1000000000"], "--grid/--samples/--speeds/--transient/--periods: this run needs 1000000000 points"),
+    (["basins", "--speed", "800", "--grid", "x1=-2:2:100000", "--grid", "y1=-2:2:100000"], "--grid/--samples/--speeds/--transient/--periods/--lyapunov-periods: this run needs 10000000000 points"),
+    (["basins", "--speed", "800", "--samples", "1000000000"], "--grid/--samples/--speeds/--transient/--periods/--lyapunov-periods: this run needs 1000000000 points"),
     (["basins", "--speed", "800", "--samples", "1e9"], "Invalid value for '--samples': '1e9' is not a valid integer"),
-    (["basins", "--speed", "800", "--samples", "10", "--transient", "1000000000"], "--grid/--samples/--speeds/--transient/--periods: this run needs 10 points, 1e+10 revolutions"),
+    (["basins", "--speed", "800", "--samples", "10", "--transient", "1000000000"], "--grid/--samples/--speeds/--transient/--periods/--lyapunov-periods: this run needs 10 points, 1e+10 revolutions"),
     (["basins", "--speed", "800", "--samples", "10", "--branches"], "--branches: follows the period-1 orbit over a speed range; give --speeds"),
     (["basins", "--speed", "800", "--grid", "x1=-1:1:3", "--grid", "y1=-1:1:3", "--grid", "dx1=-1:1:3"], "--grid: a basin image has one or two axes, got 3"),
     (["basins", "--speed", "800", "--samples", "10", "--out", "/proc/x.png"], f"--out: {PROC}"),

@@ -217,13 +217,14 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
     _check_params(spec, p)
     if coord not in p.state_names:
         fail(f"--coord: unknown state {coord!r}; states are {', '.join(p.state_names)}")
+    if not 0 <= bif_index <= BRANCH_MAX_POINTS * 64:  # checked with or without --param2: never silently unused
+        fail(f"--bifurcation: an index >= 0 into the branch's bifurcations (there are far fewer than "
+             f"{BRANCH_MAX_POINTS * 64}), got {bif_index}")
     curve_spec = None
     if param2 is not None:
         curve_spec = build_spec(CurveSpec, param=param, param2=param2, to2=to2, start2=from2, speed=speed, step=step,
                                 max_points=max_points, solver=solver)
         _check_params(curve_spec, p)
-        if bif_index < 0:
-            fail(f"--bifurcation: an index >= 0 into the branch's bifurcations, got {bif_index}")
     elif to2 is not None or from2 is not None or curve_out or map_store:
         fail("--to2/--from2/--curve-out/--map: need --param2 KEY (the second parameter of the curve)")
     if map_store and not curve_out:

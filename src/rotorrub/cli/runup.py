@@ -28,6 +28,8 @@ def build_profile(profile: str, start: float | None, end: float | None, rate: fl
     from ..runup.profiles import Exponential, Linear, Table
 
     direction = "down" if coast_down else "up"
+    if rate is not None and not rate > 0:  # the sign is the direction's: a coast-down is --coast-down
+        fail(f"--rate: the magnitude of the angular acceleration, > 0 rad/s^2, got {rate:g}; for a coast-down add --coast-down")
     try:
         if profile not in ("linear", "exponential"):
             if not Path(profile).is_file():

@@ -3,12 +3,11 @@ unbalance response (:class:`ResponseSpec`), both over a speed grid [rad/s]. Impo
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..params.schema import ParameterError
+from ..params.schema import ParameterError, check_speed
 from . import check_speeds
 
 
@@ -36,10 +35,11 @@ def check_operating(operating: object) -> tuple[float, float] | None:
     if operating is None:
         return None
     try:
-        a, b = (float(v) for v in operating)  # type: ignore[union-attr]
+        lo, hi = operating  # type: ignore[misc]
     except (TypeError, ValueError):
         raise ParameterError(f"operating: expected (A, B), the operating speed range in rad/s, got {operating!r}") from None
-    if not (math.isfinite(a) and math.isfinite(b) and 0 < a <= b):
+    a, b = check_speed(lo, "operating"), check_speed(hi, "operating")
+    if not a <= b:
         raise ParameterError(f"operating: need 0 < A <= B rad/s, got {a:g}:{b:g}")
     return a, b
 

@@ -22,6 +22,7 @@ ORBIT_TOL = 1e-8  # Newton converges when max|P(y) - y| <= tol max(1, max|y|)
 ORBIT_MAX_ITER = 30  # most Newton steps
 SHOOTING_RTOL = 1e-9  # rtol of the shooting runs (atol = rtol / 100)
 BRANCH_STEP = 0.02  # first arclength step, (state / h) + (share of the range) units
+MAX_STEP = 1.0  # a first step across the whole range would see no branch at all
 BRANCH_MAX_POINTS = 300  # most points per branch
 BRANCH_MAX_PERIOD = 4  # period doublings followed up to this period
 CURVE_MAX_POINTS = 100  # most points of a bifurcation curve
@@ -146,7 +147,7 @@ class BranchSpec:
                 raise ParameterError(f"speed: continuing in {self.param} needs the fixed shaft speed > 0 rad/s")
             set_(self, "speed", check_speed(self.speed))
         set_(self, "n", check_orbit_period(self.n))
-        set_(self, "step", check_positive("step", self.step))
+        set_(self, "step", check_positive("step", self.step, at_most=MAX_STEP, unit="(a share of the range plus state / h: 1 crosses the whole range)"))
         set_(self, "max_points", check_count("max_points", self.max_points, 2))
         set_(self, "max_period", check_count("max_period", self.max_period, 1))
         set_(self, "tol", check_tolerance("tol", self.tol))
@@ -214,7 +215,7 @@ class CurveSpec:
             if self.param not in NUMERIC_KEYS:
                 raise ParameterError(f"param: {self.param!r} is not a numeric parameter; use speed or one of {', '.join(NUMERIC_KEYS)}")
             set_(self, "speed", check_speed(self.speed))
-        set_(self, "step", check_positive("step", self.step))
+        set_(self, "step", check_positive("step", self.step, at_most=MAX_STEP, unit="(a share of the range plus state / h: 1 crosses the whole range)"))
         set_(self, "max_points", check_count("max_points", self.max_points, 2))
         if self.solver is None:
             set_(self, "solver", shooting_solver())
