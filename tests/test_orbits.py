@@ -534,10 +534,9 @@ def test_continue_over_a_deep_cascade_is_announced_and_a_huge_one_refused(capfd,
         raise KeyboardInterrupt
 
     monkeypatch.setattr(ro, "run_branch", interrupted)
-    with pytest.raises(SystemExit) as stopped:  # an interrupt leaves through SystemExit(130), as from the console
-        main(["continue", "--from", "100", "--to", "2500", "--max-period", "1000", "--quiet"])
+    stopped = main(["continue", "--from", "100", "--to", "2500", "--max-period", "1000", "--quiet"])
     err = capfd.readouterr().err
-    assert stopped.value.code == 130 and "rotorrub: estimated" in err and "(Ctrl-C stops it)" in err, err
+    assert stopped == 130 and "rotorrub: estimated" in err and "(Ctrl-C stops it)" in err, err
     assert "Traceback" not in err
     code = main(["continue", "--from", "100", "--to", "2500", "--max-points", "1000000", "--quiet"])
     err = capfd.readouterr().err

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import sys
@@ -14,7 +13,7 @@ from ..jobs import check_count, check_positive, default_solver
 from ..jobs.basins import MAX_EPS, MAX_START, BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
 from ..params import ParameterError
 from .app import announce_long, as_option, build_spec, check_budget, check_figure, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options, yes_option
-from .app import check_workers_option, json_option
+from .app import EXIT_OK, check_workers_option, finish, json_option
 
 
 MAX_ATTRACTOR_ID = 1_000_000  # ids count the attractors a run found: far fewer than this
@@ -273,23 +272,26 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
     if store and speed_list is None:
         with one_line_errors():
             res.to_zarr(store, overwrite=overwrite)
-    if as_json:
-        click.echo(json.dumps(summary, allow_nan=False))
-        return
-    for s in summary.get("results", [summary]):
-        click.echo(f"speed {s['speed']:g} rad/s: {len(s['attractors'])} attractor(s) from {s['starts']} starts")
-        for a in s["attractors"]:
-            reg = f"period-{a['period']}" if a["regime"] == "period-n" else a["regime"]
-            click.echo(f"  #{a['id']} {reg}, {a['rub']} rub, whirl {a['whirl']}, amplitude {fmt_num(a['amplitude'])}, "
-                       f"mle {fmt_num(a['mle'])}: fraction {a['fraction']:.3f} +- {a['uncertainty']:.3f}")
-        click.echo(f"  unresolved {s['unresolved']:.3f}, failed {s['failed']:.3f}")
-        if s.get("entropy"):
-            e = s["entropy"]
-            click.echo(f"  basin entropy S_b = {e['basin']:.3f}, boundary S_bb = {e['boundary']:.3f} (eps {e['eps']} px)"
-                       + ("  > ln 2: fractal boundary" if e["fractal_boundary"] else ""))
-    if "stability" in summary:
-        st = summary["stability"]
-        click.echo(f"  basin stability of #{st['attractor']} to kicks of {st['size']:g}: {st['stability']:.3f} +- {st['uncertainty']:.3f}")
-    for label, path in (("figure", out), ("store", store)):
-        if path:
-            click.echo(f"  {label}: {path}")
+
+    def text() -> None:
+        for s in summary.get("results", [summary]):
+            click.echo(f"speed {s['speed']:g} rad/s: {len(s['attractors'])} attractor(s) from {s['starts']} starts")
+            for a in s["attractors"]:
+                reg = f"period-{a['period']}" if a["regime"] == "period-n" else a["regime"]
+                click.echo(f"  #{a['id']} {reg}, {a['rub']} rub, whirl {a['whirl']}, amplitude {fmt_num(a['amplitude'])}, "
+                           f"mle {fmt_num(a['mle'])}: fraction {a['fraction']:.3f} +- {a['uncertainty']:.3f}")
+            click.echo(f"  unresolved {s['unresolved']:.3f}, failed {s['failed']:.3f}")
+            if s.get("entropy"):
+                e = s["entropy"]
+                click.echo(f"  basin entropy S_b = {e['basin']:.3f}, boundary S_bb = {e['boundary']:.3f} (eps {e['eps']} px)"
+                           + ("  > ln 2: fractal boundary" if e["fractal_boundary"] else ""))
+        if "stability" in summary:
+            st = summary["stability"]
+            click.echo(f"  basin stability of #{st['attractor']} to kicks of {st['size']:g}: {st['stability']:.3f} +- {st['uncertainty']:.3f}")
+        for label, path in (("figure", out), ("store", store)):
+            if path:
+                click.echo(f"  {label}: {path}")
+
+    finish(summary, EXIT_OK, text=text)
+
+

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import json
 
 import click
 
 from ..jobs.linear import CampbellSpec, ResponseSpec
 from ..params import ParameterError
 from .app import build_spec, check_figure, check_folder, cli, fail, fmt_num, load_kernels, one_line_errors, param_options, params_from_options
-from .app import json_option
+from .app import EXIT_OK, finish, json_option
 
 
 def _speeds(text: str):
@@ -63,14 +62,15 @@ def _output(result, out, data, as_json, text_lines, extra=None):
             result.plot(out)
         if data:
             result.to_netcdf(data)
-    if as_json:
-        click.echo(json.dumps({**result.to_dict(), **(extra or {})}, allow_nan=False))
-    else:
+
+    def text() -> None:
         for line in text_lines():
             click.echo(line)
         for label, path in (("figure", out), ("data", data)):
             if path:
                 click.echo(f"  {label}: {path}")
+
+    finish({**result.to_dict(), **(extra or {})}, EXIT_OK, text=text)
 
 
 def _coefficient_table(r):

@@ -48,6 +48,8 @@ def main(argv: list[str] | None = None) -> int:
     except OutputError as exc:
         click.echo(f"rotorrub: error: {exc}", err=True)
         return 2
+    except SystemExit as exc:  # a handler's own exit (an interrupt: 130, 143): the code is returned like any other
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

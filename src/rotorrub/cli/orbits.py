@@ -13,7 +13,7 @@ import click
 from ..jobs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, ORBIT_MAX_ITER, ORBIT_TOL, SHOOTING_RTOL, BranchSpec, CurveSpec, OrbitSpec, shooting_solver
 from ..params import ParameterError
 from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, yes_option
-from .app import json_option
+from .app import EXIT_OK, finish, json_option
 
 
 def _check_rtol(rtol: float):
@@ -137,20 +137,20 @@ def floquet(preset, params_file, sets, speed, n, initial, from_store, rtol, tol,
         if data:
             write_netcdf(_orbit_dataset(r, solver), data)
     s = r.summary()
-    if as_json:
-        click.echo(json.dumps(s, allow_nan=False))
-    else:
+
+    def text() -> None:
         click.echo(f"speed {speed:g} rad/s, period-{n} orbit: status {s['status']}" + (f" ({s['message']})" if s.get("message") else ""))
         click.echo(f"  residual {fmt_num(s['residual'])}, max |multiplier| {fmt_num(s['max_abs'])}: {'stable' if s['stable'] else 'not stable'}")
         click.echo("  state " + " ".join(f"{k}={fmt_num(v)}" for k, v in s["state"].items()))
         for label, path in (("figure", out), ("data", data)):
             if path:
                 click.echo(f"  {label}: {path}")
+
     if s["failure_kind"] is not None:
         click.echo(f"rotorrub: {s['failure_kind']} failure: {s.get('message', s['status'])}", err=True)
     elif not s["converged"]:
         click.echo(f"rotorrub: Newton did not converge: {s.get('message', s['status'])}", err=True)
-    click.get_current_context().exit(run_exit_code(s["failure_kind"], s["converged"]))
+    finish(s, run_exit_code(s["failure_kind"], s["converged"]), text=text)
 
 
 def _orbit_dataset(r, solver):
@@ -323,21 +323,24 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
                 ax = plot_map(design_map, by_regime="regime" in design_map).axes[0]
             with one_line_errors():
                 plot_curve(curve, curve_out, param=param, param2=param2, ax=ax)
-    if as_json:
-        click.echo(json.dumps(s, allow_nan=False))
-        return
-    if "curve" in s:
-        c = s["curve"]
-        click.echo(f"{c['kind']} curve in ({param}, {param2}): {len(c['points'])} points, status {c['status']}"
-                   + (f" ({c['message']})" if c["message"] else ""))
-    for br in s["branches"]:
-        pts = br["points"]
-        rng = f"{pts[0]['value']:.6g} .. {pts[-1]['value']:.6g}" if pts else "no points"
-        click.echo(f"period-{br['n']} branch: {len(pts)} points, {param} {rng}, status {br['status']}"
-                   + (f" ({br['message']})" if br["message"] else ""))
-    for b in s["bifurcations"]:
-        extra = f", frequency {b['frequency']:.6g} x forcing" if "frequency" in b else ""
-        click.echo(f"  {b['kind']:<17} on period-{b['n']} at {param} = {b['value']:.10g}{extra}")
-    for label, path in (("figure", out), ("multipliers", multipliers_out), ("curve figure", curve_out), ("store", store), ("data", data)):
-        if path:
-            click.echo(f"  {label}: {path}")
+
+    def text() -> None:
+        if "curve" in s:
+            c = s["curve"]
+            click.echo(f"{c['kind']} curve in ({param}, {param2}): {len(c['points'])} points, status {c['status']}"
+                       + (f" ({c['message']})" if c["message"] else ""))
+        for br in s["branches"]:
+            pts = br["points"]
+            rng = f"{pts[0]['value']:.6g} .. {pts[-1]['value']:.6g}" if pts else "no points"
+            click.echo(f"period-{br['n']} branch: {len(pts)} points, {param} {rng}, status {br['status']}"
+                       + (f" ({br['message']})" if br["message"] else ""))
+        for b in s["bifurcations"]:
+            extra = f", frequency {b['frequency']:.6g} x forcing" if "frequency" in b else ""
+            click.echo(f"  {b['kind']:<17} on period-{b['n']} at {param} = {b['value']:.10g}{extra}")
+        for label, path in (("figure", out), ("multipliers", multipliers_out), ("curve figure", curve_out), ("store", store), ("data", data)):
+            if path:
+                click.echo(f"  {label}: {path}")
+
+    finish(s, EXIT_OK, text=text)
+
+

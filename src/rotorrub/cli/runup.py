@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import json
 import os
 import sys
 import tempfile
@@ -16,7 +15,7 @@ from ..jobs import DEFAULT_MAX_TRANSIENT, default_solver
 from ..jobs.runup import RUNUP_SAMPLES_PER_REV, RunupSpec
 from ..params import ParameterError
 from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
-from .app import json_option
+from .app import INVOCATION, finish, json_option
 
 KINDS = ("overview", "bode", "polar", "waterfall", "full-spectrum", "spectrogram", "orbit", "keyphasor", "centreline")
 # This command's overrides of cli.app.OPTION_NAMES: a profile's speed is its start; the RK4 bound is the spec's.
@@ -209,6 +208,7 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
     click.echo(line, err=True)
 
     reverse = None
+    INVOCATION.done.update({"profile": prof.kind, "from": prof.start, "to": prof.end, "revolutions": total})
     with one_line_errors():  # Ctrl-C, SIGTERM: one line, 130 / 143 (the run returns to Python between compiled calls)
         load_kernels()
         run_runup = _load_runup_kernels()
@@ -248,28 +248,28 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
     if reverse is not None:
         s["reverse"] = reverse.summary(tracking=as_json)
     failed = next((r for r in runs if r.failure_kind is not None), None)
-    if as_json:
-        click.echo(json.dumps(s, allow_nan=False))
-        if failed is not None:
-            click.echo(f"rotorrub: {failed.message}", err=True)
-        click.get_current_context().exit(run_exit_code(failed.failure_kind if failed else None))
-    click.echo(f"{prof.kind} {prof.direction} {prof.start:g} -> {prof.end:g} rad/s, {s['duration']:.4g} s, {s['revolutions']} revolutions: status {s['status']}"
-               + (f" ({result.message})" if result.message else ""))
-    click.echo(f"  max 1X amplitude {fmt_num(s['max_amplitude'], 'm')} at {fmt_num(s['speed_at_max'], 'rad/s')}; "
-               f"max |r|/h {fmt_num(s['max_relative_radius'])}; {s['steps']['per_revolution']:.0f} steps per revolution")
-    for a, b, whirl in s["rub_intervals"][:20]:
-        click.echo(f"  rub {a:.1f}-{b:.1f} rad/s, {whirl} whirl")
-    if len(s["rub_intervals"]) > 20:
-        click.echo(f"  ... {len(s['rub_intervals']) - 20} more rub intervals (--json lists them all)")
-    if reverse is not None:
-        r = s["reverse"]
-        click.echo(f"  back {back.start:g} -> {back.end:g} rad/s: status {r['status']}"
-                   + (f" ({reverse.message})" if reverse.message else "")
-                   + f", max 1X amplitude {fmt_num(r['max_amplitude'], 'm')} at {fmt_num(r['speed_at_max'], 'rad/s')}, "
-                   f"{len(r['rub_intervals'])} rub intervals")
-    elif back is not None:
-        click.echo("  back: not run (the first run did not finish)")
-    for label, path in (("figure", out), ("data", data)):
-        if path:
-            click.echo(f"  {label}: {path}")
-    click.get_current_context().exit(run_exit_code(failed.failure_kind if failed else None))
+
+    def text() -> None:
+        click.echo(f"{prof.kind} {prof.direction} {prof.start:g} -> {prof.end:g} rad/s, {s['duration']:.4g} s, {s['revolutions']} revolutions: status {s['status']}"
+                   + (f" ({result.message})" if result.message else ""))
+        click.echo(f"  max 1X amplitude {fmt_num(s['max_amplitude'], 'm')} at {fmt_num(s['speed_at_max'], 'rad/s')}; "
+                   f"max |r|/h {fmt_num(s['max_relative_radius'])}; {s['steps']['per_revolution']:.0f} steps per revolution")
+        for a, b, whirl in s["rub_intervals"][:20]:
+            click.echo(f"  rub {a:.1f}-{b:.1f} rad/s, {whirl} whirl")
+        if len(s["rub_intervals"]) > 20:
+            click.echo(f"  ... {len(s['rub_intervals']) - 20} more rub intervals (--json lists them all)")
+        if reverse is not None:
+            r = s["reverse"]
+            click.echo(f"  back {back.start:g} -> {back.end:g} rad/s: status {r['status']}"
+                       + (f" ({reverse.message})" if reverse.message else "")
+                       + f", max 1X amplitude {fmt_num(r['max_amplitude'], 'm')} at {fmt_num(r['speed_at_max'], 'rad/s')}, "
+                       f"{len(r['rub_intervals'])} rub intervals")
+        elif back is not None:
+            click.echo("  back: not run (the first run did not finish)")
+        for label, path in (("figure", out), ("data", data)):
+            if path:
+                click.echo(f"  {label}: {path}")
+
+    if failed is not None and as_json:
+        click.echo(f"rotorrub: {failed.message}", err=True)
+    finish(s, run_exit_code(failed.failure_kind if failed else None), text=text)

@@ -8,7 +8,7 @@ from pathlib import Path
 import click
 
 from .app import cli, fail
-from .app import json_option
+from .app import EXIT_OK, finish, json_option
 
 EXIT_DAMAGED = 1  # the store's metadata, or a block marked done, is damaged
 
@@ -41,8 +41,7 @@ def check(store, as_json):
                                     "start it again with --overwrite")
         group, settings = open_store(str(path), mode="r")
     except DamagedStoreError as exc:
-        _report({"store": str(path), "intact": False, "complete": False, "error": str(exc)}, as_json)
-        raise SystemExit(EXIT_DAMAGED) from None
+        _report({"store": str(path), "intact": False, "complete": False, "error": str(exc)}, EXIT_DAMAGED)
     except StoreError as exc:
         fail(str(exc))
     from ..outputs import FolderLock
@@ -57,9 +56,7 @@ def check(store, as_json):
            "settings": {k: settings.get(k) for k in ("axes", "continuation", "periods", "transient", "lyapunov_periods",
                                                      "block", "speed") if k in settings},
            "consolidated": _consolidated(path)}
-    _report(doc, as_json)
-    if not report.intact:
-        raise SystemExit(EXIT_DAMAGED)
+    _report(doc, EXIT_OK if report.intact else EXIT_DAMAGED)
 
 
 def _consolidated(path: Path) -> bool:
@@ -69,26 +66,30 @@ def _consolidated(path: Path) -> bool:
         return False
 
 
-def _report(doc: dict, as_json: bool) -> None:
-    if as_json:
-        click.echo(json.dumps(doc, allow_nan=False))
-        return
-    if "error" in doc:
-        click.echo(f"{doc['store']}: damaged: {doc['error']}")
-        return
-    state = "intact" if doc["intact"] else "DAMAGED"
-    extent = "complete" if doc["complete"] else f"{doc['pending']} of {doc['blocks']} blocks still to compute (--resume)"
-    click.echo(f"{doc['store']}: {state}, {extent}; {doc['done']} blocks done, {doc['damaged']} damaged"
-               + (f" (in use by process {doc['in_use_by']})" if doc.get("in_use_by") else ""))
-    for item in doc["damaged_blocks"]:
-        click.echo(f"  block {tuple(item['block'])}: {item['reason']}")
-    for name, why in doc["damaged_coordinates"].items():
-        click.echo(f"  coordinate {name}: {why}")
-    if not doc["intact"]:
-        click.echo(f"  damaged variables: {', '.join(doc['damaged_variables'])}")
-        click.echo("  rerun the sweep with --resume to recompute the damaged blocks")
-    axes = " x ".join(f"{a.get('name')} {a.get('first'):g}..{a.get('last'):g} ({a.get('size')})" for a in doc["settings"].get("axes", []))
-    if axes:
-        click.echo(f"  grid: {axes}")
-    if doc["status_counts"]:
-        click.echo("  status: " + ", ".join(f"{k} {v}" for k, v in doc["status_counts"].items()))
+def _report(doc: dict, code: int) -> None:
+    """The report as JSON or text, then the exit code (0 intact, 1 damaged)."""
+
+    def text() -> None:
+        if "error" in doc:
+            click.echo(f"{doc['store']}: damaged: {doc['error']}")
+            return
+        state = "intact" if doc["intact"] else "DAMAGED"
+        extent = "complete" if doc["complete"] else f"{doc['pending']} of {doc['blocks']} blocks still to compute (--resume)"
+        click.echo(f"{doc['store']}: {state}, {extent}; {doc['done']} blocks done, {doc['damaged']} damaged"
+                   + (f" (in use by process {doc['in_use_by']})" if doc.get("in_use_by") else ""))
+        for item in doc["damaged_blocks"]:
+            click.echo(f"  block {tuple(item['block'])}: {item['reason']}")
+        for name, why in doc["damaged_coordinates"].items():
+            click.echo(f"  coordinate {name}: {why}")
+        if not doc["intact"]:
+            click.echo(f"  damaged variables: {', '.join(doc['damaged_variables'])}")
+            click.echo("  rerun the sweep with --resume to recompute the damaged blocks")
+        axes = " x ".join(f"{a.get('name')} {a.get('first'):g}..{a.get('last'):g} ({a.get('size')})" for a in doc["settings"].get("axes", []))
+        if axes:
+            click.echo(f"  grid: {axes}")
+        if doc["status_counts"]:
+            click.echo("  status: " + ", ".join(f"{k} {v}" for k, v in doc["status_counts"].items()))
+
+    finish(doc, code, text=text)
+
+

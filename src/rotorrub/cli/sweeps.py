@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, fields
 from pathlib import Path
@@ -12,7 +11,7 @@ import click
 from ..jobs import CLASSIFY_LYAPUNOV_PERIODS, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods, sweep_solver
 from ..params import ParameterError
 from .app import SWEEP_EXIT_HELP, announce_long, as_option, check_budget, check_figure, cli, fail, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
-from .app import INVOCATION, check_workers_option, emit_json, json_option
+from .app import EXIT_OK, INVOCATION, check_workers_option, emit_json, finish, json_option
 
 
 FOLLOW = ("none", "up", "down", "both")  # --follow; the sweep spec's continuation calls "none" "fresh"
@@ -353,9 +352,8 @@ def bifurcation(coord, out, amplitude_out, as_json, **options):
     if amplitude_out:
         plot_amplitude(run.dataset, amplitude_out)
     summary = run.summary()
-    if as_json:
-        click.echo(json.dumps(summary, allow_nan=False))
-    else:
+
+    def text() -> None:
         grid = " x ".join(f"{g['name']} {g['first']:g}..{g['last']:g} ({g['size']})" for g in summary["grid"])
         counts = ", ".join(f"{k} {v}" for k, v in summary["status_counts"].items())
         click.echo(f"{grid}: {summary['points']} points ({summary['computed_this_run']} computed in {summary['wall_s']:.1f} s): {counts}")
@@ -364,6 +362,8 @@ def bifurcation(coord, out, amplitude_out, as_json, **options):
         for label, path in (("store", store), ("figure", out), ("amplitude", amplitude_out)):
             if path:
                 click.echo(f"  {label}: {path}")
+
+    finish(summary, EXIT_OK, text=text)
 
 
 @cli.command(epilog=SWEEP_EXIT_HELP)
@@ -481,10 +481,11 @@ def design(preset, params_file, sets, speeds, param, values, num, log, transient
     if out:
         plot_map(run.dataset, out, by_regime=True)
     sentence = chaos_free_sentence(run.dataset)
-    if as_json:
-        click.echo(json.dumps({"by_value": chaos_by_value(run.dataset), "answer": sentence}, allow_nan=False))
-    else:
+
+    def text() -> None:
         for c in chaos_by_value(run.dataset):
             click.echo(f"{param} = {c[param]:.4g}: {c['chaotic']} chaotic of {c['points']} speeds"
                        + (f" ({c['unsettled']} unsettled)" if c["unsettled"] else ""))
         click.echo(sentence)
+
+    finish({"by_value": chaos_by_value(run.dataset), "answer": sentence}, EXIT_OK, text=text)

@@ -30,7 +30,6 @@ it is done, so an interrupted search continues where it stopped.
 from __future__ import annotations
 
 import json
-import math
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
