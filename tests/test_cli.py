@@ -12,7 +12,7 @@ import pytest
 import xarray as xr
 
 import rotorrub
-from messages import own_lines
+from commandline import own_lines
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:

@@ -27,7 +27,7 @@ from rotorrub.integrate import RK4, Auto, Dop853, Dopri5, Rodas
 from rotorrub.params import load_params
 from rotorrub.plots.sweep import cell_edges, plot_bifurcation, plot_map
 from rotorrub.simulation import simulate
-from messages import own_lines
+from commandline import own_lines
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:

@@ -17,15 +17,9 @@ import xarray as xr
 from rotorrub.cli.app import EXIT_NUMERICAL, EXIT_OK, EXIT_PHYSICAL, EXIT_UNSETTLED, run_exit_code
 from rotorrub.cli.main import main
 from rotorrub.outputs import OutputError, check_writable, save_figure, write_text, written_by_rotorrub
+from commandline import run as cli
 
 
-def cli(capsys, *args: str) -> tuple[int, str, str]:
-    try:
-        code = main(list(args))
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def error_line(err: str) -> str:

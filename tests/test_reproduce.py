@@ -22,7 +22,7 @@ from rotorrub.reproduce.claims import (RIGID_CLAIMS, STATOR_CLAIMS, Claim, gover
                                        score)
 from rotorrub.reproduce.plan import FIGURES, make_plan
 from rotorrub.reproduce.run import Reproduction, robustness_verdict
-from messages import own_lines
+from commandline import own_lines
 
 
 def test_claim_labels_match_by_the_rules():

@@ -26,6 +26,7 @@ import pytest
 import xarray as xr
 
 from rotorrub.cli.main import main
+from commandline import run as cli
 
 SRC = str(Path(__file__).resolve().parents[1] / "src")
 # 8 speeds in 2 blocks of 4, short runs: a store in about a second once the kernels are loaded.
@@ -33,14 +34,6 @@ SWEEP = ["bifurcation", "--speeds", "300:356:8", "--transient", "30", "--periods
          "--workers", "1", "--quiet"]
 
 
-def cli(capsys, *args: str) -> tuple[int, str, str]:
-    """Run the CLI in this process: exit code, stdout, stderr."""
-    try:
-        code = main(list(args))
-    except SystemExit as exc:  # one_line_errors' interrupt path, `check`'s damaged exit code
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def one_error_line(err: str) -> str:

@@ -20,6 +20,7 @@ import zarr
 
 from rotorrub.cli.main import main
 from rotorrub.outputs import FolderLock
+from commandline import run as cli
 
 SWEEP = ["bifurcation", "--speeds", "300:356:8", "--transient", "30", "--periods", "10", "--block", "4",
          "--workers", "1", "--quiet"]
@@ -30,13 +31,6 @@ ONE_SPEED = ["basins", "--speed", "300", "--samples", "4", "--transient", "20", 
 BRANCH = ["continue", "--from", "300", "--to", "320", "--max-points", "4", "--max-period", "1", "--quiet"]
 
 
-def cli(capsys, *args: str) -> tuple[int, str, str]:
-    try:
-        code = main(list(args))
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def one_error_line(err: str) -> str:

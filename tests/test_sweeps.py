@@ -27,7 +27,7 @@ from rotorrub.integrate import Auto, Settle
 from rotorrub.params import ParameterError, load_params
 from rotorrub.simulation import simulate
 from rotorrub.sweeps import Axis, DaskCluster, LocalPool, Serial, StoreError, SweepSpec, parse_range, parse_span, run_sweep, sweep
-from messages import own_lines
+from commandline import own_lines
 
 FAST = {"transient": 20, "periods": 6, "solver": Auto(rtol=1e-6, atol=1e-8)}
 

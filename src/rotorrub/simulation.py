@@ -220,19 +220,7 @@ class SimulationResult:
         if t.ok:
             return None
         when = f"at tau = {t.t_fail:.6g} (t = {t.t_fail / self.speed:.6g} s, period {t.t_fail / (2 * math.pi):.1f})"
-        what = {
-            "bearing-failure": f"journal eccentricity reached {self.params.max_eccentricity} of the bearing clearance {when}",
-            "blow-up": f"the state left all bounds (a component non-finite or beyond {self.solver.blowup:g}, "
-            f"lengths in h, velocities in h per radian) {when}",
-            "step-underflow": f"the step size fell below its minimum {when}",
-            "max-steps": f"the step budget was exhausted {when}",
-        }.get(t.status, f"stopped with status {t.status} {when}")
-        if self.failure_kind == "physical":
-            return f"physical failure: {what}"
-        if t.status == "bearing-failure":
-            return (f"possibly numerical failure: {what}; reached at a loose tolerance "
-                    f"({_tolerance(self.solver)} > {LOOSE_RTOL:g}), rerun with a tighter --rtol to tell")
-        return f"numerical failure (the integrator, not the rotor): {what}"
+        return failure_message(t.status, self.solver, self.params, when)
 
     # ---- analysis ------------------------------------------------------
     def spectrum(self, coordinate: str = "x1") -> Spectrum:
@@ -302,6 +290,27 @@ class SimulationResult:
         from .plots import plot_simulation
 
         return plot_simulation(self, path=path, coordinate=coordinate)
+
+
+def failure_message(status: str, solver: Solver, params: Params, where: str) -> str:
+    """What failed, where (``where``: "at tau = ..."), and of which kind (:func:`failure_kind`), in words.
+
+    The one wording of a failed run, for a simulation and a run-up alike.
+    """
+    what = {
+        "bearing-failure": f"journal eccentricity reached {params.max_eccentricity} of the bearing clearance {where}",
+        "blow-up": f"the state left all bounds (a component non-finite or beyond {solver.blowup:g}, "
+        f"lengths in h, velocities in h per radian) {where}",
+        "step-underflow": f"the step size fell below its minimum {where}",
+        "max-steps": f"the step budget of one compiled call was exhausted {where}",
+    }.get(status, f"stopped with status {status} {where}")
+    kind = failure_kind(status, solver)
+    if kind == "physical":
+        return f"physical failure ({status}): {what}"
+    if status == "bearing-failure":
+        return (f"possibly numerical failure ({status}): {what}; reached at a loose tolerance "
+                f"({_tolerance(solver)} > {LOOSE_RTOL:g}), rerun with a tighter --rtol to tell")
+    return f"numerical failure ({status}; the integrator, not the rotor): {what}"
 
 
 def _tolerance(solver: Solver) -> str:

@@ -204,7 +204,7 @@ class RunupResult:
         """What failed and where, in words (None when the run is ok)."""
         if self.status == "ok":
             return None
-        from ..simulation import LOOSE_RTOL
+        from ..simulation import failure_message
 
         if self.failed_at_start:
             where = (f"in the constant-speed run at {self.profile.start:g} rad/s that gives the starting state, "
@@ -212,18 +212,7 @@ class RunupResult:
         else:
             rev = self.phi_fail / (2 * math.pi) if self.phi_fail is not None else math.nan
             where = f"in revolution {rev:.1f} of the profile, after {self.revolutions} whole revolutions"
-        what = {
-            "bearing-failure": f"the journal eccentricity reached {self.params.max_eccentricity} of the bearing clearance {where}",
-            "blow-up": f"the state left all bounds {where}",
-            "step-underflow": f"the step size fell below its minimum {where}",
-            "max-steps": f"one call of the integrator reached its step bound {where}",
-        }.get(self.status, f"stopped with status {self.status} {where}")
-        if self.failure_kind == "physical":
-            return f"physical failure ({self.status}): {what}"
-        if self.status == "bearing-failure":
-            return (f"possibly numerical failure ({self.status}): {what}; reached at a loose tolerance (rtol > {LOOSE_RTOL:g} or RK4), "
-                    "rerun with a tighter --rtol to tell")
-        return f"numerical failure ({self.status}; the integrator, not the rotor): {what}"
+        return failure_message(self.status, self.solver, self.params, where)
 
     def summary(self, tracking: bool = True) -> dict[str, Any]:
         """Plain JSON (what ``rotorrub runup --json`` prints)."""

@@ -1,4 +1,4 @@
-"""What the tests read of a command's stderr: its own lines, without the compiler's notes.
+"""Running a command in the test's process, and what the tests read of its stderr.
 
 A first run (a fresh install, or sources changed since the kernels were cached) says that it
 compiles and when it is ready; those two notes are information, not part of a refusal, so a
@@ -7,9 +7,21 @@ test that counts "one line" counts the others.
 
 from __future__ import annotations
 
+from rotorrub.cli.main import main
+
 COMPILER_NOTES = ("rotorrub: compiling", "rotorrub: kernels ready")
 
 
 def own_lines(stderr: str) -> list[str]:
     """The non-empty lines of ``stderr`` that are not the compiler's notes."""
     return [line for line in stderr.strip().splitlines() if line.strip() and not line.startswith(COMPILER_NOTES)]
+
+
+def run(capsys, *args: str) -> tuple[int, str, str]:
+    """The command line in this process: exit code, stdout, stderr (``capsys``: pytest's capture)."""
+    try:
+        code = main(list(args))
+    except SystemExit as exc:  # raised outside the entry point's handlers (none should be)
+        code = exc.code
+    out, err = capsys.readouterr()
+    return code, out, err
