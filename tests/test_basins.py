@@ -470,7 +470,7 @@ def test_basins_big_runs_are_refused_in_one_line_unless_yes(capfd, monkeypatch):
     argv = ["basins", "--speed", "800", "--grid", "x1=-2:2:3000", "--grid", "y1=-2:2:3000"]
     assert main(argv) == 2
     err = capfd.readouterr().err
-    assert err.count("\n") == 1 and "--grid/--samples/--speeds/--transient/--periods: this run needs" in err
+    assert err.count("\n") == 1 and "--grid/--samples/--speeds/--transient/--periods/--lyapunov-periods: this run needs" in err
     import rotorrub.rotor_basins as rb
     from rotorrub.params import ParameterError
 

@@ -163,7 +163,9 @@ def test_cli_classify_json_and_table():
            "--lyapunov-periods", "40", "--workers", "1", "--quiet"]
     res = subprocess.run(cmd + ["--json"], capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
-    recs = json.loads(res.stdout)
+    doc = json.loads(res.stdout)
+    assert doc["command"] == "classify" and doc["axis"] == "speed" and doc["unit"] == "rad/s"
+    recs = doc["points"]
     assert len(recs) == 3
     assert set(recs[0]) == {"speed", "regime", "period", "mle", "uncertainty", "zero_one", "rub", "whirl", "status"}
     res = subprocess.run(cmd, capture_output=True, text=True)
@@ -186,7 +188,7 @@ def test_classify_reuses_a_bifurcation_store_and_matches_a_fresh_classification(
     assert adopted.returncode == 0, adopted.stderr
     fresh = run("classify", *common, "--lyapunov-periods", "40", "--store", str(tmp_path / "new.zarr"), "--json")
     assert json.loads(adopted.stdout) == json.loads(fresh.stdout)
-    assert all(r["mle"] is not None for r in json.loads(adopted.stdout) if r["regime"] != "period-n")
+    assert all(r["mle"] is not None for r in json.loads(adopted.stdout)["points"] if r["regime"] != "period-n")
     other = run("classify", *common, "--lyapunov-periods", "50", "--store", str(bif))
     assert other.returncode == 2 and "lyapunov_periods" in other.stderr
 

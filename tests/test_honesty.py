@@ -133,7 +133,7 @@ def test_exit_codes_of_completed_runs_with_their_json(capsys):
     d = json.loads(out)
     assert d["status"] == "bearing-failure" and d["failure_kind"] == "physical" and "physical failure" in err
     # a sweep that completed exits 0 whatever its points did: the counts say it
-    code, out, err = run_main(capsys, "bifurcation", "--speeds", "1e6:1.1e6:1e5", "--transient", "100", "--periods",
+    code, out, err = run_main(capsys, "bifurcation", "--speeds", "9e5:1e6:1e5", "--transient", "100", "--periods",
                               "10", "--workers", "1", "--quiet", "--json")
     assert code == 0, err
     assert json.loads(out)["status_counts"] == {"bearing-failure": 2}
@@ -223,11 +223,18 @@ def test_failed_run_figure_keeps_its_panels():
 # ---- item 18: Ctrl-C ---------------------------------------------------------------
 
 
+def _ctrl_c_delivered() -> None:
+    """In the child: Ctrl-C acts, even when the suite itself runs in the background (a shell starts
+    background jobs with SIGINT ignored, and a child inherits that; Python then never sees it)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
 def test_ctrl_c_in_simulate_acts_within_seconds():
     """A run of about a minute is interrupted within a few seconds of SIGINT (was: at its end)."""
     proc = subprocess.Popen([sys.executable, "-m", "rotorrub", "simulate", "--speed", "100", "--transient", "20000",
-                             "--periods", "10", "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                             "--periods", "10", "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_ctrl_c_delivered)
     try:
         time.sleep(8.0)  # kernels loaded from the cache, the run under way
         assert proc.poll() is None, proc.communicate()

@@ -179,7 +179,7 @@ def test_calibration_refuses_other_settings(tmp_path):
 @pytest.mark.parametrize("args, message", [
     (["reproduce", "--out", "{tmp}/r", "--rigid-preset", "nope"], "--rigid-preset: unknown preset 'nope'"),
     (["calibrate", "--out", "{tmp}/c", "--c", "1,a"], "--c '1,a': expected comma-separated numbers"),
-    (["calibrate", "--out", "{tmp}/c", "--mu", "-0.01"], "--mu: need positive values"),
+    (["calibrate", "--out", "{tmp}/c", "--mu", "-0.01"], "--mu: must be a finite number > 0"),
 ])
 def test_cli_bad_input_is_one_line_exit_2(tmp_path, args, message):
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]

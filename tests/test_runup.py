@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import signal
 import subprocess
 import sys
 
@@ -728,7 +729,9 @@ def test_ctrl_c_and_sigterm_stop_a_long_run_up(signum, code):
 
     proc = subprocess.Popen([sys.executable, "-m", "rotorrub", "runup", "--preset", "paper-rigid-calibrated", "--from", "300",
                              "--to", "400", "--rate", "0.05", "--samples-per-rev", "8"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            # SIGINT acts even when the suite runs as a background job (started with it ignored)
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     err = bytearray()
     started = threading.Event()
 
