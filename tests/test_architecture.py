@@ -126,3 +126,42 @@ def test_layers_import_downwards_only(upper, lower):
     bad = sorted(f"{m} -> {t}" for m, targets in GRAPH.items() if _in(m, upper)
                  for t in targets if t in lower or _in(t, tuple(x for x in lower if x != "rotorrub")))
     assert bad == []
+
+
+def _calls(path: Path, attribute: str) -> list[ast.Call]:
+    return [node for node in ast.walk(ast.parse(path.read_text()))
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == attribute]
+
+
+def test_one_writer_writes_every_file():
+    """Figures only through outputs.save_figure, NetCDF only through io.write_netcdf, Zarr only in the store modules.
+
+    A result's own ``to_netcdf`` method is allowed where it hands its Dataset to ``write_netcdf``.
+    """
+    zarr_writers = {"rotorrub.stores", "rotorrub.sweeps.store", "rotorrub.rotor_basins"}
+    found = []
+    for name, path in MODULES.items():
+        if _calls(path, "savefig") and name != "rotorrub.outputs":
+            found.append(f"{name} calls .savefig() (use outputs.save_figure)")
+        for call in _calls(path, "to_zarr"):  # xarray's own: with its keywords, or on a Dataset
+            receiver = call.func.value
+            raw = ({k.arg for k in call.keywords} & {"mode", "group", "consolidated", "encoding"}
+                   or (isinstance(receiver, ast.Call) and getattr(receiver.func, "attr", "") == "to_dataset")
+                   or (isinstance(receiver, ast.Name) and receiver.id in ("ds", "dataset", "template")))
+            if raw and name not in zarr_writers:
+                found.append(f"{name} writes Zarr with .to_zarr() (use stores.Store)")
+        tree = ast.parse(path.read_text())
+        for fn in ast.walk(tree):
+            if isinstance(fn, ast.FunctionDef) and fn.name == "to_netcdf":
+                names = {n.func.id if isinstance(n.func, ast.Name) else getattr(n.func, "attr", "")
+                         for n in ast.walk(fn) if isinstance(n, ast.Call)}
+                if "write_netcdf" not in names:
+                    found.append(f"{name}.{fn.name} does not write through io.write_netcdf")
+        if name != "rotorrub.io":
+            for call in _calls(path, "to_netcdf"):
+                receiver = call.func.value
+                if isinstance(receiver, ast.Call) and getattr(receiver.func, "attr", "") == "to_dataset":
+                    found.append(f"{name} writes a Dataset with .to_netcdf() (use io.write_netcdf)")
+                if isinstance(receiver, ast.Name) and receiver.id in ("ds", "dataset", "template"):
+                    found.append(f"{name} writes a Dataset with .to_netcdf() (use io.write_netcdf)")
+    assert not found, found
