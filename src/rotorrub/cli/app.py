@@ -8,7 +8,7 @@ from __future__ import annotations
 import json
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -80,15 +80,15 @@ def emit_json(doc: dict) -> None:
     INVOCATION.printed = True
 
 
-def finish(summary: dict | None, code: int = EXIT_OK, *, as_json: bool | None = None, text=None) -> None:
+def finish(summary: dict, code: int = EXIT_OK, *, text: Callable[[], None] | None = None) -> None:
     """End a command that ran: its JSON object (``--json``) or its text, then its exit code.
 
     ``code``: :func:`run_exit_code` of a single run, ``EXIT_OK`` for a
     command over many points. ``text``: a function printing the plain
     summary (called without ``--json``).
     """
-    if INVOCATION.as_json if as_json is None else as_json:
-        emit_json(summary if summary is not None else {})
+    if INVOCATION.as_json:
+        emit_json(summary)
     elif text is not None:
         text()
     click.get_current_context().exit(code)
