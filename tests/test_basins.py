@@ -181,8 +181,56 @@ def test_a_chaotic_attractor_is_one_cloud_with_and_without_the_early_stop():
     full = assign(ueda, SOLVER, starts, MapperSettings(early_stop=False))
     for res in (early, full):
         assert len(res.attractors) == 1 and res.attractors[0].period == 0
+        assert res.attractors[0].regime == "non-periodic"  # a strange attractor, not a torus
         assert np.all(res.labels == res.ids[0])
     assert early.periods.mean() < full.periods.mean() / 3
+
+
+@nb.njit(RHS_SIG, cache=True)
+def torus_rhs(t, y, p, out):
+    """x'' + 2 zeta x' + x = G cos(w2 t) beside z' = z - z^3; p = (zeta, G, w2)."""
+    out[0] = y[1]
+    out[1] = -2.0 * p[0] * y[1] - y[0] + p[1] * math.cos(p[2] * t)
+    out[2] = y[2] - y[2] ** 3
+
+
+GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0  # the most irrational rotation number
+NEAR_THIRD = 1.0 / 3.0 + math.sqrt(2.0) / 400.0  # the rotor's case at 2170 rad/s: three slow arcs
+
+
+def two_tori(w2: float) -> System:
+    # Sampled at 2 pi, the incommensurate forcing w2 leaves a closed curve (an ellipse, below) at each of the
+    # stable z = +-1: two distinct tori, the basin of each the half space of its sign of z.
+    return System(rhs=torus_rhs, jac=None, p=np.array([0.1, 1.0, w2]), state_names=("x", "v", "z"), period=2 * math.pi)
+
+
+def golden_tori() -> System:
+    return two_tori(GOLDEN)
+
+
+def near_third_tori() -> System:
+    return two_tori(NEAR_THIRD)
+
+
+@pytest.mark.parametrize("system, w2", [(golden_tori, GOLDEN), (near_third_tori, NEAR_THIRD)])
+def test_two_tori_are_two_quasi_periodic_attractors_with_and_without_the_early_stop(system, w2):
+    starts = box_starts(np.zeros(3), [(0, -2.0, 2.0), (1, -2.0, 2.0), (2, -1.0, 1.0)], 12, seed=1)
+    early = assign(system, SOLVER, starts)
+    full = assign(system, SOLVER, starts, MapperSettings(early_stop=False))
+    # Steady state x = A cos(w2 t - phi): the stroboscopic points lie on x^2 / A^2 + v^2 / (A w2)^2 = 1.
+    amp = 1.0 / math.hypot(1.0 - w2 ** 2, 0.2 * w2)
+    for res in (early, full):
+        assert [a.regime for a in res.attractors] == ["quasi-periodic"] * 2
+        assert all(a.period == 0 and a.quasi_periodic for a in res.attractors)
+        for a in res.attractors:
+            np.testing.assert_allclose((a.points[:, 0] / amp) ** 2 + (a.points[:, 1] / (amp * w2)) ** 2, 1.0, atol=1e-6)
+            np.testing.assert_allclose(np.abs(a.points[:, 2]), 1.0, atol=1e-9)
+        side = {a.id: np.sign(a.points[0, 2]) for a in res.attractors}
+        assert np.array_equal([side[int(v)] for v in res.labels], np.sign(starts[:, 2]))  # each start to its own torus
+        fr = basin_fractions(res.labels, res.ids)
+        assert fr[UNRESOLVED].count == 0 and fr[FAILED].count == 0
+    assert _same_assignment(early, full)
+    assert early.periods.mean() < full.periods.mean() / 3  # later starts stop early on the known torus
 
 
 def _same_assignment(a, b) -> bool:

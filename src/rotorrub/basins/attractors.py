@@ -2,7 +2,9 @@
 
 An :class:`Attractor` is a finite sample of its Poincare set: the ``n``
 points of a period-n orbit, or the cloud a quasi-periodic or chaotic motion
-visits. A point ``q`` lies *on* it when its distance (max-norm over all
+visits. A cloud the mapper found on a closed invariant curve (a torus cut
+by the section) is flagged ``quasi_periodic`` (:mod:`.mapper`, step 4).
+A point ``q`` lies *on* it when its distance (max-norm over all
 state components, in the state's own units) to the nearest stored point is
 at most :attr:`Attractor.radius`:
 
@@ -52,7 +54,8 @@ class Attractor:
     period-n orbit (then K = n), 0 for a cloud (quasi-periodic, chaotic or
     of a period above the detection limit). ``tol`` and ``scale`` fix the
     :attr:`radius` (module docstring). ``id`` is assigned by the caller
-    (1, 2, ... in order of discovery; 0 until then).
+    (1, 2, ... in order of discovery; 0 until then). ``quasi_periodic``:
+    the cloud's points lie on a closed curve (set by the mapper).
     """
 
     points: np.ndarray
@@ -60,6 +63,7 @@ class Attractor:
     tol: float
     scale: float
     id: int = 0
+    quasi_periodic: bool = False
     radius: float = field(init=False)
     size: float = field(init=False)
 
@@ -79,6 +83,15 @@ class Attractor:
     @property
     def kind(self) -> str:
         return "periodic" if self.period > 0 else "cloud"
+
+    @property
+    def regime(self) -> str:
+        """In :data:`rotorrub.analysis.classify.REGIMES`' words: ``"period-n"``, ``"quasi-periodic"``,
+        or ``"non-periodic"`` (a cloud not on a curve: chaotic, or periodic above the detection limit;
+        without an exponent the mapper does not say which)."""
+        if self.period > 0:
+            return "period-n"
+        return "quasi-periodic" if self.quasi_periodic else "non-periodic"
 
     def distances(self, q: np.ndarray) -> np.ndarray:
         """Distance of each row of ``q`` to the nearest stored point."""
@@ -148,9 +161,10 @@ def same_attractor(known: Attractor, new: Attractor) -> bool:
     """Whether ``new`` (freshly found) is ``known`` again.
 
     Two orbits of the same period are the same when each point of one lies
-    on the other; two clouds when at least :data:`MERGE_COVERAGE` of the
-    points of one lie on the other (a cloud sampled twice overlaps only
-    partly); an orbit and a cloud never.
+    on the other; two clouds (quasi-periodic or not) when at least
+    :data:`MERGE_COVERAGE` of the points of one lie on the other (a cloud
+    sampled twice overlaps only partly; two tori are told apart as any two
+    clouds, by their points); an orbit and a cloud never.
     """
     if known.period > 0 and new.period > 0:
         return known.period == new.period and known.contains_all(new.points) and new.contains_all(known.points)
@@ -168,6 +182,8 @@ def add_attractor(known: list[Attractor], new: Attractor) -> int:
     for i, att in enumerate(known):
         if same_attractor(att, new):
             att.absorb(new.points)
+            # One sample of it off a curve (a chaotic stretch) says the attractor is not a torus.
+            att.quasi_periodic = att.quasi_periodic and new.quasi_periodic
             return i
     new.id = max((a.id for a in known), default=0) + 1
     known.append(new)

@@ -24,10 +24,29 @@ system); after every chunk its stroboscopic samples are tested, in order:
    known attractor it matches (:func:`.attractors.same_attractor`, a cloud
    merging into it). A cloud matching none becomes a new attractor only if
    it is *stationary*: at least ``STATIONARY_COVERAGE`` of the second half
-   of the samples lie on the cloud of the first half; one still drifting
-   (a slow spiral, a long chaotic transient leaving) is ``UNRESOLVED``.
-   A new cloud is sampled on to ``cloud_periods`` points (once per
-   attractor), so that later starts find a dense set to land on.
+   of the samples lie on the cloud of the first half, or it is a curve
+   that does not drift (below). One still drifting (a slow spiral, a long
+   chaotic transient leaving) is ``UNRESOLVED``. A new cloud is sampled on
+   to ``cloud_periods`` points (once per attractor; a curve to at least
+   :data:`~rotorrub.analysis.classify.ZERO_ONE_MIN_SAMPLES`, 400), so that
+   later starts find a dense set to land on.
+
+   **Quasi-periodic** (a torus, its section a closed invariant curve): a
+   new cloud whose points, all of them after sampling on, have the
+   correlation dimension of a curve
+   (:func:`~rotorrub.analysis.classify.section_dimension` below
+   :data:`~rotorrub.analysis.classify.CURVE_DIMENSION`, 1.5), are regular
+   by the 0-1 test (:func:`~rotorrub.analysis.classify.zero_one_test` on the
+   state of largest spread, ``K`` below :data:`ZERO_ONE_REGULAR`; a strange
+   attractor of dimension below 1.5, such as Henon's, has ``K`` near 1) and
+   do not drift (:func:`~rotorrub.analysis.classify.window_settled`: halves
+   with the same centre and extent). Those are ``classify``'s tests, run on
+   the section points alone (the mapper computes no exponent). Such a cloud
+   is stationary even where the coverage test fails: near a resonance
+   ``p/q`` the points advance along the curve in ``q`` slow arcs, and the
+   second half of 100 samples continues the arcs of the first instead of
+   falling on them. The attractor is flagged ``quasi_periodic``; it is
+   matched, merged and stopped early on as any cloud.
 
 With ``early_stop=False`` only steps 1 and 4 run: every start goes to the
 maximum, the reference the early stop is tested against.
@@ -47,7 +66,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..analysis.classify import poincare_period
+from ..analysis.classify import (
+    CURVE_DIMENSION,
+    ZERO_ONE_MIN_SAMPLES,
+    poincare_period,
+    section_dimension,
+    window_settled,
+    zero_one_test,
+)
 from ..integrate import Solver
 from .attractors import Attractor, add_attractor, find_on, same_attractor
 
@@ -57,6 +83,7 @@ if TYPE_CHECKING:
 UNRESOLVED = -1  # label of a start that never settled on an attractor
 FAILED = -2  # label of a start whose integration failed (status kept separately)
 STATIONARY_COVERAGE = 0.8
+ZERO_ONE_REGULAR = 0.5  # 0-1 test K below this: regular (K tends to 0 on a torus, to 1 in chaos)
 
 
 @dataclass(frozen=True)
@@ -179,18 +206,42 @@ def follow(system: System, solver: Solver, y0: np.ndarray, known: list[Attractor
     # Only a new cloud must prove it is stationary; one on a known attractor just was matched.
     half = pts.shape[0] // 2
     first = Attractor(pts[:half].copy(), 0, s.tol, s.scale)
-    if first.coverage(pts[half:]) < STATIONARY_COVERAGE:
+    stationary = first.coverage(pts[half:]) >= STATIONARY_COVERAGE
+    curve = _on_curve(pts)
+    if not (stationary or curve):
         return Outcome(UNRESOLVED, "ok", k, y.copy())
-    extra = s.cloud_periods - s.periods
+    # A curve is sampled long enough for the 0-1 test, which tells it from a thin strange attractor.
+    extra = max(s.cloud_periods, ZERO_ONE_MIN_SAMPLES if curve else 0) - s.periods
     if extra > 0:
         # A new cloud is sampled longer (once per attractor): the denser its points, the sooner
         # later starts are recognised on it and the surer two samples of it merge.
         tr = integrate(system, y, solver, transient=0, periods=extra, t0=k * period)
         k += extra
         if tr.ok:
-            cloud = Attractor(np.concatenate([pts, tr.samples]), 0, s.tol, s.scale)
+            pts = np.concatenate([pts, tr.samples])
             y = tr.y_final
+        elif not stationary:
+            return Outcome(UNRESOLVED, "ok", k, y.copy())
+    torus = curve and _quasi_periodic(pts)
+    if not (stationary or torus):
+        return Outcome(UNRESOLVED, "ok", k, y.copy())
+    cloud = Attractor(pts.copy(), 0, s.tol, s.scale, quasi_periodic=torus)
     return Outcome(add_attractor(known, cloud), "ok", k, y.copy())
+
+
+def _on_curve(pts: np.ndarray) -> bool:
+    """Whether section points have the correlation dimension of a curve (NaN, too few points: no)."""
+    dim = section_dimension(pts)
+    return bool(math.isfinite(dim) and dim < CURVE_DIMENSION)
+
+
+def _quasi_periodic(pts: np.ndarray) -> bool:
+    """Whether section points lie on a closed invariant curve: a curve, regular by the 0-1 test, not drifting."""
+    if not (_on_curve(pts) and window_settled(pts)):
+        return False
+    # The state of largest spread carries the motion (another may be constant on the attractor).
+    k = zero_one_test(pts[:, int(np.argmax(np.ptp(pts, axis=0)))])
+    return bool(math.isfinite(k) and k < ZERO_ONE_REGULAR)
 
 
 def _loose_period(pts: np.ndarray, s: MapperSettings) -> int:
@@ -241,7 +292,7 @@ class BlockResult:
 def run_block(task: BlockTask) -> BlockResult:
     """Follow the task's starts in order, each one seeing what the earlier ones found."""
     system = task.make_system()
-    known = [Attractor(a.points.copy(), a.period, a.tol, a.scale, a.id) for a in task.known]
+    known = [Attractor(a.points.copy(), a.period, a.tol, a.scale, a.id, a.quasi_periodic) for a in task.known]
     n = task.starts.shape[0]
     labels = np.empty(n, dtype=np.int64)
     periods = np.empty(n, dtype=np.int64)
