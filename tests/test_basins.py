@@ -40,6 +40,7 @@ from rotorrub.basins import (
     perturbed_starts,
     set_distance,
     stability,
+    status_counts,
 )
 from rotorrub.integrate import Dopri5
 from rotorrub.system import RHS_SIG, System
@@ -344,6 +345,21 @@ def run_cli(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "rotorrub", *args], capture_output=True, text=True, timeout=300)
 
 
+def _every_start_counted(out: dict) -> None:
+    """The JSON contract of one speed: each category a share with its count and 95 % Wilson interval,
+    all shares summing to 1 and all counts to the starts."""
+    from rotorrub.basins import wilson_interval
+
+    shares = [*out["attractors"], out["unresolved"], out["failed"]]
+    assert all({"regime", "period", "fraction"} <= set(a) for a in out["attractors"])
+    assert sum(c["fraction"] for c in shares) == pytest.approx(1.0)
+    assert sum(c["count"] for c in shares) == out["starts"]
+    for c in shares:
+        assert c["interval"] == pytest.approx(list(wilson_interval(c["count"], out["starts"])))
+        assert c["interval"][0] <= c["fraction"] <= c["interval"][1]
+    assert sum(out["failed"]["status"].values()) == sum(out["failed"]["kind"].values()) == out["failed"]["count"]
+
+
 def test_rotor_coexistence_at_800_as_reported(tmp_path):
     """The issue's observation (each start classified separately): on a 5 x 5 grid of x1, y1 in
     [-1.5, 1.5] h at 800 rad/s (mu = 0.015), 8 starts reach a period-1 full-rub orbit, 17 a chaotic
@@ -361,7 +377,7 @@ def test_rotor_coexistence_at_800_as_reported(tmp_path):
     assert by_regime[("chaotic", None, "partial")]["mle"] > 0
     keys = {"id", "regime", "period", "mle", "rub", "whirl", "poincare", "fraction", "uncertainty"}
     assert all(keys <= set(a) for a in out["attractors"])
-    assert sum(a["fraction"] for a in out["attractors"]) + out["unresolved"] + out["failed"] == pytest.approx(1.0)
+    _every_start_counted(out)
     assert fig.stat().st_size > 0
     import xarray as xr
 
@@ -449,7 +465,7 @@ def test_cli_fractions_over_speed_json_contract(tmp_path):
     assert set(out) == {"speeds", "results"} and out["speeds"] == [790.0, 800.0]
     for speed, r in zip(out["speeds"], out["results"], strict=True):
         assert r["speed"] == speed and r["starts"] == 4 and r["entropy"] is None
-        assert sum(a["fraction"] for a in r["attractors"]) + r["unresolved"] + r["failed"] == pytest.approx(1.0)
+        _every_start_counted(r)
     assert fig.stat().st_size > 0
 
 
@@ -487,7 +503,10 @@ def test_a_block_where_every_start_fails_is_reported_not_raised():
     starts = box_starts(np.zeros(2), [(0, 1.0, 2.0)], 12, seed=3)
     res = assign(blow_up, SOLVER, starts)
     assert res.attractors == [] and np.all(res.labels == FAILED)
-    assert basin_fractions(res.labels, res.ids)[FAILED].fraction == 1.0
+    fr = basin_fractions(res.labels, res.ids)[FAILED]
+    assert fr.fraction == 1.0 and fr.uncertainty == 0.0
+    assert fr.low == pytest.approx(12 / (12 + 1.959963984540054 ** 2)) and fr.high == 1.0  # Wilson at f = 1: n / (n + z^2)
+    assert status_counts(res.labels, res.status) == {"blow-up": 12}
 
 
 # ---- issue 22: budget, library input, exit code -----------------------------------------------------------
@@ -549,3 +568,55 @@ def test_basins_library_refuses_a_dict_and_a_third_grid_axis():
         rotor_basins(p, "800", samples=2, box={"x1": (-1, 1)})
     with pytest.raises(ParameterError, match="speeds: 1e\\+300 rad/s is beyond any rotor"):
         rotor_fractions(p, np.array([700.0, 1e300]), box={"x1": (-1, 1)}, samples=2)
+
+
+def _nothing_settled(params, spec, **_):
+    """A speed's result where no start settled: 3 unresolved, 1 bearing failure (no integration run)."""
+    from rotorrub.basins import Assignment
+    from rotorrub.rotor_basins import RotorBasins, rotor_box
+
+    starts = rotor_box(params, {"x1": (-1.5, 1.5)}, 4, 0, None)
+    res = Assignment(labels=np.array([UNRESOLVED, UNRESOLVED, FAILED, UNRESOLVED]),
+                     status=np.array(["ok", "ok", "bearing-failure", "ok"], dtype=object), periods=np.full(4, 600))
+    return RotorBasins(params=params, speed=spec.speed, starts=starts, assignment=res, descriptions=[],
+                       settings=MapperSettings(), solver=SOLVER)
+
+
+def test_a_speed_where_no_start_settled_says_so_in_the_json_the_text_and_the_report(capfd, monkeypatch):
+    import rotorrub.rotor_basins as rb
+    from rotorrub.cli.main import main
+    from rotorrub.reproduce.report import _claim_cell
+
+    monkeypatch.setattr(rb, "run_basins", _nothing_settled)
+    args = ["basins", "--preset", "paper-rigid-calibrated", "--speed", "2170", "--samples", "4", "--no-progress", "--workers", "1"]
+    assert main([*args, "--json"]) == 0
+    out = json.loads(capfd.readouterr().out)
+    _every_start_counted(out)
+    assert out["attractors"] == [] and out["unresolved"]["count"] == 3
+    assert out["failed"]["status"] == {"bearing-failure": 1} and out["failed"]["kind"] == {"physical": 1}
+    assert main(args) == 0
+    text = capfd.readouterr().out
+    assert "no start settled on an attractor: 3 unresolved, 1 failed" in text
+    assert "failed 0.250 [0.046, 0.699] (1): physical 1" in text
+    cats = [{"category": "unresolved", **out["unresolved"]}, {"category": "failed", **out["failed"]}]
+    cell = _claim_cell({"chaotic_fraction": 0.0, "uncertainty": 0.0, "chaotic_interval": [0.0, 0.49], "attractors": 0,
+                        "categories": cats})
+    assert cell == "no start settled: unresolved 0.75 [0.30, 0.95]; failed 0.25 [0.05, 0.70] (physical 1) (0)"
+    assert "0.00 +- 0.00" not in cell
+
+
+def test_report_cells_give_every_category_with_its_interval():
+    from rotorrub.reproduce.report import _claim_cell
+
+    def share(cat, count, n=20, **extra):
+        from rotorrub.basins import wilson_interval
+
+        return {"category": cat, "fraction": count / n, "interval": list(wilson_interval(count, n)), "count": count, **extra}
+
+    cats = [share("period-3", 12), share("quasi-periodic", 6), share("unresolved", 2), share("failed", 0, kind={})]
+    cell = _claim_cell({"chaotic_fraction": 0.0, "uncertainty": 0.0, "chaotic_interval": [0.0, 0.16], "attractors": 2,
+                        "categories": cats})
+    assert cell == ("chaotic 0.00 [0.00, 0.16]; period-3 0.60 [0.39, 0.78]; quasi-periodic 0.30 [0.15, 0.52]; "
+                    "unresolved 0.10 [0.03, 0.30] (2)")
+    # A findings file of the previous format still renders.
+    assert _claim_cell({"chaotic_fraction": 0.5, "uncertainty": 0.1, "attractors": 1}) == "0.50 +- 0.10 (1)"

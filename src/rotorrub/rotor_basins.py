@@ -33,6 +33,7 @@ from .basins import (
     Assignment,
     Attractor,
     Entropy,
+    Fraction,
     MapperSettings,
     assign,
     basin_entropy,
@@ -42,6 +43,8 @@ from .basins import (
     grid_starts,
     perturbed_starts,
     stability,
+    status_counts,
+    wilson_interval,
 )
 from .integrate import Solver
 from .jobs import default_solver
@@ -210,6 +213,18 @@ def describe(params: Params, speed: float, attractor: Attractor, *, solver: Solv
     return out
 
 
+def share_json(f: Fraction) -> dict[str, Any]:
+    """One category's share in the JSON: ``fraction``, ``uncertainty`` (binomial standard error),
+    ``interval`` (95 % Wilson, [low, high]) and ``count`` of starts."""
+    return {"fraction": finite_or_none(f.fraction), "uncertainty": finite_or_none(f.uncertainty),
+            "interval": [finite_or_none(f.low), finite_or_none(f.high)], "count": int(f.count)}
+
+
+def category_label(regime: str | None, period: int | None) -> str:
+    """An attractor's category in words: ``period-3``, ``quasi-periodic``, ``chaotic``, ..."""
+    return f"period-{period}" if regime == "period-n" and period else str(regime)
+
+
 # ---- one speed -----------------------------------------------------------------------
 
 
@@ -258,8 +273,25 @@ class RotorBasins:
         return basin_fractions(self.labels, self.assignment.ids)
 
     def summary(self) -> dict[str, Any]:
-        """The JSON of ``rotorrub basins --json`` at one speed."""
+        """The JSON of ``rotorrub basins --json`` at one speed.
+
+        Every start is in one category: an attractor (each with its
+        ``regime``, ``period`` and ``fraction``), ``unresolved`` or
+        ``failed``; these two are objects like an attractor's share
+        (:func:`share_json`), ``failed`` with the integrator ``status`` and
+        the ``kind`` (:func:`rotorrub.simulation.failure_kind`) counted.
+        All the fractions sum to 1.
+        """
+        from .simulation import failure_kind
+
         fr = self.fractions()
+        failed = share_json(fr[FAILED])
+        failed["status"] = status_counts(self.labels, self.assignment.status)
+        kinds: dict[str, int] = {}
+        for st, c in failed["status"].items():
+            kind = failure_kind(st, self.solver) or "none"
+            kinds[kind] = kinds.get(kind, 0) + c
+        failed["kind"] = kinds
         atts = []
         for att, d in zip(self.attractors, self.descriptions, strict=True):
             f = fr[att.id]
@@ -272,8 +304,7 @@ class RotorBasins:
                 "whirl": d["whirl"],
                 "amplitude": d["amplitude"],
                 "poincare": [[finite_or_none(v) for v in row] for row in att.representative(REPRESENTATIVE_POINTS)],
-                "fraction": f.fraction,
-                "uncertainty": f.uncertainty,
+                **share_json(f),
             })
         ent = None
         if self.entropy is not None:
@@ -284,8 +315,8 @@ class RotorBasins:
             "states": list(self.params.state_names),
             "starts": int(self.labels.size),
             "attractors": atts,
-            "unresolved": fr[UNRESOLVED].fraction,
-            "failed": fr[FAILED].fraction,
+            "unresolved": share_json(fr[UNRESOLVED]),
+            "failed": failed,
             "entropy": ent,
         }
 
@@ -320,6 +351,8 @@ class RotorBasins:
                 "attractor_points": (("attractor", "point", "state"), pts, {"long_name": "stored Poincare points (NaN padded)"}),
                 "attractor_period": (("attractor",), np.array([a.period for a in self.attractors], dtype="i4"),
                                      {"long_name": "period n of the orbit (0: a cloud)"}),
+                "attractor_quasi_periodic": (("attractor",), np.array([a.quasi_periodic for a in self.attractors], dtype="i1"),
+                                             {"long_name": "1: a cloud on a closed invariant curve (a torus)"}),
             },
             coords={**coords, "state": names, "attractor": [a.id for a in self.attractors]},
             attrs={
@@ -644,10 +677,13 @@ def _read_step(path: str, index: int, params, starts, settings, solver, seed, bo
 
     ds = xr.open_zarr(path, group=f"speed_{index:04d}", consolidated=False).load()
     atts = []
+    # Stores written before tori were recognised have no flag: their clouds read as not quasi-periodic.
+    torus = ds["attractor_quasi_periodic"].values if "attractor_quasi_periodic" in ds else np.zeros(ds.sizes["attractor"])
     for k, aid in enumerate(ds["attractor"].values):
         pts = ds["attractor_points"].values[k]
         pts = pts[np.all(np.isfinite(pts), axis=1)]
-        atts.append(Attractor(pts, int(ds["attractor_period"].values[k]), settings.tol, settings.scale, int(aid)))
+        atts.append(Attractor(pts, int(ds["attractor_period"].values[k]), settings.tol, settings.scale, int(aid),
+                              bool(torus[k])))
     status = np.array([STATUS_NAMES.get(int(c), "not-computed") for c in ds["status"].values.ravel()], dtype=object)
     res = Assignment(labels=ds["label"].values.ravel().astype(np.int64), status=status,
                      periods=ds["revolutions"].values.ravel().astype(np.int64), attractors=atts)
@@ -692,24 +728,47 @@ def compare_with_branches(result: RotorFractions, branches: Sequence[Mapping[str
 # ---- for the reproduction (issue 16 item 5) ---------------------------------------------------
 
 
+def categories(result: RotorBasins) -> list[dict[str, Any]]:
+    """Every start of one speed in one category: the attractors grouped by category (``period-n``,
+    ``quasi-periodic``, ``chaotic``, ...; :func:`category_label`), then ``unresolved`` and ``failed``
+    (with the failure ``kind`` counted), each with :func:`share_json`'s fraction and interval.
+    The fractions sum to 1."""
+    s = result.summary()
+    n = s["starts"]
+    counts: dict[str, int] = {}
+    for a in s["attractors"]:
+        key = category_label(a["regime"], a["period"])
+        counts[key] = counts.get(key, 0) + a["count"]
+    out = []
+    for key, c in counts.items():
+        f = c / n
+        low, high = wilson_interval(c, n)
+        out.append({"category": key, **share_json(Fraction(f, math.sqrt(f * (1 - f) / n), c, low, high))})
+    out.append({"category": "unresolved", **s["unresolved"]})
+    out.append({"category": "failed", **s["failed"]})
+    return out
+
+
 def chaotic_basin_fraction(params: Params, speeds: Sequence[float], *, samples: int = 100,
                            box: Mapping[str, tuple[float, float]] | None = None, seed: int = 0,
                            executor: Any | None = None) -> list[dict[str, Any]]:
     """Per speed: the share of random starts (disk position in ``box``, default x1, y1 in
-    [-1.5, 1.5] h, at rest otherwise) ending on a chaotic attractor, its standard error, and the
-    number of attractors. The reproduction compares this between a rigid stator and stator
-    dynamics (calibrated and uncalibrated bearing) at the speeds where chaos is found."""
+    [-1.5, 1.5] h, at rest otherwise) ending on a chaotic attractor, its standard error and 95 %
+    Wilson ``chaotic_interval``, the number of attractors, the ``unresolved`` and ``failed`` shares
+    (:func:`share_json` objects) and every category (:func:`categories`). The reproduction
+    compares this between a rigid stator and stator dynamics (calibrated and uncalibrated bearing)
+    at the speeds where chaos is found."""
     box = box or DEFAULT_BOX
     fr = rotor_fractions(params, speeds, box=box, samples=samples, seed=seed, executor=executor)
     out = []
     for r in fr.results:
-        fracs = r.fractions()
-        chaotic = [a["id"] for a in r.descriptions if a["regime"] == "chaotic"]
-        f = sum(fracs[i].fraction for i in chaotic)
+        cats = categories(r)
         n = r.labels.size
+        count = next((c["count"] for c in cats if c["category"] == "chaotic"), 0)
+        f = count / n
         out.append({"speed": r.speed, "chaotic_fraction": f, "uncertainty": math.sqrt(f * (1 - f) / n),
-                    "attractors": len(r.attractors), "unresolved": fracs[UNRESOLVED].fraction,
-                    "failed": fracs[FAILED].fraction})
+                    "chaotic_interval": list(wilson_interval(count, n)), "starts": int(n),
+                    "attractors": len(r.attractors), "unresolved": cats[-2], "failed": cats[-1], "categories": cats})
     return out
 
 
@@ -730,6 +789,30 @@ def initial_state(params: Params, y0: np.ndarray | None = None) -> np.ndarray:
     return y
 
 
+def claim_cell(cell: Mapping[str, Any]) -> str:
+    """One model's cell of the basins table: the chaotic fraction and every other category present,
+    each with its 95 % Wilson interval; a speed where no start settled says so instead of 0.00."""
+    def part(c: Mapping[str, Any]) -> str:
+        lo, hi = c["interval"]
+        return f"{c['category']} {c['fraction']:.2f} [{lo:.2f}, {hi:.2f}]"
+
+    cats = cell["categories"]
+    settled = [c for c in cats if c["category"] not in ("unresolved", "failed") and c["count"]]
+    rest = [c for c in cats if c["category"] in ("unresolved", "failed") and c["count"]]
+    if not settled:
+        return "no start settled: " + "; ".join(part(c) + _kinds(c) for c in rest)
+    # The chaotic share leads every cell, also at 0 (with its interval): it is what the claim is about.
+    settled.sort(key=lambda c: c["category"] != "chaotic")
+    lo, hi = cell["chaotic_interval"]
+    chaotic = [] if settled[0]["category"] == "chaotic" else [f"chaotic 0.00 [{lo:.2f}, {hi:.2f}]"]
+    return "; ".join(chaotic + [part(c) + _kinds(c) for c in settled + rest])
+
+
+def _kinds(c: Mapping[str, Any]) -> str:
+    kinds = c.get("kind") or {}
+    return " (" + ", ".join(f"{k} {n}" for k, n in kinds.items()) + ")" if kinds else ""
+
+
 def central_claim_basins(models: Mapping[str, Params], speeds: Sequence[float], *, samples: int = 100, seed: int = 0,
                          box: Mapping[str, tuple[float, float]] | None = None, executor: Any | None = None) -> dict[str, Any]:
     """The paper's central claim (stator dynamics turn chaos into periodic motion) on basins.
@@ -738,8 +821,9 @@ def central_claim_basins(models: Mapping[str, Params], speeds: Sequence[float], 
     "stator-calibrated": ...}``. At every speed, each model's chaotic basin
     fraction (:func:`chaotic_basin_fraction`, the same seeded starts) and
     its number of attractors. Returns ``{"speeds", "rows": [{speed, <label>:
-    {chaotic_fraction, uncertainty, attractors}}], "lines": side-by-side
-    text, "multi": {label: speeds with more than one attractor},
+    {chaotic_fraction, uncertainty, chaotic_interval, starts, attractors,
+    unresolved, failed, categories}}], "lines": side-by-side text (cells of
+    :func:`claim_cell`), "multi": {label: speeds with more than one attractor},
     "verdict"}``; the verdict compares the first model with each other one:
     the claim holds on these speeds for a model whose chaotic fraction is
     below the first model's by more than 3 standard errors wherever the
@@ -753,8 +837,9 @@ def central_claim_basins(models: Mapping[str, Params], speeds: Sequence[float], 
         cells = []
         for k in labels:
             c = per[k][i]
-            row[k] = {"chaotic_fraction": c["chaotic_fraction"], "uncertainty": c["uncertainty"], "attractors": c["attractors"]}
-            cells.append(f"{c['chaotic_fraction']:.2f} +- {c['uncertainty']:.2f} ({c['attractors']} att.)")
+            row[k] = {key: c[key] for key in ("chaotic_fraction", "uncertainty", "chaotic_interval", "starts", "attractors",
+                                              "unresolved", "failed", "categories")}
+            cells.append(claim_cell(row[k]))
         rows.append(row)
         lines.append(f"{float(w):>13.1f}  " + "  ".join(f"{t:>24}" for t in cells))
     base = labels[0]

@@ -13,10 +13,21 @@ is :mod:`rotorrub.rotor_basins`.
 from .attractors import Attractor, match_attractors, set_distance
 from .continuation import ParameterStep, continue_fractions
 from .mapper import FAILED, UNRESOLVED, Assignment, MapperSettings, assign, follow
-from .measures import Entropy, Fraction, basin_entropy, basin_fractions, box_starts, grid_starts, perturbed_starts, stability
+from .measures import (
+    Entropy,
+    Fraction,
+    basin_entropy,
+    basin_fractions,
+    box_starts,
+    grid_starts,
+    perturbed_starts,
+    stability,
+    status_counts,
+    wilson_interval,
+)
 
 __all__ = [
     "FAILED", "UNRESOLVED", "Assignment", "Attractor", "Entropy", "Fraction", "MapperSettings", "ParameterStep",
     "assign", "basin_entropy", "basin_fractions", "box_starts", "continue_fractions", "follow", "grid_starts",
-    "match_attractors", "perturbed_starts", "set_distance", "stability",
+    "match_attractors", "perturbed_starts", "set_distance", "stability", "status_counts", "wilson_interval",
 ]

@@ -3,9 +3,13 @@
 * :func:`grid_starts`, :func:`box_starts`: starts on a grid in a slice of
   chosen coordinates, or uniform at random in a box (seeded).
 * :func:`basin_fractions`: share of starts per attractor, with the binomial
-  standard error ``sqrt(f (1 - f) / N)`` (exact for independent uniform
-  samples; on a grid only a nominal figure, the grid is not random).
-  Unresolved and failed starts are their own shares, so all sum to 1.
+  standard error ``sqrt(f (1 - f) / N)`` and the 95 % Wilson score interval
+  (:func:`wilson_interval`; both exact in their assumptions for independent
+  uniform samples, on a grid only nominal figures, the grid is not random).
+  The Wilson interval is the one to read at a share of 0 or 1, where the
+  standard error is 0 while ``N`` starts only bound the share to about
+  ``3.8 / N``. Unresolved and failed starts are their own shares, so all
+  sum to 1; :func:`status_counts` says how the failed ones failed.
 * :func:`basin_entropy`: Daza, Wagemakers, Georgeot, Guery-Odelin and
   Sanjuan, Sci. Rep. 6:31416 (2016). The image is tiled with boxes of
   ``eps x eps`` pixels (incomplete boxes at the far edges dropped); in box
@@ -57,18 +61,43 @@ def box_starts(base: np.ndarray, box: Sequence[tuple[int, float, float]], sample
     return starts
 
 
+WILSON_Z = 1.959963984540054  # two-sided 95 % normal quantile
+
+
+def wilson_interval(count: int, n: int, z: float = WILSON_Z) -> tuple[float, float]:
+    """Wilson score interval of a binomial share ``count / n`` (95 % for the default ``z``); NaNs for ``n = 0``.
+
+    ``(f + z^2 / 2n -+ z sqrt(f (1 - f) / n + z^2 / 4n^2)) / (1 + z^2 / n)``:
+    unlike ``f -+ z se`` it stays inside [0, 1] and does not shrink to a
+    point at ``f = 0`` or 1 (Wilson, J. Am. Stat. Assoc. 22:209, 1927).
+    """
+    if n <= 0:
+        return math.nan, math.nan
+    f = count / n
+    z2 = z * z
+    centre = (f + z2 / (2 * n)) / (1 + z2 / n)
+    half = z * math.sqrt(f * (1 - f) / n + z2 / (4 * n * n)) / (1 + z2 / n)
+    # Exact at the ends: there the formula's bound is 0 or 1 only up to round-off.
+    low = 0.0 if count <= 0 else max(0.0, centre - half)
+    high = 1.0 if count >= n else min(1.0, centre + half)
+    return low, high
+
+
 @dataclass(frozen=True)
 class Fraction:
-    """Share of the starts and its standard error (binomial, see the module docstring)."""
+    """Share of the starts, its standard error and its 95 % Wilson interval ``[low, high]`` (module docstring)."""
 
     fraction: float
     uncertainty: float
     count: int
+    low: float = math.nan
+    high: float = math.nan
 
 
 def _share(count: int, n: int) -> Fraction:
     f = count / n if n else math.nan
-    return Fraction(f, math.sqrt(f * (1.0 - f) / n) if n else math.nan, count)
+    low, high = wilson_interval(count, n)
+    return Fraction(f, math.sqrt(f * (1.0 - f) / n) if n else math.nan, count, low, high)
 
 
 def basin_fractions(labels: np.ndarray, ids: Sequence[int]) -> dict[int, Fraction]:
@@ -79,6 +108,14 @@ def basin_fractions(labels: np.ndarray, ids: Sequence[int]) -> dict[int, Fractio
     out[UNRESOLVED] = _share(int(np.sum(labels == UNRESOLVED)), n)
     out[FAILED] = _share(int(np.sum(labels == FAILED)), n)
     return out
+
+
+def status_counts(labels: np.ndarray, status: Sequence[str], label: int = FAILED) -> dict[str, int]:
+    """How many starts with ``label`` (default :data:`FAILED`) ended with each integrator status, by status."""
+    labels = np.asarray(labels).ravel()
+    status = np.asarray(status, dtype=object).ravel()
+    names, counts = np.unique(status[labels == label].astype(str), return_counts=True)
+    return {str(k): int(c) for k, c in zip(names, counts, strict=True)}
 
 
 @dataclass(frozen=True)

@@ -273,14 +273,25 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
         with one_line_errors():
             res.to_zarr(store, overwrite=overwrite)
 
+    def share(c: dict) -> str:
+        lo, hi = c["interval"]
+        return f"{c['fraction']:.3f} [{lo:.3f}, {hi:.3f}] ({c['count']})"
+
     def text() -> None:
+        from ..rotor_basins import category_label
+
         for s in summary.get("results", [summary]):
-            click.echo(f"speed {s['speed']:g} rad/s: {len(s['attractors'])} attractor(s) from {s['starts']} starts")
+            click.echo(f"speed {s['speed']:g} rad/s: {len(s['attractors'])} attractor(s) from {s['starts']} starts "
+                       "(fraction [95 % Wilson interval] (starts))")
             for a in s["attractors"]:
-                reg = f"period-{a['period']}" if a["regime"] == "period-n" else a["regime"]
-                click.echo(f"  #{a['id']} {reg}, {a['rub']} rub, whirl {a['whirl']}, amplitude {fmt_num(a['amplitude'])}, "
-                           f"mle {fmt_num(a['mle'])}: fraction {a['fraction']:.3f} +- {a['uncertainty']:.3f}")
-            click.echo(f"  unresolved {s['unresolved']:.3f}, failed {s['failed']:.3f}")
+                click.echo(f"  #{a['id']} {category_label(a['regime'], a['period'])}, {a['rub']} rub, whirl {a['whirl']}, "
+                           f"amplitude {fmt_num(a['amplitude'])}, mle {fmt_num(a['mle'])}: fraction {share(a)}")
+            un, fa = s["unresolved"], s["failed"]
+            kinds = ", ".join(f"{k} {n}" for k, n in fa["kind"].items())
+            click.echo(f"  unresolved {share(un)}, failed {share(fa)}" + (f": {kinds}" if kinds else ""))
+            if not s["attractors"]:
+                # Spelled out: a speed with no attractor is not one without chaos.
+                click.echo(f"  no start settled on an attractor: {un['count']} unresolved, {fa['count']} failed")
             if s.get("entropy"):
                 e = s["entropy"]
                 click.echo(f"  basin entropy S_b = {e['basin']:.3f}, boundary S_bb = {e['boundary']:.3f} (eps {e['eps']} px)"

@@ -238,24 +238,35 @@ def _branch_blocks(br: dict[str, Any]) -> list[Block]:
     return blocks
 
 
+def _claim_cell(cell: dict[str, Any]) -> str:
+    """A model's cell; a findings file written before the categories were recorded keeps its old cell."""
+    if "categories" not in cell:
+        return f"{cell['chaotic_fraction']:.2f} +- {cell['uncertainty']:.2f} ({cell['attractors']})"
+    from ..rotor_basins import claim_cell
+
+    return f"{claim_cell(cell)} ({cell['attractors']})"
+
+
 def _basin_blocks(bas: dict[str, Any]) -> list[Block]:
     """The central claim on basins: chaotic basin fractions, rigid stator against stator dynamics."""
     B = Block
     blocks = [B("h2", "The central claim on basins of attraction"),
               B("p", "At each speed where `classify` from rest finds chaos in either model (every 10 rad/s), or where "
                      "a stable orbit coexists with it, random starts (seeded, the same for both models) are sorted into "
-                     "attractors (`rotorrub basins`); the table gives each model's chaotic basin fraction with its "
-                     "standard error and its number of attractors.")]
+                     "attractors (`rotorrub basins`); each cell gives the model's chaotic basin fraction and then "
+                     "every other category its starts fell in (period n, quasi-periodic, unresolved, failed with its "
+                     "kind), each with its 95 % Wilson interval [low, high], and the number of attractors in "
+                     "parentheses. A speed where no start settled on an attractor says so: it is not a speed without "
+                     "chaos.")]
     for label, res in bas.items():
         blocks.append(B("h3", f"{label} bearing"))
         if not res.get("speeds"):
             blocks.append(B("p", res["verdict"]))
             continue
         models = [k for k in res["rows"][0] if k != "speed"]
-        rows = [[f"{r['speed']:g}"] + [f"{r[k]['chaotic_fraction']:.2f} +- {r[k]['uncertainty']:.2f} ({r[k]['attractors']})"
-                                       for k in models] for r in res["rows"]]
+        rows = [[f"{r['speed']:g}"] + [_claim_cell(r[k]) for k in models] for r in res["rows"]]
         multi = "; ".join(f"{k}: {len(v)} speeds" for k, v in res.get("multi", {}).items())
-        blocks += [B("table", (["speed [rad/s]"] + [f"{k}: chaotic fraction (attractors)" for k in models], rows)),
+        blocks += [B("table", (["speed [rad/s]"] + [f"{k}: fractions by category (attractors)" for k in models], rows)),
                    B("p", f"More than one attractor: {multi or 'none'}. **Verdict:** {res['verdict']}")]
     return blocks
 
