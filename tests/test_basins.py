@@ -620,3 +620,34 @@ def test_report_cells_give_every_category_with_its_interval():
                     "unresolved 0.10 [0.03, 0.30] (2)")
     # A findings file of the previous format still renders.
     assert _claim_cell({"chaotic_fraction": 0.5, "uncertainty": 0.1, "attractors": 1}) == "0.50 +- 0.10 (1)"
+
+
+def test_a_store_written_before_tori_were_flagged_still_opens(tmp_path):
+    """A speed group without ``attractor_quasi_periodic`` (the earlier format) reads back, its clouds not tori;
+    one with it keeps the flag."""
+    import xarray as xr
+
+    from rotorrub.basins import Assignment, Attractor
+    from rotorrub.params import load_params
+    from rotorrub.rotor_basins import RotorBasins, _read_step, rotor_box
+
+    params = load_params("paper-rigid-calibrated")
+    starts = rotor_box(params, {"x1": (-1.5, 1.5)}, 2, 0, None)
+    torus = Attractor(np.random.default_rng(0).normal(size=(50, params.n_states)), 0, 0.02, 0.1, 1, True)
+    desc = {"id": 1, "regime": "quasi-periodic", "period": None, "mle": 0.0, "rub": "partial", "whirl": "forward",
+            "amplitude": 1.0}
+    res = Assignment(labels=np.array([1, 1]), status=np.array(["ok", "ok"], dtype=object), periods=np.full(2, 60),
+                     attractors=[torus])
+    r = RotorBasins(params=params, speed=2170.0, starts=starts, assignment=res, descriptions=[desc],
+                    settings=MapperSettings(scale=0.1), solver=SOLVER)
+    from rotorrub.stores import quiet_zarr
+
+    ds = r.to_dataset()
+    with quiet_zarr():
+        for index, data in enumerate((ds, ds.drop_vars("attractor_quasi_periodic"))):
+            data.to_zarr(tmp_path / "f.zarr", group=f"speed_{index:04d}", mode="w", consolidated=False)
+    new, old = (_read_step(str(tmp_path / "f.zarr"), i, params, starts, r.settings, SOLVER, 0, None) for i in (0, 1))
+    assert new.attractors[0].quasi_periodic and not old.attractors[0].quasi_periodic
+    np.testing.assert_allclose(old.attractors[0].points, torus.points)
+    assert old.summary()["attractors"][0]["regime"] == "quasi-periodic"  # the description is stored as it was
+    assert xr.open_zarr(tmp_path / "f.zarr", group="speed_0001", consolidated=False)["label"].size == 2
