@@ -234,6 +234,24 @@ def test_two_tori_are_two_quasi_periodic_attractors_with_and_without_the_early_s
     assert early.periods.mean() < full.periods.mean() / 3  # later starts stop early on the known torus
 
 
+def test_the_torus_test_tells_an_invariant_circle_from_a_thin_strange_attractor():
+    """Henon's attractor (a = 1.4, b = 0.3) has a section dimension of ~1.2, below the curve threshold of 1.5, like a
+    circle; the 0-1 test (K ~ 1) tells it from the rigid rotation of a circle by the golden angle (K ~ 0)."""
+    from rotorrub.analysis.classify import CURVE_DIMENSION, section_dimension
+    from rotorrub.basins.mapper import _quasi_periodic
+
+    x, y, henon = 0.1, 0.1, []
+    for i in range(1400):
+        x, y = 1.0 - 1.4 * x * x + y, 0.3 * x
+        if i >= 1000:
+            henon.append((x, y))
+    henon = np.array(henon)
+    angle = 2 * math.pi * GOLDEN * np.arange(400)
+    circle = np.c_[np.cos(angle), np.sin(angle)]
+    assert section_dimension(henon) < CURVE_DIMENSION and section_dimension(circle) < CURVE_DIMENSION
+    assert _quasi_periodic(circle, MapperSettings()) and not _quasi_periodic(henon, MapperSettings())
+
+
 def _same_assignment(a, b) -> bool:
     """Labels equal once attractor ids are paired by the distance of their Poincare sets."""
     pair = {}

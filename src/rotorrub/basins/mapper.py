@@ -32,10 +32,12 @@ system); after every chunk its stroboscopic samples are tested, in order:
    later starts find a dense set to land on.
 
    **Quasi-periodic** (a torus, its section a closed invariant curve): a
-   new cloud whose points, all of them after sampling on, have the
-   correlation dimension of a curve
+   new cloud whose points, all of them after sampling on (one start's
+   contiguous samples: the 0-1 test needs a time series, not a merged
+   cloud), have the correlation dimension of a curve
    (:func:`~rotorrub.analysis.classify.section_dimension` below
-   :data:`~rotorrub.analysis.classify.CURVE_DIMENSION`, 1.5), are regular
+   :data:`~rotorrub.analysis.classify.CURVE_DIMENSION`, 1.5, over the
+   states that move by more than ``period_tol`` of its size), are regular
    by the 0-1 test (:func:`~rotorrub.analysis.classify.zero_one_test` on the
    state of largest spread, ``K`` below :data:`ZERO_ONE_REGULAR`; a strange
    attractor of dimension below 1.5, such as Henon's, has ``K`` near 1) and
@@ -207,7 +209,7 @@ def follow(system: System, solver: Solver, y0: np.ndarray, known: list[Attractor
     half = pts.shape[0] // 2
     first = Attractor(pts[:half].copy(), 0, s.tol, s.scale)
     stationary = first.coverage(pts[half:]) >= STATIONARY_COVERAGE
-    curve = _on_curve(pts)
+    curve = _on_curve(pts, s)
     if not (stationary or curve):
         return Outcome(UNRESOLVED, "ok", k, y.copy())
     # A curve is sampled long enough for the 0-1 test, which tells it from a thin strange attractor.
@@ -222,22 +224,26 @@ def follow(system: System, solver: Solver, y0: np.ndarray, known: list[Attractor
             y = tr.y_final
         elif not stationary:
             return Outcome(UNRESOLVED, "ok", k, y.copy())
-    torus = curve and _quasi_periodic(pts)
+    torus = curve and _quasi_periodic(pts, s)
     if not (stationary or torus):
         return Outcome(UNRESOLVED, "ok", k, y.copy())
     cloud = Attractor(pts.copy(), 0, s.tol, s.scale, quasi_periodic=torus)
     return Outcome(add_attractor(known, cloud), "ok", k, y.copy())
 
 
-def _on_curve(pts: np.ndarray) -> bool:
+def _on_curve(pts: np.ndarray, s: MapperSettings) -> bool:
     """Whether section points have the correlation dimension of a curve (NaN, too few points: no)."""
-    dim = section_dimension(pts)
+    # A state constant on the attractor (within period_tol of its size) is left out: scaled by its
+    # spread, as section_dimension scales every state, its round-off would fill a dimension.
+    size = max(float(np.abs(pts).max()), s.scale)
+    moving = np.ptp(pts, axis=0) > s.period_tol * size
+    dim = section_dimension(pts[:, moving])
     return bool(math.isfinite(dim) and dim < CURVE_DIMENSION)
 
 
-def _quasi_periodic(pts: np.ndarray) -> bool:
+def _quasi_periodic(pts: np.ndarray, s: MapperSettings) -> bool:
     """Whether section points lie on a closed invariant curve: a curve, regular by the 0-1 test, not drifting."""
-    if not (_on_curve(pts) and window_settled(pts)):
+    if not (_on_curve(pts, s) and window_settled(pts)):
         return False
     # The state of largest spread carries the motion (another may be constant on the attractor).
     k = zero_one_test(pts[:, int(np.argmax(np.ptp(pts, axis=0)))])
