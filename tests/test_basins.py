@@ -9,7 +9,8 @@ by a separate fixed-step numpy RK4 script (tests/data/duffing_basin_reference.py
 its result beside it); a forced damped linear oscillator (one attractor,
 its stroboscopic point in closed form); the early stop against running every
 start to the maximum (also on Ueda's chaotic attractor, which must come out as one
-cloud); the basin entropy of an image with a straight boundary
+cloud, and on two coexisting tori whose sections are ellipses in closed form, each
+a quasi-periodic attractor); the basin entropy of an image with a straight boundary
 in closed form; and, for the rotor, the coexistence the issue reports at
 800 rad/s (8 of a 5 x 5 grid of starts on the period-1 full-rub orbit).
 """
