@@ -14,6 +14,9 @@ and a parameter vector ``p`` (float64):
     change of ``g[k]`` marks a kink of ``rhs`` (for the rotor: ``g[0]``, the
     disk-stator contact). Integrators end steps on their zeros, and add
     their own (section planes, :mod:`rotorrub.integrate.output`) after them.
+``jvp(t, y, p, v, out)``
+    writes the Jacobian-vector product ``J v`` into ``out``; optional (the
+    tangent equations then use ``jac``, or central differences without it).
 ``monitor(t, dt, y_old, y_new, p, acc, record) -> int``
     called after every accepted step; updates the accumulators ``acc`` when
     ``record`` is true and returns a status code (0 = carry on, see
@@ -41,6 +44,7 @@ _mat = types.float64[:, ::1]
 RHS_SIG = types.void(types.float64, _vec, _vec, _vec)
 JAC_SIG = types.void(types.float64, _vec, _vec, _mat, _vec)
 EVENTS_SIG = types.void(types.float64, _vec, _vec, _vec)
+JVP_SIG = types.void(types.float64, _vec, _vec, _vec, _vec)
 MONITOR_SIG = types.int64(types.float64, types.float64, _vec, _vec, _vec, _vec, types.boolean)
 
 RhsType = types.FunctionType(RHS_SIG)
@@ -76,6 +80,12 @@ def no_jacobian(t, y, p, J, dfdt):
     """Placeholder of a system without an analytic Jacobian (integrators then use finite differences)."""
     J[:, :] = math.nan
     dfdt[:] = math.nan
+
+
+@jit(JVP_SIG)
+def no_jvp(t, y, p, v, out):
+    """Placeholder of a system without Jacobian-vector products (the tangent equations then use jac or differences)."""
+    out[:] = math.nan
 
 
 @jit(MONITOR_SIG)
@@ -127,6 +137,12 @@ class System:
     method then solves a system of half the size. ``limit_status`` is the
     name a run reports when the monitor returns
     :data:`STATUS_PHYSICAL_LIMIT` (the rotor: ``"bearing-failure"``).
+    ``jvp`` (optional) gives exact Jacobian-vector products for the tangent
+    equations. ``derivatives`` names how ``jac`` and the tangent products
+    are formed (:func:`rotorrub.analysis.tangent.system_from_function` sets
+    it: ``"analytic"``, ``"complex-step"`` or ``"central-difference"``; empty
+    for a system built directly, whose ``jac`` is analytic when given) and
+    ``derivatives_note`` why (empty when there is nothing to say).
     """
 
     rhs: Any
@@ -142,6 +158,9 @@ class System:
     second_order: bool = False
     limit_status: str = "physical-limit"
     tangent: tuple | None = None  # cached (rhs, jac, events, monitor) of the tangent system, see analysis.tangent
+    jvp: Any | None = None
+    derivatives: str = ""
+    derivatives_note: str = ""
 
     @property
     def n_states(self) -> int:

@@ -20,8 +20,11 @@ Numerical contract of :func:`continue_branch`:
   most 2 steps, shrinks by 0.6 after 5 or more, is halved after a failure
   (or a turn of the tangent by more than ~25 degrees); never above
   ``max_step``; below ``min_step`` the branch ends (status
-  ``step-too-small``). A physical failure (the rotor's bearing failure) that
-  persists down to ``min_step`` ends the branch with that status.
+  ``step-too-small``). A physical failure (the rotor's bearing failure) or
+  an integrator failure (``max-steps``, ``step-underflow``) that persists
+  down to ``min_step`` ends the branch with that status. Whatever ends a
+  branch early, its ``status`` names it and its ``message`` says why and at
+  which parameter value.
 * The branch ends where it leaves the interval between the start and ``to``
   (the last point is put exactly on the boundary by Newton at the fixed
   parameter), after ``max_points`` points, or on a failure.
@@ -300,12 +303,18 @@ class _Continuer:
             t_new = None if Fm_new is None else self.tangent(ev_new.monodromy, Fm_new, t)
             if t_new is None or t_new @ t < 0.9:
                 if ds * 0.5 < self.min_step:
+                    at = f"the branch stops at {self.value(z[size]):.10g}"
                     if ev_new is not None and not ev_new.ok:
-                        branch.status, branch.message = ev_new.status, (
-                            f"{ev_new.message}; the branch stops at {self.value(z[size]):.10g}")
+                        branch.status, branch.message = ev_new.status, f"{ev_new.message}; {at}"
                     else:
+                        if z_new is None:
+                            why = f"the corrector did not converge in {MAX_CORRECTOR} Newton steps"
+                        elif t_new is None:
+                            why = "the parameter derivative could not be formed"
+                        else:
+                            why = "the tangent turned by more than 25 degrees"
                         branch.status, branch.message = "step-too-small", (
-                            f"the corrector failed down to the smallest step at {self.value(z[size]):.10g}")
+                            f"{why} down to the smallest step ({self.min_step:.3g}); {at}")
                     break
                 ds *= 0.5
                 continue
@@ -316,9 +325,15 @@ class _Continuer:
                 y_b = z[:size] + w * (z_new[:size] - z[:size])
                 p_b = self.p(bound)
                 if p_b is None:
+                    branch.status, branch.message = "invalid-parameter", (
+                        f"the model refuses the end value {self.value(bound):.10g}; "
+                        f"the branch stops at {self.value(z[size]):.10g}")
                     break
-                y_b, ev_b, st, _, _ = newton(pmap, y_b, p_b, tol=self.tol, max_iter=MAX_CORRECTOR)
+                y_b, ev_b, st, _, msg = newton(pmap, y_b, p_b, tol=self.tol, max_iter=MAX_CORRECTOR)
                 if st != "ok":
+                    branch.status, branch.message = st, (
+                        f"no orbit at the end value {self.value(bound):.10g} ({msg}); "
+                        f"the branch stops at {self.value(z[size]):.10g}")
                     break
                 z_new, ev_new = np.concatenate([y_b, [bound]]), ev_b
                 t_new = t

@@ -181,15 +181,13 @@ class ShootingMap:
         return J
 
 
-_COMPILED: dict[tuple, System] = {}
-
-
 def make_map(system_or_function, y0, p, *, period: float | None = None, discrete: bool = False, n: int = 1,
              jac: Callable | None = None, solver: Solver | None = None, frozen: Sequence[int] = ()) -> tuple[ShootingMap, np.ndarray, np.ndarray]:
     """The period map of a System, a flow ``f(t, y, p)`` (with ``period``) or a map ``g(y, p)`` (``discrete=True``).
 
     Returns ``(map, y0, p)`` as float arrays. A Python flow is compiled once
-    per process for each (f, jac, period) and reused by later calls.
+    per process (:func:`~rotorrub.analysis.tangent.system_from_function`
+    keeps it per function), with exact tangents by default.
     Raises ValueError (or the package's ParameterError) for unusable input.
     """
     y0 = np.ascontiguousarray(np.asarray(y0, dtype=float).ravel())
@@ -227,9 +225,5 @@ def make_map(system_or_function, y0, p, *, period: float | None = None, discrete
         return ShootingMap(g=g, jac=jac, n=n, frozen=frozen, y_full=y0), y0, p
     if period is None or not (float(period) > 0 and math.isfinite(float(period))):
         raise ValueError(f"period: a forced flow needs its forcing period T > 0 (period=T), or discrete=True for a map; got {period!r}")
-    key = (system_or_function, jac, float(period), y0.size)
-    system = _COMPILED.get(key)
-    if system is None:
-        system, _ = system_from_function(system_or_function, y0, p, jac=jac, period=float(period))
-        _COMPILED[key] = system
+    system, _ = system_from_function(system_or_function, y0, p, jac=jac, period=float(period))
     return ShootingMap(system=system, n=n, solver=solver, frozen=frozen, y_full=y0), y0, p
