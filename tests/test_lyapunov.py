@@ -50,7 +50,7 @@ def oscillator(t, y, p):
 LORENZ = {"y0": [1.0, 1.0, 1.0], "p": [10.0, 28.0, 8.0 / 3.0], "t_total": 1000.0, "t_transient": 50.0}
 
 
-@pytest.mark.parametrize("jac", [None, lorenz_jac], ids=["directional-differences", "analytic-jacobian"])
+@pytest.mark.parametrize("jac", [None, lorenz_jac], ids=["complex-step", "analytic-jacobian"])
 def test_lorenz_matches_sprott(jac):
     r = max_lyapunov(lorenz, jac=jac, **LORENZ)
     assert r.mle == pytest.approx(0.9056, rel=0.02)

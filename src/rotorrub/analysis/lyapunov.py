@@ -236,7 +236,10 @@ def max_lyapunov(
     ``f(t, y, p) -> dy/dt`` (numba-compilable Python using numpy arrays; it
     is compiled here), or with ``discrete=True`` a map ``f(y, p) -> y_next``.
     ``jac(t, y, p)`` (maps: ``jac(y, p)``) returns the Jacobian; without it
-    tangent vectors use directional differences. ``t_transient`` (the time
+    a flow's tangent vectors are exact by the complex step, or central
+    differences where ``f`` is not analytic in ``y``
+    (:mod:`.tangent`), and a map's use directional differences. ``f`` is
+    compiled once per process: a second call with it compiles nothing. ``t_transient`` (the time
     discarded first) and ``t_total`` (the measuring time after it) are in
     the time units of ``f`` (maps: iterations). Vectors are renormalised
     every ``interval`` (maps: every iteration; ``interval`` is not used).

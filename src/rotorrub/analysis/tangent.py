@@ -77,6 +77,8 @@ from ..system import (
     RHS_SIG,
     System,
     block_diagonal,
+    no_events,
+    no_monitor,
     tangent_products,
 )
 
@@ -171,7 +173,7 @@ def _cs_pow_overload(a, b):
     return impl
 
 
-@nb.njit
+@nb.njit(cache=True)  # plain IEEE arithmetic: no reassociation of the products
 def _complex_int_pow(a, n):
     m = -n if n < 0 else n
     r = complex(1.0, 0.0)
@@ -320,7 +322,7 @@ def _compile_system(f: Callable, y0: np.ndarray, p: np.ndarray, jac: Callable | 
     if not note:
         try:
             same = f_complex is getattr(f, "py_func", f)  # no powers to rewrite: one dispatcher for both
-            jvp_c, jac_c = _complex_step_kernels(f_jit if same else nb.njit(f_complex), n)
+            jvp_c, jac_c = _complex_step_kernels(f_jit if same else nb.njit(f_complex), f_jit, n)
         except Exception as exc:  # numba's typing errors: f is not written for a complex state
             lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
             why = next((ln for ln in lines if ln.startswith(("No implementation", "Cannot", "Invalid use"))), lines[0] if lines else "")
@@ -333,16 +335,11 @@ def _compile_system(f: Callable, y0: np.ndarray, p: np.ndarray, jac: Callable | 
     return System(rhs=rhs, jac=None, p=p, state_names=names, derivatives="central-difference", derivatives_note=note)
 
 
-def _complex_step_kernels(f_jit, n: int):
-    """``jvp(t, y, p, v, out)`` and ``jac(t, y, p, J, dfdt)`` of ``f`` by the complex step; raises if f does not type."""
-    c_vec = types.complex128[::1]
+def _complex_step_kernels(f_jit, f_real, n: int):
+    """``jvp(t, y, p, v, out)`` and ``jac(t, y, p, J, dfdt)`` of ``f`` by the complex step; raises if f does not type.
 
-    @nb.njit(types.void(types.float64, types.float64[::1], types.float64[::1], types.float64[::1], c_vec))
-    def probe(t, y, p, v, z):  # types f for a complex state (raises here, not inside a run)
-        r = f_jit(t, z, p)
-        for i in range(n):
-            v[i] = r[i].imag
-
+    ``f_jit`` is f for a complex state, ``f_real`` the real one (for df/dt).
+    """
     @nb.njit(JVP_SIG)
     def jvp(t, y, p, v, out):
         s = 0.0
@@ -362,24 +359,21 @@ def _complex_step_kernels(f_jit, n: int):
 
     @nb.njit(JAC_SIG)
     def jac_c(t, y, p, J, dfdt):
-        z = np.empty(n, dtype=np.complex128)
+        e = np.zeros(n)
+        col = np.empty(n)
         for j in range(n):
+            e[j] = 1.0
+            jvp(t, y, p, e, col)
+            e[j] = 0.0
             for i in range(n):
-                z[i] = y[i]
-            z[j] = complex(y[j], COMPLEX_STEP)
-            r = f_jit(t, z, p)
-            for i in range(n):
-                J[i, j] = r[i].imag / COMPLEX_STEP
+                J[i, j] = col[i]
         # d f / d t by a central difference (only the implicit method uses it)
         dt = SQRT_EPS * max(1.0, abs(t))
+        a = f_real(t + dt, y, p)
+        b = f_real(t - dt, y, p)
         for i in range(n):
-            z[i] = y[i]
-        a = f_jit(t + dt, z, p)
-        b = f_jit(t - dt, z, p)
-        for i in range(n):
-            dfdt[i] = (a[i].real - b[i].real) / (2.0 * dt)
+            dfdt[i] = (a[i] - b[i]) / (2.0 * dt)
 
-    del probe
     return jvp, jac_c
 
 
@@ -549,12 +543,18 @@ def _compile_tangent(system: System, n: int, k: int) -> tuple:
             jac(t, y, p, J, dfdt)
             block_diagonal(J, dfdt, n, k, JJ, dfdt_all)
 
-    @nb.njit(EVENTS_SIG)
-    def aug_events(t, Y, p, g):
-        events(t, Y[:n].copy(), p, g)
+    # The defaults read no state, so they serve the tangent system as they are (two compilations fewer).
+    aug_events, aug_monitor = events, monitor
+    if events is not no_events:
 
-    @nb.njit(MONITOR_SIG)
-    def aug_monitor(t, dt, Y_old, Y_new, p, acc, record):
-        return monitor(t, dt, Y_old[:n].copy(), Y_new[:n].copy(), p, acc, record)
+        @nb.njit(EVENTS_SIG)
+        def aug_events(t, Y, p, g):
+            events(t, Y[:n].copy(), p, g)
+
+    if monitor is not no_monitor:
+
+        @nb.njit(MONITOR_SIG)
+        def aug_monitor(t, dt, Y_old, Y_new, p, acc, record):
+            return monitor(t, dt, Y_old[:n].copy(), Y_new[:n].copy(), p, acc, record)
 
     return aug_rhs, aug_jac, aug_events, aug_monitor

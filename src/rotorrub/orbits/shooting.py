@@ -166,7 +166,10 @@ def find_orbit(
     ``system_or_function``: a compiled :class:`~rotorrub.system.System`
     (its own period; ``p`` defaults to its parameters), a forced flow
     ``f(t, y, p) -> dy/dt`` in numpy with its forcing period ``period=T``
-    (compiled here, once per process; optional ``jac(t, y, p)``), or with
+    (compiled here, once per process; optional ``jac(t, y, p)``: without it
+    the monodromy matrix is exact by the complex step, or from central
+    differences where ``f`` is not analytic in ``y``, see
+    :mod:`rotorrub.analysis.tangent`), or with
     ``discrete=True`` a map ``g(y, p) -> y_next`` (optional ``jac(y, p)``).
     ``n``: the orbit closes after n periods (iterations). ``solver``: the
     integration settings (default ``auto``, rtol 1e-9, atol 1e-11).
