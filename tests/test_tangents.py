@@ -139,3 +139,18 @@ def test_a_failure_mid_branch_ends_it_with_its_status_and_where():
     assert stop == pytest.approx(br.values[-1], rel=1e-9) and 1.4 < stop <= 1.5
     tiny = continue_branch(breaks, [0.0, 0.0], [1.0], param=0, to=2.0, period=TWO_PI, solver=Dopri5(max_steps=5))
     assert tiny.status == "max-steps" and "no orbit found at the start" in tiny.message and not tiny.points
+
+
+def test_a_branch_that_cannot_close_on_its_end_value_says_so():
+    def refuse_end(v):  # a model that accepts values past the end but not the end itself
+        if v == 1.4:
+            raise ValueError("refused")
+        return np.array([v])
+
+    def spring(t, y, p):
+        return np.array([y[1], -y[0] - 0.2 * y[1] + p[0] * np.cos(t)])
+
+    br = continue_branch(spring, [0.0, 0.0], [1.0], param=refuse_end, start=1.0, to=1.4, period=TWO_PI, step=0.1,
+                         switch=False)
+    assert br.status == "invalid-parameter" and "end value 1.4" in br.message
+    assert f"stops at {br.values[-1]:.10g}" in br.message and br.values[-1] < 1.4

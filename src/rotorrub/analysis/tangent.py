@@ -88,11 +88,13 @@ COMPLEX_STEP = 1e-30
 
 # Names that make f non-analytic in y (or strip the complex part the complex step carries):
 # their presence sends f to central differences even when it compiles for a complex state.
+# Conservative: a name applied only to t or p costs the exactness of the complex step, not
+# correctness (int and float stay allowed: they convert parameters, and fail to type on y).
 NON_ANALYTIC = frozenset({
     "abs", "fabs", "absolute", "sign", "copysign", "max", "min", "maximum", "minimum", "fmax", "fmin",
     "amax", "amin", "nanmax", "nanmin", "argmax", "argmin", "clip", "where", "select", "piecewise",
     "heaviside", "floor", "ceil", "round", "rint", "trunc", "fix", "mod", "fmod", "remainder", "sort",
-    "real", "imag", "conj", "conjugate", "angle", "hypot", "float", "int",
+    "real", "imag", "conj", "conjugate", "angle", "hypot",
 })
 
 _compilations = 0
@@ -130,9 +132,7 @@ def _non_analytic_names(f: Callable) -> list[str]:
     stack = [code] if code is not None else []
     while stack:
         c = stack.pop()
-        found.update(n for n in c.co_names if n in NON_ANALYTIC)
-        found.update(ins.argval for ins in dis.get_instructions(c)
-                     if ins.opname in ("LOAD_GLOBAL", "LOAD_DEREF") and ins.argval in NON_ANALYTIC)
+        found.update(n for n in c.co_names + c.co_freevars if n in NON_ANALYTIC)
         stack.extend(k for k in c.co_consts if hasattr(k, "co_names"))
     return sorted(found)
 

@@ -308,7 +308,7 @@ class _Continuer:
                         branch.status, branch.message = ev_new.status, f"{ev_new.message}; {at}"
                     else:
                         if z_new is None:
-                            why = f"the corrector did not converge in {MAX_CORRECTOR} Newton steps"
+                            why = "the corrector did not converge"
                         elif t_new is None:
                             why = "the parameter derivative could not be formed"
                         else:
