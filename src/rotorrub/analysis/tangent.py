@@ -213,7 +213,12 @@ def _uses_power(code) -> bool:
 
 
 def _complex_version(f: Callable) -> tuple[Callable | None, str]:
-    """``f`` for a complex state: its powers through :func:`_cs_pow`; (None, why) when that cannot be done."""
+    """``f`` for a complex state: its powers through :func:`_cs_pow`; (None, why) when that cannot be done.
+
+    The powers are rewritten in f's source (a copy of f, compiled with its
+    globals and closure values), since numba's own complex power is not
+    exact enough for the complex step.
+    """
     py = getattr(f, "py_func", f)
     code = getattr(py, "__code__", None)
     if code is None:
@@ -221,19 +226,31 @@ def _complex_version(f: Callable) -> tuple[Callable | None, str]:
     if not _uses_power(code):
         return py, ""
     try:
-        tree = ast.parse(textwrap.dedent(inspect.getsource(py)))
-    except (OSError, TypeError, SyntaxError):
+        return _rewrite_powers(py, code)
+    except (OSError, TypeError, SyntaxError, ValueError, NameError, KeyError):  # no usable source: differences instead
         return None, "f uses powers and its source is not available to keep them exact for a complex state"
-    fdef = next((node for node in ast.walk(tree) if isinstance(node, ast.FunctionDef) and node.name == py.__name__), None)
-    if fdef is None:
-        return None, "f uses powers and is not a def statement (a lambda), so they cannot be kept exact for a complex state"
-    fdef.decorator_list = []
-    module = ast.fix_missing_locations(ast.Module([_PowToCall().visit(fdef)], []))
+
+
+def _rewrite_powers(py: Callable, code) -> tuple[Callable | None, str]:
+    tree = ast.parse(textwrap.dedent(inspect.getsource(py)))
     namespace = dict(py.__globals__)
     for name, cell in zip(code.co_freevars, py.__closure__ or ()):
         namespace[name] = cell.cell_contents
     namespace["__cs_pow"] = _cs_pow
-    exec(compile(module, getattr(code, "co_filename", "<f>"), "exec"), namespace)
+    filename = getattr(code, "co_filename", "<f>")
+    if py.__name__ == "<lambda>":
+        args = list(code.co_varnames[:code.co_argcount])
+        lambdas = [node for node in ast.walk(tree) if isinstance(node, ast.Lambda) and [a.arg for a in node.args.args] == args]
+        if len(lambdas) != 1:
+            return None, "f uses powers and its lambda cannot be told apart in its source line to keep them exact"
+        expr = ast.fix_missing_locations(ast.Expression(_PowToCall().visit(lambdas[0])))
+        return eval(compile(expr, filename, "eval"), namespace), ""
+    fdef = next((node for node in ast.walk(tree) if isinstance(node, ast.FunctionDef) and node.name == py.__name__), None)
+    if fdef is None:
+        return None, "f uses powers and its definition is not in its source to keep them exact for a complex state"
+    fdef.decorator_list = []
+    module = ast.fix_missing_locations(ast.Module([_PowToCall().visit(fdef)], []))
+    exec(compile(module, filename, "exec"), namespace)
     return namespace[fdef.name], ""
 
 
