@@ -95,10 +95,11 @@ def test_non_analytic_right_hand_sides_fall_back_to_central_differences_and_say_
         assert np.abs(monodromy(PeriodMap(s), y).V - Ma).max() <= 1e-8 * np.abs(Ma).max()
 
 
-def test_ueda_branch_runs_through_without_jac_as_with_it():
-    start = find_orbit(ueda, [0.89, -1.29], [12.0], period=TWO_PI)  # the stable symmetric orbit
+@pytest.mark.parametrize("guess", [[0.89, -1.29], [3.3, -0.85]], ids=["stable", "saddle"])
+def test_ueda_branch_runs_through_without_jac_as_with_it(guess):
+    start = find_orbit(ueda, guess, [12.0], period=TWO_PI)
     assert start.ok
-    for b in (12.47, 13.31, 14.02):  # where the finite-difference tangents failed
+    for b in (12.47, 13.31, 14.02):  # forward-difference tangents: Newton stalled at 14.02 from the saddle
         assert find_orbit(ueda, start.state, [b], period=TWO_PI).ok
     plain = continue_branch(ueda, start.state, [12.0], param=0, to=15.0, period=TWO_PI)
     exact = continue_branch(ueda, start.state, [12.0], param=0, to=15.0, period=TWO_PI, jac=ueda_jac)
