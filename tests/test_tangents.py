@@ -109,7 +109,7 @@ def test_ueda_branch_runs_through_without_jac_as_with_it(guess):
     kinds = [(b.kind, b.value) for b in plain.all_bifurcations()]
     ref = [(b.kind, b.value) for b in exact.all_bifurcations()]
     assert [k for k, _ in kinds] == [k for k, _ in ref]
-    assert all(abs(a - b) < 1e-7 * abs(b) for (_, a), (_, b) in zip(kinds, ref))
+    assert all(abs(a - b) < 1e-7 * abs(b) for (_, a), (_, b) in zip(kinds, ref, strict=True))
 
 
 def test_a_second_call_with_the_same_function_compiles_nothing():

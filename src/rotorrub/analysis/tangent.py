@@ -234,7 +234,7 @@ def _complex_version(f: Callable) -> tuple[Callable | None, str]:
 def _rewrite_powers(py: Callable, code) -> tuple[Callable | None, str]:
     tree = ast.parse(textwrap.dedent(inspect.getsource(py)))
     namespace = dict(py.__globals__)
-    for name, cell in zip(code.co_freevars, py.__closure__ or ()):
+    for name, cell in zip(code.co_freevars, py.__closure__ or (), strict=True):
         namespace[name] = cell.cell_contents
     namespace["__cs_pow"] = _cs_pow
     filename = getattr(code, "co_filename", "<f>")
