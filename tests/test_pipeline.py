@@ -15,7 +15,6 @@ import pytest
 import xarray as xr
 
 from rotorrub.cli.app import EXIT_NUMERICAL, EXIT_OK, EXIT_PHYSICAL, EXIT_UNSETTLED, run_exit_code
-from rotorrub.cli.main import main
 from rotorrub.outputs import OutputError, check_writable, save_figure, write_text, written_by_rotorrub
 from commandline import run as cli
 
