@@ -9,6 +9,10 @@ from __future__ import annotations
 
 from rotorrub.cli.main import main
 
+# A small bifurcation sweep (8 speeds, 2 blocks of 4): the store the store and safety tests damage and resume.
+SMALL_SWEEP = ["bifurcation", "--speeds", "300:356:8", "--transient", "30", "--periods", "10", "--block", "4",
+               "--workers", "1", "--quiet"]
+
 COMPILER_NOTES = ("rotorrub: compiling", "rotorrub: kernels ready")
 
 

@@ -1,5 +1,8 @@
+import shutil
 import sys
 from pathlib import Path
+
+import pytest
 
 # Lets tests import the independent reference implementation beside them.
 sys.path.insert(0, str(Path(__file__).parent))
@@ -27,3 +30,24 @@ def pytest_sessionstart(session):
     elapsed = time.perf_counter() - start
     if elapsed > 5.0:
         print(f"\nconftest: kernels compiled in {elapsed:.0f} s before the tests", file=sys.stderr)
+
+
+@pytest.fixture(scope="module")
+def pristine(tmp_path_factory):
+    """A complete small sweep store (``commandline.SMALL_SWEEP``) and its data, computed once per module."""
+    import xarray as xr
+    from commandline import SMALL_SWEEP
+
+    from rotorrub.cli.main import main
+
+    store = tmp_path_factory.mktemp("pristine") / "s.zarr"
+    assert main([*SMALL_SWEEP, "--store", str(store)]) == 0
+    return store, xr.open_zarr(store).load()
+
+
+@pytest.fixture
+def store(pristine, tmp_path):
+    """A copy of the pristine store, for a test to damage."""
+    copy = tmp_path / "s.zarr"
+    shutil.copytree(pristine[0], copy)
+    return copy

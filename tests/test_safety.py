@@ -25,15 +25,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rotorrub.cli.main import main
+from commandline import SMALL_SWEEP as SWEEP
 from commandline import run as cli
 
 SRC = str(Path(__file__).resolve().parents[1] / "src")
 # 8 speeds in 2 blocks of 4, short runs: a store in about a second once the kernels are loaded.
-SWEEP = ["bifurcation", "--speeds", "300:356:8", "--transient", "30", "--periods", "10", "--block", "4",
-         "--workers", "1", "--quiet"]
-
-
 
 
 def one_error_line(err: str) -> str:
@@ -41,22 +37,6 @@ def one_error_line(err: str) -> str:
              and not line.startswith("rotorrub: kernels ready")]
     assert len(lines) == 1 and "Traceback" not in err, err
     return lines[0]
-
-
-@pytest.fixture(scope="module")
-def pristine(tmp_path_factory):
-    """A complete store and its data, computed once; tests work on copies."""
-    folder = tmp_path_factory.mktemp("pristine")
-    store = folder / "s.zarr"
-    assert main([*SWEEP, "--store", str(store)]) == 0
-    return store, xr.open_zarr(store).load()
-
-
-@pytest.fixture
-def store(pristine, tmp_path):
-    copy = tmp_path / "s.zarr"
-    shutil.copytree(pristine[0], copy)
-    return copy
 
 
 # --- 1. --overwrite replaces only rotorrub stores ------------------------------------------------

@@ -10,7 +10,6 @@ reads one.
 from __future__ import annotations
 
 import json
-import shutil
 import warnings
 
 import numpy as np
@@ -18,12 +17,10 @@ import pytest
 import xarray as xr
 import zarr
 
-from rotorrub.cli.main import main
 from rotorrub.outputs import FolderLock
+from commandline import SMALL_SWEEP as SWEEP
 from commandline import run as cli
 
-SWEEP = ["bifurcation", "--speeds", "300:356:8", "--transient", "30", "--periods", "10", "--block", "4",
-         "--workers", "1", "--quiet"]
 FRACTIONS = ["basins", "--speeds", "300:320:10", "--samples", "4", "--transient", "20", "--periods", "8",
              "--lyapunov-periods", "0", "--workers", "1", "--no-progress"]
 ONE_SPEED = ["basins", "--speed", "300", "--samples", "4", "--transient", "20", "--periods", "8",
@@ -31,27 +28,10 @@ ONE_SPEED = ["basins", "--speed", "300", "--samples", "4", "--transient", "20", 
 BRANCH = ["continue", "--from", "300", "--to", "320", "--max-points", "4", "--max-period", "1", "--quiet"]
 
 
-
-
 def one_error_line(err: str) -> str:
     lines = [line for line in err.strip().splitlines() if line.startswith("rotorrub: error")]
     assert len(lines) == 1 and "Traceback" not in err and "Warning" not in err, err
     return lines[0]
-
-
-@pytest.fixture(scope="module")
-def clean(tmp_path_factory):
-    """A complete sweep store and its data, computed once; tests work on copies."""
-    store = tmp_path_factory.mktemp("clean") / "s.zarr"
-    assert main([*SWEEP, "--store", str(store)]) == 0
-    return store, xr.open_zarr(store).load()
-
-
-@pytest.fixture
-def sweep_store(clean, tmp_path):
-    copy = tmp_path / "s.zarr"
-    shutil.copytree(clean[0], copy)
-    return copy
 
 
 def assert_same_data(path, reference: xr.Dataset) -> None:
@@ -66,8 +46,8 @@ def assert_same_data(path, reference: xr.Dataset) -> None:
 # --- item 3: every chunk of every variable ---------------------------------------------------------------------
 
 
-def test_check_names_every_damaged_block_and_resume_equals_a_clean_run(capsys, sweep_store, clean):
-    s = sweep_store
+def test_check_names_every_damaged_block_and_resume_equals_a_clean_run(capsys, store, pristine):
+    s = store
     (s / "poincare" / "c" / "1" / "0" / "0").unlink()  # reads as NaN
     (s / "poincare" / "c" / "0" / "0" / "0").write_bytes(b"junk")  # does not decode
     (s / "period" / "c" / "1").unlink()  # an integer: reads as its fill value 0, a valid period
@@ -83,23 +63,23 @@ def test_check_names_every_damaged_block_and_resume_equals_a_clean_run(capsys, s
     assert code == 1 and "block (0, 0, 0)" in out and "block (1, 0, 0)" in out
     code, out, err = cli(capsys, *SWEEP, "--store", str(s), "--resume", "--json")
     assert code == 0 and json.loads(out)["recomputed_damaged"] == 8, err
-    assert_same_data(s, clean[1])
+    assert_same_data(s, pristine[1])
     assert cli(capsys, "check", str(s))[0] == 0
 
 
-def test_a_damaged_coordinate_is_found_and_written_again(capsys, sweep_store, clean):
-    (sweep_store / "speed" / "c" / "0").write_bytes(b"junk")
-    code, out, _ = cli(capsys, "check", str(sweep_store))
+def test_a_damaged_coordinate_is_found_and_written_again(capsys, store, pristine):
+    (store / "speed" / "c" / "0").write_bytes(b"junk")
+    code, out, _ = cli(capsys, "check", str(store))
     assert code == 1 and "coordinate speed" in out
-    assert cli(capsys, *SWEEP, "--store", str(sweep_store), "--resume")[0] == 0
-    assert_same_data(sweep_store, clean[1])
+    assert cli(capsys, *SWEEP, "--store", str(store), "--resume")[0] == 0
+    assert_same_data(store, pristine[1])
 
 
-def test_a_corrupt_array_definition_is_damage(capsys, sweep_store):
-    (sweep_store / "period" / "zarr.json").write_text("{truncated")
-    code, out, _ = cli(capsys, "check", str(sweep_store))
+def test_a_corrupt_array_definition_is_damage(capsys, store):
+    (store / "period" / "zarr.json").write_text("{truncated")
+    code, out, _ = cli(capsys, "check", str(store))
     assert code == 1 and "damaged" in out and "period" in out
-    code, _, err = cli(capsys, *SWEEP, "--store", str(sweep_store), "--resume")
+    code, _, err = cli(capsys, *SWEEP, "--store", str(store), "--resume")
     assert code == 2 and "period" in one_error_line(err) and "--overwrite" in err
 
 
@@ -114,19 +94,19 @@ def test_a_corrupt_array_definition_is_damage(capsys, sweep_store):
       "--out", "{tmp}/k.png"], "--steady"),
     (["plot", "{s}", "--out", "{tmp}/p.png"], "{s}"),
 ], ids=["from-store", "background", "map", "steady", "plot"])
-def test_an_input_store_with_one_junk_chunk_is_one_line(capsys, sweep_store, tmp_path, args, option):
-    (sweep_store / "final_state" / "c" / "1" / "0").write_bytes(b"junk")
-    argv = [a.format(s=sweep_store, tmp=tmp_path) for a in args]
+def test_an_input_store_with_one_junk_chunk_is_one_line(capsys, store, tmp_path, args, option):
+    (store / "final_state" / "c" / "1" / "0").write_bytes(b"junk")
+    argv = [a.format(s=store, tmp=tmp_path) for a in args]
     code, _, err = cli(capsys, *argv)
     line = one_error_line(err)
-    option = option.format(s=sweep_store)
-    assert code == 2 and line.startswith(f"rotorrub: error: {option}: store {str(sweep_store)!r} is damaged")
+    option = option.format(s=store)
+    assert code == 2 and line.startswith(f"rotorrub: error: {option}: store {str(store)!r} is damaged")
     assert "final_state" in line and "rotorrub check" in line
 
 
-def test_an_input_store_with_a_missing_chunk_is_one_line(capsys, sweep_store):
-    (sweep_store / "status" / "c" / "1").unlink()  # reads back as "ok": only its absence shows it
-    code, _, err = cli(capsys, "floquet", "--speed", "300", "--from-store", str(sweep_store))
+def test_an_input_store_with_a_missing_chunk_is_one_line(capsys, store):
+    (store / "status" / "c" / "1").unlink()  # reads back as "ok": only its absence shows it
+    code, _, err = cli(capsys, "floquet", "--speed", "300", "--from-store", str(store))
     assert code == 2 and "status" in one_error_line(err)
 
 

@@ -30,6 +30,7 @@ import numpy as np
 
 from ..integrate.settle import Settle
 from ..integrate.solvers import Auto, Solver
+from ..numbers import is_subnormal
 from ..params.schema import MAX_SPEED, ParameterError, check_speed, real_number
 
 DEFAULT_TRANSIENT = 200  # revolutions discarded by simulate with a fixed transient
@@ -77,7 +78,7 @@ def check_positive(field_name: str, value: object, at_most: float | None = None,
     v = _real(value)
     if not (math.isfinite(v) and v > 0):
         raise ParameterError(f"{field_name}: must be a finite number > 0, got {value!r}")
-    if v < sys.float_info.min:
+    if is_subnormal(v):
         raise ParameterError(f"{field_name}: {value!r} is a subnormal number; give a value >= {sys.float_info.min:.3g}")
     if at_most is not None and v > at_most:
         suffix = f" {unit}" if unit else ""

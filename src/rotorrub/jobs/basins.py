@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from ..integrate.solvers import Solver
+from ..numbers import is_subnormal
 from ..params.schema import ParameterError, check_speed
 from . import check_count, check_lyapunov_periods, check_positive, check_speeds, default_solver
 
@@ -45,7 +46,7 @@ def _span(field_name: str, key: str, lo: Any, hi: Any) -> tuple[float, float]:
     if not (math.isfinite(a) and math.isfinite(b)):
         raise ParameterError(f"{field_name} {key}: LO and HI must be finite numbers")
     for v in (a, b):
-        if v != 0.0 and abs(v) < sys.float_info.min:
+        if is_subnormal(v):
             raise ParameterError(f"{field_name} {key}: {v!r} is a subnormal number; give 0 or a value of at least "
                                  f"{sys.float_info.min:.3g} (lengths / h, derivatives d/dtau)")
         if abs(v) > MAX_START:

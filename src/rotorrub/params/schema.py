@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from collections.abc import Iterable
 from typing import Any
 
+from ..numbers import is_subnormal
 from ..errors import ParameterError  # noqa: F401  (the parameter layer's error is the package's one)
 
 
@@ -157,7 +158,7 @@ def _check(name: str, value: Any, rule: str) -> None:
     v = float(value)
     if not math.isfinite(v):
         raise ParameterError(f"{name}: must be a finite number ({describe(name)}), got {value!r}")
-    if v != 0.0 and abs(v) < sys.float_info.min:
+    if is_subnormal(v):
         # A subnormal value has lost its precision, and its reciprocal (every length and mass is divided
         # by somewhere) overflows: it cannot be a physical input.
         zero = " (or 0 to switch it off)" if rule == "nonneg" else ""

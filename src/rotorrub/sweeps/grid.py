@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..numbers import is_subnormal
 from ..params.schema import FIELDS, MAX_SPEED, NUMERIC_KEYS, ParameterError
 
 MAX_POINTS = 10_000_000
@@ -64,7 +65,7 @@ def _number(text: str, option: str, what: str) -> float:
         raise ParameterError(f"{option}: {what} {text!r} is not a number") from None
     if not math.isfinite(v):
         raise ParameterError(f"{option}: {what} must be finite, got {text!r}")
-    if v != 0.0 and abs(v) < sys.float_info.min:
+    if is_subnormal(v):
         raise ParameterError(f"{option}: {what} {text!r} is a subnormal number; give 0 or a value of at least {sys.float_info.min:.3g}")
     return v
 
