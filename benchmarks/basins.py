@@ -33,8 +33,8 @@ import numpy as np
 
 
 def run(n: int, workers: int, early: bool):
-    from rotorrub.params import load_params
-    from rotorrub.rotor_basins import rotor_basins
+    from rotorrub.rotor.params import load_params
+    from rotorrub.rotor.basins import rotor_basins
     from rotorrub.sweeps.executors import LocalPool, Serial
 
     p = load_params("paper-rigid", {"mu": 0.015})
@@ -48,7 +48,7 @@ def run(n: int, workers: int, early: bool):
 
 
 def agreement(a, b) -> float:
-    from rotorrub.basins import set_distance
+    from rotorrub.dynamics.basins import set_distance
 
     pair = {}
     for x in a.attractors:

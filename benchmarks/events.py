@@ -29,11 +29,11 @@ import time
 
 import numpy as np
 
-from rotorrub.integrate import Crossing, Output, Plane, integrate
-from rotorrub.jobs import default_solver
-from rotorrub.models import rotor_system
-from rotorrub.models.rotor import EVENT_CONTACT
-from rotorrub.params import load_params
+from rotorrub.dynamics.integrate import Crossing, Output, Plane, integrate
+from rotorrub.rotor.specs import default_solver
+from rotorrub.rotor.models import rotor_system
+from rotorrub.rotor.models.rotor import EVENT_CONTACT
+from rotorrub.rotor.params import load_params
 
 SPEEDS = (100.0, 361.0, 900.0)
 PERIODS = 300

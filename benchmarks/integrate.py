@@ -52,11 +52,11 @@ import scipy
 from numba import types
 from scipy.integrate import solve_ivp
 
-from rotorrub.integrate import Output, integrate
-from rotorrub.integrate import solvers as S
-from rotorrub.models import rotor_system
-from rotorrub.params import load_params
-from rotorrub.system import JacType, RhsType
+from rotorrub.dynamics.integrate import Output, integrate
+from rotorrub.dynamics.integrate import solvers as S
+from rotorrub.rotor.models import rotor_system
+from rotorrub.rotor.params import load_params
+from rotorrub.dynamics.system import JacType, RhsType
 
 ROOT = Path(__file__).resolve().parents[1]
 TWO_PI = 2.0 * math.pi
@@ -228,7 +228,7 @@ OUR_METHODS = [m for m in ("dopri5", "dop853", "rodas", "auto") if m in S.SOLVER
 
 def default_solver():
     try:
-        from rotorrub.simulation import default_solver as ds
+        from rotorrub.rotor.simulation import default_solver as ds
 
         return ds()
     except Exception:  # noqa: BLE001 - the package may not define one
@@ -1016,7 +1016,7 @@ def section4() -> None:
     print("between the step ends than at them, which is why AUTO hands such stretches to RODAS.")
     print()
     print("Not re-measured by this run (they need a different build of the kernels; earlier measurements on this")
-    print("machine, moved here from the docstrings of rotorrub._jit):")
+    print("machine, moved here from the docstrings of rotorrub.dynamics._jit):")
     print("  - numba's reference counting, if the kernels were compiled with it, added one atomic increment and")
     print("    decrement per array argument and call: 0.67 against 0.51 us per DOPRI5 step.")
     print("  - fastmath flags (package defaults against none): 10-15 % faster steps; the compiling run may differ")
@@ -1042,7 +1042,7 @@ def main(argv=None) -> int:
           f" {platform.machine()}; our methods: {', '.join(OUR_METHODS)}, rk4")
     print(f"sources: {source_state()}")
     ds = default_solver()
-    print(f"package default solver (rotorrub.simulation.default_solver): {solver_label(ds) if ds else 'none defined'}")
+    print(f"package default solver (rotorrub.rotor.simulation.default_solver): {solver_label(ds) if ds else 'none defined'}")
     print(f"[{load()}]  (the machine is shared: timings include that load)")
     tw = warm(ref_rhs)
     print(f"numba warm-up (compile or load cache): {tw:.1f} s")

@@ -22,9 +22,9 @@ import time
 
 import numpy as np
 
-import rotorrub.simulation as sim
-from rotorrub.integrate import solve
-from rotorrub.params import load_params
+import rotorrub.rotor.simulation as sim
+from rotorrub.dynamics.integrate import solve
+from rotorrub.rotor.params import load_params
 
 SPEEDS = (100.0, 361.0, 900.0, 1500.0)
 

@@ -25,8 +25,8 @@ def main() -> None:
     args = ap.parse_args()
 
     import rotorrub
-    from rotorrub.integrate import Auto, Dop853, Dopri5, integrate
-    from rotorrub.models import rotor_system
+    from rotorrub.dynamics.integrate import Auto, Dop853, Dopri5, integrate
+    from rotorrub.rotor.models import rotor_system
 
     p = rotorrub.load_params("paper-rigid")
     solvers = {"dop853": Dop853(rtol=1e-8, atol=1e-10), "dopri5": Dopri5(rtol=1e-8, atol=1e-10),

@@ -34,9 +34,9 @@ def main() -> None:
     a, b = (float(v) for v in args.range.split(":"))
 
     import rotorrub
-    from rotorrub.integrate import integrate
-    from rotorrub.models import rotor_system
-    from rotorrub.orbits.maps import default_solver, make_map
+    from rotorrub.dynamics.integrate import integrate
+    from rotorrub.rotor.models import rotor_system
+    from rotorrub.dynamics.orbits.maps import default_solver, make_map
 
     p = rotorrub.load_params(args.preset)
     rotorrub.rotor_orbit(p, 361.0)  # warm-up: kernels loaded or compiled

@@ -44,8 +44,8 @@ def main() -> None:
     args = ap.parse_args()
 
     import rotorrub
-    from rotorrub.runup import Linear
-    from rotorrub.runup.run import runup, settled_start
+    from rotorrub.rotor.runup import Linear
+    from rotorrub.rotor.runup.run import runup, settled_start
 
     p = rotorrub.load_params(args.preset)
     rotorrub.simulate(p, 300.0, transient=0, periods=1)  # load the kernels

@@ -33,7 +33,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args()
-    from rotorrub.params import load_params
+    from rotorrub.rotor.params import load_params
     from rotorrub.sweeps import Axis, SweepSpec
     from rotorrub.sweeps import store as st
     from rotorrub.sweeps.run import sweep_solver

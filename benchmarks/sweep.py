@@ -45,12 +45,12 @@ def child(config: dict) -> dict:
     """Run one sweep configuration in this process and report it."""
     import numpy as np
 
-    from rotorrub.params import load_params
+    from rotorrub.rotor.params import load_params
     from rotorrub.sweeps import LocalPool, run_sweep
     from rotorrub.sweeps.grid import Axis
     from rotorrub.sweeps.plan import SweepSpec
     from rotorrub.sweeps.run import sweep_solver
-    from rotorrub.integrate import Settle
+    from rotorrub.dynamics.integrate import Settle
 
     p = load_params(config["preset"])
     speeds = np.asarray(config["speeds"], dtype=float)

@@ -19,7 +19,7 @@ def pytest_sessionstart(session):
 
     start = time.perf_counter()
     import rotorrub
-    from rotorrub.runup import Linear, runup
+    from rotorrub.rotor.runup import Linear, runup
 
     for preset in ("paper-rigid", "paper-stator"):
         p = rotorrub.load_params(preset)

@@ -91,18 +91,10 @@ def _in(module: str, packages: tuple[str, ...]) -> bool:
     return any(module == p or module.startswith(p + ".") for p in packages)
 
 
-GENERIC = ("rotorrub.integrate", "rotorrub.analysis", "rotorrub.orbits", "rotorrub.basins")
-ROTOR_SPECIFIC = ("rotorrub.params", "rotorrub.models", "rotorrub.sweeps", "rotorrub.plots", "rotorrub.reproduce",
-                  "rotorrub.cli", "rotorrub.simulation", "rotorrub.exponents", "rotorrub.io", "rotorrub.jobs",
-                  "rotorrub.rotor_orbits", "rotorrub.rotor_basins", "rotorrub.linear", "rotorrub.runup")
-ROTOR_LAYER = ("rotorrub.simulation", "rotorrub.exponents", "rotorrub.rotor_orbits", "rotorrub.rotor_basins",
-               "rotorrub.linear", "rotorrub.runup")
-
-
 def test_the_import_graph_is_read():
     """The reader sees known edges (so an empty graph cannot pass the rules below)."""
-    assert "rotorrub.integrate.solvers" in GRAPH["rotorrub.jobs"]
-    assert "rotorrub.models.rotor" in GRAPH["rotorrub.simulation"]
+    assert "rotorrub.dynamics.integrate.solvers" in GRAPH["rotorrub.rotor.specs"]
+    assert "rotorrub.rotor.models.rotor" in GRAPH["rotorrub.rotor.simulation"]
     assert len(GRAPH) > 50
 
 
@@ -110,22 +102,28 @@ def test_no_import_cycle():
     assert _cycles() == []
 
 
-@pytest.mark.parametrize("upper, lower", [
-    (GENERIC, ROTOR_SPECIFIC + ("rotorrub",)),
-    (("rotorrub.models",), ("rotorrub.analysis", "rotorrub.sweeps", "rotorrub.plots", "rotorrub.reproduce", "rotorrub.cli")
-     + ROTOR_LAYER),
-    (("rotorrub.params", "rotorrub.errors", "rotorrub.system", "rotorrub._jit"),
-     ("rotorrub.models", "rotorrub.integrate", "rotorrub.analysis", "rotorrub.sweeps", "rotorrub.plots", "rotorrub.cli")
-     + ROTOR_LAYER),
-    (("rotorrub.plots", "rotorrub.io"), ROTOR_LAYER + ("rotorrub.sweeps", "rotorrub.reproduce", "rotorrub.cli")),
-    (ROTOR_LAYER + ("rotorrub.jobs",), ("rotorrub.sweeps", "rotorrub.reproduce", "rotorrub.cli")),
-    (("rotorrub.sweeps",), ("rotorrub.reproduce", "rotorrub.cli")),
-    (("rotorrub.reproduce",), ("rotorrub.cli",)),
-], ids=["generic", "models", "params", "plots-io", "rotor-layer", "sweeps", "reproduce"])
-def test_layers_import_downwards_only(upper, lower):
-    bad = sorted(f"{m} -> {t}" for m, targets in GRAPH.items() if _in(m, upper)
-                 for t in targets if t in lower or _in(t, tuple(x for x in lower if x != "rotorrub")))
-    assert bad == []
+def _imports_outside(upper: str, allowed: tuple[str, ...]) -> list[str]:
+    """Edges from modules in ``upper`` to rotorrub modules outside ``upper`` and ``allowed``."""
+    return sorted(f"{m} -> {t}" for m, targets in GRAPH.items() if _in(m, (upper,))
+                  for t in targets if not _in(t, (upper,) + allowed))
+
+
+@pytest.mark.parametrize("upper, allowed", [
+    ("rotorrub.dynamics", ()),
+    ("rotorrub.errors", ("rotorrub.dynamics.errors",)),
+    ("rotorrub.version", ()),
+    ("rotorrub.files", ("rotorrub.errors", "rotorrub.dynamics", "rotorrub.version")),
+    ("rotorrub.rotor.params", ("rotorrub.errors", "rotorrub.dynamics")),
+    ("rotorrub.rotor.specs", ("rotorrub.rotor.params", "rotorrub.errors", "rotorrub.dynamics")),
+    ("rotorrub.rotor.models", ("rotorrub.rotor.params", "rotorrub.errors", "rotorrub.dynamics")),
+    ("rotorrub.rotor", ("rotorrub.errors", "rotorrub.dynamics", "rotorrub.files", "rotorrub.version")),
+    ("rotorrub.sweeps", ("rotorrub.rotor", "rotorrub.errors", "rotorrub.dynamics", "rotorrub.files", "rotorrub.version")),
+    ("rotorrub.reproduce", ("rotorrub.sweeps", "rotorrub.rotor", "rotorrub.errors", "rotorrub.dynamics", "rotorrub.files",
+                            "rotorrub.version")),
+])
+def test_layers_import_downwards_only(upper, allowed):
+    """Each layer imports only itself and the layers named below it (ARCHITECTURE.md, "Layers")."""
+    assert _imports_outside(upper, allowed) == []
 
 
 def _calls(path: Path, attribute: str) -> list[ast.Call]:
@@ -138,10 +136,10 @@ def test_one_writer_writes_every_file():
 
     A result's own ``to_netcdf`` method is allowed where it hands its Dataset to ``write_netcdf``.
     """
-    zarr_writers = {"rotorrub.stores", "rotorrub.sweeps.store", "rotorrub.rotor_basins"}
+    zarr_writers = {"rotorrub.files.stores", "rotorrub.sweeps.store", "rotorrub.rotor.basins"}
     found = []
     for name, path in MODULES.items():
-        if _calls(path, "savefig") and name != "rotorrub.outputs":
+        if _calls(path, "savefig") and name != "rotorrub.files.outputs":
             found.append(f"{name} calls .savefig() (use outputs.save_figure)")
         for call in _calls(path, "to_zarr"):  # xarray's own: with its keywords, or on a Dataset
             receiver = call.func.value
@@ -157,7 +155,7 @@ def test_one_writer_writes_every_file():
                          for n in ast.walk(fn) if isinstance(n, ast.Call)}
                 if "write_netcdf" not in names:
                     found.append(f"{name}.{fn.name} does not write through io.write_netcdf")
-        if name != "rotorrub.io":
+        if name != "rotorrub.rotor.datasets":
             for call in _calls(path, "to_netcdf"):
                 receiver = call.func.value
                 if isinstance(receiver, ast.Call) and getattr(receiver.func, "attr", "") == "to_dataset":

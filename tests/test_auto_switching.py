@@ -17,8 +17,8 @@ import numba as nb
 import numpy as np
 import pytest
 
-from rotorrub.integrate import Auto, Dop853, Rodas, integrate
-from rotorrub.system import JAC_SIG, RHS_SIG, System
+from rotorrub.dynamics.integrate import Auto, Dop853, Rodas, integrate
+from rotorrub.dynamics.system import JAC_SIG, RHS_SIG, System
 
 TWO_PI = 2.0 * math.pi
 

@@ -316,7 +316,7 @@ def one_error_line(capfd) -> str:
     return lines[0]
 
 
-KERNEL_MODULES = ("rotorrub.simulation", "rotorrub.models.rotor", "rotorrub.integrate.driver")
+KERNEL_MODULES = ("rotorrub.rotor.simulation", "rotorrub.rotor.models.rotor", "rotorrub.dynamics.integrate.driver")
 # `plot` reads the store to tell whether it is one, and `rotorrub.sweeps.store` imports the compiled
 # layers today (a known gap: its refusal is still one line, only slower on a first run).
 OPENS_A_STORE = ("plot",)
@@ -394,7 +394,7 @@ def test_good_input_still_passes_the_checks(workdir, capfd):
     assert main(["show-preset", "paper-stator"]) == 0
     (workdir / "copy").write_text(capfd.readouterr().out)
     from rotorrub.cli.app import params_from_options
-    from rotorrub.params import load_params
+    from rotorrub.rotor.params import load_params
 
     assert params_from_options(None, "copy", ()) == load_params("paper-stator")
     assert params_from_options("paper-stator", None, ("ks=1e8",)).ks == 1e8
@@ -409,7 +409,7 @@ def test_api_refuses_a_dict_a_flag_for_a_speed_and_a_journal_outside_the_bearing
     import numpy as np
 
     import rotorrub
-    from rotorrub.params import ParameterError, load_params
+    from rotorrub.rotor.params import ParameterError, load_params
 
     p = load_params("paper-rigid")
     with pytest.raises(TypeError, match=r"simulate: params must be a rotorrub Params, got a dict; build it with rotorrub.load_params"):
@@ -442,7 +442,7 @@ def test_api_refuses_numpy_flags_and_text_for_a_speed():
     import numpy as np
 
     import rotorrub
-    from rotorrub.params import ParameterError, load_params
+    from rotorrub.rotor.params import ParameterError, load_params
 
     p = load_params("paper-rigid")
     with pytest.raises(ParameterError, match=r"^speed: np.True_ is a flag, not a speed"):

@@ -1,4 +1,4 @@
-"""Basins of attraction (rotorrub.basins, rotorrub.rotor_basins, ``rotorrub basins``).
+"""Basins of attraction (rotorrub.dynamics.basins, rotorrub.rotor.basins, ``rotorrub basins``).
 
 Independent references: the unforced double-well Duffing oscillator (fixed
 points at x = +-1 in closed form; the point symmetry (x, v) -> (-x, -v)
@@ -28,7 +28,7 @@ import numba as nb
 import numpy as np
 import pytest
 
-from rotorrub.basins import (
+from rotorrub.dynamics.basins import (
     FAILED,
     UNRESOLVED,
     MapperSettings,
@@ -43,8 +43,8 @@ from rotorrub.basins import (
     stability,
     status_counts,
 )
-from rotorrub.integrate import Dopri5
-from rotorrub.system import RHS_SIG, System
+from rotorrub.dynamics.integrate import Dopri5
+from rotorrub.dynamics.system import RHS_SIG, System
 
 DATA = Path(__file__).parent / "data"
 SOLVER = Dopri5(rtol=1e-9, atol=1e-11)
@@ -238,8 +238,8 @@ def test_two_tori_are_two_quasi_periodic_attractors_with_and_without_the_early_s
 def test_the_torus_test_tells_an_invariant_circle_from_a_thin_strange_attractor():
     """Henon's attractor (a = 1.4, b = 0.3) has a section dimension of ~1.2, below the curve threshold of 1.5, like a
     circle; the 0-1 test (K ~ 1) tells it from the rigid rotation of a circle by the golden angle (K ~ 0)."""
-    from rotorrub.analysis.classify import CURVE_DIMENSION, section_dimension
-    from rotorrub.basins.mapper import _quasi_periodic
+    from rotorrub.dynamics.classify import CURVE_DIMENSION, section_dimension
+    from rotorrub.dynamics.basins.mapper import _quasi_periodic
 
     x, y, henon = 0.1, 0.1, []
     for i in range(1400):
@@ -367,7 +367,7 @@ def run_cli(*args: str) -> subprocess.CompletedProcess:
 def _every_start_counted(out: dict) -> None:
     """The JSON contract of one speed: each category a share with its count and 95 % Wilson interval,
     all shares summing to 1 and all counts to the starts."""
-    from rotorrub.basins import wilson_interval
+    from rotorrub.dynamics.basins import wilson_interval
 
     shares = [*out["attractors"], out["unresolved"], out["failed"]]
     assert all({"regime", "period", "fraction"} <= set(a) for a in out["attractors"])
@@ -424,8 +424,8 @@ def test_bad_input_is_one_line_exit_2(args, needle):
 def test_rotor_fractions_over_speed_resume_recomputes_only_missing_speeds(tmp_path):
     """A run interrupted during its second speed resumes from the stored first one to the result of
     an uninterrupted run; other settings are refused, naming them."""
-    from rotorrub.params import ParameterError, load_params
-    from rotorrub.rotor_basins import rotor_fractions
+    from rotorrub.rotor.params import ParameterError, load_params
+    from rotorrub.rotor.basins import rotor_fractions
 
     p = load_params("paper-rigid", {"mu": 0.015})
     kw = dict(box={"x1": (-1.5, 1.5), "y1": (-1.5, 1.5)}, samples=6, seed=4, lyapunov_periods=0)
@@ -451,7 +451,7 @@ def test_rotor_fractions_over_speed_resume_recomputes_only_missing_speeds(tmp_pa
         rotor_fractions(p, [780.0, 800.0], store=store, resume=True, **{**kw, "samples": 7})
     # The hook for the continuation's stable orbits: a point on a found orbit is that attractor; a
     # "stable orbit" far from everything found is reported as below the sampling's resolution.
-    from rotorrub.rotor_basins import compare_with_branches
+    from rotorrub.rotor.basins import compare_with_branches
 
     orbit = next(a for a in whole.results[0].attractors if a.period == 1)
     far = np.full(8, 0.0)
@@ -534,7 +534,7 @@ def test_a_block_where_every_start_fails_is_reported_not_raised():
 def test_basins_budget_counts_every_start_and_speed_before_anything_is_allocated():
     """The estimate is made from the options: a 3000 x 3000 grid or 2.4e6 speeds exceed a day of 2 cores,
     a 1e5 x 1e5 grid or a 1e9-revolution transient exceed the memory; a 101 x 101 grid is announced, not refused."""
-    from rotorrub.budget import DAY_S, LONG_S, basins_estimate, refusal
+    from rotorrub.rotor.budget import DAY_S, LONG_S, basins_estimate, refusal
 
     image = basins_estimate(3000 * 3000, 1, 500, 100, 300, 8, 2)
     assert image.points == 9_000_000 and image.seconds > DAY_S
@@ -557,8 +557,8 @@ def test_basins_big_runs_are_refused_in_one_line_unless_yes(capfd, monkeypatch):
     assert main(argv) == 2
     err = capfd.readouterr().err
     assert err.count("\n") == 1 and "--grid/--samples/--speeds/--transient/--periods/--lyapunov-periods: this run needs" in err
-    import rotorrub.rotor_basins as rb
-    from rotorrub.params import ParameterError
+    import rotorrub.rotor.basins as rb
+    from rotorrub.rotor.params import ParameterError
 
     def stop(*args, **kwargs):
         raise ParameterError("grid: stopped by the test")
@@ -570,9 +570,9 @@ def test_basins_big_runs_are_refused_in_one_line_unless_yes(capfd, monkeypatch):
 
 
 def test_basins_library_refuses_a_dict_and_a_third_grid_axis():
-    from rotorrub.jobs.basins import BasinsSpec
-    from rotorrub.params import ParameterError, load_params
-    from rotorrub.rotor_basins import rotor_basins, rotor_fractions, run_basins
+    from rotorrub.rotor.specs.basins import BasinsSpec
+    from rotorrub.rotor.params import ParameterError, load_params
+    from rotorrub.rotor.basins import rotor_basins, rotor_fractions, run_basins
 
     p = load_params("paper-rigid")
     with pytest.raises(TypeError, match="rotor_basins: params must be a rotorrub Params, got a dict"):
@@ -591,8 +591,8 @@ def test_basins_library_refuses_a_dict_and_a_third_grid_axis():
 
 def _nothing_settled(params, spec, **_):
     """A speed's result where no start settled: 3 unresolved, 1 bearing failure (no integration run)."""
-    from rotorrub.basins import Assignment
-    from rotorrub.rotor_basins import RotorBasins, rotor_box
+    from rotorrub.dynamics.basins import Assignment
+    from rotorrub.rotor.basins import RotorBasins, rotor_box
 
     starts = rotor_box(params, {"x1": (-1.5, 1.5)}, 4, 0, None)
     res = Assignment(labels=np.array([UNRESOLVED, UNRESOLVED, FAILED, UNRESOLVED]),
@@ -602,7 +602,7 @@ def _nothing_settled(params, spec, **_):
 
 
 def test_a_speed_where_no_start_settled_says_so_in_the_json_the_text_and_the_report(capfd, monkeypatch):
-    import rotorrub.rotor_basins as rb
+    import rotorrub.rotor.basins as rb
     from rotorrub.cli.main import main
     from rotorrub.reproduce.report import _claim_cell
 
@@ -628,7 +628,7 @@ def test_report_cells_give_every_category_with_its_interval():
     from rotorrub.reproduce.report import _claim_cell
 
     def share(cat, count, n=20, **extra):
-        from rotorrub.basins import wilson_interval
+        from rotorrub.dynamics.basins import wilson_interval
 
         return {"category": cat, "fraction": count / n, "interval": list(wilson_interval(count, n)), "count": count, **extra}
 
@@ -646,9 +646,9 @@ def test_a_store_written_before_tori_were_flagged_still_opens(tmp_path):
     one with it keeps the flag."""
     import xarray as xr
 
-    from rotorrub.basins import Assignment, Attractor
-    from rotorrub.params import load_params
-    from rotorrub.rotor_basins import RotorBasins, _read_step, rotor_box
+    from rotorrub.dynamics.basins import Assignment, Attractor
+    from rotorrub.rotor.params import load_params
+    from rotorrub.rotor.basins import RotorBasins, _read_step, rotor_box
 
     params = load_params("paper-rigid-calibrated")
     starts = rotor_box(params, {"x1": (-1.5, 1.5)}, 2, 0, None)
@@ -659,7 +659,7 @@ def test_a_store_written_before_tori_were_flagged_still_opens(tmp_path):
                      attractors=[torus])
     r = RotorBasins(params=params, speed=2170.0, starts=starts, assignment=res, descriptions=[desc],
                     settings=MapperSettings(scale=0.1), solver=SOLVER)
-    from rotorrub.stores import quiet_zarr
+    from rotorrub.files.stores import quiet_zarr
 
     ds = r.to_dataset()
     with quiet_zarr():

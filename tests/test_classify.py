@@ -18,10 +18,10 @@ import sys
 import numpy as np
 import pytest
 
-from rotorrub.analysis.classify import classify_motion, poincare_period, zero_one_test
-from rotorrub.integrate import Auto
-from rotorrub.params import load_params
-from rotorrub.simulation import simulate
+from rotorrub.dynamics.classify import classify_motion, poincare_period, zero_one_test
+from rotorrub.dynamics.integrate import Auto
+from rotorrub.rotor.params import load_params
+from rotorrub.rotor.simulation import simulate
 from rotorrub.sweeps import Serial, sweep
 from rotorrub.sweeps.regimes import regime_records, regime_table
 
@@ -119,7 +119,7 @@ def test_rules():
 
 
 def test_section_dimension_tells_a_curve_from_an_area():
-    from rotorrub.analysis.classify import section_dimension
+    from rotorrub.dynamics.classify import section_dimension
 
     theta = 2 * np.pi * (np.sqrt(5) - 1) / 2 * np.arange(400)
     assert section_dimension(np.c_[np.cos(theta), np.sin(theta)]) == pytest.approx(1.0, abs=0.2)
@@ -196,7 +196,7 @@ def test_classify_reuses_a_bifurcation_store_and_matches_a_fresh_classification(
 def test_chaos_free_sentence_on_a_synthetic_map():
     import xarray as xr
 
-    from rotorrub.analysis.classify import REGIMES
+    from rotorrub.dynamics.classify import REGIMES
     from rotorrub.sweeps.regimes import chaos_by_value, chaos_free_sentence
 
     P, C = REGIMES.index("period-n"), REGIMES.index("chaotic")

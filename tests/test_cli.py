@@ -98,7 +98,7 @@ try:
     cli(sys.argv[1:])
 except SystemExit as exc:
     code = exc.code
-compiled = sorted(m for m in sys.modules if m in ("rotorrub.integrate.driver", "rotorrub.models.rotor", "rotorrub.simulation"))
+compiled = sorted(m for m in sys.modules if m in ("rotorrub.dynamics.integrate.driver", "rotorrub.rotor.models.rotor", "rotorrub.rotor.simulation"))
 print(code, compiled)
 """
 

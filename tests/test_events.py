@@ -1,4 +1,4 @@
-"""Events as a list and the output specification (rotorrub.integrate.output), against closed forms.
+"""Events as a list and the output specification (rotorrub.dynamics.integrate.output), against closed forms.
 
 The harmonic oscillator x'' = -x from (1, 0) is x = cos t, v = -sin t, so
 every crossing time is known: x = 1/2 at t = pi/3 (decreasing), 5 pi/3
@@ -13,8 +13,8 @@ import numba as nb
 import numpy as np
 import pytest
 
-from rotorrub.integrate import RK4, Crossing, Dop853, Dopri5, Output, Plane, Rodas, integrate
-from rotorrub.system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, System
+from rotorrub.dynamics.integrate import RK4, Crossing, Dop853, Dopri5, Output, Plane, Rodas, integrate
+from rotorrub.dynamics.system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, System
 
 PERIODS = 3  # of 2 pi
 
@@ -173,9 +173,9 @@ def test_extremes_are_those_of_the_interpolant_not_of_the_step_ends(solver):
 
 def test_the_rotor_contact_event_is_recorded_on_the_clearance_circle():
     """The rotor's own event 0: each recorded entry into contact lies on |r| = h, the rub clearance (lengths are in h)."""
-    from rotorrub.models import rotor_system
-    from rotorrub.models.rotor import EVENT_CONTACT
-    from rotorrub.params import load_params
+    from rotorrub.rotor.models import rotor_system
+    from rotorrub.rotor.models.rotor import EVENT_CONTACT
+    from rotorrub.rotor.params import load_params
 
     p = load_params("paper-rigid")
     system = rotor_system(p, 361.0)
@@ -210,7 +210,7 @@ def test_bad_output_specifications_are_refused():
 def test_the_removed_keyword_spellings_are_refused():
     """Renamed outright (CHANGELOG.md): ``integrate(dense_per_period=K)`` is ``output=Output(samples_per_period=K)``,
     ``poincare_section(transient=T)`` is ``t_transient=T``."""
-    from rotorrub.analysis.section import poincare_section
+    from rotorrub.dynamics.section import poincare_section
 
     with pytest.raises(TypeError, match="dense_per_period"):
         integrate(oscillator(), np.array([1.0, 0.0]), Dopri5(), transient=0, periods=2, dense_per_period=8)

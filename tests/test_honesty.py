@@ -22,11 +22,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rotorrub.analysis.classify import window_settled
-from rotorrub.integrate import RK4, Auto, Dop853, Dopri5, Rodas
-from rotorrub.params import load_params
-from rotorrub.plots.sweep import cell_edges, plot_bifurcation, plot_map
-from rotorrub.simulation import simulate
+from rotorrub.dynamics.classify import window_settled
+from rotorrub.dynamics.integrate import RK4, Auto, Dop853, Dopri5, Rodas
+from rotorrub.rotor.params import load_params
+from rotorrub.rotor.plots.sweep import cell_edges, plot_bifurcation, plot_map
+from rotorrub.rotor.simulation import simulate
 from commandline import own_lines
 
 
@@ -253,9 +253,9 @@ def test_ctrl_c_in_simulate_acts_within_seconds():
 
 def test_chunked_run_agrees_with_one_compiled_call(monkeypatch):
     """Second method: the same run as one call of integrate(); many small chunks forced."""
-    import rotorrub.simulation as sim
-    from rotorrub.integrate import Output, Settle, integrate
-    from rotorrub.models import rotor_system
+    import rotorrub.rotor.simulation as sim
+    from rotorrub.dynamics.integrate import Output, Settle, integrate
+    from rotorrub.rotor.models import rotor_system
 
     p = load_params("paper-rigid")
     monkeypatch.setattr(sim, "CHUNK_RHS", 20_000)  # a few revolutions per call

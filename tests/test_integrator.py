@@ -14,7 +14,7 @@ References used:
   With the step ends placed on the kink the classical orders return
   (DOPRI5 5, RODAS 4);
 * closed-form solutions of a forced damped linear oscillator, compiled by the test
-  as a generic ``rotorrub.system.System`` (the integrator is not rotor specific).
+  as a generic ``rotorrub.dynamics.system.System`` (the integrator is not rotor specific).
 """
 
 from __future__ import annotations
@@ -32,10 +32,10 @@ from scipy.integrate import solve_ivp
 sys.path.insert(0, str(Path(__file__).parent))
 from reference_model import reference_rhs
 
-from rotorrub.integrate import RK4, Auto, Dop853, Dopri5, Output, Rodas, integrate
-from rotorrub.models import rotor_system
-from rotorrub.params import load_params
-from rotorrub.system import JAC_SIG, RHS_SIG, System
+from rotorrub.dynamics.integrate import RK4, Auto, Dop853, Dopri5, Output, Rodas, integrate
+from rotorrub.rotor.models import rotor_system
+from rotorrub.rotor.params import load_params
+from rotorrub.dynamics.system import JAC_SIG, RHS_SIG, System
 
 TWO_PI = 2.0 * math.pi
 
@@ -182,7 +182,7 @@ def test_dop853_with_event_location_keeps_its_high_order(case700_pinned):
     """DOP853 with step ends on the contact surface: observed order > 7 on the rubbing orbit.
 
     The surface is located on the cubic Hermite interpolant and the step retaken until it ends on
-    the zero (:mod:`rotorrub.integrate.driver`), so no step straddles the kink. Measured 8.4
+    the zero (:mod:`rotorrub.dynamics.integrate.driver`), so no step straddles the kink. Measured 8.4
     (N = 10..30 steps per period, errors 3e-8..2e-11; at 40 the error meets the reference's
     7e-13). With a single retake the crossing stayed off by the interpolant's error: errors
     4e-8 at N = 20, 400 times larger. Without location the error stays above 1e-6.

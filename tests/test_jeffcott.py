@@ -22,9 +22,9 @@ import math
 import numpy as np
 import pytest
 
-from rotorrub.integrate import Dopri5, Output, Rodas, integrate
-from rotorrub.models import rotor_system
-from rotorrub.params import load_params
+from rotorrub.dynamics.integrate import Dopri5, Output, Rodas, integrate
+from rotorrub.rotor.models import rotor_system
+from rotorrub.rotor.params import load_params
 
 H = 0.01  # rub clearance [m], far beyond the orbit
 OMEGA_N = math.sqrt(2.5e7 / 32.0)  # 883.9 rad/s, the disk's critical speed with the journal pinned

@@ -1,4 +1,4 @@
-"""The specs of the orbit, basin, linear and run-up jobs (``rotorrub.jobs.*``).
+"""The specs of the orbit, basin, linear and run-up jobs (``rotorrub.rotor.specs.*``).
 
 Each spec refuses a bad value with a ParameterError naming its field; its
 defaults are the command line's; building one loads no compiled module;
@@ -15,13 +15,13 @@ import sys
 import numpy as np
 import pytest
 
-from rotorrub.jobs import default_solver
-from rotorrub.jobs.basins import DEFAULT_BOX, BasinsSpec, FractionsSpec
-from rotorrub.jobs.linear import CampbellSpec, ResponseSpec
-from rotorrub.jobs.orbits import BranchSpec, CurveSpec, OrbitSpec, shooting_solver
-from rotorrub.jobs.runup import RunupSpec
-from rotorrub.params import ParameterError, load_params
-from rotorrub.runup.profiles import Linear
+from rotorrub.rotor.specs import default_solver
+from rotorrub.rotor.specs.basins import DEFAULT_BOX, BasinsSpec, FractionsSpec
+from rotorrub.rotor.specs.linear import CampbellSpec, ResponseSpec
+from rotorrub.rotor.specs.orbits import BranchSpec, CurveSpec, OrbitSpec, shooting_solver
+from rotorrub.rotor.specs.runup import RunupSpec
+from rotorrub.rotor.params import ParameterError, load_params
+from rotorrub.rotor.runup.profiles import Linear
 
 GRID = {"x1": (-1.0, 1.0, 3), "y1": (-1.0, 1.0, 3)}
 BAD = [
@@ -145,12 +145,12 @@ def test_a_spec_fills_its_solver_and_normalises_its_fields():
 
 BUILD_EVERY_SPEC = """
 import sys
-from rotorrub.jobs.basins import DEFAULT_BOX, BasinsSpec, FractionsSpec
-from rotorrub.jobs.linear import CampbellSpec, ResponseSpec
-from rotorrub.jobs.orbits import BranchSpec, CurveSpec, OrbitSpec
-from rotorrub.jobs.runup import RunupSpec
-from rotorrub.params import load_params
-from rotorrub.runup.profiles import Exponential, Linear
+from rotorrub.rotor.specs.basins import DEFAULT_BOX, BasinsSpec, FractionsSpec
+from rotorrub.rotor.specs.linear import CampbellSpec, ResponseSpec
+from rotorrub.rotor.specs.orbits import BranchSpec, CurveSpec, OrbitSpec
+from rotorrub.rotor.specs.runup import RunupSpec
+from rotorrub.rotor.params import load_params
+from rotorrub.rotor.runup.profiles import Exponential, Linear
 
 p = load_params("paper-rigid")
 OrbitSpec(speed=361.0, n=2)
@@ -163,8 +163,8 @@ CampbellSpec(speeds=(100.0, 200.0))
 ResponseSpec(speeds=(100.0, 200.0), operating=(150.0, 160.0))
 RunupSpec(profile=Linear(200.0, 260.0, rate=20.0))
 RunupSpec(profile=Exponential(200.0, 260.0, tau=1.0), samples_per_revolution=16)
-compiled = ("rotorrub.simulation", "rotorrub.integrate.driver", "rotorrub.models", "rotorrub.rotor_orbits",
-            "rotorrub.rotor_basins", "rotorrub.linear", "rotorrub.runup.run", "rotorrub.orbits", "rotorrub.basins")
+compiled = ("rotorrub.rotor.simulation", "rotorrub.dynamics.integrate.driver", "rotorrub.rotor.models", "rotorrub.rotor.orbits",
+            "rotorrub.rotor.basins", "rotorrub.rotor.linear", "rotorrub.rotor.runup.run", "rotorrub.dynamics.orbits", "rotorrub.dynamics.basins")
 print(sorted(m for m in sys.modules if any(m == c or m.startswith(c + ".") for c in compiled)))
 """
 
@@ -189,7 +189,7 @@ def linear_rotor():
 
 
 def test_orbit_and_branch_from_a_spec(linear_rotor):
-    from rotorrub.rotor_orbits import rotor_branch, rotor_orbit, run_branch, run_orbit
+    from rotorrub.rotor.orbits import rotor_branch, rotor_orbit, run_branch, run_orbit
 
     y0 = np.zeros(linear_rotor.n_states)
     _same(run_orbit(linear_rotor, OrbitSpec(speed=300.0, y0=tuple(y0))).summary(),
@@ -200,7 +200,7 @@ def test_orbit_and_branch_from_a_spec(linear_rotor):
 
 
 def test_basins_and_fractions_from_a_spec(linear_rotor):
-    from rotorrub.rotor_basins import rotor_basins, rotor_fractions, run_basins, run_fractions
+    from rotorrub.rotor.basins import rotor_basins, rotor_fractions, run_basins, run_fractions
 
     grid = {"x1": (-0.5, 0.5, 2), "y1": (-0.5, 0.5, 2)}
     kw = {"transient": 20, "periods": 10, "lyapunov_periods": 0}
@@ -211,7 +211,7 @@ def test_basins_and_fractions_from_a_spec(linear_rotor):
 
 
 def test_campbell_and_response_from_a_spec():
-    from rotorrub.linear import campbell, run_campbell, run_response, unbalance_response
+    from rotorrub.rotor.linear import campbell, run_campbell, run_response, unbalance_response
 
     p = load_params("paper-rigid-calibrated")
     _same(run_campbell(p, CampbellSpec(speeds=(300.0, 400.0))).to_dict(), campbell(p, [300.0, 400.0]).to_dict())
@@ -220,7 +220,7 @@ def test_campbell_and_response_from_a_spec():
 
 
 def test_runup_from_a_spec():
-    from rotorrub.runup import run_runup, runup
+    from rotorrub.rotor.runup import run_runup, runup
 
     p = load_params("paper-rigid-calibrated")
     prof = Linear(200.0, 210.0, rate=50.0)

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from rotorrub.integrate.control import exp2_approx, log2_approx, pi_factor
-from rotorrub.integrate.linalg import factor_iteration_matrix, solve_iteration_matrix
-from rotorrub.models.trig import atan_ratio, sincos
+from rotorrub.dynamics.integrate.control import exp2_approx, log2_approx, pi_factor
+from rotorrub.dynamics.integrate.linalg import factor_iteration_matrix, solve_iteration_matrix
+from rotorrub.rotor.models.trig import atan_ratio, sincos
 
 
 def _second_order_jacobian(rng, m):

@@ -23,9 +23,9 @@ import xarray as xr
 from scipy.optimize import brentq
 
 import rotorrub
-import rotorrub.linear as lin
-from rotorrub.linear.equilibrium import static_coefficients
-from rotorrub.models.rotor import rotor_rhs
+import rotorrub.rotor.linear as lin
+from rotorrub.rotor.linear.equilibrium import static_coefficients
+from rotorrub.rotor.models.rotor import rotor_rhs
 
 CAL = "paper-rigid-calibrated"
 
@@ -295,7 +295,7 @@ CHECK_BEFORE_KERNELS = """
 import sys
 from rotorrub.cli.main import main
 code = main(sys.argv[1:])
-loaded = sorted(m for m in sys.modules if m in ("rotorrub.models.rotor", "rotorrub.linear", "rotorrub.simulation"))
+loaded = sorted(m for m in sys.modules if m in ("rotorrub.rotor.models.rotor", "rotorrub.rotor.linear", "rotorrub.rotor.simulation"))
 print(code, loaded)
 """
 
@@ -385,15 +385,15 @@ def test_eigenvalues_equal_the_classical_assembly_from_the_bearing_coefficients(
 
 
 def test_linear_library_refuses_a_dict_a_flag_and_an_impossible_speed():
-    from rotorrub.params import ParameterError
+    from rotorrub.rotor.params import ParameterError
 
     p = rotorrub.load_params("paper-rigid")
     for fn, name in ((lin.campbell, "campbell"), (lin.unbalance_response, "unbalance_response")):
         with pytest.raises(TypeError, match=f"{name}: params must be a rotorrub Params, got a dict"):
             fn(p.to_dict(), [300.0, 400.0])
-    from rotorrub.jobs.linear import CampbellSpec, ResponseSpec
-    from rotorrub.linear.campbell import run_campbell
-    from rotorrub.linear.response import run_response
+    from rotorrub.rotor.specs.linear import CampbellSpec, ResponseSpec
+    from rotorrub.rotor.linear.campbell import run_campbell
+    from rotorrub.rotor.linear.response import run_response
 
     with pytest.raises(TypeError, match="run_campbell: params must be a rotorrub Params"):
         run_campbell(p.to_dict(), CampbellSpec(speeds=[300.0]))
@@ -415,7 +415,7 @@ def test_linear_results_are_written_atomically(tmp_path, monkeypatch):
 
     from matplotlib.figure import Figure
 
-    from rotorrub.outputs import OutputError
+    from rotorrub.files.outputs import OutputError
 
     r = lin.campbell(rotorrub.load_params(CAL), [1500.0, 1600.0])
 

@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 
 import rotorrub
-from rotorrub.analysis import lyapunov as lyap
-from rotorrub.analysis.lyapunov import N_BATCHES, batch_standard_error, max_lyapunov
-from rotorrub.params import ParameterError, load_params
+from rotorrub.dynamics import lyapunov as lyap
+from rotorrub.dynamics.lyapunov import N_BATCHES, batch_standard_error, max_lyapunov
+from rotorrub.rotor.params import ParameterError, load_params
 
 
 def lorenz(t, y, p):
@@ -140,8 +140,8 @@ def test_rotor_tangent_and_benettin_agree(speed, sign, periods):
 def test_rotor_periodic_exponent_against_floquet_multiplier():
     """Period-1 orbit: the largest exponent per revolution is log |largest Floquet multiplier|,
     measured independently by finite differences of the stroboscopic map about the fixed point."""
-    from rotorrub.integrate import Auto, integrate
-    from rotorrub.models import rotor_system
+    from rotorrub.dynamics.integrate import Auto, integrate
+    from rotorrub.rotor.models import rotor_system
 
     p = load_params("paper-rigid")
     speed = 361.0
@@ -183,8 +183,8 @@ def vanderpol(t, y, p):
 def test_section_of_a_limit_cycle_is_one_point_on_the_plane():
     """Van der Pol (mu = 1): the limit cycle crosses x = 0 upwards at one point, the same every cycle,
     and the crossings are one period apart (T = 6.6633, the known period for mu = 1)."""
-    from rotorrub.analysis.poincare import distinct_points
-    from rotorrub.analysis.section import poincare_section
+    from rotorrub.dynamics.poincare import distinct_points
+    from rotorrub.dynamics.section import poincare_section
 
     P = poincare_section(vanderpol, [0.5, 0.0], [1.0], normal=[1.0, 0.0], direction=1, n_points=20, t_transient=50.0)
     assert P.shape == (20, 2)
@@ -194,7 +194,7 @@ def test_section_of_a_limit_cycle_is_one_point_on_the_plane():
 
 
 def test_rossler_and_lorenz_sections_lie_on_their_planes():
-    from rotorrub.analysis.section import poincare_section
+    from rotorrub.dynamics.section import poincare_section
 
     R = poincare_section(rossler, [1.0, 1.0, 0.0], [0.2, 0.2, 5.7], normal=[1, 0, 0], direction=1, n_points=200, t_transient=100.0)
     assert R.shape == (200, 3) and np.abs(R[:, 0]).max() < 1e-8

@@ -1,4 +1,4 @@
-"""The discrete-map protocol (rotorrub.analysis.maps) against closed forms: monodromy matrices and return maps."""
+"""The discrete-map protocol (rotorrub.dynamics.maps) against closed forms: monodromy matrices and return maps."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from rotorrub.analysis.maps import ExplicitMap, PeriodMap, SectionMap, monodromy
-from rotorrub.analysis.tangent import system_from_function
-from rotorrub.integrate import Dop853
+from rotorrub.dynamics.maps import ExplicitMap, PeriodMap, SectionMap, monodromy
+from rotorrub.dynamics.tangent import system_from_function
+from rotorrub.dynamics.integrate import Dop853
 
 
 def forced_oscillator(t, y, p):
@@ -79,9 +79,9 @@ def test_section_map_of_a_spiral_contracts_by_the_closed_form():
 
 # --------------------------------------------------------------- the rotor's section keeps its own events
 def _rotor_section_run(p, speed, periods, n_points):
-    from rotorrub.analysis.section import section_output
-    from rotorrub.integrate import Dopri5, integrate
-    from rotorrub.models import rotor_system
+    from rotorrub.dynamics.section import section_output
+    from rotorrub.dynamics.integrate import Dopri5, integrate
+    from rotorrub.rotor.models import rotor_system
 
     system = rotor_system(p, speed)
     solver = Dopri5(rtol=1e-8, atol=1e-10)
@@ -99,8 +99,8 @@ def test_a_section_of_the_rotor_keeps_contact_location_and_diagnostics():
     rotor's monitor records must agree with the plain run's (the section only
     adds step ends), and every recorded crossing lies on the plane.
     """
-    from rotorrub.models.rotor import ACC_CONTACT_TIME, ACC_MAX_RADIUS
-    from rotorrub.params import load_params
+    from rotorrub.rotor.models.rotor import ACC_CONTACT_TIME, ACC_MAX_RADIUS
+    from rotorrub.rotor.params import load_params
 
     p = load_params("paper-rigid")
     system, plain, sec, points = _rotor_section_run(p, 361.0, periods=30, n_points=10_000)
@@ -115,7 +115,7 @@ def test_a_section_of_the_rotor_keeps_contact_location_and_diagnostics():
 
 
 def test_a_section_of_the_rotor_still_reports_the_bearing_failure():
-    from rotorrub.params import load_params
+    from rotorrub.rotor.params import load_params
 
     p = load_params("paper-rigid", max_eccentricity=0.5)
     _, plain, sec, _ = _rotor_section_run(p, 255.0, periods=5, n_points=10_000)

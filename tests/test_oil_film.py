@@ -28,7 +28,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from rotorrub.models import film_force, film_force_jac
+from rotorrub.rotor.models import film_force, film_force_jac
 
 
 def reynolds_force(x: float, y: float, xd: float, yd: float) -> tuple[float, float]:
@@ -228,9 +228,9 @@ def test_bearing_failure_is_reported_by_the_integrator():
     eccentricity 0.87-0.91). With the failure threshold lowered to 0.5, a run from rest must
     stop and say so, with a finite last state past the threshold.
     """
-    from rotorrub.integrate import Dopri5, integrate
-    from rotorrub.models import rotor_system
-    from rotorrub.params import load_params
+    from rotorrub.dynamics.integrate import Dopri5, integrate
+    from rotorrub.rotor.models import rotor_system
+    from rotorrub.rotor.params import load_params
 
     p = load_params("paper-rigid", max_eccentricity=0.5)
     tr = integrate(rotor_system(p, 255.0), np.zeros(8), Dopri5(rtol=1e-8, atol=1e-10), transient=0, periods=5)

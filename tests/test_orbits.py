@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import rotorrub
-from rotorrub.orbits import continue_branch, find_orbit
+from rotorrub.dynamics.orbits import continue_branch, find_orbit
 
 TWO_PI = 2.0 * math.pi
 
@@ -55,8 +55,8 @@ def duffing(t, y, p):
 
 
 def test_hardening_duffing_folds_bound_the_hysteresis_of_a_brute_force_sweep():
-    from rotorrub.integrate import Dopri5, Output, integrate
-    from rotorrub.orbits.maps import make_map
+    from rotorrub.dynamics.integrate import Dopri5, Output, integrate
+    from rotorrub.dynamics.orbits.maps import make_map
 
     p = [0.5, 0.05, 1.0, 0.1]
     br = continue_branch(duffing, [0.1, 0.0], p, param=0, to=2.0, period=TWO_PI, step=0.05)
@@ -88,7 +88,7 @@ def test_hardening_duffing_folds_bound_the_hysteresis_of_a_brute_force_sweep():
     assert grid[jump_up] <= upper <= grid[jump_up + 1]
     assert grid[jump_down] <= lower <= grid[jump_down + 1]
     # the lower fold's curve in (w, F) ends where a one-parameter branch at that F locates its fold
-    from rotorrub.orbits import continue_curve
+    from rotorrub.dynamics.orbits import continue_curve
 
     fold = min((b for b in br.bifurcations if b.kind == "fold"), key=lambda b: b.value)
     curve = continue_curve(duffing, None, p, bifurcation=fold, param=0, param2=3, to2=0.07, period=TWO_PI)
@@ -250,7 +250,7 @@ def test_floquet_and_continue_json_contracts(tmp_path):
 def test_orbit_commands_bad_input_is_one_line_exit_2_before_the_kernels_load(args, needle):
     code = (
         "import sys\nfrom rotorrub.cli.main import main\nrc = main(sys.argv[1:])\n"
-        "print(rc, sorted(m for m in sys.modules if m in ('rotorrub.integrate.driver', 'rotorrub.models.rotor')))"
+        "print(rc, sorted(m for m in sys.modules if m in ('rotorrub.dynamics.integrate.driver', 'rotorrub.rotor.models.rotor')))"
     )
     res = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=120)
     assert res.stdout.strip() == "2 []", (res.stdout, res.stderr)
@@ -273,7 +273,7 @@ def test_delayed_logistic_map_neimark_sacker_at_r_2_with_frequency_one_sixth():
 
 def test_rotor_stable_orbit_coexisting_with_the_motion_from_rest():
     """The issue's case: paper-rigid, mu = 0.015, 800 rad/s: chaotic from rest, a stable period-1 orbit at x1 ~ 0.52 h."""
-    from rotorrub.rotor_orbits import branch_findings
+    from rotorrub.rotor.orbits import branch_findings
 
     p = rotorrub.load_params("paper-rigid", mu=0.015)
     br = rotorrub.rotor_branch(p, "speed", start=700.0, to=800.0, step=0.05, switch=False)  # period-1 from rest at 700
@@ -289,7 +289,7 @@ def test_rotor_stable_orbit_coexisting_with_the_motion_from_rest():
 
 
 def test_henon_period_doubling_curve_in_a_b_plane_is_three_quarters_one_minus_b_squared():
-    from rotorrub.orbits import continue_curve
+    from rotorrub.dynamics.orbits import continue_curve
 
     def henon(y, p):
         return np.array([1.0 - p[0] * y[0] ** 2 + y[1], p[1] * y[0]])
@@ -305,7 +305,7 @@ def test_henon_period_doubling_curve_in_a_b_plane_is_three_quarters_one_minus_b_
 
 
 def test_fold_curve_of_a_quadratic_map_is_a_equals_minus_b_squared_over_four():
-    from rotorrub.orbits import continue_curve
+    from rotorrub.dynamics.orbits import continue_curve
 
     def g(y, p):  # fixed points x^2 - b x - a = 0: fold where b^2 + 4 a = 0, at x = b / 2
         return np.array([y[0] + p[0] + p[1] * y[0] - y[0] ** 2])
@@ -320,7 +320,7 @@ def test_fold_curve_of_a_quadratic_map_is_a_equals_minus_b_squared_over_four():
 
 
 def test_rotor_rub_onset_curve_in_speed_and_viscosity_against_simulation():
-    from rotorrub.rotor_orbits import rotor_curve
+    from rotorrub.rotor.orbits import rotor_curve
 
     p = rotorrub.load_params("paper-rigid-calibrated")
     br = rotorrub.rotor_branch(p, "speed", start=225.0, to=236.0, step=0.05)
@@ -336,7 +336,7 @@ def test_rotor_rub_onset_curve_in_speed_and_viscosity_against_simulation():
 
 def test_branch_leaving_the_physical_region_stops_at_the_bearing_failure():
     """Lowering the failure threshold below the orbit's journal eccentricity: the branch stops there and says so."""
-    from rotorrub.models.rotor import ACC_MAX_ECC
+    from rotorrub.rotor.models.rotor import ACC_MAX_ECC
 
     p = rotorrub.load_params("paper-rigid")
     br = rotorrub.rotor_branch(p, "max_eccentricity", start=0.999, to=0.05, speed=361.0)
@@ -348,7 +348,7 @@ def test_branch_leaving_the_physical_region_stops_at_the_bearing_failure():
 
 
 def test_autonomous_limit_cycles_hopf_normal_form_closed_form_and_van_der_pol_period():
-    from rotorrub.orbits import find_limit_cycle
+    from rotorrub.dynamics.orbits import find_limit_cycle
 
     lam, omega, b = 0.5, 1.0, 0.3
 
@@ -434,7 +434,7 @@ def test_jeffcott_rotor_without_rub_has_the_linear_oscillator_multipliers():
 def test_rotor_fold_curve_in_speed_and_viscosity_against_a_second_branch():
     """paper-rigid's upper fold (hysteresis, ~891 rad/s) traced to mu = 0.0185 ends where a separate
     speed branch at mu = 0.0185 locates its fold."""
-    from rotorrub.rotor_orbits import rotor_curve
+    from rotorrub.rotor.orbits import rotor_curve
 
     p = rotorrub.load_params("paper-rigid")
     br = rotorrub.rotor_branch(p, "speed", start=500.0, to=950.0, step=0.05, switch=False)
@@ -470,7 +470,7 @@ def test_period_doubling_bubble_is_followed_once_and_ends_where_it_rejoins():
 def test_branch_findings_compare_the_orbit_at_the_sweep_speed_itself():
     """Branch points fall between sweep speeds: where the sweep from rest sits on the period-1 orbit (the calibrated
     preset below 400 rad/s is period-1 from rest), nothing is reported as coexisting, however coarse the grid."""
-    from rotorrub.rotor_orbits import branch_findings
+    from rotorrub.rotor.orbits import branch_findings
 
     p = rotorrub.load_params("paper-rigid-calibrated")
     br = rotorrub.rotor_branch(p, "speed", start=200.0, to=400.0, switch=False)
@@ -504,7 +504,7 @@ def test_floquet_exit_code_follows_failure_kind_and_convergence(capfd, monkeypat
     assert (code, s["status"], s["failure_kind"], s["converged"]) == (5, "not-converged", None, False)
     assert "did not converge" in err
 
-    import rotorrub.rotor_orbits as ro
+    import rotorrub.rotor.orbits as ro
 
     real = ro.find_orbit
 
@@ -521,14 +521,14 @@ def test_floquet_exit_code_follows_failure_kind_and_convergence(capfd, monkeypat
 def test_continue_over_a_deep_cascade_is_announced_and_a_huge_one_refused(capfd, monkeypatch):
     """--max-period 1000 over 100-2500 rad/s: a cascade of ten periods (1 .. 512), announced before it
     starts; a million points per branch is refused without --yes, one line, exit 2."""
-    from rotorrub.budget import LONG_S, branch_estimate, refusal
+    from rotorrub.rotor.budget import LONG_S, branch_estimate, refusal
     from rotorrub.cli.main import main
 
     deep = branch_estimate(1, 300, 1000, 8)
     assert deep.seconds > LONG_S and refusal(deep, "x") is None
     assert branch_estimate(1, 300, 1000, 8).revolutions > 100 * branch_estimate(1, 300, 1, 8).revolutions / 2
 
-    import rotorrub.rotor_orbits as ro
+    import rotorrub.rotor.orbits as ro
 
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
@@ -544,8 +544,8 @@ def test_continue_over_a_deep_cascade_is_announced_and_a_huge_one_refused(capfd,
 
 
 def test_orbit_library_refuses_a_dict_a_string_speed_and_a_tolerance_of_one():
-    from rotorrub.rotor_orbits import rotor_branch, rotor_orbit, run_orbit
-    from rotorrub.jobs.orbits import OrbitSpec
+    from rotorrub.rotor.orbits import rotor_branch, rotor_orbit, run_orbit
+    from rotorrub.rotor.specs.orbits import OrbitSpec
 
     p = rotorrub.load_params("paper-rigid")
     with pytest.raises(TypeError, match="rotor_orbit: params must be a rotorrub Params, got a dict"):
@@ -574,8 +574,8 @@ def test_orbit_figures_and_data_are_written_atomically(tmp_path, monkeypatch):
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
-    from rotorrub.outputs import OutputError
-    from rotorrub.plots.orbits import plot_multipliers
+    from rotorrub.files.outputs import OutputError
+    from rotorrub.rotor.plots.orbits import plot_multipliers
 
     def full_disk(self, fname, *args, **kwargs):
         with open(fname, "wb") as f:

@@ -10,7 +10,7 @@ import pytest
 import os
 from pathlib import Path
 
-from rotorrub.params import (
+from rotorrub.rotor.params import (
     ParameterError,
     Params,
     check_initial_journal,
@@ -171,7 +171,7 @@ def test_files_named_like_presets_in_the_cwd_do_not_hijack_them(tmp_path, monkey
 def preset_path(name: str) -> str:
     from importlib import resources
 
-    return str(resources.files("rotorrub.params.presets").joinpath(f"{name}.toml"))
+    return str(resources.files("rotorrub.rotor.params.presets").joinpath(f"{name}.toml"))
 
 
 def test_relative_extends_is_read_from_the_containing_file_not_the_cwd(tmp_path, monkeypatch):
@@ -237,7 +237,7 @@ def test_keys_the_model_ignores_are_refused_as_sweeps_refuse_them():
         load_params("paper-rigid", bearing="rigid", mu=0.02)
     # With the model that uses it, the same key is accepted; the rule depends on the final model.
     assert load_params("paper-rigid", stator="dynamic", ks=1.0).ks == 1.0
-    from rotorrub.integrate import Auto
+    from rotorrub.dynamics.integrate import Auto
     from rotorrub.sweeps.grid import Axis
     from rotorrub.sweeps.plan import SweepSpec
 
@@ -294,7 +294,7 @@ def test_initial_journal_inside_the_clearance():
 def test_a_speed_too_low_to_scale_is_refused_by_the_library_itself():
     """The coefficients grow as 1/speed^2: at 1e-320 rad/s they overflow; every entry point says so, naming speed."""
     import rotorrub
-    from rotorrub.params.nondim import coefficients
+    from rotorrub.rotor.params.nondim import coefficients
 
     p = load_params("paper-rigid")
     with pytest.raises(ParameterError, match=r"^speed: .*too slow to scale .*\(k / \(m1 speed\^2\) grows"):

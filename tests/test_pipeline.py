@@ -15,7 +15,7 @@ import pytest
 import xarray as xr
 
 from rotorrub.cli.app import EXIT_NUMERICAL, EXIT_OK, EXIT_PHYSICAL, EXIT_UNSETTLED, run_exit_code
-from rotorrub.outputs import OutputError, check_writable, save_figure, write_text, written_by_rotorrub
+from rotorrub.files.outputs import OutputError, check_writable, save_figure, write_text, written_by_rotorrub
 from commandline import run as cli
 
 
@@ -34,9 +34,9 @@ def test_a_users_file_is_refused_before_computing_and_rotorrubs_own_is_replaced(
     mine = tmp_path / "notes.png"
     mine.write_bytes(b"\x89PNG my holiday picture")
     called = []
-    import rotorrub.simulation
+    import rotorrub.rotor.simulation
 
-    monkeypatch.setattr(rotorrub.simulation, "run_simulation", lambda *a, **k: called.append(1))
+    monkeypatch.setattr(rotorrub.rotor.simulation, "run_simulation", lambda *a, **k: called.append(1))
     code, out, err = cli(capsys, "simulate", "--speed", "300", "--out", str(mine))
     assert code == 2 and "--out: will not replace" in error_line(err) and "rotorrub did not write it" in err
     assert mine.read_bytes() == b"\x89PNG my holiday picture" and not called
@@ -71,7 +71,7 @@ def test_marks_of_text_netcdf_and_the_empty_file(tmp_path):
     assert not written_by_rotorrub(user)
     with pytest.raises(OutputError, match="rotorrub did not write it"):
         check_writable(user, "--presets-dir")
-    from rotorrub.io import write_netcdf
+    from rotorrub.rotor.datasets import write_netcdf
 
     nc = tmp_path / "run.nc"
     write_netcdf(xr.Dataset({"a": ("x", [1.0])}), nc)
@@ -118,9 +118,9 @@ def _interrupt(*args, **kwargs):
 
 
 def test_simulate_json_interrupted_prints_one_object(capsys, monkeypatch):
-    import rotorrub.simulation
+    import rotorrub.rotor.simulation
 
-    monkeypatch.setattr(rotorrub.simulation, "run_simulation", _interrupt)
+    monkeypatch.setattr(rotorrub.rotor.simulation, "run_simulation", _interrupt)
     code, out, err = cli(capsys, "simulate", "--speed", "300", "--json")
     assert code == 130 and "interrupted" in err
     doc = json.loads(out)  # exactly one object: json.loads refuses two
@@ -141,18 +141,18 @@ def test_sweep_json_interrupted_prints_one_object_with_what_was_kept(capsys, mon
 
 def test_lyapunov_json_interrupted_outside_any_handler(capsys, monkeypatch):
     """An interrupt the command does not catch itself reaches the entry point, which prints the object."""
-    import rotorrub.exponents
+    import rotorrub.rotor.exponents
 
-    monkeypatch.setattr(rotorrub.exponents, "run_lyapunov", _interrupt)
+    monkeypatch.setattr(rotorrub.rotor.exponents, "run_lyapunov", _interrupt)
     code, out, err = cli(capsys, "lyapunov", "--speed", "300", "--json")
     assert code == 130
     assert json.loads(out)["status"] == "interrupted"
 
 
 def test_no_json_prints_nothing_on_stdout_when_interrupted(capsys, monkeypatch):
-    import rotorrub.simulation
+    import rotorrub.rotor.simulation
 
-    monkeypatch.setattr(rotorrub.simulation, "run_simulation", _interrupt)
+    monkeypatch.setattr(rotorrub.rotor.simulation, "run_simulation", _interrupt)
     code, out, err = cli(capsys, "simulate", "--speed", "300")
     assert code == 130 and out == ""
 

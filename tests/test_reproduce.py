@@ -16,7 +16,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from rotorrub.params import load_params
+from rotorrub.rotor.params import load_params
 from rotorrub.reproduce.calibrate import Calibration, CalibrationPlan, preset_text
 from rotorrub.reproduce.claims import (RIGID_CLAIMS, STATOR_CLAIMS, Claim, governing_claim, rub_mismatch, rub_onset,
                                        score)
@@ -111,7 +111,7 @@ def test_report_scores_recount_from_the_stored_sweeps(tiny_report):
     """The table's totals, recounted here from the Zarr store by the rules, without the scoring code."""
     import xarray as xr
 
-    from rotorrub.analysis.classify import REGIMES
+    from rotorrub.dynamics.classify import REGIMES
 
     out, findings = tiny_report
     ds = xr.open_zarr(out / "data" / "quick-rigid.zarr", consolidated=False)
@@ -170,7 +170,7 @@ def test_calibration_separates_clearances_and_resumes(tmp_path, monkeypatch):
 
 def test_calibration_refuses_other_settings(tmp_path):
     (tmp_path / "calibration.json").write_text(json.dumps({"settings": {"rub_step": 1.0}, "candidates": []}))
-    from rotorrub.params import ParameterError
+    from rotorrub.rotor.params import ParameterError
 
     with pytest.raises(ParameterError, match="other settings"):
         Calibration(CalibrationPlan(), tmp_path)

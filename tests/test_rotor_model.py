@@ -21,8 +21,8 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))
 from reference_model import reference_rhs
 
-from rotorrub.models import rotor_system
-from rotorrub.params import load_params
+from rotorrub.rotor.models import rotor_system
+from rotorrub.rotor.params import load_params
 
 CASES = [
     # (preset, bearing, speed)

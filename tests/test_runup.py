@@ -14,9 +14,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import rotorrub
-from rotorrub.runup import Constant, Exponential, Linear, Table
-from rotorrub.runup.spectra import full_spectrum
-from rotorrub.runup.tracking import order_table
+from rotorrub.rotor.runup import Constant, Exponential, Linear, Table
+from rotorrub.rotor.runup.spectra import full_spectrum
+from rotorrub.rotor.runup.tracking import order_table
 
 
 def steady_jeffcott(speed, *, m1, c1, k, em, r0, beta):
@@ -81,7 +81,7 @@ def test_tracking_filter_rejects_non_synchronous_whirl():
 
 def test_rub_intervals_merge_intermittent_contact():
     """Contact every other revolution is one episode; a persistent change of whirl sense splits it."""
-    from rotorrub.runup.tracking import rub_intervals
+    from rotorrub.rotor.runup.tracking import rub_intervals
 
     speed = np.arange(100.0, 200.0)
     frac = np.zeros(100)
@@ -101,7 +101,7 @@ def test_compiled_profiles_match_their_formulas(tmp_path):
     """The kernel's Omega(t), Omega'(t) equal the Python profile's (closed forms; scipy's PCHIP for a table)."""
     from scipy.interpolate import PchipInterpolator
 
-    from rotorrub.models.runup import parameter_vector, speed_profile
+    from rotorrub.rotor.models.runup import parameter_vector, speed_profile
 
     p = jeffcott_params()
     csv = tmp_path / "prof.csv"
@@ -178,15 +178,15 @@ def test_full_model_against_an_integration_in_physical_time():
     """Oil film, stator dynamics and rub on a fast ramp, against the dimensional equations of MODEL.md section 2
     written here in physical time t with the shaft angle as a state (dphi/dt = W(t)), integrated by scipy.
     Only the force kernels (film, rub) are shared; every variable-speed term is written independently."""
-    from rotorrub.models.oil_film import film_force
-    from rotorrub.models.rub import rub_force
-    from rotorrub.params.nondim import film_scale
-    from rotorrub.runup import settled_start
+    from rotorrub.rotor.models.oil_film import film_force
+    from rotorrub.rotor.models.rub import rub_force
+    from rotorrub.rotor.params.nondim import film_scale
+    from rotorrub.rotor.runup import settled_start
 
     p = rotorrub.load_params("paper-stator")
     W0, W1, rate = 600.0, 700.0, 1000.0
     y0, _ = settled_start(p, W0)
-    r = rotorrub.runup(p, Linear(W0, W1, rate=rate), initial=y0, solver=rotorrub.integrate.Auto(rtol=1e-10, atol=1e-12))
+    r = rotorrub.runup(p, Linear(W0, W1, rate=rate), initial=y0, solver=rotorrub.dynamics.integrate.Auto(rtol=1e-10, atol=1e-12))
     assert r.status == "ok" and r.rub_intervals
     h, fs = p.h, film_scale(p)
 
@@ -222,7 +222,7 @@ def test_full_model_against_an_integration_in_physical_time():
 def test_jacobian_against_finite_differences():
     """The semi-analytic Jacobian (rotor block analytic, time column by a forward difference) against central differences,
     with the oil film, the stator dynamics, contact and a nonzero angular acceleration."""
-    from rotorrub.models.runup import runup_system
+    from rotorrub.rotor.models.runup import runup_system
 
     p = rotorrub.load_params("paper-stator")
     sys_ = runup_system(p, 300.0, Exponential(300.0, 900.0, tau=0.3).block())
@@ -249,7 +249,7 @@ def test_jacobian_against_finite_differences():
 def test_bearing_failure_stops_the_run_where_the_journal_reaches_the_limit():
     """A coast-down squeezes the film: with the failure limit below the eccentricity it reaches, the run stops
     with status bearing-failure, keeps only whole revolutions before it, all within the limit, and says where."""
-    from rotorrub.runup import settled_start
+    from rotorrub.rotor.runup import settled_start
 
     p = rotorrub.load_params("paper-rigid-calibrated")
     y0, _ = settled_start(p, 300.0)  # (settling from rest would pass the limit on its way)
@@ -450,7 +450,7 @@ for args in cases:
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()) as so:
         code = main(["runup", "--preset", "paper-rigid", *args])
     out.append([code, err.getvalue(), so.getvalue()])
-compiled = sorted(m for m in sys.modules if m in ("rotorrub.integrate.driver", "rotorrub.models.rotor", "rotorrub.simulation"))
+compiled = sorted(m for m in sys.modules if m in ("rotorrub.dynamics.integrate.driver", "rotorrub.rotor.models.rotor", "rotorrub.rotor.simulation"))
 print(json.dumps({"results": out, "compiled": compiled}))
 """
 
@@ -479,9 +479,9 @@ def test_bad_input_is_one_line_exit_2_before_the_kernels_load(tmp_path):
 
 
 def test_bode_overlay_is_the_linear_steady_response_for_any_bearing():
-    """The steady line on the run-up's Bode plot is rotorrub.linear's unbalance response: for the pinned bearing
+    """The steady line on the run-up's Bode plot is rotorrub.rotor.linear's unbalance response: for the pinned bearing
     it equals the Jeffcott closed form; for the oil film it exists too (the linear issue's model)."""
-    from rotorrub.linear import unbalance_response
+    from rotorrub.rotor.linear import unbalance_response
 
     pinned = rotorrub.load_params("paper-rigid", bearing="rigid", h=0.01)
     r = rotorrub.runup(pinned, Linear(500.0, 700.0, rate=2000.0))
@@ -547,8 +547,8 @@ def test_runup_refuses_a_dict_as_simulate_does():
     p = rotorrub.load_params("paper-rigid")
     with pytest.raises(TypeError, match=r"runup: params must be a rotorrub Params, got a dict; build it with rotorrub.load_params"):
         rotorrub.runup(p.to_dict(), Linear(200.0, 210.0, rate=50.0))
-    from rotorrub.jobs.runup import RunupSpec
-    from rotorrub.runup import run_runup
+    from rotorrub.rotor.specs.runup import RunupSpec
+    from rotorrub.rotor.runup import run_runup
 
     with pytest.raises(TypeError, match="runup: params must be a rotorrub Params"):
         run_runup({"m1": 32.0}, RunupSpec(profile=Linear(200.0, 210.0, rate=50.0)))
@@ -558,7 +558,7 @@ def test_every_compiled_call_is_bounded_and_retaken_shorter(monkeypatch):
     """No call of the compiled loop takes more than MAX_STEPS_PER_CALL trial steps: with the bound lowered
     far below the usual chunk, the run is cut into shorter calls and gives the same run (to the tolerance);
     with it below what one revolution needs, the run ends as a numerical failure (max-steps), not a hang."""
-    import rotorrub.runup.run as rr
+    import rotorrub.rotor.runup.run as rr
 
     p = rotorrub.load_params("paper-rigid-calibrated")
     prof = Linear(300.0, 330.0, rate=20.0)
@@ -629,7 +629,7 @@ def test_an_ok_run_up_exits_0_with_failure_kind_null(capfd):
 
 
 def test_runup_estimate_counts_samples_revolutions_the_way_back_and_the_start():
-    from rotorrub.budget import RUNUP_S_PER_REV, runup_estimate
+    from rotorrub.rotor.budget import RUNUP_S_PER_REV, runup_estimate
 
     one = runup_estimate(1000, 32, 8)
     assert one.memory_bytes == pytest.approx(4 * 1000 * 32 * 9 * 8, rel=0.1)
@@ -660,7 +660,7 @@ def test_huge_run_ups_are_refused_unless_yes(args, options, tmp_path, capfd):
 
 
 def test_a_long_run_up_is_announced_with_its_estimate(monkeypatch, capfd):
-    from rotorrub import budget
+    from rotorrub.rotor import budget
     from rotorrub.cli.main import main
 
     argv = ["runup", "--preset", "paper-rigid-calibrated", "--from", "300", "--to", "310", "--rate", "50", "--quiet"]
@@ -676,7 +676,7 @@ def test_a_long_run_up_is_announced_with_its_estimate(monkeypatch, capfd):
 @pytest.mark.parametrize("option, path", [("--out", "/proc/x.png"), ("--data", "/proc/x.nc")])
 def test_an_output_no_file_can_be_made_in_is_refused_before_computing(option, path, capfd, monkeypatch):
     """/proc passes os.access for root; a file is tried there before the run, not after it."""
-    import rotorrub.runup.run as rr
+    import rotorrub.rotor.runup.run as rr
     from rotorrub.cli.main import main
 
     monkeypatch.setattr(rr, "run_runup", lambda *a, **k: pytest.fail("the run started"))
@@ -701,7 +701,7 @@ def test_figure_and_netcdf_are_written_atomically(tmp_path, monkeypatch):
     import xarray as xr
     from matplotlib.figure import Figure
 
-    from rotorrub.outputs import OutputError
+    from rotorrub.files.outputs import OutputError
 
     r = rotorrub.runup(jeffcott_params(), Linear(500.0, 520.0, rate=2000.0))
     fig, data = tmp_path / "r.png", tmp_path / "r.nc"
@@ -766,7 +766,7 @@ def test_ctrl_c_and_sigterm_stop_a_long_run_up(signum, code):
 
 def test_parameters_that_cannot_be_scaled_are_refused_before_the_run(capfd, monkeypatch):
     """--set h=1e-320: the dimensionless equations overflow at the run's lowest speed; one line, exit 2, nothing run."""
-    import rotorrub.runup.run as rr
+    import rotorrub.rotor.runup.run as rr
     from rotorrub.cli.main import main
 
     monkeypatch.setattr(rr, "run_runup", lambda *a, **k: pytest.fail("the run started"))

@@ -77,7 +77,7 @@ def test_report_folders_only_new_empty_or_rotorrub(capsys, tmp_path):
         code, _, err = cli(capsys, *command, "--out", str(user))
         assert code == 2 and "did not write" in one_error_line(err)
     assert sorted(p.name for p in user.iterdir()) == ["data.csv"]
-    from rotorrub.outputs import OutputError, folder_kind, own_folder
+    from rotorrub.files.outputs import OutputError, folder_kind, own_folder
 
     fresh = own_folder(tmp_path / "new", "--out", "report")
     assert folder_kind(fresh) == "report"
@@ -90,7 +90,7 @@ def test_report_folders_only_new_empty_or_rotorrub(capsys, tmp_path):
 
 def test_second_writer_refused_and_stale_lock_taken_over(capsys, store, tmp_path):
     holder = subprocess.Popen(
-        [sys.executable, "-c", "import sys, time; from rotorrub.outputs import FolderLock; "
+        [sys.executable, "-c", "import sys, time; from rotorrub.files.outputs import FolderLock; "
          f"FolderLock({str(store)!r}).acquire(); print('locked', flush=True); time.sleep(60)"],
         stdout=subprocess.PIPE, text=True, env={**os.environ, "PYTHONPATH": SRC})
     try:
@@ -257,7 +257,7 @@ def test_huge_requests_refused_before_allocating(capsys, args, option):
 
 
 def test_budget_rules():
-    from rotorrub import budget
+    from rotorrub.rotor import budget
 
     # A classification of 100-2500 rad/s every 1 rad/s on 2 cores (defaults) is fine, and announced.
     typical = budget.sweep_estimate(2401, 500 + 100 + 300, 100, 8, budget.SWEEP_POINT_ARRAYS, 8, 2)
@@ -287,9 +287,9 @@ def test_store_larger_than_the_free_disk_refused(capsys, tmp_path, monkeypatch):
 # --- 12. output paths -----------------------------------------------------------------------------
 
 def test_unwritable_outputs_refused_before_computing(capsys, tmp_path, monkeypatch):
-    import rotorrub.simulation
+    import rotorrub.rotor.simulation
 
-    monkeypatch.setattr(rotorrub.simulation, "simulate", lambda *a, **k: pytest.fail("computed before checking outputs"))
+    monkeypatch.setattr(rotorrub.rotor.simulation, "simulate", lambda *a, **k: pytest.fail("computed before checking outputs"))
     (tmp_path / "afile").write_text("x")
     for option, path, fragment in (("--data", tmp_path / "afile" / "run.nc", "is a file"),
                                    ("--data", tmp_path / "nowhere" / "run.nc", "does not exist"),
@@ -314,7 +314,7 @@ def test_full_disk_leaves_nothing_half_written(capsys, tmp_path, monkeypatch):
         raise OSError(errno.ENOSPC, "No space left on device")
 
     nc, fig = tmp_path / "run.nc", tmp_path / "fig.png"
-    from rotorrub.io import write_netcdf
+    from rotorrub.rotor.datasets import write_netcdf
 
     write_netcdf(xr.Dataset({"old": ("x", [1.0, 2.0])}), nc)  # an earlier run's results: rotorrub's to replace
     old = nc.read_bytes()
@@ -337,7 +337,7 @@ def test_device_targets_are_written_in_place(capsys):
     code, _, err = cli(capsys, "simulate", "--speed", "300", "--transient", "5", "--periods", "2", "--data", "/dev/full")
     assert code == 2 and "/dev/full" in one_error_line(err)
     assert os.stat("/dev/full").st_rdev == before.st_rdev and not Path("/dev/full").is_file()
-    from rotorrub.outputs import OutputError, write_text
+    from rotorrub.files.outputs import OutputError, write_text
 
     with pytest.raises(OutputError, match="no space left"):
         write_text("/dev/full", "x" * 100_000)

@@ -14,9 +14,9 @@ import numba as nb
 import numpy as np
 import pytest
 
-from rotorrub.integrate import Dopri5, Settle, integrate
-from rotorrub.integrate.settle import history_length, settled_period_n
-from rotorrub.system import RHS_SIG, System
+from rotorrub.dynamics.integrate import Dopri5, Settle, integrate
+from rotorrub.dynamics.integrate.settle import history_length, settled_period_n
+from rotorrub.dynamics.system import RHS_SIG, System
 
 ZETA, W0, F = 0.02, 1.7, 1.0
 RHO = math.exp(-2.0 * math.pi * ZETA * W0)  # decay of the free motion per sampling period 2 pi

@@ -9,7 +9,7 @@ import pytest
 import xarray as xr
 
 import rotorrub
-from rotorrub.analysis.spectrum import amplitude_spectrum
+from rotorrub.dynamics.spectrum import amplitude_spectrum
 
 
 @pytest.fixture(scope="module")
@@ -93,7 +93,7 @@ def test_bad_api_input():
 
 def test_integrate_in_chunks_refuses_dense_per_period():
     """Renamed outright (CHANGELOG.md): ``samples_per_period=``, as ``simulate`` and ``--samples-per-period`` spell it."""
-    from rotorrub.simulation import default_solver, integrate_in_chunks
+    from rotorrub.rotor.simulation import default_solver, integrate_in_chunks
 
     with pytest.raises(TypeError, match="dense_per_period"):
         integrate_in_chunks(None, np.zeros(8), default_solver(), transient=2, periods=2, dense_per_period=4)
@@ -107,7 +107,7 @@ def test_rk4_beyond_its_stability_bound_reports_a_blow_up():
     Its state becomes NaN (it has no error test to reject a step), and the run must say so:
     status blow-up with the time, never "ok" with NaN samples (what it said before this check).
     """
-    from rotorrub.integrate import RK4
+    from rotorrub.dynamics.integrate import RK4
 
     p = rotorrub.load_params("paper-rigid")
     r = rotorrub.simulate(p, 30.0, transient=20, periods=5, solver=RK4(steps_per_period=400))

@@ -12,9 +12,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rotorrub.integrate import Dopri5, integrate
-from rotorrub.models import rotor_system
-from rotorrub.params import load_params
+from rotorrub.dynamics.integrate import Dopri5, integrate
+from rotorrub.rotor.models import rotor_system
+from rotorrub.rotor.params import load_params
 
 W = 255.0
 TRANSIENT = 60

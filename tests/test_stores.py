@@ -17,7 +17,7 @@ import pytest
 import xarray as xr
 import zarr
 
-from rotorrub.outputs import FolderLock
+from rotorrub.files.outputs import FolderLock
 from commandline import SMALL_SWEEP as SWEEP
 from commandline import run as cli
 

@@ -23,9 +23,9 @@ import pytest
 import xarray as xr
 from test_jeffcott import closed_form
 
-from rotorrub.integrate import Auto, Settle
-from rotorrub.params import ParameterError, load_params
-from rotorrub.simulation import simulate
+from rotorrub.dynamics.integrate import Auto, Settle
+from rotorrub.rotor.params import ParameterError, load_params
+from rotorrub.rotor.simulation import simulate
 from rotorrub.sweeps import Axis, DaskCluster, LocalPool, Serial, StoreError, SweepSpec, parse_range, parse_span, run_sweep, sweep
 from commandline import own_lines
 
@@ -267,7 +267,7 @@ def test_two_parameter_map_dims():
     assert ds.poincare.dims == ("speed", "ks", "sample", "state")
     assert ds.ks.attrs["scale"] == "log" and ds.ks.attrs["units"] == "N/m"
     assert (ds.status.values == 0).all() and ds.poincare.shape[-1] == 12
-    from rotorrub.plots import plot_map
+    from rotorrub.rotor.plots import plot_map
 
     for by_regime in (False, True):
         mesh = plot_map(ds, by_regime=by_regime).axes[0].collections[0]
@@ -359,7 +359,7 @@ def test_kill_minus_9_then_resume_equals_an_uninterrupted_run(tmp_path):
 
 
 def test_plots_draw_every_finite_point():
-    from rotorrub.plots import plot_amplitude, plot_bifurcation, plot_map
+    from rotorrub.rotor.plots import plot_amplitude, plot_bifurcation, plot_map
 
     p = load_params("paper-rigid")
     ds = sweep(p, "speed", [700.0, 900.0], executor=Serial(), **FAST)

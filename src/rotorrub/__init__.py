@@ -14,28 +14,24 @@ line can say when the compiler runs.
 """
 
 from importlib import import_module
-from importlib.metadata import PackageNotFoundError, version
 
-try:
-    __version__ = version("rotorrub")
-except PackageNotFoundError:  # running from a source tree
-    __version__ = "0.0.0+unknown"
+from .version import __version__
 
-from .params import ParameterError, Params, load_params, preset_names  # noqa: E402
+from .rotor.params import ParameterError, Params, load_params, preset_names  # noqa: E402
 
 _LAZY = {
-    "simulate": "rotorrub.simulation",
-    "SimulationResult": "rotorrub.simulation",
+    "simulate": "rotorrub.rotor.simulation",
+    "SimulationResult": "rotorrub.rotor.simulation",
     "sweep": "rotorrub.sweeps",
-    "max_lyapunov": "rotorrub.analysis.lyapunov",
-    "rotor_lyapunov": "rotorrub.exponents",
+    "max_lyapunov": "rotorrub.dynamics.lyapunov",
+    "rotor_lyapunov": "rotorrub.rotor.exponents",
     "reproduce": "rotorrub.reproduce",
-    "rotor_orbit": "rotorrub.rotor_orbits",
-    "rotor_branch": "rotorrub.rotor_orbits",
+    "rotor_orbit": "rotorrub.rotor.orbits",
+    "rotor_branch": "rotorrub.rotor.orbits",
 }
 # Packages exported as themselves: ``rotorrub.runup`` is callable (``rotorrub.runup(params, profile)``)
 # and holds its profiles (``rotorrub.runup.Linear``), whichever is touched first.
-_LAZY_MODULES = {"runup": "rotorrub.runup"}
+_LAZY_MODULES = {"runup": "rotorrub.rotor.runup"}
 
 __all__ = [
     "ParameterError",

@@ -15,9 +15,9 @@ from pathlib import Path
 
 import click
 
-from ..integrate.solvers import SOLVERS  # the solver objects only (import-cheap)
+from ..dynamics.integrate.solvers import SOLVERS  # the solver objects only (import-cheap)
 
-from ..params import ParameterError, check_initial_journal, is_preset_name, load_params, parse_assignments, preset_names
+from ..rotor.params import ParameterError, check_initial_journal, is_preset_name, load_params, parse_assignments, preset_names
 
 
 # Exit codes of a run that completed (its JSON is still printed). 2 is bad input
@@ -135,7 +135,7 @@ class Terminated(KeyboardInterrupt):
 def one_line_errors(interrupted_hint: str = "") -> Iterator[None]:
     """Bad input or an unwritable output -> one line and exit 2; Ctrl-C -> one line (with
     ``interrupted_hint``) and exit 130; SIGTERM the same with exit 143."""
-    from ..outputs import OutputError
+    from ..files.outputs import OutputError
 
     try:
         yield
@@ -163,7 +163,7 @@ def load_kernels():
     start = time.perf_counter()
     watcher = threading.Thread(target=note, daemon=True)
     watcher.start()
-    from ..simulation import simulate as run_simulation  # triggers compilation or cache load
+    from ..rotor.simulation import simulate as run_simulation  # triggers compilation or cache load
 
     done.set()
     elapsed = time.perf_counter() - start
@@ -219,7 +219,7 @@ def build_spec(spec_type, options: dict[str, str] | None = None, **fields):
 
 
 def params_from_options(preset: str | None, params_file: str | None, sets: tuple[str, ...]):
-    """The run's :class:`~rotorrub.params.Params` from ``--preset`` / ``--params`` / ``--set`` (exit 2 on bad input).
+    """The run's :class:`~rotorrub.rotor.params.Params` from ``--preset`` / ``--params`` / ``--set`` (exit 2 on bad input).
 
     ``--preset`` takes only the packaged presets (a file of that name in the
     current folder cannot stand in for one); ``--params`` is always a file,
@@ -280,7 +280,7 @@ def solver_options(rtol: float, atol: float):
 
 
 def solver_from_options(method: str, rtol: float, atol: float, rk4_steps: int):
-    from ..integrate import RK4, make_solver  # the solver objects, not the compiled loop
+    from ..dynamics.integrate import RK4, make_solver  # the solver objects, not the compiled loop
 
     try:
         fixed = RK4(steps_per_period=rk4_steps)  # checked with any method: a bad value is never silently unused
@@ -291,7 +291,7 @@ def solver_from_options(method: str, rtol: float, atol: float, rk4_steps: int):
 
 def check_scaling(params, speed: float) -> None:
     """--speed: the dimensionless equations (divided by m speed^2 h) must exist in floating point (before the kernels load)."""
-    from ..params.nondim import coefficients
+    from ..rotor.params.nondim import coefficients
 
     try:
         coefficients(params, speed)
@@ -318,7 +318,7 @@ def yes_option(f):
 def check_budget(estimate, options: str, yes: bool, time_limited: bool = True, announce: bool = True) -> None:
     """Refuse (one line, exit 2) a run beyond the machine, unless --yes; announce a long one on stderr
     (``announce=False``: the caller calls :func:`announce_long` once its other checks have passed)."""
-    from ..budget import refusal
+    from ..rotor.budget import refusal
 
     why = None if yes or estimate is None else refusal(estimate, options, time_limited)
     if why:
@@ -329,7 +329,7 @@ def check_budget(estimate, options: str, yes: bool, time_limited: bool = True, a
 
 def announce_long(estimate) -> None:
     """Say on stderr what a run of more than a minute will take (nothing for a shorter one)."""
-    from ..budget import announcement
+    from ..rotor.budget import announcement
 
     note = None if estimate is None else announcement(estimate)
     if note:
@@ -338,7 +338,7 @@ def announce_long(estimate) -> None:
 
 def check_folder(label: str, path) -> None:
     """An output file path: its folder exists and is writable, it is not a folder (checked before computing)."""
-    from ..outputs import OutputError, check_writable
+    from ..files.outputs import OutputError, check_writable
 
     if path:
         try:
@@ -355,7 +355,7 @@ def check_figure(label: str, path) -> None:
     check_folder(label, path)
     if not path:
         return
-    from ..outputs import FIGURE_FORMATS, is_regular_or_absent
+    from ..files.outputs import FIGURE_FORMATS, is_regular_or_absent
 
     if not is_regular_or_absent(path):
         return

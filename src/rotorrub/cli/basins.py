@@ -9,9 +9,9 @@ from pathlib import Path
 
 import click
 
-from ..jobs import check_count, check_positive, default_solver
-from ..jobs.basins import MAX_EPS, MAX_START, BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
-from ..params import ParameterError
+from ..rotor.specs import check_count, check_positive, default_solver
+from ..rotor.specs.basins import MAX_EPS, MAX_START, BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
+from ..rotor.params import ParameterError
 from .app import announce_long, as_option, build_spec, check_budget, check_figure, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options, yes_option
 from .app import EXIT_OK, check_workers_option, finish, json_option
 
@@ -76,7 +76,7 @@ def _progress(total: int, enabled: bool, desc: str):
 def _stable_branch(p, res) -> list[dict]:
     """The period-1 orbit the basins found first, followed by continuation over the rest of the speed range,
     as its stable orbits at each speed of ``res`` (the fractions' hook; [] when no period-1 attractor was found)."""
-    from ..rotor_orbits import rotor_branch, stable_orbits_at
+    from ..rotor.orbits import rotor_branch, stable_orbits_at
 
     speeds = [float(w) for w in res.speeds]
     start = next(((w, a.points[0]) for w, r in zip(speeds, res.results, strict=True) for a in r.attractors if a.period == 1), None)
@@ -93,7 +93,7 @@ def _stable_branch(p, res) -> list[dict]:
 def _check_basins_budget(spec, n_speeds: int, n_states: int, workers: int | None, distributed: bool, yes: bool):
     """Estimate the run from its options alone (nothing allocated yet: a 1e5 x 1e5 grid is refused, not built);
     returns the estimate, announced once the starts have passed their checks."""
-    from ..budget import basins_estimate
+    from ..rotor.budget import basins_estimate
 
     starts = math.prod(n for _, _, n in spec.grid.values()) if getattr(spec, "grid", None) else spec.samples
     cores = workers or os.cpu_count() or 1
@@ -193,7 +193,7 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
     if overwrite and not store:
         fail("--overwrite needs --store (the store to replace)")
     if store:
-        from ..stores import Store, StoreError
+        from ..files.stores import Store, StoreError
 
         try:
             Store(Path(store), "basins" if speed_list is None else "fractions").check(
@@ -217,7 +217,7 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
             fail(as_option(exc))
     n_speeds = 1 if speed_list is None else len(speed_list)
     estimate = _check_basins_budget(spec, n_speeds, len(names), workers, bool(scheduler or dask_mode), yes)
-    from ..rotor_basins import rotor_box, rotor_grid
+    from ..rotor.basins import rotor_box, rotor_grid
 
     try:  # the starts (known states, inside the bearing wall) before the kernels load
         n_starts = (rotor_grid(p, spec.grid, spec.initial)[0].shape[0] if speed_list is None and spec.grid
@@ -226,7 +226,7 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
         fail(as_option(exc))
     announce_long(estimate)
     load_kernels()
-    from ..rotor_basins import run_basins, run_fractions
+    from ..rotor.basins import run_basins, run_fractions
     from ..sweeps.executors import DaskCluster, LocalPool, Serial
 
     with one_line_errors():
@@ -252,11 +252,11 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
                 summary = res.summary()
                 if with_branches and speed_list is not None:
                     res.branches = _stable_branch(p, res)
-                    from ..rotor_basins import compare_with_branches
+                    from ..rotor.basins import compare_with_branches
 
                     summary["branches"] = compare_with_branches(res, res.branches)
                 if stability_id is not None:
-                    from ..rotor_basins import basin_stability
+                    from ..rotor.basins import basin_stability
 
                     summary["stability"] = basin_stability(res, stability_id, stability_size, stability_samples, seed,
                                                            executor=executor)
@@ -278,7 +278,7 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
         return f"{c['fraction']:.3f} [{lo:.3f}, {hi:.3f}] ({c['count']})"
 
     def text() -> None:
-        from ..rotor_basins import category_label
+        from ..rotor.basins import category_label
 
         for s in summary.get("results", [summary]):
             click.echo(f"speed {s['speed']:g} rad/s: {len(s['attractors'])} attractor(s) from {s['starts']} starts "

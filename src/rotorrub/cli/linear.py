@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import click
 
-from ..jobs.linear import CampbellSpec, ResponseSpec
-from ..params import ParameterError
+from ..rotor.specs.linear import CampbellSpec, ResponseSpec
+from ..rotor.params import ParameterError
 from .app import build_spec, check_figure, check_folder, cli, fail, fmt_num, load_kernels, one_line_errors, param_options, params_from_options
 from .app import EXIT_OK, finish, json_option
 
@@ -45,7 +45,7 @@ def _common(preset, params_file, sets, out, data):
 def _run(fn, *args, **kwargs):
     """Compute, turning a missing equilibrium into one line naming the speed (and the lowest feasible one)."""
     load_kernels()
-    from ..linear import EquilibriumError
+    from ..rotor.linear import EquilibriumError
 
     with one_line_errors():
         try:
@@ -75,7 +75,7 @@ def _output(result, out, data, as_json, text_lines, extra=None):
 
 def _coefficient_table(r):
     """Rows of speed [rad/s], e/c, attitude [deg], Sommerfeld, the eight coefficients [N/m, N s/m], largest real part [1/s]."""
-    from ..linear.coefficients import NAMES
+    from ..rotor.linear.coefficients import NAMES
 
     yield "  " + " ".join(f"{h:>11}" for h in ("speed", "e/c", "attitude", "Sommerfeld", *NAMES, "max Re"))
     for pt in r.points:
@@ -111,12 +111,12 @@ def campbell(preset, params_file, sets, speeds, out, data, as_json, quiet, table
     s = spec.speeds
     if hopf and p.bearing == "rigid":
         fail("--hopf: a pinned bearing (bearing=rigid) has no oil-film instability; drop --hopf")
-    from ..linear.campbell import run_campbell
+    from ..rotor.linear.campbell import run_campbell
 
     r = _run(run_campbell, p, spec, progress=not quiet)
     character = None
     if hopf and r.threshold is not None:
-        from ..linear.hopf import hopf_character
+        from ..rotor.linear.hopf import hopf_character
 
         character = _run(hopf_character, p, r.threshold.speed)
     elif hopf:
@@ -163,7 +163,7 @@ def response(preset, params_file, sets, speeds, operating, out, data, as_json, q
     p = _common(preset, params_file, sets, out, data)
     spec = build_spec(ResponseSpec, speeds=_speeds(speeds), operating=_operating(operating))
     s, op = spec.speeds, spec.operating
-    from ..linear.response import run_response
+    from ..rotor.linear.response import run_response
 
     r = _run(run_response, p, spec, progress=not quiet)
     if wall := r.beyond_bearing_wall:

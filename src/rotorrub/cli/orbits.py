@@ -10,8 +10,8 @@ from pathlib import Path
 
 import click
 
-from ..jobs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, ORBIT_MAX_ITER, ORBIT_TOL, SHOOTING_RTOL, BranchSpec, CurveSpec, OrbitSpec, shooting_solver
-from ..params import ParameterError
+from ..rotor.specs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, ORBIT_MAX_ITER, ORBIT_TOL, SHOOTING_RTOL, BranchSpec, CurveSpec, OrbitSpec, shooting_solver
+from ..rotor.params import ParameterError
 from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, yes_option
 from .app import EXIT_OK, finish, json_option
 
@@ -56,11 +56,11 @@ def _start_from_store(path: str, speed: float, names: tuple[str, ...], params):
 
 
 def _check_store(store: str | None, overwrite: bool) -> None:
-    """--store before computing (:meth:`rotorrub.stores.Store.check`): new, or --overwrite of a store rotorrub wrote."""
+    """--store before computing (:meth:`rotorrub.files.stores.Store.check`): new, or --overwrite of a store rotorrub wrote."""
     if overwrite and not store:
         fail("--overwrite needs --store (the store to replace)")
     if store:
-        from ..stores import Store, StoreError
+        from ..files.stores import Store, StoreError
 
         try:
             Store(Path(store), "branches").check(overwrite=overwrite, resumable=False)
@@ -118,13 +118,13 @@ def floquet(preset, params_file, sets, speed, n, initial, from_store, rtol, tol,
         y0 = _start_from_store(from_store, spec.speed, p.state_names, p)
     if y0 is not None:
         spec = dataclasses.replace(spec, y0=tuple(y0))
-    from ..budget import orbit_estimate
+    from ..rotor.budget import orbit_estimate
 
     check_budget(orbit_estimate(spec.n, spec.max_iter, p.n_states, y0 is None), "--n/--max-iter", yes)
     with one_line_errors():
         load_kernels()
-        from ..io import write_netcdf
-        from ..rotor_orbits import run_orbit
+        from ..rotor.datasets import write_netcdf
+        from ..rotor.orbits import run_orbit
 
         if y0 is None:
             click.echo("rotorrub: no --initial: starting from the end of a transient from rest", err=True)
@@ -157,7 +157,7 @@ def _orbit_dataset(r, solver):
     import numpy as np
     import xarray as xr
 
-    from ..io import provenance_attrs
+    from ..rotor.datasets import provenance_attrs
 
     ds = xr.Dataset(
         {"state": ("state_name", np.asarray(r.state, dtype=float)),
@@ -243,14 +243,14 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
     y0 = _start_state(initial, p.state_names)
     if y0 is not None:
         spec = dataclasses.replace(spec, y0=tuple(y0))
-    from ..budget import branch_estimate
+    from ..rotor.budget import branch_estimate
 
     check_budget(branch_estimate(spec.n, spec.max_points, spec.max_period if spec.switch else spec.n, p.n_states,
                                  curve_spec.max_points if curve_spec is not None else 0),
                  "--max-points/--max-period/--n", yes)
     load_kernels()
-    from ..io import write_netcdf
-    from ..rotor_orbits import run_branch
+    from ..rotor.datasets import write_netcdf
+    from ..rotor.orbits import run_branch
 
     if y0 is None:
         click.echo(f"rotorrub: no --initial: starting from the end of a transient from rest at {param} = {start:g}", err=True)
@@ -280,14 +280,14 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
         if multipliers_out:
             import numpy as np
 
-            from ..plots.orbits import plot_multipliers
+            from ..rotor.plots.orbits import plot_multipliers
 
             allm = np.concatenate([br.multipliers.ravel() for br in r.branches if br.points] or [np.zeros(0, complex)])
             plot_multipliers(allm, multipliers_out, title=f"Floquet multipliers along the branch ({param})")
     if store or data:
         ds = r.to_dataset()
         if store:
-            from ..stores import Store, StoreError
+            from ..files.stores import Store, StoreError
 
             try:
                 Store(Path(store), "branches").write_dataset(ds, overwrite=overwrite)
@@ -301,7 +301,7 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
         bifs = r.bifurcations
         if bif_index >= len(bifs):
             fail(f"--bifurcation: the branch has {len(bifs)} bifurcation(s) (indices 0..{len(bifs) - 1}); nothing to trace at {bif_index}")
-        from ..rotor_orbits import run_curve
+        from ..rotor.orbits import run_curve
 
         bar2 = None if quiet else __import__("tqdm").tqdm(total=max_points, unit="pt", file=sys.stderr, dynamic_ncols=True, desc="curve")
         try:
@@ -314,11 +314,11 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
                 bar2.close()
         s["curve"] = {"param": param, "param2": param2, "bifurcation": bif_index, **curve.summary()}
         if curve_out:
-            from ..plots.orbits import plot_curve
+            from ..rotor.plots.orbits import plot_curve
 
             ax = None
             if design_map is not None:
-                from ..plots.sweep import plot_map
+                from ..rotor.plots.sweep import plot_map
 
                 ax = plot_map(design_map, by_regime="regime" in design_map).axes[0]
             with one_line_errors():

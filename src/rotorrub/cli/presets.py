@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import click
 
-from ..params import ParameterError, preset_names, preset_text
+from ..rotor.params import ParameterError, preset_names, preset_text
 from .app import cli, fail
 
 

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import click
 
-from ..outputs import write_text
-from ..params import ParameterError
+from ..files.outputs import write_text
+from ..rotor.params import ParameterError
 from .app import as_option, cli, fail, load_kernels, one_line_errors
 from .app import check_workers_option, emit_json, json_option
 
@@ -21,7 +21,7 @@ CALIBRATE_OPTIONS = {"c_values": "--c", "mu_values": "--mu", "rigid_step": "--ri
 def _own(folder: str, kind: str | None, signature: str | None, label: str = "--out") -> None:
     """An output folder before any computing: new, empty, or one rotorrub made for ``kind`` (None:
     any writable folder, the files written there are named by the command)."""
-    from ..outputs import OutputError, check_writable, own_folder
+    from ..files.outputs import OutputError, check_writable, own_folder
 
     try:
         if kind is None:
@@ -89,7 +89,7 @@ def calibrate(out, c_text, mu_text, top, rigid_step, stator_step, workers, prese
     _own(out, "calibration", "calibration.json")
     if presets_dir:
         _own(presets_dir, None, None, label="--presets-dir")
-        from ..outputs import OutputError, check_writable
+        from ..files.outputs import OutputError, check_writable
 
         for base in ("paper-rigid", "paper-stator"):  # a file of the user's under a preset's name stays theirs
             if not Path(presets_dir).is_dir():
@@ -106,7 +106,7 @@ def calibrate(out, c_text, mu_text, top, rigid_step, stator_step, workers, prese
     finally:
         pool.close()
     best = ranked[0]
-    from ..plots import plot_calibration
+    from ..rotor.plots import plot_calibration
 
     plot_calibration(json.loads((Path(out) / "calibration.json").read_text()), Path(out) / "calibration.png")
     if presets_dir:

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import click
 
-from ..jobs import DEFAULT_MAX_TRANSIENT, default_solver
-from ..jobs.runup import RUNUP_SAMPLES_PER_REV, RunupSpec
-from ..params import ParameterError
+from ..rotor.specs import DEFAULT_MAX_TRANSIENT, default_solver
+from ..rotor.specs.runup import RUNUP_SAMPLES_PER_REV, RunupSpec
+from ..rotor.params import ParameterError
 from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
 from .app import INVOCATION, finish, json_option
 
@@ -24,7 +24,7 @@ _OPTION = {"speed": "--from", "rk4_steps": "--rk4-steps"}
 
 def build_profile(profile: str, start: float | None, end: float | None, rate: float | None, tau: float | None, coast_down: bool):
     """The profile object the options describe (a one-line error naming the option otherwise)."""
-    from ..runup.profiles import Exponential, Linear, Table
+    from ..rotor.runup.profiles import Exponential, Linear, Table
 
     direction = "down" if coast_down else "up"
     if rate is not None and not rate > 0:  # the sign is the direction's: a coast-down is --coast-down
@@ -106,7 +106,7 @@ def _reverse_data(data: str) -> str:
 
 def _budget_options(prof, both: bool) -> str:
     """The options that set a run-up's length, as the budget's refusal names them."""
-    from ..runup.profiles import Table
+    from ..rotor.runup.profiles import Table
 
     names = ["--profile"] if isinstance(prof, Table) else ["--from", "--to", "--rate" if prof.kind == "linear" else "--tau"]
     return "/".join([*names, "--samples-per-rev", *(["--both"] if both else [])])
@@ -118,8 +118,8 @@ def _check_scaling(params, prof) -> None:
     Their coefficients grow as 1/speed^2, so the lowest speed of the run decides; an error about the speed
     names the option that sets it.
     """
-    from ..params.nondim import coefficients
-    from ..runup.profiles import Table
+    from ..rotor.params.nondim import coefficients
+    from ..rotor.runup.profiles import Table
 
     low = min(prof.start, prof.end)
     option = "--profile" if isinstance(prof, Table) else ("--from" if prof.start <= prof.end else "--to")
@@ -138,7 +138,7 @@ def _load_runup_kernels():
             click.echo("rotorrub: compiling the run-up kernels (first run only) ...", err=True)
 
     threading.Thread(target=note, daemon=True).start()
-    from ..runup.run import run_runup
+    from ..rotor.runup.run import run_runup
 
     done.set()
     return run_runup
@@ -177,7 +177,7 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
     its JSON says so (`status`, `failure_kind`) and the exit code tells
     which kind.
     """
-    from ..budget import LONG_S, runup_estimate
+    from ..rotor.budget import LONG_S, runup_estimate
 
     p = params_from_options(preset, params_file, sets)
     prof = build_profile(profile, start, end, rate, tau, coast_down)
@@ -237,7 +237,7 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
                 bar.close()
         runs = [result] + ([reverse] if reverse is not None else [])
         if out:
-            from ..plots.runup import plot_runup
+            from ..rotor.plots.runup import plot_runup
 
             plot_runup(runs, out, kind=kind, steady=steady)
         if data:

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import click
 
-from .. import jobs
-from ..jobs import LyapunovSpec, SimulationSpec
-from ..params import ParameterError
+from ..rotor import specs as specs
+from ..rotor.specs import LyapunovSpec, SimulationSpec
+from ..rotor.params import ParameterError
 from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, check_scaling, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
 from .app import INVOCATION, finish, json_option
 
@@ -14,10 +14,10 @@ from .app import INVOCATION, finish, json_option
 @cli.command(epilog=EXIT_CODES_HELP)
 @param_options
 @click.option("--speed", type=float, required=True, help="Shaft speed Omega [rad/s].")
-@click.option("--transient", type=int, default=jobs.DEFAULT_TRANSIENT, show_default=True, help="Revolutions discarded before sampling.")
-@click.option("--periods", type=int, default=jobs.DEFAULT_PERIODS, show_default=True, help="Revolutions sampled (one Poincare point each).")
-@click.option("--samples-per-period", type=int, default=jobs.DEFAULT_SAMPLES_PER_PERIOD, show_default=True, help="Dense samples per revolution.")
-@solver_options(rtol=jobs.default_solver().rtol, atol=jobs.default_solver().atol)
+@click.option("--transient", type=int, default=specs.DEFAULT_TRANSIENT, show_default=True, help="Revolutions discarded before sampling.")
+@click.option("--periods", type=int, default=specs.DEFAULT_PERIODS, show_default=True, help="Revolutions sampled (one Poincare point each).")
+@click.option("--samples-per-period", type=int, default=specs.DEFAULT_SAMPLES_PER_PERIOD, show_default=True, help="Dense samples per revolution.")
+@solver_options(rtol=specs.default_solver().rtol, atol=specs.default_solver().atol)
 @click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE", help="Initial state entry (default all zero: at rest, centred), repeatable: --initial x1=0.5 --initial dy1=-0.2 (lengths / h, derivatives d/dtau).")
 @click.option("--coord", default="x1", show_default=True, help="State plotted in the figure (x1, y1, x2, ...).")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure file (.png, .pdf, .svg).")
@@ -32,7 +32,7 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
     (no drift of the Poincare samples); an unsettled window is also warned
     about on stderr.
     """
-    from ..budget import simulate_estimate
+    from ..rotor.budget import simulate_estimate
 
     p = params_from_options(preset, params_file, sets)
     if samples_per_period < 4:
@@ -49,7 +49,7 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
     INVOCATION.done.update({"speed": spec.speed})
     with one_line_errors():  # Ctrl-C: one line, exit 130 (the run checks for it between compiled calls)
         load_kernels()
-        from ..simulation import run_simulation
+        from ..rotor.simulation import run_simulation
 
         try:
             result = run_simulation(p, spec)
@@ -80,12 +80,12 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
 @cli.command(epilog=EXIT_CODES_HELP)
 @param_options
 @click.option("--speed", type=float, required=True, help="Shaft speed Omega [rad/s].")
-@click.option("--transient", type=int, default=jobs.LYAPUNOV_TRANSIENT, show_default=True, help="Revolutions discarded before measuring.")
-@click.option("--periods", type=int, default=jobs.LYAPUNOV_PERIODS, show_default=True, help="Revolutions measured (renormalised once each).")
+@click.option("--transient", type=int, default=specs.LYAPUNOV_TRANSIENT, show_default=True, help="Revolutions discarded before measuring.")
+@click.option("--periods", type=int, default=specs.LYAPUNOV_PERIODS, show_default=True, help="Revolutions measured (renormalised once each).")
 @click.option("--estimator", type=click.Choice(["tangent", "benettin"]), default="tangent", show_default=True,
               help="tangent: variational equations with the analytic Jacobian; benettin: two nearby trajectories.")
 @click.option("--exponents", "n_exponents", type=int, default=1, show_default=True, help="Number of exponents (QR; tangent only).")
-@click.option("--rtol", type=float, default=jobs.lyapunov_solver().rtol, show_default=True, help="Relative tolerance of the integration.")
+@click.option("--rtol", type=float, default=specs.lyapunov_solver().rtol, show_default=True, help="Relative tolerance of the integration.")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure of the running estimate (the paper's Figs 12-13).")
 @json_option()
 @yes_option
@@ -97,7 +97,7 @@ def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, n_
     """
     p = params_from_options(preset, params_file, sets)
     check_figure("--out", out)
-    from ..integrate import Auto
+    from ..dynamics.integrate import Auto
 
     try:
         solver = Auto(rtol=rtol, atol=rtol * 1e-2)
@@ -110,11 +110,11 @@ def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, n_
     except ParameterError as exc:
         fail(as_option(exc))
     check_scaling(p, spec.speed)
-    from ..budget import lyapunov_estimate
+    from ..rotor.budget import lyapunov_estimate
 
     check_budget(lyapunov_estimate(transient, periods, n_exponents, p.n_states), "--periods/--transient", yes)
     load_kernels()
-    from ..exponents import run_lyapunov
+    from ..rotor.exponents import run_lyapunov
 
     try:
         r = run_lyapunov(p, spec)
@@ -122,7 +122,7 @@ def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, n_
         fail(as_option(exc))
     if out:
         r.plot(out)
-    from ..simulation import failure_kind
+    from ..rotor.simulation import failure_kind
 
     s = r.summary()
     s["failure_kind"] = failure_kind(r.status, solver)

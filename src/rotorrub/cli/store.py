@@ -30,7 +30,7 @@ def check(store, as_json):
     path = Path(store)
     if not path.is_dir():
         fail(f"store {store!r} does not exist (give the folder of a sweep store)")
-    from ..stores import metadata_damage
+    from ..files.stores import metadata_damage
     from ..sweeps.store import DamagedStoreError, StoreError, layout_of, open_store, status_counts, verify
 
     try:
@@ -44,7 +44,7 @@ def check(store, as_json):
         _report({"store": str(path), "intact": False, "complete": False, "error": str(exc)}, EXIT_DAMAGED)
     except StoreError as exc:
         fail(str(exc))
-    from ..outputs import FolderLock
+    from ..files.outputs import FolderLock
 
     in_use = FolderLock(path).held_by()  # a run writing it: its pending blocks are expected to change
     report = verify(group, layout_of(group))

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import click
 
-from ..jobs import CLASSIFY_LYAPUNOV_PERIODS, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods, sweep_solver
-from ..params import ParameterError
+from ..rotor.specs import CLASSIFY_LYAPUNOV_PERIODS, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods, sweep_solver
+from ..rotor.params import ParameterError
 from .app import SWEEP_EXIT_HELP, announce_long, as_option, check_budget, check_figure, cli, fail, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
 from .app import EXIT_OK, INVOCATION, check_workers_option, emit_json, finish, json_option
 
@@ -195,7 +195,7 @@ def _sweep_spec(o: SweepOptions):
     axis, axis2 = _axes(o)
     transient = _transient(o.transient_text)
     resume = _check_run_options(o, p)
-    from ..integrate import Settle
+    from ..dynamics.integrate import Settle
     from ..sweeps.plan import SweepSpec  # import-cheap: the spec validates before the kernels load
 
     for ax in (axis, axis2):  # the ends of a parameter's range obey its rules
@@ -276,8 +276,8 @@ def _span_size(text: str | None, num: int | None) -> int | None:
 def _check_size(p, o: SweepOptions, option: str, option2: str):
     """Estimate the sweep from its options before building any grid: refuse a huge one (unless
     --yes). Returns the estimate (None when the ranges do not parse), announced once all checks passed."""
-    from ..budget import SWEEP_POINT_ARRAYS, sweep_estimate
-    from ..jobs import check_count
+    from ..rotor.budget import SWEEP_POINT_ARRAYS, sweep_estimate
+    from ..rotor.specs import check_count
     from ..sweeps.executors import default_workers
     from ..sweeps.grid import MAX_POINTS
 
@@ -308,7 +308,7 @@ def _check_size(p, o: SweepOptions, option: str, option2: str):
     counts = "/--periods/--max-transient" + ("/--lyapunov-periods" if o.lyapunov_periods else "")
     check_budget(estimate, f"{names}{counts}", o.yes, time_limited=not o.scheduler, announce=False)
     if o.store and not o.yes and not Path(o.store).exists():
-        from ..budget import disk_refusal
+        from ..rotor.budget import disk_refusal
 
         why = disk_refusal(points, max(o.periods, 0), p.n_states, Path(o.store).absolute().parent, f"{names}/--periods")
         if why:
@@ -317,13 +317,13 @@ def _check_size(p, o: SweepOptions, option: str, option2: str):
 
 
 def _check_store(store: str | None, resume: bool, overwrite: bool, adopt: bool) -> None:
-    """--store before any computing (:meth:`rotorrub.stores.Store.check`): a new one can be written, an
+    """--store before any computing (:meth:`rotorrub.files.stores.Store.check`): a new one can be written, an
     existing one is resumed or, with --overwrite, is a rotorrub store; in use by another run: refused."""
     if not store:
         if overwrite:
             fail("--overwrite needs --store (the store to replace)")
         return
-    from ..stores import Store, StoreError
+    from ..files.stores import Store, StoreError
 
     try:
         Store(Path(store), "sweep").check(resume=resume, overwrite=overwrite)
@@ -345,7 +345,7 @@ def bifurcation(coord, out, amplitude_out, as_json, **options):
     check_figure("--amplitude", amplitude_out)
     run = _run_sweep(o)
     store = o.store
-    from ..plots import plot_amplitude, plot_sweep
+    from ..rotor.plots import plot_amplitude, plot_sweep
 
     if out:
         plot_sweep(run.dataset, out, coordinate=coord)
@@ -393,7 +393,7 @@ def classify(lyapunov_periods, out, as_json, **options):
 
     records = regime_records(run.dataset)
     if out:
-        from ..plots import plot_bifurcation
+        from ..rotor.plots import plot_bifurcation
 
         plot_bifurcation(run.dataset, "x1", out, by_regime=True)
     if as_json:
@@ -415,7 +415,7 @@ def plot(store, out, kind, coord, by_regime):
     check_figure("--out", out)
     if not Path(store).is_dir():
         fail(f"store {store!r} does not exist")
-    from ..plots import plot_amplitude, plot_bifurcation, plot_map, plot_sweep
+    from ..rotor.plots import plot_amplitude, plot_bifurcation, plot_map, plot_sweep
     from ..sweeps.store import StoreError, open_input_store
 
     try:
@@ -475,7 +475,7 @@ def design(preset, params_file, sets, speeds, param, values, num, log, transient
                      dask_mode=dask_mode, store=store, overwrite=overwrite, quiet=quiet, yes=yes,
                      lyapunov_periods=lyapunov_periods, axis2_suffix="", continue_existing=True)
     run = _run_sweep(o)
-    from ..plots import plot_map
+    from ..rotor.plots import plot_map
     from ..sweeps.regimes import chaos_by_value, chaos_free_sentence
 
     if out:

@@ -37,9 +37,9 @@ from typing import Any
 
 import numpy as np
 
-from ..params import ParameterError, load_params
+from ..rotor.params import ParameterError, load_params
 from ..sweeps.grid import grid_range
-from ..outputs import own_folder, write_text
+from ..files.outputs import own_folder, write_text
 from .claims import RIGID_CLAIMS, STATOR_CLAIMS, rub_mismatch, rub_onset, score
 
 RESULT_FILE = "calibration.json"
@@ -69,7 +69,7 @@ class CalibrationPlan:
     stator_preset: str = "paper-stator"
 
     def __post_init__(self) -> None:
-        from ..jobs import check_count, check_positive
+        from ..rotor.specs import check_count, check_positive
 
         for name, unit in (("c_values", "m"), ("mu_values", "Pa s")):
             v = getattr(self, name)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..params import ParameterError, load_params, preset_names
+from ..rotor.params import ParameterError, load_params, preset_names
 
 
 @dataclass(frozen=True)
@@ -103,7 +103,7 @@ def check_role(label: str, source: str) -> None:
 
     ``label`` is ``"rigid_preset"`` (needs ``stator = rigid``) or
     ``"stator_preset"`` (needs ``stator = dynamic``); ``source`` is a preset
-    name or a .toml path (:func:`rotorrub.params.is_preset_name`). Raises
+    name or a .toml path (:func:`rotorrub.rotor.params.is_preset_name`). Raises
     :class:`ParameterError` whose message starts with ``label``.
     """
     wanted, example = ROLES[label]

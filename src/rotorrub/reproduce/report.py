@@ -15,9 +15,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..params.schema import FIELDS
+from ..rotor.params.schema import FIELDS
 from .claims import RUB_ONSET
-from ..outputs import write_text
+from ..files.outputs import write_text
 
 SOURCES = {
     "m1": "Table 1", "m2": "Table 1", "c1": "Table 1", "c2": "Table 1", "ks1": "Table 1", "r0": "Table 1",
@@ -242,7 +242,7 @@ def _claim_cell(cell: dict[str, Any]) -> str:
     """A model's cell; a findings file written before the categories were recorded keeps its old cell."""
     if "categories" not in cell:
         return f"{cell['chaotic_fraction']:.2f} +- {cell['uncertainty']:.2f} ({cell['attractors']})"
-    from ..rotor_basins import claim_cell
+    from ..rotor.basins import claim_cell
 
     return f"{claim_cell(cell)} ({cell['attractors']})"
 
@@ -463,7 +463,7 @@ def build_blocks(f: dict[str, Any], folder: Path) -> list[Block]:
                           f"{plan['max_transient']}; then {plan['periods']} sampled. Method `auto` (Dormand-Prince 5(4) "
                           "switching to a Rosenbrock method with the analytic Jacobian where the film is stiff), "
                           "rtol 1e-6, atol 1e-8, contact surface r = h located so no step straddles it.",
-                          f"Classification (rotorrub.analysis.classify): period-n from the Poincare samples; otherwise "
+                          f"Classification (rotorrub.dynamics.classify): period-n from the Poincare samples; otherwise "
                           f"the largest Lyapunov exponent over {plan['lyapunov_periods']} more revolutions: chaotic "
                           "when above 3 standard errors, quasi-periodic when zero within them and the section points "
                           "lie on a curve, else unsettled.",

@@ -18,9 +18,9 @@ from typing import Any, Callable
 
 import numpy as np
 
-from .. import __version__
-from ..outputs import check_replaceable, own_folder, remove_tree, save_figure, write_text
-from ..params import load_params
+from ..version import __version__
+from ..files.outputs import check_replaceable, own_folder, remove_tree, save_figure, write_text
+from ..rotor.params import load_params
 from ..sweeps.grid import grid_range
 from .claims import CLAIMS, RIGID_CLAIMS, STATOR_CLAIMS, our_label, rub_onset, score
 from .plan import FIGURES, STIFF_KS, ReproducePlan, SpeedFigure, SweepFigure
@@ -64,7 +64,7 @@ class Reproduction:
 
     def _sweep(self, name: str, params, values, *, solver=None, param2=None, values2=None, log2=False):
         from ..sweeps import StoreError, sweep
-        from ..stores import ownership as store_ownership
+        from ..files.stores import ownership as store_ownership
 
         path = self.data / f"{self.plan.name}-{name}.zarr"
         kw = dict(transient="auto", max_transient=self.plan.max_transient, periods=self.plan.periods,
@@ -221,7 +221,7 @@ class Reproduction:
         return sorted(picked.items())
 
     def _robustness(self) -> None:
-        from ..integrate.solvers import RK4, Auto
+        from ..dynamics.integrate.solvers import RK4, Auto
 
         p = self.plan
         configs = [(f"auto rtol {p.robust_rtol[0]:.0e}", Auto(rtol=p.robust_rtol[0], atol=p.robust_rtol[0] * 1e-2)),
@@ -256,9 +256,9 @@ class Reproduction:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        from ..exponents import rotor_lyapunov
-        from ..plots import plot_bifurcation, plot_map
-        from ..simulation import simulate
+        from ..rotor.exponents import rotor_lyapunov
+        from ..rotor.plots import plot_bifurcation, plot_map
+        from ..rotor.simulation import simulate
 
         p = self.plan
         figs: list[dict] = []
@@ -331,11 +331,11 @@ class Reproduction:
         both stator models), and the uncalibrated bearing (rigid stator)
         where its sweep was run. Each
         chaotic or quasi-periodic range our sweep found is placed against the
-        threshold and the critical speeds (:func:`rotorrub.linear.report.describe_band`);
+        threshold and the critical speeds (:func:`rotorrub.rotor.linear.report.describe_band`);
         the linear clearance speed is set beside the nonlinear rub onset.
         """
-        from ..linear import campbell, unbalance_response
-        from ..linear.report import describe_band, summary_of
+        from ..rotor.linear import campbell, unbalance_response
+        from ..rotor.linear.report import describe_band, summary_of
         from .claims import rub_onset
 
         speeds = grid_range(100, 2500, self.plan.linear_step)
@@ -374,9 +374,9 @@ class Reproduction:
         Every bifurcation is listed with its speed beside the nearest
         transition speed the paper states (MODEL.md section 7: the bounds of
         its ranges), and the speeds where a stable orbit coexists with what
-        the sweep from rest found are marked (:func:`rotorrub.rotor_orbits.branch_findings`).
+        the sweep from rest found are marked (:func:`rotorrub.rotor.orbits.branch_findings`).
         """
-        from ..rotor_orbits import branch_findings, rotor_branch
+        from ..rotor.orbits import branch_findings, rotor_branch
 
         lo, hi = self.plan.branch_range
         out = {}
@@ -409,7 +409,7 @@ class Reproduction:
 
     def _basins(self) -> None:
         """The central claim on basins: the chaotic basin fraction with a rigid stator against stator dynamics."""
-        from ..rotor_basins import central_claim_basins
+        from ..rotor.basins import central_claim_basins
         from ..sweeps import LocalPool
 
         pairs = [("calibrated", "rigid", "stator", self.rigid, self.stator)]

@@ -20,7 +20,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-from ..params import ParameterError
+from ..rotor.params import ParameterError
 
 
 # More processes than this compete for any one machine's cores instead of using them.
@@ -29,7 +29,7 @@ MAX_WORKERS = 1024
 
 def check_workers(workers: object) -> int:
     """A number of worker processes: an integer in 1..:data:`MAX_WORKERS` (ParameterError naming ``workers``)."""
-    from ..jobs import check_count
+    from ..rotor.specs import check_count
 
     return check_count("workers", workers, 1, high=MAX_WORKERS)
 

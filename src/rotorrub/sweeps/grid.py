@@ -1,7 +1,7 @@
 """Sweep axes: which quantity is varied, over which values.
 
 An axis is the shaft ``speed`` [rad/s] or any numeric parameter key of
-:class:`~rotorrub.params.Params` (SI units), over strictly increasing values.
+:class:`~rotorrub.rotor.params.Params` (SI units), over strictly increasing values.
 The CLI spellings are ``START:STOP:STEP`` (STOP included when it falls on
 the grid) and ``START:STOP`` with a number of points, linear or logarithmic.
 """
@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..numbers import is_subnormal
-from ..params.schema import FIELDS, MAX_SPEED, NUMERIC_KEYS, ParameterError
+from ..dynamics.numbers import is_subnormal
+from ..rotor.params.schema import FIELDS, MAX_SPEED, NUMERIC_KEYS, ParameterError
 
 MAX_POINTS = 10_000_000
 

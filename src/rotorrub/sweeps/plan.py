@@ -30,11 +30,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..integrate.settle import Settle
-from ..integrate.solvers import Solver
-from ..integrate.solvers import describe as describe_solver
-from ..jobs import DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_count, check_lyapunov_periods
-from ..params import ParameterError, Params, check_params, check_speed
+from ..dynamics.integrate.settle import Settle
+from ..dynamics.integrate.solvers import Solver
+from ..dynamics.integrate.solvers import describe as describe_solver
+from ..rotor.specs import DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_count, check_lyapunov_periods
+from ..rotor.params import ParameterError, Params, check_params, check_speed
 from .grid import MAX_POINTS, Axis
 
 CONTINUATIONS = ("fresh", "up", "down", "both")
@@ -74,7 +74,7 @@ class SweepSpec:
     first-axis points per task and per store chunk (default 8 for
     ``fresh``, 32 for continuation), ``lead`` the warm-up points of a
     continued block (see the module docstring). ``lyapunov_periods >= 20``
-    (0: off) classifies every point (:mod:`rotorrub.analysis.classify`), computing the
+    (0: off) classifies every point (:mod:`rotorrub.dynamics.classify`), computing the
     largest Lyapunov exponent over that many revolutions where the Poincare
     samples are not periodic.
     """

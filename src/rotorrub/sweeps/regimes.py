@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..analysis.classify import REGIMES
-from ..numbers import finite_or_none
+from ..dynamics.classify import REGIMES
+from ..dynamics.numbers import finite_or_none
 from .store import STATUS_LABELS
 
 RUB_NAMES = {0: "none", 1: "partial", 2: "full"}

@@ -15,11 +15,11 @@ from typing import Any, Callable, Literal
 import numpy as np
 import xarray as xr
 
-from ..integrate.settle import Settle
-from ..integrate.solvers import Solver
-from ..stores import Store
-from ..params import ParameterError, Params
-from ..jobs import sweep_solver
+from ..dynamics.integrate.settle import Settle
+from ..dynamics.integrate.solvers import Solver
+from ..files.stores import Store
+from ..rotor.params import ParameterError, Params
+from ..rotor.specs import sweep_solver
 from . import store as st
 from .executors import Executor, LocalPool, Serial
 from .grid import Axis
@@ -284,7 +284,7 @@ def sweep(
     With ``param2``/``values2`` it is a two-parameter map (dims ``(name,
     param2, sample, state)``). ``speed`` is the fixed shaft speed when
     neither axis is speed. ``transient="auto"`` discards revolutions until the
-    Poincare samples repeat (:class:`~rotorrub.integrate.Settle`; ``settle``
+    Poincare samples repeat (:class:`~rotorrub.dynamics.integrate.Settle`; ``settle``
     overrides its tolerance), at most ``max_transient``; an integer is a
     fixed count. ``periods`` revolutions are then sampled. Continuation:
     ``fresh`` starts every point from ``y0`` (default: at rest, centred);
@@ -298,12 +298,12 @@ def sweep(
 
     ``lyapunov_periods >= 20`` (0: off) also classifies each point: the largest
     Lyapunov exponent over that many revolutions where the Poincare samples
-    are not periodic, then ``regime`` (:mod:`rotorrub.analysis.classify`);
+    are not periodic, then ``regime`` (:mod:`rotorrub.dynamics.classify`);
     period, rub type, whirl and the 0-1 test are always recorded.
 
     Returns the Dataset (lazily read from ``store`` when one is given).
     Failed points have NaN Poincare samples and their ``status`` code; they
-    do not stop the sweep. Raises :class:`~rotorrub.params.ParameterError`
+    do not stop the sweep. Raises :class:`~rotorrub.rotor.params.ParameterError`
     for unusable input.
     """
     if values is None:

@@ -12,8 +12,8 @@ complete, and resuming recomputes only the others. The attribute
 ``sweep_json`` holds :meth:`.plan.SweepSpec.fingerprint`; a resume with
 other settings is refused, naming them.
 
-Safety (see :mod:`rotorrub.outputs`): a run holds a lock on the store
-(:class:`~rotorrub.outputs.FolderLock`, taken by :func:`.run.run_sweep`);
+Safety (see :mod:`rotorrub.files.outputs`): a run holds a lock on the store
+(:class:`~rotorrub.files.outputs.FolderLock`, taken by :func:`.run.run_sweep`);
 ``--overwrite`` replaces only a folder that :func:`ownership` recognises
 as a sweep store; metadata are consolidated (``xr.open_zarr`` reads one
 file, without a warning); and a resume first :func:`verify`-s the blocks
@@ -33,11 +33,11 @@ import xarray as xr
 import zarr
 from zarr.core.sync import sync
 
-from ..io import provenance_attrs
-from ..models.rotor import STATUS_CODES
-from ..stores import MARK, DamagedStoreError, Store, StoreError, array_damage, consolidate, metadata_damage, quiet_zarr, read_checked
+from ..rotor.datasets import provenance_attrs
+from ..rotor.models.rotor import STATUS_CODES
+from ..files.stores import MARK, DamagedStoreError, Store, StoreError, array_damage, consolidate, metadata_damage, quiet_zarr, read_checked
 from .plan import SweepSpec, differences
-from ..analysis.classify import REGIMES
+from ..dynamics.classify import REGIMES
 from .worker import POINT_VARIABLES, BlockResult
 
 NOT_COMPUTED = -1
@@ -57,7 +57,7 @@ _ATTRS: dict[str, dict[str, Any]] = {
     "steps": {"long_name": "accepted integration steps", "units": "1"},
     "period": {"long_name": "period n of the Poincare samples (0: none up to 16)", "units": "1"},
     "regime": {
-        "long_name": "motion (rotorrub.analysis.classify)",
+        "long_name": "motion (rotorrub.dynamics.classify)",
         "flag_values": [-1, *range(len(REGIMES))],
         "flag_meanings": " ".join(["not-computed", *REGIMES]),
     },
@@ -188,7 +188,7 @@ def _add_poincare(group: zarr.Group, spec: SweepSpec, state_names: tuple[str, ..
 def create(store: Any, spec: SweepSpec, state_names: tuple[str, ...], *, overwrite: bool = False) -> zarr.Group:
     """Write the empty store (metadata, coordinates, 'not computed' markers), consolidated.
 
-    A directory store is created by :meth:`rotorrub.stores.Store.create`:
+    A directory store is created by :meth:`rotorrub.files.stores.Store.create`:
     written aside and renamed into place, so a store that exists is always
     complete (zarr reads unwritten integer chunks as 0, which for
     ``status`` would mean "ok"); ``overwrite`` replaces only a store
@@ -349,7 +349,7 @@ def verify(group: zarr.Group, spec: SweepSpec | Layout) -> Integrity:
     that a computed point always has but reads as missing: NaN in the
     Poincare samples, final state or per-point diagnostics, or 0 steps.
     Missing chunk files count only in stores that write every chunk (those
-    carrying :data:`rotorrub.stores.MARK`; older ones are checked for the
+    carrying :data:`rotorrub.files.stores.MARK`; older ones are checked for the
     rest). Cost: one listing and one read of each array.
     """
     keys = spec.keys()

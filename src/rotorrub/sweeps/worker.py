@@ -12,14 +12,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..integrate import Solver
-from ..params import Params
+from ..dynamics.integrate import Solver
+from ..rotor.params import Params
 
-from ..analysis.classify import REGIME_CODES, classify_motion, zero_one_test
-from ..analysis.poincare import distinct_points
-from ..models.rotor import STATUS_CODES
-from ..params.schema import journal_eccentricity
-from ..simulation import initial_state, simulate
+from ..dynamics.classify import REGIME_CODES, classify_motion, zero_one_test
+from ..dynamics.poincare import distinct_points
+from ..rotor.models.rotor import STATUS_CODES
+from ..rotor.params.schema import journal_eccentricity
+from ..rotor.simulation import initial_state, simulate
 from .plan import BlockTask
 
 SAMPLES_PER_PERIOD = 16  # dense samples per revolution: enough to follow the whirl angle (rub type and whirl direction)
@@ -129,7 +129,7 @@ class ClassifyTask:
 
 def run_classify(task: ClassifyTask) -> tuple[ClassifyTask, dict[str, np.ndarray]]:
     """Exponent, regime and 0-1 test of stored points, continuing from their final states."""
-    from ..exponents import rotor_lyapunov
+    from ..rotor.exponents import rotor_lyapunov
 
     n = len(task.indices)
     out = {"mle": np.full(n, math.nan), "uncertainty": np.full(n, math.nan), "zero_one": np.full(n, math.nan),
@@ -157,7 +157,7 @@ def _classify(task: BlockTask, params, speed: float, r, values: dict, k: int) ->
     x1 = r.poincare[:, 0]
     regime, period_n = classify_motion(r.poincare)
     if regime != "period-n" and task.lyapunov_periods > 0:
-        from ..exponents import rotor_lyapunov
+        from ..rotor.exponents import rotor_lyapunov
 
         ly = rotor_lyapunov(params, speed, transient=0, periods=task.lyapunov_periods, y0=r.trajectory.y_final,
                             solver=task.solver)

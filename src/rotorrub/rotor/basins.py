@@ -1,0 +1,853 @@
+"""Coexisting attractors of the rotor: basins, fractions over speed, basin stability.
+
+The generic machinery is :mod:`rotorrub.dynamics.basins`; this module feeds it the
+rotor at a shaft speed (the stroboscopic map of one revolution, states in
+the units of :func:`rotorrub.simulate`: lengths / h, derivatives d/dtau) and
+describes each attractor found the way ``classify --json`` describes a
+point: regime, period, largest Lyapunov exponent (per revolution), rub
+type, whirl direction, plus its amplitude (largest |(x1, y1)| / h).
+
+>>> import rotorrub
+>>> from rotorrub.rotor.basins import rotor_basins
+>>> p = rotorrub.load_params("paper-rigid", {"mu": 0.015})
+>>> b = rotor_basins(p, 800.0, grid={"x1": (-1.5, 1.5, 5), "y1": (-1.5, 1.5, 5)})  # doctest: +SKIP
+>>> b.summary()["attractors"][0]["regime"]  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..dynamics.classify import classify_motion, zero_one_test
+from ..dynamics.basins import (
+    FAILED,
+    UNRESOLVED,
+    Assignment,
+    Attractor,
+    Entropy,
+    Fraction,
+    MapperSettings,
+    assign,
+    basin_entropy,
+    basin_fractions,
+    box_starts,
+    continue_fractions,
+    grid_starts,
+    perturbed_starts,
+    stability,
+    status_counts,
+    wilson_interval,
+)
+from ..dynamics.integrate import Solver
+from .specs import default_solver
+from .specs.basins import (
+    BASIN_EPS,
+    BASIN_LYAPUNOV_PERIODS,
+    BASIN_PERIODS,
+    BASIN_TRANSIENT,
+    DEFAULT_BOX,
+    FRACTION_THRESHOLD,
+    FRACTIONS_SEED,
+    BasinsSpec,
+    FractionsSpec,
+    check_box,
+    check_grid,
+    check_initial,
+    check_samples,
+)
+from ..dynamics.numbers import finite_or_none
+from .params import ParameterError, Params
+from .params.schema import check_params
+
+if TYPE_CHECKING:
+    import xarray as xr
+    from matplotlib.figure import Figure
+
+    from ..dynamics.system import System
+
+DESCRIBE_PERIODS = 100
+DESCRIBE_SAMPLES_PER_PERIOD = 16  # dense samples per revolution: enough for the whirl angle (as the sweeps')
+SCALE = 0.1  # size floor [h] of an attractor: 2 % of it (0.002 h) is the smallest match radius
+REPRESENTATIVE_POINTS = 8
+
+
+@dataclass(frozen=True)
+class RotorMap:
+    """Picklable factory of the rotor's :class:`~rotorrub.dynamics.system.System` at ``speed`` [rad/s]
+    (compiled functions do not travel to worker processes; this does)."""
+
+    params: Params
+    speed: float
+
+    def __call__(self) -> System:
+        from .models import rotor_system
+
+        return rotor_system(self.params, self.speed)
+
+
+# ---- ensembles of starts --------------------------------------------------------
+
+
+def _index(params: Params, name: str, field_name: str) -> int:
+    names = params.state_names
+    if name not in names:
+        raise ParameterError(f"{field_name}: unknown state {name!r}; states are {', '.join(names)}")
+    return names.index(name)
+
+
+def check_starts(params: Params, starts: np.ndarray, field_name: str = "grid") -> None:
+    """Refuse starts outside the physical region: the journal at or beyond the bearing wall,
+    ``|(x2, y2)| >= c / h`` (oil-film bearing; a pinned journal is held at zero anyway)."""
+    if params.bearing == "rigid" or starts.shape[1] < 8:
+        return
+    wall = params.c / params.h
+    r = np.hypot(starts[:, 4], starts[:, 6])
+    if np.any(r >= wall):
+        raise ParameterError(
+            f"{field_name}: starts put the journal at |(x2, y2)| = {float(r.max()):.4g} h, at or beyond the bearing wall "
+            f"c/h = {wall:.4g}; keep the journal coordinates inside |(x2, y2)| < {wall:.4g}"
+        )
+
+
+def base_state(params: Params, initial: Mapping[str, float] | None = None) -> np.ndarray:
+    """The state of the coordinates not varied: at rest, centred, or as set in ``initial``."""
+    y = np.zeros(params.n_states)
+    for name, value in (initial or {}).items():
+        y[_index(params, name, "initial")] = float(value)
+    return initial_state(params, y)
+
+
+def rotor_grid(params: Params, grid: Mapping[str, tuple[float, float, int]],
+               initial: Mapping[str, float] | None = None) -> tuple[np.ndarray, tuple[str, ...], list[np.ndarray]]:
+    """Starts on a grid: ``{state: (lo, hi, n)}``, n points from lo to hi, both included.
+
+    Returns ``(starts, names, axes)``; starts in C order of ``names``.
+    Raises ParameterError for an unknown state, lo >= hi, n < 2, a state
+    given twice, or starts beyond the bearing wall (naming the field:
+    ``grid``, ``initial``).
+    """
+    grid = check_grid(grid)
+    initial = check_initial(initial, grid)
+    axes, names, values = [], [], []
+    for name, (lo, hi, n) in grid.items():
+        v = np.linspace(lo, hi, n)
+        axes.append((_index(params, name, "grid"), v))
+        names.append(name)
+        values.append(v)
+    starts, _ = grid_starts(base_state(params, initial), axes)
+    starts = np.array([initial_state(params, y) for y in starts]) if params.bearing == "rigid" else starts
+    check_starts(params, starts, "grid")
+    return starts, tuple(names), values
+
+
+def rotor_box(params: Params, box: Mapping[str, tuple[float, float]], samples: int, seed: int | None,
+              initial: Mapping[str, float] | None = None) -> np.ndarray:
+    """``samples`` starts uniform in ``{state: (lo, hi)}`` (seeded), the others from ``initial`` / at rest."""
+    samples = check_samples(samples)
+    box = check_box(box)
+    initial = check_initial(initial, box)
+    spans = [(_index(params, name, "box"), lo, hi) for name, (lo, hi) in box.items()]
+    base = base_state(params, initial)
+    # The box's far corner decides whether any start can cross the wall (a random draw might miss it).
+    corner = base.copy()
+    for i, lo, hi in spans:
+        corner[i] = max(abs(lo), abs(hi))
+    check_starts(params, corner[None, :], "box")
+    starts = box_starts(base, spans, samples, seed)
+    if params.bearing == "rigid":
+        starts[:, 4:8] = 0.0
+    return starts
+
+
+# ---- describing an attractor -----------------------------------------------------
+
+
+def describe(params: Params, speed: float, attractor: Attractor, *, solver: Solver | None = None,
+             lyapunov_periods: int = BASIN_LYAPUNOV_PERIODS) -> dict[str, Any]:
+    """``classify --json``'s values for one attractor, from one of its stored Poincare points.
+
+    ``DESCRIBE_PERIODS`` revolutions from the point give rub type, whirl and
+    amplitude; a non-periodic attractor also gets the largest Lyapunov
+    exponent over ``lyapunov_periods`` revolutions (per revolution), and
+    the regime follows :func:`rotorrub.dynamics.classify.classify_motion`.
+    """
+    from .simulation import simulate
+
+    solver = solver or default_solver()
+    y0 = attractor.points[-1]
+    r = simulate(params, speed, transient=0, periods=DESCRIBE_PERIODS, samples_per_period=DESCRIBE_SAMPLES_PER_PERIOD,
+                 solver=solver, y0=y0)
+    out: dict[str, Any] = {"id": attractor.id, "regime": "failed", "period": None, "mle": None, "uncertainty": None,
+                           "zero_one": None, "rub": None, "whirl": None, "amplitude": None, "status": r.status}
+    if r.status != "ok":
+        return out
+    pts = r.poincare
+    mle = unc = math.nan
+    regime, period_n = classify_motion(pts)
+    if regime != "period-n" and lyapunov_periods >= 20:
+        from .exponents import rotor_lyapunov
+
+        ly = rotor_lyapunov(params, speed, transient=0, periods=lyapunov_periods, y0=r.trajectory.y_final, solver=solver)
+        if ly.status == "ok":
+            mle, unc = ly.mle, ly.uncertainty
+            pts = np.concatenate([pts, ly.result.samples])
+            regime, period_n = classify_motion(pts, mle, unc)
+    out.update({
+        "regime": regime,
+        "period": int(period_n) if regime == "period-n" else None,
+        "mle": finite_or_none(mle),
+        "uncertainty": finite_or_none(unc),
+        "zero_one": finite_or_none(zero_one_test(pts[:, 0])),
+        "rub": r.rub_type,
+        "whirl": r.whirl,
+        "amplitude": finite_or_none(r.amplitude_range[1]),
+    })
+    return out
+
+
+def share_json(f: Fraction) -> dict[str, Any]:
+    """One category's share in the JSON: ``fraction``, ``uncertainty`` (binomial standard error),
+    ``interval`` (95 % Wilson, [low, high]) and ``count`` of starts."""
+    return {"fraction": finite_or_none(f.fraction), "uncertainty": finite_or_none(f.uncertainty),
+            "interval": [finite_or_none(f.low), finite_or_none(f.high)], "count": int(f.count)}
+
+
+def category_label(regime: str | None, period: int | None) -> str:
+    """An attractor's category in words: ``period-3``, ``quasi-periodic``, ``chaotic``, ..."""
+    return f"period-{period}" if regime == "period-n" and period else str(regime)
+
+
+# ---- one speed -----------------------------------------------------------------------
+
+
+@dataclass
+class RotorBasins:
+    """Attractors of the rotor at one speed and the starts that reach each.
+
+    ``starts`` (N, states) in simulate's units; ``assignment.labels`` the
+    attractor id per start (or -1 unresolved, -2 failed); on a grid,
+    ``grid_names`` / ``grid_axes`` give the slice and ``image`` the labels
+    in its shape (first name along rows). ``descriptions`` per attractor
+    (:func:`describe`). ``entropy`` on a 2-D grid (:func:`rotorrub.dynamics.basins.basin_entropy`).
+    """
+
+    params: Params
+    speed: float
+    starts: np.ndarray
+    assignment: Assignment
+    descriptions: list[dict[str, Any]]
+    settings: MapperSettings
+    solver: Solver
+    grid_names: tuple[str, ...] = ()
+    grid_axes: list[np.ndarray] = field(default_factory=list)
+    entropy: Entropy | None = None
+    seed: int | None = None
+    box: dict[str, tuple[float, float]] | None = None
+
+    @property
+    def labels(self) -> np.ndarray:
+        return self.assignment.labels
+
+    @property
+    def image(self) -> np.ndarray | None:
+        """Labels on the grid, shape of the grid axes (None for random starts)."""
+        if not self.grid_axes:
+            return None
+        return self.labels.reshape(tuple(v.size for v in self.grid_axes))
+
+    @property
+    def attractors(self) -> list[Attractor]:
+        return self.assignment.attractors
+
+    def fractions(self) -> dict:
+        """Per attractor id, and for -1 (unresolved) and -2 (failed): share of the starts with its
+        binomial standard error (:func:`rotorrub.dynamics.basins.basin_fractions`); they sum to 1."""
+        return basin_fractions(self.labels, self.assignment.ids)
+
+    def summary(self) -> dict[str, Any]:
+        """The JSON of ``rotorrub basins --json`` at one speed.
+
+        Every start is in one category: an attractor (each with its
+        ``regime``, ``period`` and ``fraction``), ``unresolved`` or
+        ``failed``; these two are objects like an attractor's share
+        (:func:`share_json`), ``failed`` with the integrator ``status`` and
+        the ``kind`` (:func:`rotorrub.rotor.simulation.failure_kind`) counted.
+        All the fractions sum to 1.
+        """
+        from .simulation import failure_kind
+
+        fr = self.fractions()
+        failed = share_json(fr[FAILED])
+        failed["status"] = status_counts(self.labels, self.assignment.status)
+        kinds: dict[str, int] = {}
+        for st, c in failed["status"].items():
+            kind = failure_kind(st, self.solver) or "none"
+            kinds[kind] = kinds.get(kind, 0) + c
+        failed["kind"] = kinds
+        atts = []
+        for att, d in zip(self.attractors, self.descriptions, strict=True):
+            f = fr[att.id]
+            atts.append({
+                "id": att.id,
+                "regime": d["regime"],
+                "period": d["period"],
+                "mle": d["mle"],
+                "rub": d["rub"],
+                "whirl": d["whirl"],
+                "amplitude": d["amplitude"],
+                "poincare": [[finite_or_none(v) for v in row] for row in att.representative(REPRESENTATIVE_POINTS)],
+                **share_json(f),
+            })
+        ent = None
+        if self.entropy is not None:
+            e = self.entropy
+            ent = {"basin": e.basin, "boundary": e.boundary, "eps": e.eps, "fractal_boundary": e.fractal_boundary}
+        return {
+            "speed": self.speed,
+            "states": list(self.params.state_names),
+            "starts": int(self.labels.size),
+            "attractors": atts,
+            "unresolved": share_json(fr[UNRESOLVED]),
+            "failed": failed,
+            "entropy": ent,
+        }
+
+    def to_dataset(self) -> xr.Dataset:
+        """Labels (on the grid, or per sample), starts, revolutions used, attractor points; settings in attrs."""
+        import xarray as xr
+
+        from .datasets import provenance_attrs
+        from ..dynamics.system import STATUS_CODES, STATUS_NAMES
+
+        names = list(self.params.state_names)
+        if self.grid_axes:
+            dims = tuple(self.grid_names)
+            shape = tuple(v.size for v in self.grid_axes)
+            coords: dict[str, Any] = {n: ((n,), v, {"units": "1 (h or h/rad)"}) for n, v in zip(dims, self.grid_axes, strict=True)}
+        else:
+            dims, shape = ("start",), (self.labels.size,)
+            coords = {"start": np.arange(self.labels.size)}
+        kmax = max((a.points.shape[0] for a in self.attractors), default=1)
+        pts = np.full((len(self.attractors), kmax, len(names)), np.nan)
+        for i, a in enumerate(self.attractors):
+            pts[i, : a.points.shape[0]] = a.points
+        fails = np.array([STATUS_CODES.get(str(v), -1) for v in self.assignment.status], dtype="i1")
+        ds = xr.Dataset(
+            {
+                "label": (dims, self.labels.reshape(shape), {"long_name": "attractor id (-1 unresolved, -2 failed)"}),
+                "revolutions": (dims, self.assignment.periods.reshape(shape), {"long_name": "revolutions integrated"}),
+                "status": (dims, fails.reshape(shape), {"long_name": "integrator status",
+                                                         "flag_values": [-1, *STATUS_NAMES],
+                                                         "flag_meanings": " ".join(["not-computed", *STATUS_NAMES.values()])}),
+                "start_state": ((*dims, "state"), self.starts.reshape(*shape, len(names)), {"units": "1"}),
+                "attractor_points": (("attractor", "point", "state"), pts, {"long_name": "stored Poincare points (NaN padded)"}),
+                "attractor_period": (("attractor",), np.array([a.period for a in self.attractors], dtype="i4"),
+                                     {"long_name": "period n of the orbit (0: a cloud)"}),
+                "attractor_quasi_periodic": (("attractor",), np.array([a.quasi_periodic for a in self.attractors], dtype="i1"),
+                                             {"long_name": "1: a cloud on a closed invariant curve (a torus)"}),
+            },
+            coords={**coords, "state": names, "attractor": [a.id for a in self.attractors]},
+            attrs={
+                "title": "rotorrub basins of attraction",
+                "speed": self.speed,
+                "speed_units": "rad/s",
+                "summary_json": json.dumps(self.summary()),
+                "descriptions_json": json.dumps(self.descriptions),
+                "mapper_json": json.dumps(self.settings.__dict__),
+                "seed": -1 if self.seed is None else int(self.seed),
+                **provenance_attrs(self.params, self.solver),
+            },
+        )
+        return ds
+
+    def to_zarr(self, path: str | os.PathLike, *, overwrite: bool = False) -> None:
+        """Write :meth:`to_dataset` to a new Zarr store (:meth:`rotorrub.files.stores.Store.write_dataset`:
+        locked, atomic; ``overwrite`` replaces only a store rotorrub wrote, else :class:`~rotorrub.files.stores.StoreError`)."""
+        from ..files.stores import Store
+
+        Store(Path(path), "basins").write_dataset(self.to_dataset(), overwrite=overwrite)
+
+    def plot(self, path: str | os.PathLike | None = None) -> Figure:
+        """Basin image coloured by attractor (2-D grid), or the starts' scatter; saved to ``path`` if given."""
+        from .plots.basins import plot_basins
+
+        return plot_basins(self, path)
+
+
+def _settings(transient: int, periods: int, early_stop: bool) -> MapperSettings:
+    try:
+        return MapperSettings(transient=int(transient), periods=int(periods), early_stop=bool(early_stop), scale=SCALE)
+    except ValueError as exc:
+        raise ParameterError(str(exc)) from None
+
+
+def rotor_basins(
+    params: Params,
+    speed: float,
+    *,
+    grid: Mapping[str, tuple[float, float, int]] | None = None,
+    box: Mapping[str, tuple[float, float]] | None = None,
+    samples: int = 0,
+    seed: int | None = None,
+    initial: Mapping[str, float] | None = None,
+    transient: int = BASIN_TRANSIENT,
+    periods: int = BASIN_PERIODS,
+    early_stop: bool = True,
+    eps: int = BASIN_EPS,
+    solver: Solver | None = None,
+    lyapunov_periods: int = BASIN_LYAPUNOV_PERIODS,
+    executor: Any | None = None,
+    progress: Callable[[int], None] | None = None,
+    known: list[Attractor] | None = None,
+) -> RotorBasins:
+    """Basins of the rotor at ``speed`` [rad/s]: on a ``grid`` ({state: (lo, hi, n)}) or
+    ``samples`` random starts in a ``box`` ({state: (lo, hi)}, ``seed``).
+
+    Every start is followed until it settles on an attractor (early stop,
+    :mod:`rotorrub.dynamics.basins.mapper`) or for at most ``transient + periods``
+    revolutions. Each attractor is then described (:func:`describe`). On a
+    2-D grid the basin entropy over boxes of ``eps`` pixels is computed.
+    Raises ParameterError for bad input (unknown state, LO >= HI, N < 2,
+    no samples, starts beyond the bearing wall: the rules of
+    :class:`~rotorrub.rotor.specs.basins.BasinsSpec`).
+    """
+    params = check_params(params, "rotor_basins")
+    spec = BasinsSpec(speed=speed, grid=grid, box=box, samples=samples, seed=seed, initial=initial, transient=transient,
+                      periods=periods, early_stop=early_stop, eps=eps, lyapunov_periods=lyapunov_periods, solver=solver)
+    return run_basins(params, spec, executor=executor, progress=progress, known=known)
+
+
+def run_basins(params: Params, spec: BasinsSpec, *, executor: Any | None = None, progress: Callable[[int], None] | None = None,
+               known: list[Attractor] | None = None) -> RotorBasins:
+    """Run a validated :class:`~rotorrub.rotor.specs.basins.BasinsSpec` (what :func:`rotor_basins` does after building one).
+
+    ``executor``: where the blocks of starts run (None: here); ``progress(k)``
+    after each block of ``k`` starts; ``known`` attractors prime the early stop.
+    """
+    params = check_params(params, "run_basins")
+    settings = _settings(spec.transient, spec.periods, spec.early_stop)
+    names: tuple[str, ...] = ()
+    axes: list[np.ndarray] = []
+    if spec.grid is not None:
+        starts, names, axes = rotor_grid(params, spec.grid, spec.initial)
+    else:
+        starts = rotor_box(params, spec.box or {}, spec.samples, spec.seed, spec.initial)
+    res = assign(RotorMap(params, spec.speed), spec.solver, starts, settings, known=known, executor=executor, progress=progress)
+    return _finish(params, spec.speed, starts, res, settings, spec.solver, names, axes, spec.eps, spec.seed, spec.box,
+                   spec.lyapunov_periods)
+
+
+def _finish(params, speed, starts, res, settings, solver, names, axes, eps, seed, box, lyapunov_periods) -> RotorBasins:
+    descriptions = [describe(params, speed, a, solver=solver, lyapunov_periods=lyapunov_periods) for a in res.attractors]
+    entropy = None
+    if len(axes) == 2 and min(v.size for v in axes) >= eps:
+        entropy = basin_entropy(res.labels.reshape(axes[0].size, axes[1].size), eps)
+    return RotorBasins(params=params, speed=speed, starts=starts, assignment=res, descriptions=descriptions,
+                       settings=settings, solver=solver, grid_names=names, grid_axes=axes, entropy=entropy,
+                       seed=seed, box=dict(box) if box else None)
+
+
+# ---- basin stability -------------------------------------------------------------------
+
+
+def basin_stability(result: RotorBasins, attractor_id: int, size: float, samples: int, seed: int | None = 0,
+                    coords: Sequence[str] = ("x1", "dx1", "y1", "dy1"), executor: Any | None = None) -> dict[str, Any]:
+    """Share of disturbances of ``size`` (uniform in [-size, size] on ``coords``, lengths / h and
+    d/dtau) about the stroboscopic points of attractor ``attractor_id`` that return to it.
+
+    The designer's robustness figure: 1 means every such kick dies out on
+    the same orbit. Disturbances are followed like any start, the known
+    attractors of ``result`` priming the early stop. Returns
+    ``{"attractor", "size", "samples", "stability", "uncertainty", "elsewhere": {id: share}}``.
+    """
+    target = next((a for a in result.attractors if a.id == attractor_id), None)
+    if target is None:
+        raise ParameterError(f"stability: no attractor {attractor_id}; ids are {', '.join(str(a.id) for a in result.attractors)}")
+    if not (size > 0 and math.isfinite(size)):
+        raise ParameterError(f"stability_size: must be > 0 (lengths / h), got {size!r}")
+    idx = [_index(result.params, c, "coords") for c in coords]
+    starts = perturbed_starts(target, size, samples, seed, idx)
+    if result.params.bearing == "rigid":
+        starts[:, 4:8] = 0.0
+    known = [Attractor(a.points.copy(), a.period, a.tol, a.scale, a.id) for a in result.attractors]
+    res = assign(RotorMap(result.params, result.speed), result.solver, starts, result.settings, known=known, executor=executor)
+    st = stability(res.labels, attractor_id)
+    fr = basin_fractions(res.labels, res.ids)
+    return {"attractor": attractor_id, "size": float(size), "samples": int(samples), "stability": st.fraction,
+            "uncertainty": st.uncertainty,
+            "elsewhere": {str(k): v.fraction for k, v in fr.items() if k != attractor_id and v.count}}
+
+
+# ---- across speed -------------------------------------------------------------------------
+
+
+@dataclass
+class RotorFractions:
+    """Basin fractions over shaft speed; attractor ids matched from one speed to the next."""
+
+    params: Params
+    speeds: np.ndarray
+    results: list[RotorBasins]
+    branches: Any = None  # hook: stable branches of rotorrub.dynamics.orbits (see compare_with_branches), drawn by plot()
+
+    def summary(self) -> dict[str, Any]:
+        """The JSON of ``rotorrub basins --speeds ... --json``."""
+        return {"speeds": [float(s) for s in self.speeds], "results": [r.summary() for r in self.results]}
+
+    def table(self) -> tuple[list[int], np.ndarray]:
+        """``(ids, F)``: F[i, k] the fraction of attractor ids[k] at speeds[i] (0 where absent),
+        then columns for unresolved and failed."""
+        ids = sorted({a.id for r in self.results for a in r.attractors})
+        F = np.zeros((len(self.results), len(ids) + 2))
+        for i, r in enumerate(self.results):
+            fr = r.fractions()
+            for k, a in enumerate(ids):
+                F[i, k] = fr[a].fraction if a in fr else 0.0
+            F[i, -2] = fr[UNRESOLVED].fraction
+            F[i, -1] = fr[FAILED].fraction
+        return ids, F
+
+    def plot(self, path: str | os.PathLike | None = None) -> Figure:
+        from .plots.basins import plot_fractions
+
+        return plot_fractions(self, path, branches=self.branches)
+
+
+def rotor_fractions(
+    params: Params,
+    speeds: Sequence[float],
+    *,
+    box: Mapping[str, tuple[float, float]],
+    samples: int,
+    seed: int | None = FRACTIONS_SEED,
+    initial: Mapping[str, float] | None = None,
+    transient: int = BASIN_TRANSIENT,
+    periods: int = BASIN_PERIODS,
+    solver: Solver | None = None,
+    lyapunov_periods: int = BASIN_LYAPUNOV_PERIODS,
+    threshold: float = FRACTION_THRESHOLD,
+    executor: Any | None = None,
+    progress: Callable[[int], None] | None = None,
+    store: str | os.PathLike | None = None,
+    resume: bool = False,
+    overwrite: bool = False,
+) -> RotorFractions:
+    """Basin fractions at each of ``speeds`` [rad/s], the same random starts at every speed.
+
+    Attractors are seeded from the previous speed's and matched to them by
+    the distance of their Poincare sets (:func:`rotorrub.dynamics.basins.continue_fractions`),
+    so one id follows one attractor over speed. With ``store`` (a Zarr
+    path) each speed is written as soon as it is done (group
+    ``speed_NNNN``); ``resume`` reads the speeds stored there (same
+    settings, else ParameterError naming them; every chunk of every stored
+    speed verified, the first damaged speed and those after it computed
+    again) and computes the rest, continuing from the last stored speed's
+    attractors; ``overwrite`` replaces a store rotorrub wrote. The store is
+    locked while the run writes it. The rules are
+    :class:`~rotorrub.rotor.specs.basins.FractionsSpec`'s.
+    """
+    params = check_params(params, "rotor_fractions")
+    spec = FractionsSpec(speeds=tuple(np.ravel(speeds)), box=box, samples=samples, seed=seed, initial=initial,
+                         transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, threshold=threshold,
+                         solver=solver)
+    return run_fractions(params, spec, executor=executor, progress=progress, store=store, resume=resume,
+                         overwrite=overwrite)
+
+
+def run_fractions(params: Params, spec: FractionsSpec, *, executor: Any | None = None,
+                  progress: Callable[[int], None] | None = None, store: str | os.PathLike | None = None,
+                  resume: bool = False, overwrite: bool = False,
+                  say: Callable[[str], None] | None = None) -> RotorFractions:
+    """Run a validated :class:`~rotorrub.rotor.specs.basins.FractionsSpec` (what :func:`rotor_fractions` does after building one).
+
+    ``say``: where a resume reports the stored speeds it found damaged (e.g. a print to stderr).
+    """
+    params = check_params(params, "run_fractions")
+    if store is None:
+        return _run_fractions(params, spec, executor, progress, None, resume, overwrite, say)
+    from ..files.stores import Store
+
+    with Store(Path(store), "fractions").locked():
+        return _run_fractions(params, spec, executor, progress, store, resume, overwrite, say)
+
+
+def _run_fractions(params: Params, spec: FractionsSpec, executor, progress, store, resume: bool, overwrite: bool,
+                   say) -> RotorFractions:
+    speeds = np.array(spec.speeds)
+    box, samples, seed, initial, solver = spec.box, spec.samples, spec.seed, spec.initial, spec.solver
+    settings = _settings(spec.transient, spec.periods, True)
+    starts = rotor_box(params, box, samples, seed, initial)
+    fingerprint = {"speeds": [float(v) for v in speeds], "box": {k: list(v) for k, v in box.items()},
+                   "samples": int(samples), "seed": seed, "initial": dict(initial or {}), "mapper": settings.__dict__,
+                   "lyapunov_periods": int(spec.lyapunov_periods), "threshold": float(spec.threshold),
+                   "parameters": params.to_dict(), "solver": _describe_solver(solver)}
+    results: list[RotorBasins] = []
+    if store is not None:
+        results = _open_fractions(store, fingerprint, resume, overwrite, say, params, starts, settings, solver, seed, box)
+    done = len(results)
+
+    def finish(step) -> None:
+        r = _finish(params, step.value, starts, step.assignment, settings, solver, (), [], BASIN_EPS, seed, box,
+                    spec.lyapunov_periods)
+        results.append(r)
+        if store is not None:
+            _write_step(store, len(results) - 1, r)
+
+    previous = [Attractor(a.points.copy(), a.period, a.tol, a.scale, a.id) for a in results[-1].attractors] if results else None
+    next_id = 1 + max((a.id for r in results for a in r.attractors), default=0)
+    continue_fractions(None, speeds[done:], solver, starts, settings, executor=executor, progress=progress,
+                       system_factory=lambda v: RotorMap(params, float(v)), threshold=spec.threshold,
+                       previous=previous, next_id=next_id, on_step=finish)
+    return RotorFractions(params=params, speeds=speeds, results=results)
+
+
+def _describe_solver(solver: Solver) -> dict:
+    from ..dynamics.integrate.solvers import describe as describe_solver
+
+    return describe_solver(solver)
+
+
+def _open_fractions(store, fingerprint: dict, resume: bool, overwrite: bool, say, params, starts, settings, solver, seed,
+                    box) -> list[RotorBasins]:
+    """Create the store (:class:`rotorrub.files.stores.Store`) or read its finished, verified speeds."""
+    import zarr
+
+    from .datasets import provenance_attrs
+    from ..files.stores import Store, StoreError, array_damage, metadata_damage, settings_differences
+
+    target = Store(Path(store), "fractions")
+    path = os.fspath(store)
+    if not resume:
+        attrs = {"finished": 0, "title": "rotorrub basin fractions over speed",
+                 "fractions_json": json.dumps(fingerprint, sort_keys=True), **provenance_attrs(params, solver)}
+        # Not consolidated: the speeds are added group by group, and a consolidated root would hide them.
+        target.create(lambda folder: zarr.open_group(folder, mode="w").attrs.update(attrs), overwrite=overwrite,
+                      consolidated=False)
+        return []
+    target.check_resumable()  # the caller holds the lock
+    broken = metadata_damage(path)
+    if broken:
+        raise StoreError(f"--resume: store {path!r}: the metadata (zarr.json) of {', '.join(broken[:4])} are damaged; "
+                         "start it again with --overwrite")
+    root = zarr.open_group(path, mode="r+", use_consolidated=False)
+    stored = json.loads(root.attrs.get("fractions_json", "{}"))
+    diff = settings_differences(stored, json.loads(json.dumps(fingerprint, sort_keys=True)))
+    if diff:
+        raise StoreError(f"--resume: store {path!r} was made with other settings ({', '.join(diff)}); "
+                         "use the same options, or a new --store")
+    # Only speeds marked finished count: a group being written when the run stopped is redone. Each speed
+    # continues from the one before, so a damaged speed is computed again with every speed after it.
+    finished = int(root.attrs.get("finished", 0))
+    for i in range(finished):
+        name = f"speed_{i:04d}"
+        why = array_damage(root[name]) if name in root else {"": "missing"}
+        if why:
+            if say is not None:
+                say(f"rotorrub: speed {i + 1} of {path!r} is damaged ({'; '.join(f'{k}: {v}' for k, v in why.items())}); "
+                    f"computing it and the {finished - i - 1} after it again")
+            root.attrs["finished"] = finished = i
+            break
+    return [_read_step(path, i, params, starts, settings, solver, seed, box) for i in range(finished)]
+
+
+def _write_step(store, index: int, r: RotorBasins) -> None:
+    import zarr
+
+    from ..files.stores import quiet_zarr
+
+    with quiet_zarr():
+        r.to_dataset().to_zarr(os.fspath(store), group=f"speed_{index:04d}", mode="w", consolidated=False,
+                               write_empty_chunks=True)  # every chunk on disk, so a lost one shows on resume
+    # Marked after the group is complete, so an interrupted write is never read back as finished.
+    zarr.open_group(os.fspath(store), mode="a", use_consolidated=False).attrs["finished"] = index + 1
+
+
+def _read_step(path: str, index: int, params, starts, settings, solver, seed, box) -> RotorBasins:
+    import xarray as xr
+
+    from ..dynamics.system import STATUS_NAMES
+
+    ds = xr.open_zarr(path, group=f"speed_{index:04d}", consolidated=False).load()
+    atts = []
+    # Stores written before tori were recognised have no flag: their clouds read as not quasi-periodic.
+    torus = ds["attractor_quasi_periodic"].values if "attractor_quasi_periodic" in ds else np.zeros(ds.sizes["attractor"])
+    for k, aid in enumerate(ds["attractor"].values):
+        pts = ds["attractor_points"].values[k]
+        pts = pts[np.all(np.isfinite(pts), axis=1)]
+        atts.append(Attractor(pts, int(ds["attractor_period"].values[k]), settings.tol, settings.scale, int(aid),
+                              bool(torus[k])))
+    status = np.array([STATUS_NAMES.get(int(c), "not-computed") for c in ds["status"].values.ravel()], dtype=object)
+    res = Assignment(labels=ds["label"].values.ravel().astype(np.int64), status=status,
+                     periods=ds["revolutions"].values.ravel().astype(np.int64), attractors=atts)
+    return RotorBasins(params=params, speed=float(ds.attrs["speed"]), starts=starts, assignment=res,
+                       descriptions=json.loads(ds.attrs["descriptions_json"]), settings=settings, solver=solver,
+                       seed=seed, box=dict(box) if box else None)
+
+
+# ---- against the continuation of periodic orbits (rotorrub.dynamics.orbits, once available) ---------------
+
+
+def compare_with_branches(result: RotorFractions, branches: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Check every stable orbit of a continuation against the attractors found at its speed.
+
+    ``branches``: one mapping per branch with ``label`` (str), ``speeds``
+    (n,) [rad/s], ``points`` (n, states) a Poincare point of the orbit at
+    each speed (simulate's units, at tau = 2 pi k) and ``stable`` (n,) bool.
+    For each stable point at a speed of ``result`` (within 1e-9 rad/s):
+    ``{"branch", "speed", "attractor": id or None, "verdict"}``; the verdict
+    is ``"attractor"`` when the point lies on one of the attractors found
+    there (:meth:`rotorrub.dynamics.basins.Attractor.contains_all`), else
+    ``"below resolution"``: the orbit's basin drew none of the N starts, so
+    its fraction is below about 1/N (the sampling's resolution, stated).
+    """
+    out = []
+    speeds = np.asarray(result.speeds, dtype=float)
+    for br in branches:
+        for w, pt, ok in zip(np.asarray(br["speeds"], dtype=float), np.atleast_2d(br["points"]), np.asarray(br["stable"]), strict=True):
+            if not ok:
+                continue
+            hit = np.flatnonzero(np.abs(speeds - w) <= 1e-9)
+            if hit.size == 0:
+                continue
+            r = result.results[int(hit[0])]
+            found = next((a.id for a in r.attractors if a.contains_all(pt[None, :])), None)
+            n = r.labels.size
+            out.append({"branch": br.get("label", ""), "speed": float(w), "attractor": found,
+                        "verdict": "attractor" if found is not None else f"below resolution (fraction < ~1/{n})"})
+    return out
+
+
+# ---- for the reproduction (issue 16 item 5) ---------------------------------------------------
+
+
+def categories(result: RotorBasins) -> list[dict[str, Any]]:
+    """Every start of one speed in one category: the attractors grouped by category (``period-n``,
+    ``quasi-periodic``, ``chaotic``, ...; :func:`category_label`), then ``unresolved`` and ``failed``
+    (with the failure ``kind`` counted), each with :func:`share_json`'s fraction and interval.
+    The fractions sum to 1."""
+    s = result.summary()
+    n = s["starts"]
+    counts: dict[str, int] = {}
+    for a in s["attractors"]:
+        key = category_label(a["regime"], a["period"])
+        counts[key] = counts.get(key, 0) + a["count"]
+    out = []
+    for key, c in counts.items():
+        f = c / n
+        low, high = wilson_interval(c, n)
+        out.append({"category": key, **share_json(Fraction(f, math.sqrt(f * (1 - f) / n), c, low, high))})
+    out.append({"category": "unresolved", **s["unresolved"]})
+    out.append({"category": "failed", **s["failed"]})
+    return out
+
+
+def chaotic_basin_fraction(params: Params, speeds: Sequence[float], *, samples: int = 100,
+                           box: Mapping[str, tuple[float, float]] | None = None, seed: int = 0,
+                           executor: Any | None = None) -> list[dict[str, Any]]:
+    """Per speed: the share of random starts (disk position in ``box``, default x1, y1 in
+    [-1.5, 1.5] h, at rest otherwise) ending on a chaotic attractor, its standard error and 95 %
+    Wilson ``chaotic_interval``, the number of attractors, the ``unresolved`` and ``failed`` shares
+    (:func:`share_json` objects) and every category (:func:`categories`). The reproduction
+    compares this between a rigid stator and stator dynamics (calibrated and uncalibrated bearing)
+    at the speeds where chaos is found."""
+    box = box or DEFAULT_BOX
+    fr = rotor_fractions(params, speeds, box=box, samples=samples, seed=seed, executor=executor)
+    out = []
+    for r in fr.results:
+        cats = categories(r)
+        n = r.labels.size
+        count = next((c["count"] for c in cats if c["category"] == "chaotic"), 0)
+        f = count / n
+        out.append({"speed": r.speed, "chaotic_fraction": f, "uncertainty": math.sqrt(f * (1 - f) / n),
+                    "chaotic_interval": list(wilson_interval(count, n)), "starts": int(n),
+                    "attractors": len(r.attractors), "unresolved": cats[-2], "failed": cats[-1], "categories": cats})
+    return out
+
+
+# The compiled layers load on first use (simulation imports the integrator), so that the command
+# line can check its starts before the kernels load.
+def check_speed(speed: float) -> float:
+    """:func:`rotorrub.rotor.simulation.check_speed`."""
+    from .simulation import check_speed as check
+
+    return check(speed)
+
+
+def initial_state(params: Params, y0: np.ndarray | None = None) -> np.ndarray:
+    """:func:`rotorrub.rotor.simulation.initial_state` (a pinned journal held at zero)."""
+    y = np.zeros(params.n_states) if y0 is None else np.array(y0, dtype=float)
+    if params.bearing == "rigid":
+        y[4:8] = 0.0
+    return y
+
+
+def claim_cell(cell: Mapping[str, Any]) -> str:
+    """One model's cell of the basins table: the chaotic fraction and every other category present,
+    each with its 95 % Wilson interval; a speed where no start settled says so instead of 0.00."""
+    def part(c: Mapping[str, Any]) -> str:
+        lo, hi = c["interval"]
+        return f"{c['category']} {c['fraction']:.2f} [{lo:.2f}, {hi:.2f}]"
+
+    cats = cell["categories"]
+    settled = [c for c in cats if c["category"] not in ("unresolved", "failed") and c["count"]]
+    rest = [c for c in cats if c["category"] in ("unresolved", "failed") and c["count"]]
+    if not settled:
+        return "no start settled: " + "; ".join(part(c) + _kinds(c) for c in rest)
+    # The chaotic share leads every cell, also at 0 (with its interval): it is what the claim is about.
+    settled.sort(key=lambda c: c["category"] != "chaotic")
+    lo, hi = cell["chaotic_interval"]
+    chaotic = [] if settled[0]["category"] == "chaotic" else [f"chaotic 0.00 [{lo:.2f}, {hi:.2f}]"]
+    return "; ".join(chaotic + [part(c) + _kinds(c) for c in settled + rest])
+
+
+def _kinds(c: Mapping[str, Any]) -> str:
+    kinds = c.get("kind") or {}
+    return " (" + ", ".join(f"{k} {n}" for k, n in kinds.items()) + ")" if kinds else ""
+
+
+def central_claim_basins(models: Mapping[str, Params], speeds: Sequence[float], *, samples: int = 100, seed: int = 0,
+                         box: Mapping[str, tuple[float, float]] | None = None, executor: Any | None = None) -> dict[str, Any]:
+    """The paper's central claim (stator dynamics turn chaos into periodic motion) on basins.
+
+    ``models``: label -> parameters, e.g. ``{"rigid": ..., "stator": ...,
+    "stator-calibrated": ...}``. At every speed, each model's chaotic basin
+    fraction (:func:`chaotic_basin_fraction`, the same seeded starts) and
+    its number of attractors. Returns ``{"speeds", "rows": [{speed, <label>:
+    {chaotic_fraction, uncertainty, chaotic_interval, starts, attractors,
+    unresolved, failed, categories}}], "lines": side-by-side text (cells of
+    :func:`claim_cell`), "multi": {label: speeds with more than one attractor},
+    "verdict"}``; the verdict compares the first model with each other one:
+    the claim holds on these speeds for a model whose chaotic fraction is
+    below the first model's by more than 3 standard errors wherever the
+    first has any chaos.
+    """
+    labels = list(models)
+    per = {k: chaotic_basin_fraction(p, speeds, samples=samples, box=box, seed=seed, executor=executor) for k, p in models.items()}
+    rows, lines = [], ["speed [rad/s]  " + "  ".join(f"{k:>24}" for k in labels)]
+    for i, w in enumerate(speeds):
+        row: dict[str, Any] = {"speed": float(w)}
+        cells = []
+        for k in labels:
+            c = per[k][i]
+            row[k] = {key: c[key] for key in ("chaotic_fraction", "uncertainty", "chaotic_interval", "starts", "attractors",
+                                              "unresolved", "failed", "categories")}
+            cells.append(claim_cell(row[k]))
+        rows.append(row)
+        lines.append(f"{float(w):>13.1f}  " + "  ".join(f"{t:>24}" for t in cells))
+    base = labels[0]
+    verdicts = []
+    for k in labels[1:]:
+        chaotic = [r for r in rows if r[base]["chaotic_fraction"] > 0]
+        held = [r for r in chaotic if r[base]["chaotic_fraction"] - r[k]["chaotic_fraction"]
+                > 3 * math.hypot(r[base]["uncertainty"], r[k]["uncertainty"])]
+        verdicts.append(f"{k}: chaotic basin smaller than with {base} at {len(held)} of {len(chaotic)} speeds where {base} has chaos")
+    multi = {k: [r["speed"] for r in rows if r[k]["attractors"] > 1] for k in labels}
+    return {"speeds": [float(w) for w in speeds], "rows": rows, "lines": lines, "multi": multi, "verdict": "; ".join(verdicts)}

@@ -1,0 +1,273 @@
+"""Eigenvalues of the linearised rotor: Campbell diagram, whirl, log decrement, stability threshold, critical speeds (issue 17, item 3).
+
+The linear model is the model's own analytic Jacobian
+(:func:`rotorrub.rotor.models.rotor.rotor_jac`) at the static equilibrium, without
+forcing and without rub, converted to SI: with the dimensionless state
+``z`` (lengths / h, derivatives d/dtau, tau = Omega t) and the physical
+state ``u = S z``, ``S = diag(h, Omega h, ...)``,
+
+    du/dt = A u,   A = Omega S J S^-1        [1/s]
+
+so every eigenvalue is ``Omega`` times one of ``J`` and every eigenvector
+is in metres and metres per second. A pinned journal (``bearing = "rigid"``)
+drops its four states, the stator's four stay with ``stator = "dynamic"``.
+
+Whirl direction: the positional part of a mode ``(X_b, Y_b)`` of each body
+``b`` splits into a forward circular part ``(X_b + i Y_b)/2`` (turning with
+the shaft, +x towards +y) and a backward one ``(X_b - i Y_b)/2``; a mode
+whirls forward when the forward parts carry more of the motion summed over
+the bodies. Where two modes share an eigenvalue (an isotropic rotor: pinned
+bearing, a free stator) the eigensolver's basis of their common eigenspace
+is arbitrary, so it is rotated to the purely forward and purely backward
+combinations first. Participation: each body's share of ``sum |X_b|^2 + |Y_b|^2``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..models.rotor import rotor_jac
+from ..params import Params
+from .coefficients import BearingCoefficients, bearing_coefficients
+from .equilibrium import Equilibrium, equilibrium, static_coefficients
+
+BODIES = ("disk", "journal", "stator")
+_REAL_TOL = 1e-9  # |Im| below this share of |lambda| is a real (non-oscillating) eigenvalue
+_DEGENERATE_TOL = 1e-7  # eigenvalues this close (relative) share an eigenspace
+
+
+def _kept_states(params: Params) -> list[int]:
+    keep = [0, 1, 2, 3]
+    if params.bearing != "rigid":
+        keep += [4, 5, 6, 7]
+    if params.stator == "dynamic":
+        keep += [8, 9, 10, 11]
+    return keep
+
+
+def _bodies(params: Params) -> list[str]:
+    out = ["disk"]
+    if params.bearing != "rigid":
+        out.append("journal")
+    if params.stator == "dynamic":
+        out.append("stator")
+    return out
+
+
+def state_matrix(eq: Equilibrium) -> np.ndarray:
+    """The SI state matrix ``A`` [1/s] at equilibrium ``eq`` (module docs; states in model order, pinned journal dropped)."""
+    p = eq.params
+    W = eq.speed
+    q = static_coefficients(p, W)
+    n = p.n_states
+    J = np.zeros((n, n))
+    rotor_jac(0.0, eq.state.copy(), q, J, np.zeros(n))
+    keep = _kept_states(p)
+    J = J[np.ix_(keep, keep)]
+    s = np.array([p.h if i % 2 == 0 else W * p.h for i in range(len(keep))])
+    return W * (s[:, None] * J / s[None, :])
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One eigenvalue ``lam`` [1/s] (the one with Im >= 0 of a conjugate pair).
+
+    ``frequency`` = Im(lam) [rad/s] (damped natural frequency); ``whirl``
+    "forward"/"backward" (None for a real eigenvalue); ``log_decrement``
+    = -2 pi Re(lam)/|Im(lam)| [-] (None for a real eigenvalue);
+    ``participation`` {body: share} [-].
+    """
+
+    lam: complex
+    whirl: str | None
+    log_decrement: float | None
+    participation: dict[str, float]
+
+    @property
+    def frequency(self) -> float:
+        return float(self.lam.imag)
+
+    @property
+    def damping_ratio(self) -> float:
+        """``-Re/|lam|`` [-]."""
+        return float(-self.lam.real / abs(self.lam)) if self.lam != 0 else 0.0
+
+
+def _whirl_forms(vecs: np.ndarray, bodies: list[str]) -> tuple[np.ndarray, np.ndarray]:
+    """Hermitian forms (forward minus backward, total motion) over the positional parts of ``vecs`` (columns)."""
+    rows = []
+    for b in range(len(bodies)):
+        X = vecs[4 * b]
+        Y = vecs[4 * b + 2]
+        rows.append((X, Y))
+    m = vecs.shape[1]
+    Hw = np.zeros((m, m), complex)
+    G = np.zeros((m, m), complex)
+    for X, Y in rows:
+        fwd = X + 1j * Y
+        bwd = X - 1j * Y
+        Hw += np.outer(fwd.conj(), fwd) - np.outer(bwd.conj(), bwd)
+        G += np.outer(X.conj(), X) + np.outer(Y.conj(), Y)
+    return Hw, G
+
+
+def modes_of(A: np.ndarray, bodies: list[str]) -> list[Mode]:
+    """Modes of the state matrix ``A`` [1/s]: one per conjugate pair (Im > 0) and each real eigenvalue, sorted by frequency."""
+    lam, V = np.linalg.eig(A)
+    scale = max(float(np.max(np.abs(lam))), 1e-300)
+    keep = [i for i in range(len(lam)) if lam[i].imag > _REAL_TOL * abs(lam[i]) or abs(lam[i].imag) <= _REAL_TOL * abs(lam[i])]
+    keep.sort(key=lambda i: (lam[i].imag, lam[i].real))
+    out: list[Mode] = []
+    used = set()
+    for a in keep:
+        if a in used:
+            continue
+        group = [b for b in keep if b not in used and abs(lam[b] - lam[a]) <= _DEGENERATE_TOL * scale]
+        used.update(group)
+        vecs = V[:, group]
+        if len(group) > 1:
+            # Rotate the shared eigenspace to its forward and backward combinations.
+            Hw, G = _whirl_forms(vecs, bodies)
+            from scipy.linalg import LinAlgError, eigh
+
+            try:
+                _, w = eigh(Hw, G)
+                vecs = vecs @ w
+            except LinAlgError:  # a defective eigenvalue (one eigenvector twice): keep the solver's basis
+                pass
+        for j, i in enumerate(group):
+            v = vecs[:, j]
+            li = complex(lam[i])
+            real = abs(li.imag) <= _REAL_TOL * abs(li)
+            energy = {bodies[b]: float(abs(v[4 * b]) ** 2 + abs(v[4 * b + 2]) ** 2) for b in range(len(bodies))}
+            tot = sum(energy.values()) or 1.0
+            part = {k: e / tot for k, e in energy.items()}
+            if real:
+                whirl = None
+                logdec = None
+                li = complex(li.real, 0.0)
+            else:
+                fwd = sum(abs(v[4 * b] + 1j * v[4 * b + 2]) ** 2 for b in range(len(bodies)))
+                bwd = sum(abs(v[4 * b] - 1j * v[4 * b + 2]) ** 2 for b in range(len(bodies)))
+                whirl = "forward" if fwd >= bwd else "backward"
+                logdec = -2.0 * math.pi * li.real / abs(li.imag)
+            out.append(Mode(li, whirl, logdec, part))
+    out.sort(key=lambda m: (m.lam.imag, m.lam.real))
+    return out
+
+
+@dataclass(frozen=True)
+class ModalPoint:
+    """Equilibrium, bearing coefficients and modes at one speed [rad/s]."""
+
+    speed: float
+    equilibrium: Equilibrium
+    coefficients: BearingCoefficients | None
+    modes: list[Mode]
+
+    @property
+    def max_real(self) -> float:
+        """Largest real part [1/s] (< 0: the equilibrium is linearly stable)."""
+        return max(m.lam.real for m in self.modes)
+
+    @property
+    def stable(self) -> bool:
+        return self.max_real < 0.0
+
+    def to_dict(self) -> dict:
+        """The issue's JSON point (SI; bearing fields None for a pinned bearing)."""
+        eq = self.equilibrium
+        return {
+            "speed": self.speed,
+            "eccentricity": eq.eccentricity,
+            "attitude_deg": eq.attitude_deg,
+            "sommerfeld": eq.sommerfeld,
+            "coefficients": None if self.coefficients is None else self.coefficients.to_dict(),
+            "eigenvalues": [[m.lam.real, m.lam.imag] for m in self.modes],
+            "whirl": [m.whirl for m in self.modes],
+            "log_decrement": [m.log_decrement for m in self.modes],
+            "stable": self.stable,
+        }
+
+
+def modal_point(params: Params, speed: float) -> ModalPoint:
+    """Linear analysis at one speed [rad/s]; raises :class:`~rotorrub.rotor.linear.equilibrium.EquilibriumError` where no equilibrium exists."""
+    eq = equilibrium(params, speed)
+    A = state_matrix(eq)
+    return ModalPoint(float(speed), eq, bearing_coefficients(eq), modes_of(A, _bodies(params)))
+
+
+def max_real_part(params: Params, speed: float) -> float:
+    """Largest real part [1/s] of the linearised system at ``speed`` [rad/s]."""
+    return modal_point(params, speed).max_real
+
+
+@dataclass(frozen=True)
+class Threshold:
+    """Stability threshold: ``speed`` [rad/s], the crossing mode's ``whirl_frequency`` [rad/s] and ``frequency_ratio`` [-]."""
+
+    speed: float
+    whirl_frequency: float
+    frequency_ratio: float
+    whirl: str | None
+
+    def to_dict(self) -> dict:
+        return {"speed": self.speed, "whirl_frequency": self.whirl_frequency, "frequency_ratio": self.frequency_ratio}
+
+
+@dataclass(frozen=True)
+class CriticalSpeed:
+    """A speed [rad/s] where a damped natural frequency meets the 1X line, with the mode's whirl there."""
+
+    speed: float
+    whirl: str | None
+
+
+def find_threshold(params: Params, points: list[ModalPoint], xtol: float = 0.01) -> Threshold | None:
+    """The lowest grid interval where the largest real part turns from < 0 to >= 0, refined by Brent's method to ``xtol`` [rad/s].
+
+    None where every grid point is stable or the first one is already
+    unstable (the threshold then lies below the range).
+    """
+    for a, b in zip(points, points[1:], strict=False):
+        if a.max_real < 0.0 <= b.max_real:
+            s = brentq(lambda w: max_real_part(params, w), a.speed, b.speed, xtol=xtol, rtol=1e-12)
+            mp = modal_point(params, s)
+            m = max(mp.modes, key=lambda m: m.lam.real)
+            wf = abs(m.frequency)
+            return Threshold(float(s), wf, wf / s, m.whirl)
+    return None
+
+
+def _frequencies(mp: ModalPoint) -> list[float]:
+    return sorted(m.frequency for m in mp.modes if m.whirl is not None)
+
+
+def find_critical_speeds(params: Params, points: list[ModalPoint]) -> list[CriticalSpeed]:
+    """Speeds [rad/s] where a damped natural frequency (sorted, k-th smallest) crosses the 1X line, refined by Brent's method.
+
+    Coinciding crossings (a forward and a backward mode of an isotropic rotor)
+    are listed once per whirl direction.
+    """
+    out: list[CriticalSpeed] = []
+    for a, b in zip(points, points[1:], strict=False):
+        fa, fb = _frequencies(a), _frequencies(b)
+        if len(fa) != len(fb):
+            continue
+        for k in range(len(fa)):
+            ga, gb = fa[k] - a.speed, fb[k] - b.speed
+            if ga == 0.0 or ga * gb < 0.0:
+                def g(w, k=k):
+                    f = _frequencies(modal_point(params, w))
+                    return (f[k] if k < len(f) else math.inf) - w
+                s = a.speed if ga == 0.0 else brentq(g, a.speed, b.speed, xtol=1e-6, rtol=1e-12)
+                osc = sorted((m for m in modal_point(params, s).modes if m.whirl is not None), key=lambda m: m.frequency)
+                m = osc[min(k, len(osc) - 1)]
+                if not any(abs(c.speed - s) <= 1e-6 * s and c.whirl == m.whirl for c in out):
+                    out.append(CriticalSpeed(float(s), m.whirl))
+    out.sort(key=lambda c: c.speed)
+    return out

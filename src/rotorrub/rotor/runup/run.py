@@ -1,0 +1,167 @@
+"""Integrate the rotor through a speed profile: the run-up / coast-down driver.
+
+>>> import rotorrub
+>>> from rotorrub.rotor.runup import Linear
+>>> p = rotorrub.load_params("paper-rigid-calibrated")
+>>> r = rotorrub.runup(p, Linear(200.0, 260.0, rate=20.0))
+>>> r.status, r.tracking["speed"].shape          # one entry per revolution
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from ...dynamics.integrate import Output, Solver, integrate
+from ..models.rotor import merge_accumulators
+from ..models.runup import runup_system
+from ..params import Params
+from ..params.schema import ParameterError, check_params
+from ..specs import DEFAULT_MAX_TRANSIENT
+from ..specs.runup import MAX_STEPS_PER_CALL, RUNUP_SAMPLES_PER_REV, RunupSpec
+from ..simulation import initial_state, simulate
+from .profiles import Profile
+from .result import RunupResult
+
+# The compiled loop cannot see Ctrl-C or SIGTERM: Python raises them only when a call returns. So the run
+# is integrated in calls of about CHUNK_STEPS trial steps (0.05-0.3 s), sized from the steps per revolution
+# counted so far (counts, not clocks: the same run gives the same result), and no call may take more than
+# MAX_STEPS_PER_CALL trial steps (jobs.runup): a call that reaches it is retaken with fewer revolutions,
+# and one revolution that needs more is a numerical failure (max-steps), never an endless loop.
+CHUNK_STEPS = 50_000
+RETAKE_SHARE = 8  # a retaken call covers this many times fewer revolutions
+
+
+def settled_start(params: Params, speed: float, solver: Solver | None = None, y0: np.ndarray | None = None) -> tuple[np.ndarray, dict]:
+    """The state on the settled motion at ``speed`` [rad/s], at shaft angle 0 mod 2 pi.
+
+    A constant-speed run as ``simulate(..., transient="auto")`` (at most
+    500 revolutions, ending at a whole revolution); with the rotor's
+    variables d/dtau = d/dphi at constant speed, its final state is the
+    run-up's initial rotor state. Returns the state and a small report.
+    """
+    sim = simulate(params, speed, transient="auto", periods=1, samples_per_period=0, solver=solver, y0=y0)
+    info = {"speed": speed, "revolutions": sim.transient_used + 1, "settled_order": sim.settled_order, "status": sim.status}
+    if sim.status == "ok" and sim.transient_used >= DEFAULT_MAX_TRANSIENT:
+        info["note"] = "did not settle within the maximum transient; starting from where it ended"
+    return sim.trajectory.y_final.copy(), info
+
+
+def runup(
+    params: Params,
+    profile: Profile,
+    *,
+    initial: np.ndarray | None = None,
+    settle: bool | None = None,
+    samples_per_revolution: int = RUNUP_SAMPLES_PER_REV,
+    solver: Solver | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> RunupResult:
+    """Integrate the rotor through ``profile`` and keep what order tracking and spectra need.
+
+    Start: the settled motion at the profile's start speed
+    (:func:`settled_start`) unless ``initial`` is given (the dimensionless
+    rotor state of :func:`rotorrub.simulate`: lengths / h, d/dtau), which
+    is then the run-up's first state; ``settle=True`` with ``initial``
+    settles from it instead, ``settle=False`` without starts at rest. The run covers ``profile.revolutions`` whole
+    revolutions from phi = 0, t = 0: one keyphasor sample at each
+    ``phi = 2 pi n`` (exact, the integrator lands on it) and
+    ``samples_per_revolution`` dense samples per revolution, uniform in
+    shaft angle. ``solver`` defaults to the one of ``simulate`` (``auto``,
+    rtol 1e-7, atol 1e-9 on the dimensionless state). ``progress(k)`` is
+    called with the number of revolutions done after each chunk.
+
+    A physical failure (bearing failure, blow-up) does not raise: the run
+    stops there and ``result.status`` says so. Raises
+    :class:`~rotorrub.rotor.params.ParameterError` for unusable input (the rules
+    of :class:`~rotorrub.rotor.specs.runup.RunupSpec`).
+    """
+    check_params(params, "runup")
+    spec = RunupSpec(profile=profile, initial=None if initial is None else tuple(np.ravel(initial)), settle=settle,
+                     samples_per_revolution=samples_per_revolution, solver=solver)
+    return run_runup(params, spec, progress=progress)
+
+
+def _next_chunk(steps_per_rev: float | None, remaining: int, cap: int) -> int:
+    """Revolutions in the next call: about CHUNK_STEPS trial steps (a quarter of the call's ``cap`` at most, so that
+    a stretch a few times harder than the last fits) at the last call's rate; one revolution to measure it."""
+    if steps_per_rev is None:
+        return 1
+    target = min(CHUNK_STEPS, cap // 4)
+    return int(min(max(target // max(steps_per_rev, 1.0), 1), remaining))
+
+
+def _allocate(shape: tuple[int, int], what: str) -> np.ndarray:
+    try:
+        return np.full(shape, np.nan)
+    except (MemoryError, ValueError):  # ValueError: more elements than an array can index
+        raise ParameterError(f"samples_per_revolution: the {what} ({shape[0]:,} x {shape[1]} values) do not fit in memory; "
+                             "ask for fewer revolutions or samples per revolution") from None
+
+
+def run_runup(params: Params, spec: RunupSpec, progress: Callable[[int], None] | None = None) -> RunupResult:
+    """Run a validated :class:`~rotorrub.rotor.specs.runup.RunupSpec` (what :func:`runup` does after building one).
+
+    ``progress(k)`` is called with the number of revolutions done after each chunk. A constant-speed
+    start that fails is a result too: no revolutions, its status, ``start["status"]`` saying so.
+    A KeyboardInterrupt (Ctrl-C, or SIGTERM through the command line's handler) propagates within one
+    compiled call, at most :data:`~rotorrub.rotor.specs.runup.MAX_STEPS_PER_CALL` trial steps.
+    """
+    check_params(params, "runup")
+    profile, solver, K = spec.profile, spec.solver, spec.samples_per_revolution
+    w_ref = profile.start
+    n = params.n_states
+    y_rotor = initial_state(params, spec.initial)
+    start_info: dict = {"settled": False}
+    system = runup_system(params, w_ref, profile.block())
+    counts = {"accepted": 0, "rejected": 0, "rhs": 0, "jac": 0, "events": 0, "stiff_steps": 0}
+    acc = np.array(system.acc_init, dtype=float)
+
+    def result(keyphasor: np.ndarray, dense: np.ndarray, status: str, phi_fail: float | None) -> RunupResult:
+        return RunupResult(params=params, profile=profile, solver=solver, samples_per_revolution=K, keyphasor=keyphasor,
+                           dense=dense, acc=acc, status=status, phi_fail=phi_fail, counts=counts, start=start_info,
+                           speed_ref=w_ref)
+
+    if spec.settle:
+        y_rotor, info = settled_start(params, w_ref, solver, y_rotor)
+        start_info = {"settled": True, **info}
+        if info["status"] != "ok":
+            return result(np.empty((0, n + 1)), np.empty((0, n + 1)), info["status"], None)
+    total = profile.revolutions
+    keyphasor = _allocate((total, n + 1), "keyphasor samples")
+    dense = _allocate((total * K, n + 1), "dense samples")
+    call_solver = dataclasses.replace(solver, max_steps=min(int(solver.max_steps), MAX_STEPS_PER_CALL))
+    y = np.concatenate([y_rotor, [0.0]])
+    done = 0
+    status, t_fail = "ok", None
+    chunk = 0
+    rate = None  # trial steps per revolution of the last call
+    while done < total:
+        chunk = min(chunk, total - done) if chunk else _next_chunk(rate, total - done, call_solver.max_steps)
+        traj = integrate(system, y, call_solver, transient=0, periods=chunk, output=Output(samples_per_period=K), t0=2 * math.pi * done)
+        if traj.status == "max-steps" and chunk > 1 and call_solver.max_steps < solver.max_steps:
+            chunk = max(1, chunk // RETAKE_SHARE)  # a harder stretch than the steps so far foretold: retake it shorter
+            continue
+        keyphasor[done : done + chunk] = traj.samples
+        dense[done * K : (done + chunk) * K] = traj.dense
+        merge_accumulators(acc, traj.acc)
+        counts["accepted"] += traj.n_accepted
+        counts["rejected"] += traj.n_rejected
+        counts["rhs"] += traj.n_rhs
+        counts["jac"] += traj.n_jac
+        counts["events"] += traj.n_events
+        counts["stiff_steps"] += traj.n_stiff_steps
+        if not traj.ok:
+            status, t_fail = traj.status, traj.t_fail
+            done += int(np.isfinite(traj.samples[:, 0]).sum())
+            break
+        done += chunk
+        rate = (traj.n_accepted + traj.n_rejected) / chunk
+        chunk = 0
+        y = traj.y_final
+        if progress is not None:
+            progress(done)
+    return result(keyphasor[:done], dense[: done * K], status, t_fail)
