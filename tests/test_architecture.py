@@ -163,3 +163,16 @@ def test_one_writer_writes_every_file():
                 if isinstance(receiver, ast.Name) and receiver.id in ("ds", "dataset", "template"):
                     found.append(f"{name} writes a Dataset with .to_netcdf() (use io.write_netcdf)")
     assert not found, found
+
+
+def test_the_dynamics_tests_never_touch_the_rotor():
+    """tests/dynamics runs the generic library on Lorenz, Duffing, Henon, Ueda...: no rotorrub outside rotorrub.dynamics."""
+    found = []
+    for path in sorted((Path(__file__).parent / "dynamics").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ""] if isinstance(node, ast.ImportFrom) and not node.level else [])
+            found += [f"{path.name} imports {n}" for n in names
+                      if (n == "rotorrub" or n.startswith("rotorrub.")) and not _in(n, ("rotorrub.dynamics",))
+                      or n in ("commandline", "reference_model")]
+    assert found == []

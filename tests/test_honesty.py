@@ -21,13 +21,13 @@ matplotlib.use("Agg")
 import numpy as np
 import pytest
 import xarray as xr
+from commandline import own_lines
 
 from rotorrub.dynamics.classify import window_settled
 from rotorrub.dynamics.integrate import RK4, Auto, Dop853, Dopri5, Rodas
 from rotorrub.rotor.params import load_params
 from rotorrub.rotor.plots.sweep import cell_edges, plot_bifurcation, plot_map
 from rotorrub.rotor.simulation import simulate
-from commandline import own_lines
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:

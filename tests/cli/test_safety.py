@@ -24,11 +24,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-
 from commandline import SMALL_SWEEP as SWEEP
 from commandline import run as cli
 
-SRC = str(Path(__file__).resolve().parents[1] / "src")
+SRC = str(Path(__file__).resolve().parents[2] / "src")
 # 8 speeds in 2 blocks of 4, short runs: a store in about a second once the kernels are loaded.
 
 

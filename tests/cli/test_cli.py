@@ -10,9 +10,9 @@ import sys
 import numpy as np
 import pytest
 import xarray as xr
+from commandline import own_lines
 
 import rotorrub
-from commandline import own_lines
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:
@@ -204,7 +204,7 @@ def test_report_links_only_files_it_has(tmp_path):
 
     from rotorrub.reproduce.report import write_report
 
-    source = Path(__file__).resolve().parent.parent / "docs" / "reproduction"
+    source = Path(__file__).resolve().parents[2] / "docs" / "reproduction"
     folder = tmp_path / "report"
     shutil.copytree(source, folder, ignore=shutil.ignore_patterns("calibration", "REPORT.md", "index.html"))
     findings = json.loads((folder / "findings.json").read_text())

@@ -391,9 +391,9 @@ def test_linear_library_refuses_a_dict_a_flag_and_an_impossible_speed():
     for fn, name in ((lin.campbell, "campbell"), (lin.unbalance_response, "unbalance_response")):
         with pytest.raises(TypeError, match=f"{name}: params must be a rotorrub Params, got a dict"):
             fn(p.to_dict(), [300.0, 400.0])
-    from rotorrub.rotor.specs.linear import CampbellSpec, ResponseSpec
     from rotorrub.rotor.linear.campbell import run_campbell
     from rotorrub.rotor.linear.response import run_response
+    from rotorrub.rotor.specs.linear import CampbellSpec, ResponseSpec
 
     with pytest.raises(TypeError, match="run_campbell: params must be a rotorrub Params"):
         run_campbell(p.to_dict(), CampbellSpec(speeds=[300.0]))

@@ -15,11 +15,11 @@ import numba as nb
 import numpy as np
 import pytest
 
+from rotorrub.dynamics.integrate import Dopri5
 from rotorrub.dynamics.lyapunov import max_lyapunov
 from rotorrub.dynamics.maps import PeriodMap, monodromy
-from rotorrub.dynamics.tangent import compilations, system_from_function
-from rotorrub.dynamics.integrate import Dopri5
 from rotorrub.dynamics.orbits import continue_branch, find_orbit
+from rotorrub.dynamics.tangent import compilations, system_from_function
 
 TWO_PI = 2.0 * math.pi
 

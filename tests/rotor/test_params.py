@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import math
+import os
+from pathlib import Path
 
 import numpy as np
 import pytest
-
-import os
-from pathlib import Path
 
 from rotorrub.rotor.params import (
     ParameterError,

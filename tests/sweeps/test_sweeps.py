@@ -21,13 +21,24 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
+from commandline import own_lines
 from test_jeffcott import closed_form
 
 from rotorrub.dynamics.integrate import Auto, Settle
 from rotorrub.rotor.params import ParameterError, load_params
 from rotorrub.rotor.simulation import simulate
-from rotorrub.sweeps import Axis, DaskCluster, LocalPool, Serial, StoreError, SweepSpec, parse_range, parse_span, run_sweep, sweep
-from commandline import own_lines
+from rotorrub.sweeps import (
+    Axis,
+    DaskCluster,
+    LocalPool,
+    Serial,
+    StoreError,
+    SweepSpec,
+    parse_range,
+    parse_span,
+    run_sweep,
+    sweep,
+)
 
 FAST = {"transient": 20, "periods": 6, "solver": Auto(rtol=1e-6, atol=1e-8)}
 

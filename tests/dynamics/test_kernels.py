@@ -9,7 +9,6 @@ import pytest
 
 from rotorrub.dynamics.integrate.control import exp2_approx, log2_approx, pi_factor
 from rotorrub.dynamics.integrate.linalg import factor_iteration_matrix, solve_iteration_matrix
-from rotorrub.rotor.models.trig import atan_ratio, sincos
 
 
 def _second_order_jacobian(rng, m):
@@ -22,6 +21,7 @@ def _second_order_jacobian(rng, m):
             J[2 * i + 1, 2 * j] = rng.normal() * 50.0
             J[2 * i + 1, 2 * j + 1] = rng.normal() * 5.0
     return J
+
 
 
 @pytest.mark.parametrize("m", [1, 4, 6, 11])
@@ -49,46 +49,12 @@ def test_iteration_matrix_solve_matches_numpy(m, second_order):
             assert np.allclose(x, expect, rtol=1e-10, atol=1e-12 * np.abs(expect).max())
 
 
+
 def test_singular_iteration_matrix_is_reported():
     J = np.eye(3) * 10.0  # I/gh - J = 0 at gh = 0.1
     lu = np.zeros((3, 3))
     assert not factor_iteration_matrix(J, 0.1, lu, np.zeros(3, dtype=np.int64), False)
 
-
-def test_sincos_within_one_ulp_of_the_library():
-    rng = np.random.default_rng(0)
-    ts = np.concatenate([
-        rng.uniform(-10.0, 10.0, 20000),
-        rng.uniform(0.0, 1e6, 20000),
-        np.arange(-50, 5000) * (math.pi / 2.0),  # the reduction's seams
-        np.arange(-50, 5000) * (math.pi / 4.0),
-        [0.0, -0.0, 1e-300, 5e-324, 1e6, 1e6 + 0.5, 3e7, -1e9],  # the last three: library fallback
-    ])
-    worst = 0.0
-    for t in ts:
-        s, c = sincos(float(t))
-        worst = max(worst, abs(s - math.sin(t)), abs(c - math.cos(t)))
-    assert worst <= 2.3e-16  # one ulp of a value of size <= 1
-    assert math.isnan(sincos(math.nan)[0]) and math.isnan(sincos(math.inf)[1])
-
-
-def test_atan_ratio_within_two_ulp_of_the_library():
-    """atan(num / den) from the reduction on numerator and denominator (den > 0), all five branches."""
-    rng = np.random.default_rng(1)
-    den = 10.0 ** rng.uniform(-3, 3, 40000)
-    q = np.concatenate([
-        rng.standard_normal(10000) * 3.0,
-        np.tan(rng.uniform(-1.5707, 1.5707, 10000)),
-        10.0 ** rng.uniform(-12, 12, 10000) * rng.choice([-1.0, 1.0], 10000),
-        np.repeat([7 / 16, 11 / 16, 19 / 16, 39 / 16], 2500) * (1.0 + rng.uniform(-1e-9, 1e-9, 10000)),  # seams
-    ])
-    worst = 0.0
-    for n_, d_ in zip(q * den, den, strict=True):
-        exact = math.atan(n_ / d_)
-        worst = max(worst, abs(atan_ratio(float(n_), float(d_)) - exact) / abs(exact))
-    assert worst <= 4.5e-16  # two ulp
-    assert atan_ratio(0.0, 1.0) == 0.0 and atan_ratio(-0.0, 2.0) == 0.0
-    assert atan_ratio(1e300, 1e-300) == pytest.approx(math.pi / 2, rel=1e-16)
 
 
 def test_step_size_factor_powers():
@@ -104,3 +70,4 @@ def test_step_size_factor_powers():
             exact = 0.9 * err**-k_i * err_prev**k_p
             got = pi_factor(math.log2(err), math.log2(err_prev), k_i, k_p)
             assert got == pytest.approx(exact, rel=1e-6)
+

@@ -15,14 +15,21 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from commandline import own_lines
 
-from rotorrub.rotor.params import load_params
 from rotorrub.reproduce.calibrate import Calibration, CalibrationPlan, preset_text
-from rotorrub.reproduce.claims import (RIGID_CLAIMS, STATOR_CLAIMS, Claim, governing_claim, rub_mismatch, rub_onset,
-                                       score)
+from rotorrub.reproduce.claims import (
+    RIGID_CLAIMS,
+    STATOR_CLAIMS,
+    Claim,
+    governing_claim,
+    rub_mismatch,
+    rub_onset,
+    score,
+)
 from rotorrub.reproduce.plan import FIGURES, make_plan
 from rotorrub.reproduce.run import Reproduction, robustness_verdict
-from commandline import own_lines
+from rotorrub.rotor.params import load_params
 
 
 def test_claim_labels_match_by_the_rules():

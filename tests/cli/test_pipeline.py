@@ -13,12 +13,10 @@ from pathlib import Path
 
 import pytest
 import xarray as xr
+from commandline import run as cli
 
 from rotorrub.cli.app import EXIT_NUMERICAL, EXIT_OK, EXIT_PHYSICAL, EXIT_UNSETTLED, run_exit_code
 from rotorrub.files.outputs import OutputError, check_writable, save_figure, write_text, written_by_rotorrub
-from commandline import run as cli
-
-
 
 
 def error_line(err: str) -> str:

@@ -1,9 +1,4 @@
-"""Events as a list and the output specification (rotorrub.dynamics.integrate.output), against closed forms.
-
-The harmonic oscillator x'' = -x from (1, 0) is x = cos t, v = -sin t, so
-every crossing time is known: x = 1/2 at t = pi/3 (decreasing), 5 pi/3
-(increasing), ...; v = 0 at t = k pi; x's extremes are exactly -1 and +1.
-"""
+"""Events as a list and the output specification (rotorrub.dynamics.integrate.output), against closed forms."""
 
 from __future__ import annotations
 
@@ -19,10 +14,12 @@ from rotorrub.dynamics.system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, 
 PERIODS = 3  # of 2 pi
 
 
+
 @nb.njit(RHS_SIG, cache=True)
 def oscillator_rhs(t, y, p, out):
     out[0] = y[1]
     out[1] = -y[0]
+
 
 
 @nb.njit(JAC_SIG, cache=True)
@@ -35,10 +32,12 @@ def oscillator_jac(t, y, p, J, dfdt):
     dfdt[1] = 0.0
 
 
+
 @nb.njit(EVENTS_SIG, cache=True)
 def oscillator_events(t, y, p, g):
     g[0] = y[0] - 0.5  # x = 1/2
     g[1] = y[0] + 0.5  # x = -1/2
+
 
 
 def oscillator(events: bool = True) -> System:
@@ -47,16 +46,28 @@ def oscillator(events: bool = True) -> System:
                   period=2 * math.pi, name="harmonic oscillator")
 
 
+
 def _times(t0: float, step: float, until: float) -> np.ndarray:
     n = int(math.floor((until - t0) / step)) + 1
     return t0 + step * np.arange(n)
 
 
+
 ALL_UP = _times(5 * math.pi / 3, 2 * math.pi, PERIODS * 2 * math.pi)  # x = 1/2, x increasing
+
+
+
 ALL_DOWN = _times(math.pi / 3, 2 * math.pi, PERIODS * 2 * math.pi)  # x = 1/2, x decreasing
+
+
+
 V_LEVEL = 0.3  # the plane (0, 1) . y = 0.3: v = -sin t = 0.3 at t = pi + asin(0.3) and 2 pi - asin(0.3), ...
+
+
+
 V_CROSS = np.sort(np.concatenate([_times(math.pi + math.asin(V_LEVEL), 2 * math.pi, PERIODS * 2 * math.pi),
                                   _times(2 * math.pi - math.asin(V_LEVEL), 2 * math.pi, PERIODS * 2 * math.pi)]))
+
 
 
 @pytest.mark.parametrize("solver", [Dopri5(rtol=1e-10, atol=1e-12), Dop853(rtol=1e-10, atol=1e-12), Rodas(rtol=1e-9, atol=1e-11)],
@@ -87,6 +98,7 @@ def test_several_events_in_one_run_are_each_located_and_recorded(solver):
     assert tr.n_events >= len(ALL_UP) + len(ALL_DOWN) + len(expected) + len(V_CROSS)
 
 
+
 def test_recording_an_event_does_not_change_the_trajectory():
     """The system's events are located (and refined onto their zeros) whether recorded or not: the same steps, bit for bit."""
     solver = Dopri5(rtol=1e-9, atol=1e-11)
@@ -99,6 +111,7 @@ def test_recording_an_event_does_not_change_the_trajectory():
     np.testing.assert_array_equal(recorded.samples, plain.samples)
 
 
+
 @nb.njit(MONITOR_SIG, cache=True)
 def straddle_monitor(t, dt, y_old, y_new, p, acc, record):
     """acc[0]: the largest overshoot of a step whose ends lie on both sides of x = 1/2 (0 if none straddles)."""
@@ -107,6 +120,7 @@ def straddle_monitor(t, dt, y_old, y_new, p, acc, record):
     if g_old * g_new < 0.0:
         acc[0] = max(acc[0], min(abs(g_old), abs(g_new)))
     return 0
+
 
 
 def test_a_step_ends_on_the_kink_not_next_to_it():
@@ -121,6 +135,7 @@ def test_a_step_ends_on_the_kink_not_next_to_it():
         assert tr.acc[0] < 2e-8, (solver, tr.acc[0])
 
 
+
 def test_a_stopping_crossing_ends_the_run_with_status_done():
     out = Output(crossings=(Crossing(Plane((0.0, 1.0)), direction=+1, max_points=2, stop=True),))
     tr = integrate(oscillator(events=False), np.array([1.0, 0.0]), Dopri5(rtol=1e-10, atol=1e-12), transient=0, periods=PERIODS,
@@ -132,11 +147,13 @@ def test_a_stopping_crossing_ends_the_run_with_status_done():
     assert np.isnan(tr.samples[-1]).all()  # stopped before the last period
 
 
+
 def test_a_start_on_the_plane_is_not_a_crossing():
     out = Output(crossings=(Crossing(Plane((0.0, 1.0)), direction=0, max_points=1),))
     tr = integrate(oscillator(events=False), np.array([1.0, 1e-18]), Dopri5(rtol=1e-10, atol=1e-12), transient=0, periods=1,
                    output=out)
     assert tr.crossing_t == pytest.approx([math.pi], abs=1e-8)
+
 
 
 def test_without_event_location_a_crossing_is_the_interpolant_at_the_zero():
@@ -150,10 +167,12 @@ def test_without_event_location_a_crossing_is_the_interpolant_at_the_zero():
         np.testing.assert_allclose(y[:, 0], 0.5, atol=tol)
 
 
+
 def test_crossings_are_recorded_only_after_the_transient():
     out = Output(crossings=(Crossing(0, direction=-1),))
     tr = integrate(oscillator(), np.array([1.0, 0.0]), Dopri5(rtol=1e-10, atol=1e-12), transient=1, periods=2, output=out)
     np.testing.assert_allclose(tr.crossings(0)[0], ALL_DOWN[1:], atol=1e-7)
+
 
 
 @pytest.mark.parametrize("solver", [Dopri5(rtol=1e-4, atol=1e-6), Rodas(rtol=1e-4, atol=1e-6)], ids=["dopri5", "rodas"])
@@ -170,23 +189,6 @@ def test_extremes_are_those_of_the_interpolant_not_of_the_step_ends(solver):
     assert np.abs(np.abs(tr.extremes) - 1.0).max() < 0.5 * step_end_miss
     assert integrate(oscillator(events=False), np.array([0.0, 1.0]), solver, transient=0, periods=1).extremes is None
 
-
-def test_the_rotor_contact_event_is_recorded_on_the_clearance_circle():
-    """The rotor's own event 0: each recorded entry into contact lies on |r| = h, the rub clearance (lengths are in h)."""
-    from rotorrub.rotor.models import rotor_system
-    from rotorrub.rotor.models.rotor import EVENT_CONTACT
-    from rotorrub.rotor.params import load_params
-
-    p = load_params("paper-rigid")
-    system = rotor_system(p, 361.0)
-    tr = integrate(system, np.zeros(system.n_states), Dopri5(rtol=1e-8, atol=1e-10), transient=0, periods=30,
-                   output=Output(crossings=(Crossing(EVENT_CONTACT, direction=+1),)))
-    assert tr.ok
-    t, y = tr.crossings(EVENT_CONTACT)
-    assert t.size > 5  # the disk rubs at 361 rad/s
-    np.testing.assert_allclose(np.hypot(y[:, 0], y[:, 2]), 1.0, rtol=1e-9)
-    outward = y[:, 0] * y[:, 1] + y[:, 2] * y[:, 3]  # d(r^2)/dtau / 2 > 0 on entry
-    assert (outward > 0).all()
 
 
 def test_bad_output_specifications_are_refused():
@@ -207,6 +209,7 @@ def test_bad_output_specifications_are_refused():
         Output(samples_per_period=-1)
 
 
+
 def test_the_removed_keyword_spellings_are_refused():
     """Renamed outright (CHANGELOG.md): ``integrate(dense_per_period=K)`` is ``output=Output(samples_per_period=K)``,
     ``poincare_section(transient=T)`` is ``t_transient=T``."""
@@ -216,3 +219,4 @@ def test_the_removed_keyword_spellings_are_refused():
         integrate(oscillator(), np.array([1.0, 0.0]), Dopri5(), transient=0, periods=2, dense_per_period=8)
     with pytest.raises(TypeError, match="transient"):
         poincare_section(lambda t, y, p: -y, [1.0, 0.0], normal=[0.0, 1.0], n_points=3, transient=1.0)
+

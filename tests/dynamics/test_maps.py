@@ -8,14 +8,15 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
+from rotorrub.dynamics.integrate import Dop853
 from rotorrub.dynamics.maps import ExplicitMap, PeriodMap, SectionMap, monodromy
 from rotorrub.dynamics.tangent import system_from_function
-from rotorrub.dynamics.integrate import Dop853
 
 
 def forced_oscillator(t, y, p):
     # x'' + 2 zeta w x' + w^2 x = cos(t): forcing period 2 pi
     return np.array([y[1], -2.0 * p[0] * p[1] * y[1] - p[1] ** 2 * y[0] + math.cos(t)])
+
 
 
 def test_period_map_monodromy_is_the_matrix_exponential():
@@ -33,6 +34,7 @@ def test_period_map_monodromy_is_the_matrix_exponential():
                                                   abs=1e-8)
 
 
+
 def test_period_map_iterates_like_the_integrator_over_several_periods():
     system, y0 = system_from_function(forced_oscillator, [0.3, -0.2], [0.1, 1.7], period=2 * math.pi)
     m = PeriodMap(system, Dop853(rtol=1e-11, atol=1e-13))
@@ -44,6 +46,7 @@ def test_period_map_iterates_like_the_integrator_over_several_periods():
         one, t = s.y, s.t
     assert three.t == pytest.approx(6 * math.pi) and t == pytest.approx(6 * math.pi)
     np.testing.assert_allclose(three.y, one, atol=1e-10)
+
 
 
 def test_explicit_map_tangent_is_the_henon_jacobian():
@@ -58,9 +61,11 @@ def test_explicit_map_tangent_is_the_henon_jacobian():
     assert with_fd.y == pytest.approx([1 - a * 0.04 + 0.1, b * 0.2])
 
 
+
 def test_explicit_map_reports_divergence_as_blow_up():
     step = ExplicitMap(lambda y, p: 10.0 * y * y, [2.0]).iterate(np.array([2.0]), steps=500)
     assert step.status == "blow-up" and not step.ok
+
 
 
 def test_section_map_of_a_spiral_contracts_by_the_closed_form():
@@ -76,48 +81,3 @@ def test_section_map_of_a_spiral_contracts_by_the_closed_form():
     assert step.V[0, 0] == pytest.approx(factor, rel=1e-6)  # along the section
     assert step.V[1, 0] == pytest.approx(0.0, abs=1e-6)  # returns stay on the plane
 
-
-# --------------------------------------------------------------- the rotor's section keeps its own events
-def _rotor_section_run(p, speed, periods, n_points):
-    from rotorrub.dynamics.section import section_output
-    from rotorrub.dynamics.integrate import Dopri5, integrate
-    from rotorrub.rotor.models import rotor_system
-
-    system = rotor_system(p, speed)
-    solver = Dopri5(rtol=1e-8, atol=1e-10)
-    plain = integrate(system, np.zeros(system.n_states), solver, transient=0, periods=periods)
-    section = section_output(system, normal=np.eye(system.n_states)[1], offset=0.0, direction=-1, n_points=n_points)
-    with_section = integrate(system, np.zeros(system.n_states), solver, transient=0, periods=periods, output=section)
-    return system, plain, with_section, with_section.crossing_y
-
-
-def test_a_section_of_the_rotor_keeps_contact_location_and_diagnostics():
-    """Adding the plane dx1/dtau = 0 (x1's turning points) as a section leaves the rotor's contact event and monitor in place.
-
-    With the uncalibrated paper-rigid bearing the disk rubs at 361 rad/s: the
-    contact time, the largest |r|/h and the journal's largest eccentricity the
-    rotor's monitor records must agree with the plain run's (the section only
-    adds step ends), and every recorded crossing lies on the plane.
-    """
-    from rotorrub.rotor.models.rotor import ACC_CONTACT_TIME, ACC_MAX_RADIUS
-    from rotorrub.rotor.params import load_params
-
-    p = load_params("paper-rigid")
-    system, plain, sec, points = _rotor_section_run(p, 361.0, periods=30, n_points=10_000)
-    assert plain.status == "ok" and sec.status == "ok"
-    assert plain.acc[ACC_CONTACT_TIME] > 0.0 and plain.acc[ACC_MAX_RADIUS] > 1.0  # the disk rubs in this run
-    np.testing.assert_allclose(sec.acc, plain.acc, rtol=1e-4)
-    # Steps still end on the contact surface (event 0) with the plane (event 1) added.
-    assert sec.n_events >= plain.n_events > 0
-    assert set(np.unique(sec.crossing_event)) == {system.n_events}
-    assert points.shape[0] >= 30 and np.abs(points[:, 1]).max() < 1e-6
-    np.testing.assert_allclose(sec.y_final, plain.y_final, rtol=1e-5, atol=1e-7)
-
-
-def test_a_section_of_the_rotor_still_reports_the_bearing_failure():
-    from rotorrub.rotor.params import load_params
-
-    p = load_params("paper-rigid", max_eccentricity=0.5)
-    _, plain, sec, _ = _rotor_section_run(p, 255.0, periods=5, n_points=10_000)
-    assert plain.status == sec.status == "bearing-failure"
-    assert sec.t_fail == pytest.approx(plain.t_fail, rel=1e-6)

@@ -11,14 +11,10 @@
 from __future__ import annotations
 
 import math
-import sys
 import zlib
-from pathlib import Path
 
 import numpy as np
 import pytest
-
-sys.path.insert(0, str(Path(__file__).parent))
 from reference_model import reference_rhs
 
 from rotorrub.rotor.models import rotor_system

@@ -16,10 +16,10 @@ import numpy as np
 import pytest
 import xarray as xr
 import zarr
-
-from rotorrub.files.outputs import FolderLock
 from commandline import SMALL_SWEEP as SWEEP
 from commandline import run as cli
+
+from rotorrub.files.outputs import FolderLock
 
 FRACTIONS = ["basins", "--speeds", "300:320:10", "--samples", "4", "--transient", "20", "--periods", "8",
              "--lyapunov-periods", "0", "--workers", "1", "--no-progress"]

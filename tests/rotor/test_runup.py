@@ -547,8 +547,8 @@ def test_runup_refuses_a_dict_as_simulate_does():
     p = rotorrub.load_params("paper-rigid")
     with pytest.raises(TypeError, match=r"runup: params must be a rotorrub Params, got a dict; build it with rotorrub.load_params"):
         rotorrub.runup(p.to_dict(), Linear(200.0, 210.0, rate=50.0))
-    from rotorrub.rotor.specs.runup import RunupSpec
     from rotorrub.rotor.runup import run_runup
+    from rotorrub.rotor.specs.runup import RunupSpec
 
     with pytest.raises(TypeError, match="runup: params must be a rotorrub Params"):
         run_runup({"m1": 32.0}, RunupSpec(profile=Linear(200.0, 210.0, rate=50.0)))
@@ -660,8 +660,8 @@ def test_huge_run_ups_are_refused_unless_yes(args, options, tmp_path, capfd):
 
 
 def test_a_long_run_up_is_announced_with_its_estimate(monkeypatch, capfd):
-    from rotorrub.rotor import budget
     from rotorrub.cli.main import main
+    from rotorrub.rotor import budget
 
     argv = ["runup", "--preset", "paper-rigid-calibrated", "--from", "300", "--to", "310", "--rate", "50", "--quiet"]
     assert main(argv) == 0

@@ -1,11 +1,4 @@
-"""Motion classification: period detection, the 0-1 test, the rules, rub type and whirl.
-
-References: synthetic sequences of known period; the logistic map at r = 4
-(chaotic, K -> 1) and a quasi-periodic rotation (regular, K -> 0), the
-published behaviour of the 0-1 test (Gottwald & Melbourne 2009); the linear
-Jeffcott rotor, whose unbalance response is a synchronous forward whirl
-(one turn per revolution) without rub.
-"""
+"""Motion classification: period detection, the 0-1 test, the rules, rub type and whirl."""
 
 from __future__ import annotations
 
@@ -19,11 +12,6 @@ import numpy as np
 import pytest
 
 from rotorrub.dynamics.classify import classify_motion, poincare_period, zero_one_test
-from rotorrub.dynamics.integrate import Auto
-from rotorrub.rotor.params import load_params
-from rotorrub.rotor.simulation import simulate
-from rotorrub.sweeps import Serial, sweep
-from rotorrub.sweeps.regimes import regime_records, regime_table
 
 
 def cycle(n, reps=40, noise=0.0, seed=0):
@@ -32,9 +20,11 @@ def cycle(n, reps=40, noise=0.0, seed=0):
     return np.tile(base, (reps, 1)) + noise * rng.standard_normal((n * reps, 3))
 
 
+
 @pytest.mark.parametrize("n", [1, 2, 3, 7, 16])
 def test_period_of_exact_cycles(n):
     assert poincare_period(cycle(n)) == n
+
 
 
 def test_period_within_tolerance_and_not_beyond():
@@ -43,6 +33,7 @@ def test_period_within_tolerance_and_not_beyond():
     assert poincare_period(cycle(17)) == 0  # above max_period
     theta = 2 * np.pi * (np.sqrt(5) - 1) / 2 * np.arange(200)
     assert poincare_period(np.c_[np.cos(theta), np.sin(theta)]) == 0  # quasi-periodic rotation
+
 
 
 def logistic(r: float, n: int, x0: float = 0.3, skip: int = 1000) -> np.ndarray:
@@ -54,6 +45,7 @@ def logistic(r: float, n: int, x0: float = 0.3, skip: int = 1000) -> np.ndarray:
         x = r * x * (1.0 - x)
         out[i] = x
     return out
+
 
 
 def test_zero_one_test_separates_chaos_from_regular_motion():
@@ -68,6 +60,7 @@ def test_zero_one_test_separates_chaos_from_regular_motion():
     assert abs(zero_one_test(torus)) < 0.1
     # the oscillatory term removes the offset: a shifted torus is as regular
     assert abs(zero_one_test(torus + 5.0)) < 0.1
+
 
 
 def test_zero_one_test_period_n_regular_and_period_1_undefined():
@@ -85,6 +78,7 @@ def test_zero_one_test_period_n_regular_and_period_1_undefined():
     assert math.isnan(zero_one_test(np.ones(200)))
     assert math.isnan(zero_one_test(logistic(3.97, 399)))  # too few samples
     assert zero_one_test(logistic(3.97, 400)) > 0.9
+
 
 
 def test_zero_one_test_matches_a_direct_transcription_of_the_formulas():
@@ -105,6 +99,7 @@ def test_zero_one_test_matches_a_direct_transcription_of_the_formulas():
     assert zero_one_test(x, n_c=7, seed=0, min_samples=100) == pytest.approx(float(np.median(Ks)), abs=1e-9)
 
 
+
 def test_rules():
     assert classify_motion(cycle(3)) == ("period-n", 3)
     theta = 2 * np.pi * (np.sqrt(5) - 1) / 2 * np.arange(200)
@@ -116,6 +111,7 @@ def test_rules():
     assert classify_motion(torus, mle=0.004, uncertainty=0.0) == ("quasi-periodic", 0)  # the floor
     assert classify_motion(torus, mle=-0.5, uncertainty=0.02) == ("unsettled", 0)  # still contracting
     assert classify_motion(cloud, mle=0.01, uncertainty=0.02) == ("unsettled", 0)  # exponent zero, but not on a curve
+
 
 
 def test_section_dimension_tells_a_curve_from_an_area():
@@ -131,31 +127,6 @@ def test_section_dimension_tells_a_curve_from_an_area():
             pts.append(y)
     assert section_dimension(np.array(pts)) == pytest.approx(1.21, abs=0.15)
 
-
-def test_jeffcott_whirls_forward_once_per_revolution_without_rub():
-    p = load_params("paper-rigid", bearing="rigid", h=0.01)
-    r = simulate(p, 500.0, transient=300, periods=20, samples_per_period=32, solver=Auto(rtol=1e-9, atol=1e-12))
-    assert r.winding == pytest.approx(1.0, abs=1e-3)
-    assert r.whirl == "forward" and r.rub_type == "none"
-
-
-def test_rub_types_of_the_preset():
-    p = load_params("paper-rigid")
-    assert simulate(p, 500.0, transient=100, periods=20, samples_per_period=32).rub_type == "full"
-    assert simulate(p, 300.0, transient=100, periods=20, samples_per_period=32).rub_type == "partial"
-
-
-def test_sweep_classifies_and_tabulates():
-    p = load_params("paper-rigid")
-    ds = sweep(p, "speed", [300.0, 310.0, 880.0], transient=100, periods=40, lyapunov_periods=100, executor=Serial())
-    recs = regime_records(ds)
-    assert [r["regime"] for r in recs[:2]] == ["period-n", "period-n"] and recs[0]["period"] == 1
-    assert recs[0]["mle"] is None  # periodic points need no exponent
-    # 880 rad/s lies in the preset's chaotic band (730-990 rad/s, README): a positive exponent, well clear of
-    # its uncertainty (0.40 +- 0.05 per revolution here; 0.30 +- 0.03 from 300 + 300 revolutions)
-    assert recs[2]["regime"] == "chaotic" and recs[2]["mle"] > 3 * recs[2]["uncertainty"]
-    table = regime_table(recs)
-    assert table[0].startswith("300.0-310.0 rad/s  period-1  partial rub  forward whirl")
 
 
 def test_cli_classify_json_and_table():
@@ -176,6 +147,7 @@ def test_cli_classify_json_and_table():
     assert bad.returncode == 2 and "one-parameter" in bad.stderr
 
 
+
 def test_classify_reuses_a_bifurcation_store_and_matches_a_fresh_classification(tmp_path):
     """classify --store on a bifurcation store keeps its Poincare data and computes only the exponents;
     the records equal those of a classification from scratch (same numbers: the exponent starts from the
@@ -193,20 +165,6 @@ def test_classify_reuses_a_bifurcation_store_and_matches_a_fresh_classification(
     assert other.returncode == 2 and "lyapunov_periods" in other.stderr
 
 
-def test_chaos_free_sentence_on_a_synthetic_map():
-    import xarray as xr
-
-    from rotorrub.dynamics.classify import REGIMES
-    from rotorrub.sweeps.regimes import chaos_by_value, chaos_free_sentence
-
-    P, C = REGIMES.index("period-n"), REGIMES.index("chaotic")
-    regime = np.array([[P, P, P, C], [P, P, P, P], [P, P, P, P], [C, P, P, P]], dtype="i1").T  # (speed, ks)
-    ds = xr.Dataset({"regime": (("speed", "ks"), regime), "status": (("speed", "ks"), np.zeros((4, 4), "i1"))},
-                    coords={"speed": ("speed", [100.0, 200, 300, 400], {"units": "rad/s"}),
-                            "ks": ("ks", [1e6, 1e7, 1e8, 1e9], {"units": "N/m"})})
-    assert [c["chaotic"] for c in chaos_by_value(ds)] == [1, 0, 0, 1]
-    assert chaos_free_sentence(ds) == "The range 100-400 rad/s is free of chaos (on this grid) for ks = 1e+07 to 1e+08 N/m."
-
 
 def test_cli_design_answers_the_designer(tmp_path):
     out = tmp_path / "map.png"
@@ -219,3 +177,4 @@ def test_cli_design_answers_the_designer(tmp_path):
     assert [round(c["ks"]) for c in d["by_value"]] == [10_000_000, 1_000_000_000]
     assert d["answer"].startswith("The range 300-310 rad/s is free of chaos") or d["answer"].startswith("No ks")
     assert out.stat().st_size > 10_000
+

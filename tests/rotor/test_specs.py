@@ -15,13 +15,13 @@ import sys
 import numpy as np
 import pytest
 
+from rotorrub.rotor.params import ParameterError, load_params
+from rotorrub.rotor.runup.profiles import Linear
 from rotorrub.rotor.specs import default_solver
 from rotorrub.rotor.specs.basins import DEFAULT_BOX, BasinsSpec, FractionsSpec
 from rotorrub.rotor.specs.linear import CampbellSpec, ResponseSpec
 from rotorrub.rotor.specs.orbits import BranchSpec, CurveSpec, OrbitSpec, shooting_solver
 from rotorrub.rotor.specs.runup import RunupSpec
-from rotorrub.rotor.params import ParameterError, load_params
-from rotorrub.rotor.runup.profiles import Linear
 
 GRID = {"x1": (-1.0, 1.0, 3), "y1": (-1.0, 1.0, 3)}
 BAD = [
