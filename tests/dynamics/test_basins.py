@@ -2,14 +2,21 @@
 
 from __future__ import annotations
 
+
 import json
+
 import math
+
 import subprocess
+
 import sys
+
 from pathlib import Path
 
 import numba as nb
+
 import numpy as np
+
 import pytest
 
 from rotorrub.dynamics.basins import (
@@ -27,8 +34,12 @@ from rotorrub.dynamics.basins import (
     stability,
     status_counts,
 )
+
 from rotorrub.dynamics.integrate import Dopri5
+
 from rotorrub.dynamics.system import RHS_SIG, System
+
+
 
 DATA = Path(__file__).parents[1] / "data"
 
@@ -252,8 +263,8 @@ def test_two_tori_are_two_quasi_periodic_attractors_with_and_without_the_early_s
 def test_the_torus_test_tells_an_invariant_circle_from_a_thin_strange_attractor():
     """Henon's attractor (a = 1.4, b = 0.3) has a section dimension of ~1.2, below the curve threshold of 1.5, like a
     circle; the 0-1 test (K ~ 1) tells it from the rigid rotation of a circle by the golden angle (K ~ 0)."""
-    from rotorrub.dynamics.basins.mapper import _quasi_periodic
     from rotorrub.dynamics.classify import CURVE_DIMENSION, section_dimension
+    from rotorrub.dynamics.basins.mapper import _quasi_periodic
 
     x, y, henon = 0.1, 0.1, []
     for i in range(1400):
@@ -349,44 +360,6 @@ def test_continuation_follows_the_large_orbit_until_it_disappears():
     assert large[0] not in steps[2].assignment.ids  # and gone after the jump
 
 
-def run_cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "rotorrub", *args], capture_output=True, text=True, timeout=300)
-
-
-
-def _every_start_counted(out: dict) -> None:
-    """The JSON contract of one speed: each category a share with its count and 95 % Wilson interval,
-    all shares summing to 1 and all counts to the starts."""
-    from rotorrub.dynamics.basins import wilson_interval
-
-    shares = [*out["attractors"], out["unresolved"], out["failed"]]
-    assert all({"regime", "period", "fraction"} <= set(a) for a in out["attractors"])
-    assert sum(c["fraction"] for c in shares) == pytest.approx(1.0)
-    assert sum(c["count"] for c in shares) == out["starts"]
-    for c in shares:
-        assert c["interval"] == pytest.approx(list(wilson_interval(c["count"], out["starts"])))
-        assert c["interval"][0] <= c["fraction"] <= c["interval"][1]
-    assert sum(out["failed"]["status"].values()) == sum(out["failed"]["kind"].values()) == out["failed"]["count"]
-
-
-
-@pytest.mark.parametrize("args, needle", [
-    (["--grid", "z1=-1:1:5", "--grid", "y1=-1:1:5"], "--grid: unknown state 'z1'"),
-    (["--grid", "x1=1:-1:5", "--grid", "y1=-1:1:5"], "LO must be < HI"),
-    (["--grid", "x1=-1:1:1", "--grid", "y1=-1:1:5"], "N must be >= 2"),
-    (["--samples", "0"], "--samples: must be >= 1"),
-    (["--samples", "5", "--box", "x1=2:1"], "--box x1: LO must be < HI"),
-    (["--grid", "x2=-0.9:0.9:5", "--grid", "y2=-0.9:0.9:5"], "bearing wall"),
-    (["--samples", "5", "--box", "x2=-1.5:1.5"], "bearing wall"),
-])
-def test_bad_input_is_one_line_exit_2(args, needle):
-    res = run_cli("basins", "--preset", "paper-rigid", "--speed", "800", *args)
-    assert res.returncode == 2
-    lines = res.stderr.strip().splitlines()
-    assert len(lines) == 1 and needle in lines[0], res.stderr
-    assert "Traceback" not in res.stderr
-
-
 
 @pytest.mark.parametrize("args", [
     ["basins", "--speed", "800", "--grid", "z1=-1:1:5", "--grid", "y1=-1:1:5"],
@@ -397,20 +370,6 @@ def test_basins_options_are_checked_before_the_kernels_load(args):
 
     res = subprocess.run([sys.executable, "-c", CHECK_BEFORE_COMPILING, *args], capture_output=True, text=True, timeout=120)
     assert res.stdout.strip() == "2 []", (res.stdout, res.stderr)
-
-
-
-def test_cli_fractions_over_speed_json_contract(tmp_path):
-    fig = tmp_path / "f.png"
-    res = run_cli("basins", "--preset", "paper-rigid", "--set", "mu=0.015", "--speeds", "790:800:10", "--samples", "4",
-                  "--lyapunov-periods", "0", "--workers", "1", "--no-progress", "--out", str(fig), "--json")
-    assert res.returncode == 0, res.stderr
-    out = json.loads(res.stdout)
-    assert set(out) == {"speeds", "results"} and out["speeds"] == [790.0, 800.0]
-    for speed, r in zip(out["speeds"], out["results"], strict=True):
-        assert r["speed"] == speed and r["starts"] == 4 and r["entropy"] is None
-        _every_start_counted(r)
-    assert fig.stat().st_size > 0
 
 
 
@@ -436,3 +395,4 @@ def test_a_block_where_every_start_fails_is_reported_not_raised():
     assert fr.fraction == 1.0 and fr.uncertainty == 0.0
     assert fr.low == pytest.approx(12 / (12 + 1.959963984540054 ** 2)) and fr.high == 1.0  # Wilson at f = 1: n / (n + z^2)
     assert status_counts(res.labels, res.status) == {"blow-up": 12}
+

@@ -2,16 +2,23 @@
 
 from __future__ import annotations
 
-import json
+
 import math
-import re
-import subprocess
-import sys
+
+
+
 
 import numpy as np
+
 import pytest
 
 from rotorrub.dynamics.classify import classify_motion, poincare_period, zero_one_test
+
+
+
+
+
+
 
 
 def cycle(n, reps=40, noise=0.0, seed=0):
@@ -126,55 +133,4 @@ def test_section_dimension_tells_a_curve_from_an_area():
         if i >= 1000:
             pts.append(y)
     assert section_dimension(np.array(pts)) == pytest.approx(1.21, abs=0.15)
-
-
-
-def test_cli_classify_json_and_table():
-    cmd = [sys.executable, "-m", "rotorrub", "classify", "--speeds", "300:320:10", "--transient", "60", "--periods", "30",
-           "--lyapunov-periods", "40", "--workers", "1", "--quiet"]
-    res = subprocess.run(cmd + ["--json"], capture_output=True, text=True)
-    assert res.returncode == 0, res.stderr
-    doc = json.loads(res.stdout)
-    assert doc["command"] == "classify" and doc["axis"] == "speed" and doc["unit"] == "rad/s"
-    recs = doc["points"]
-    assert len(recs) == 3
-    assert set(recs[0]) == {"speed", "regime", "period", "mle", "uncertainty", "zero_one", "rub", "whirl", "status"}
-    res = subprocess.run(cmd, capture_output=True, text=True)
-    assert res.returncode == 0
-    assert re.match(r"^300\.0-320\.0 rad/s  period-1  \w+ rub  forward whirl$", res.stdout.splitlines()[0])
-    bad = subprocess.run(cmd[:4] + ["--speeds", "1:2:1", "--param2", "ks", "--values2", "1:2", "--num2", "2"],
-                         capture_output=True, text=True)
-    assert bad.returncode == 2 and "one-parameter" in bad.stderr
-
-
-
-def test_classify_reuses_a_bifurcation_store_and_matches_a_fresh_classification(tmp_path):
-    """classify --store on a bifurcation store keeps its Poincare data and computes only the exponents;
-    the records equal those of a classification from scratch (same numbers: the exponent starts from the
-    stored final state, which is where the direct run starts it too)."""
-    common = ["--speeds", "880:890:5", "--transient", "40", "--periods", "30", "--workers", "1", "--quiet"]
-    run = lambda *a: subprocess.run([sys.executable, "-m", "rotorrub", *a], capture_output=True, text=True)  # noqa: E731
-    bif = tmp_path / "bif.zarr"
-    assert run("bifurcation", *common, "--store", str(bif)).returncode == 0
-    adopted = run("classify", *common, "--lyapunov-periods", "40", "--store", str(bif), "--json")
-    assert adopted.returncode == 0, adopted.stderr
-    fresh = run("classify", *common, "--lyapunov-periods", "40", "--store", str(tmp_path / "new.zarr"), "--json")
-    assert json.loads(adopted.stdout) == json.loads(fresh.stdout)
-    assert all(r["mle"] is not None for r in json.loads(adopted.stdout)["points"] if r["regime"] != "period-n")
-    other = run("classify", *common, "--lyapunov-periods", "50", "--store", str(bif))
-    assert other.returncode == 2 and "lyapunov_periods" in other.stderr
-
-
-
-def test_cli_design_answers_the_designer(tmp_path):
-    out = tmp_path / "map.png"
-    res = subprocess.run([sys.executable, "-m", "rotorrub", "design", "--preset", "paper-stator", "--speeds", "300:310:10",
-                          "--values", "1e7:1e9", "--num", "2", "--log", "--transient", "40", "--periods", "20",
-                          "--lyapunov-periods", "30", "--workers", "1", "--quiet", "--json", "--out", str(out)],
-                         capture_output=True, text=True)
-    assert res.returncode == 0, res.stderr
-    d = json.loads(res.stdout)
-    assert [round(c["ks"]) for c in d["by_value"]] == [10_000_000, 1_000_000_000]
-    assert d["answer"].startswith("The range 300-310 rad/s is free of chaos") or d["answer"].startswith("No ks")
-    assert out.stat().st_size > 10_000
 

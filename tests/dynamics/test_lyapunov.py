@@ -2,15 +2,20 @@
 
 from __future__ import annotations
 
-import json
+
 import math
-import subprocess
-import sys
+
+
 
 import numpy as np
+
 import pytest
 
+
+
 from rotorrub.dynamics.lyapunov import N_BATCHES, batch_standard_error, max_lyapunov
+
+
 
 
 def lorenz(t, y, p):
@@ -114,22 +119,6 @@ def test_batch_standard_error_of_white_noise():
     c4 = math.sqrt(2 / (b - 1)) * math.gamma(b / 2) / math.gamma((b - 1) / 2)  # E[s] = c4 sigma
     assert est.mean() == pytest.approx(c4 / math.sqrt(n), rel=0.02)
     assert est.std() / est.mean() == pytest.approx(math.sqrt(1 - c4**2) / c4, rel=0.25)
-
-
-
-def test_cli_lyapunov_json(tmp_path):
-    out = tmp_path / "mle.png"
-    res = subprocess.run([sys.executable, "-m", "rotorrub", "lyapunov", "--preset", "paper-rigid", "--speed", "900",
-                          "--transient", "100", "--periods", "100", "--out", str(out), "--json"],
-                         capture_output=True, text=True)
-    assert res.returncode == 0, res.stderr
-    d = json.loads(res.stdout)
-    assert set(["speed", "mle", "mle_per_second", "uncertainty"]) <= set(d)
-    assert d["estimator"] == "tangent" and "method" not in d
-    assert d["speed"] == 900.0 and d["mle_per_second"] == pytest.approx(d["mle"] * 900 / (2 * math.pi))
-    assert out.stat().st_size > 10_000
-    bad = subprocess.run([sys.executable, "-m", "rotorrub", "lyapunov", "--speed", "-3"], capture_output=True, text=True)
-    assert bad.returncode == 2 and "speed" in bad.stderr and "Traceback" not in bad.stderr
 
 
 

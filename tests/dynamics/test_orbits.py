@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
+
 import math
-import subprocess
-import sys
+
+
 
 import numpy as np
+
 import pytest
 
+
 from rotorrub.dynamics.orbits import continue_branch, find_orbit
+
+
 
 TWO_PI = 2.0 * math.pi
 
@@ -148,35 +153,6 @@ def test_start_far_from_any_orbit_is_not_converged_with_the_residual():
     assert o.status in ("not-converged", "blow-up") and not o.stable
     with pytest.raises(ValueError, match="period"):
         find_orbit(oscillator, [0.0, 0.0], [0.1, 1.0, 1.0])
-
-
-
-@pytest.mark.parametrize(
-    ("args", "needle"),
-    [
-        (["floquet", "--speed", "0"], "--speed"),
-        (["floquet", "--speed", "300", "--n", "0"], "--n"),
-        (["floquet", "--speed", "300", "--initial", "zz=1"], "--initial"),
-        (["continue", "--from", "300", "--to", "300"], "--to"),
-        (["continue", "--param", "ks", "--from", "1e6", "--to", "1e7", "--speed", "300"], "ignores ks"),
-        (["continue", "--param", "nope", "--from", "1", "--to", "2", "--speed", "300"], "--param"),
-        (["continue", "--param", "c", "--from", "1e-4", "--to", "-1", "--speed", "300"], "--to"),
-        (["continue", "--from", "300", "--to", "400", "--step", "0"], "--step"),
-        (["continue", "--from", "300", "--to", "400", "--to2", "1"], "--param2"),
-        (["continue", "--from", "300", "--to", "400", "--param2", "ks", "--to2", "1e7"], "ignores ks"),
-        (["continue", "--from", "300", "--to", "400", "--param2", "mu"], "--to2"),
-        (["continue", "--from", "300", "--to", "400", "--param2", "mu", "--to2", "0.02", "--map", "m.zarr"], "--curve-out"),
-    ],
-)
-def test_orbit_commands_bad_input_is_one_line_exit_2_before_the_kernels_load(args, needle):
-    code = (
-        "import sys\nfrom rotorrub.cli.main import main\nrc = main(sys.argv[1:])\n"
-        "print(rc, sorted(m for m in sys.modules if m in ('rotorrub.dynamics.integrate.driver', 'rotorrub.rotor.models.rotor')))"
-    )
-    res = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=120)
-    assert res.stdout.strip() == "2 []", (res.stdout, res.stderr)
-    lines = res.stderr.strip().splitlines()
-    assert len(lines) == 1 and needle in lines[0] and "Traceback" not in res.stderr, res.stderr
 
 
 

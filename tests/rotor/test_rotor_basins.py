@@ -2,13 +2,20 @@
 
 from __future__ import annotations
 
+
 import json
+
 import math
+
 import subprocess
+
 import sys
 
+
 import numba as nb
+
 import numpy as np
+
 import pytest
 
 from rotorrub.dynamics.basins import (
@@ -19,8 +26,12 @@ from rotorrub.dynamics.basins import (
     grid_starts,
     set_distance,
 )
+
 from rotorrub.dynamics.integrate import Dopri5
+
 from rotorrub.dynamics.system import RHS_SIG, System
+
+
 
 SOLVER = Dopri5(rtol=1e-9, atol=1e-11)
 
@@ -66,7 +77,6 @@ def test_parallel_blocks_find_the_same_attractors():
     finally:
         pool.close()
     assert _same_assignment(serial, par)
-
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:
@@ -116,11 +126,29 @@ def test_rotor_coexistence_at_800_as_reported(tmp_path):
 
 
 
+@pytest.mark.parametrize("args, needle", [
+    (["--grid", "z1=-1:1:5", "--grid", "y1=-1:1:5"], "--grid: unknown state 'z1'"),
+    (["--grid", "x1=1:-1:5", "--grid", "y1=-1:1:5"], "LO must be < HI"),
+    (["--grid", "x1=-1:1:1", "--grid", "y1=-1:1:5"], "N must be >= 2"),
+    (["--samples", "0"], "--samples: must be >= 1"),
+    (["--samples", "5", "--box", "x1=2:1"], "--box x1: LO must be < HI"),
+    (["--grid", "x2=-0.9:0.9:5", "--grid", "y2=-0.9:0.9:5"], "bearing wall"),
+    (["--samples", "5", "--box", "x2=-1.5:1.5"], "bearing wall"),
+])
+def test_bad_input_is_one_line_exit_2(args, needle):
+    res = run_cli("basins", "--preset", "paper-rigid", "--speed", "800", *args)
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], res.stderr
+    assert "Traceback" not in res.stderr
+
+
+
 def test_rotor_fractions_over_speed_resume_recomputes_only_missing_speeds(tmp_path):
     """A run interrupted during its second speed resumes from the stored first one to the result of
     an uninterrupted run; other settings are refused, naming them."""
-    from rotorrub.rotor.basins import rotor_fractions
     from rotorrub.rotor.params import ParameterError, load_params
+    from rotorrub.rotor.basins import rotor_fractions
 
     p = load_params("paper-rigid", {"mu": 0.015})
     kw = dict(box={"x1": (-1.5, 1.5), "y1": (-1.5, 1.5)}, samples=6, seed=4, lyapunov_periods=0)
@@ -157,6 +185,20 @@ def test_rotor_fractions_over_speed_resume_recomputes_only_missing_speeds(tmp_pa
     ])
     assert [(r["branch"], r["attractor"]) for r in rows] == [("P1", orbit.id), ("ghost", None)]
     assert rows[1]["verdict"].startswith("below resolution")
+
+
+
+def test_cli_fractions_over_speed_json_contract(tmp_path):
+    fig = tmp_path / "f.png"
+    res = run_cli("basins", "--preset", "paper-rigid", "--set", "mu=0.015", "--speeds", "790:800:10", "--samples", "4",
+                  "--lyapunov-periods", "0", "--workers", "1", "--no-progress", "--out", str(fig), "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert set(out) == {"speeds", "results"} and out["speeds"] == [790.0, 800.0]
+    for speed, r in zip(out["speeds"], out["results"], strict=True):
+        assert r["speed"] == speed and r["starts"] == 4 and r["entropy"] is None
+        _every_start_counted(r)
+    assert fig.stat().st_size > 0
 
 
 
@@ -220,9 +262,9 @@ def test_basins_big_runs_are_refused_in_one_line_unless_yes(capfd, monkeypatch):
 
 
 def test_basins_library_refuses_a_dict_and_a_third_grid_axis():
-    from rotorrub.rotor.basins import rotor_basins, rotor_fractions, run_basins
-    from rotorrub.rotor.params import ParameterError, load_params
     from rotorrub.rotor.specs.basins import BasinsSpec
+    from rotorrub.rotor.params import ParameterError, load_params
+    from rotorrub.rotor.basins import rotor_basins, rotor_fractions, run_basins
 
     p = load_params("paper-rigid")
     with pytest.raises(TypeError, match="rotor_basins: params must be a rotorrub Params, got a dict"):
@@ -301,8 +343,8 @@ def test_a_store_written_before_tori_were_flagged_still_opens(tmp_path):
     import xarray as xr
 
     from rotorrub.dynamics.basins import Assignment, Attractor
-    from rotorrub.rotor.basins import RotorBasins, _read_step, rotor_box
     from rotorrub.rotor.params import load_params
+    from rotorrub.rotor.basins import RotorBasins, _read_step, rotor_box
 
     params = load_params("paper-rigid-calibrated")
     starts = rotor_box(params, {"x1": (-1.5, 1.5)}, 2, 0, None)
@@ -324,4 +366,3 @@ def test_a_store_written_before_tori_were_flagged_still_opens(tmp_path):
     np.testing.assert_allclose(old.attractors[0].points, torus.points)
     assert old.summary()["attractors"][0]["regime"] == "quasi-periodic"  # the description is stored as it was
     assert xr.open_zarr(tmp_path / "f.zarr", group="speed_0001", consolidated=False)["label"].size == 2
-

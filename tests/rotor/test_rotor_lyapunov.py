@@ -2,15 +2,26 @@
 
 from __future__ import annotations
 
+import json
+
 import math
 
+import subprocess
+
+import sys
+
 import numpy as np
+
 import pytest
 
 import rotorrub
+
 from rotorrub.dynamics import lyapunov as lyap
+
 from rotorrub.dynamics.lyapunov import max_lyapunov
+
 from rotorrub.rotor.params import ParameterError, load_params
+
 
 
 def lorenz(t, y, p):
@@ -75,6 +86,22 @@ def test_rotor_periodic_exponent_against_floquet_multiplier():
     floquet = math.log(max(abs(np.linalg.eigvals(M))))
     r = rotorrub.rotor_lyapunov(p, speed, transient=300, periods=300)
     assert r.mle == pytest.approx(floquet, abs=max(3 * r.uncertainty, 0.01 * abs(floquet)))
+
+
+
+def test_cli_lyapunov_json(tmp_path):
+    out = tmp_path / "mle.png"
+    res = subprocess.run([sys.executable, "-m", "rotorrub", "lyapunov", "--preset", "paper-rigid", "--speed", "900",
+                          "--transient", "100", "--periods", "100", "--out", str(out), "--json"],
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    d = json.loads(res.stdout)
+    assert set(["speed", "mle", "mle_per_second", "uncertainty"]) <= set(d)
+    assert d["estimator"] == "tangent" and "method" not in d
+    assert d["speed"] == 900.0 and d["mle_per_second"] == pytest.approx(d["mle"] * 900 / (2 * math.pi))
+    assert out.stat().st_size > 10_000
+    bad = subprocess.run([sys.executable, "-m", "rotorrub", "lyapunov", "--speed", "-3"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "speed" in bad.stderr and "Traceback" not in bad.stderr
 
 
 

@@ -3,14 +3,21 @@
 from __future__ import annotations
 
 import json
+
 import math
+
 import subprocess
+
 import sys
 
 import numpy as np
+
 import pytest
 
 import rotorrub
+
+
+
 
 TWO_PI = 2.0 * math.pi
 
@@ -86,6 +93,35 @@ def test_floquet_and_continue_json_contracts(tmp_path):
         ds = xr.open_zarr(path) if path.suffix == ".zarr" else xr.open_dataset(path)
         assert ds.sizes["point"] == len(pts) and "parameters_json" in ds.attrs
         assert np.allclose(ds["value"].values, [q["value"] for q in pts])
+
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["floquet", "--speed", "0"], "--speed"),
+        (["floquet", "--speed", "300", "--n", "0"], "--n"),
+        (["floquet", "--speed", "300", "--initial", "zz=1"], "--initial"),
+        (["continue", "--from", "300", "--to", "300"], "--to"),
+        (["continue", "--param", "ks", "--from", "1e6", "--to", "1e7", "--speed", "300"], "ignores ks"),
+        (["continue", "--param", "nope", "--from", "1", "--to", "2", "--speed", "300"], "--param"),
+        (["continue", "--param", "c", "--from", "1e-4", "--to", "-1", "--speed", "300"], "--to"),
+        (["continue", "--from", "300", "--to", "400", "--step", "0"], "--step"),
+        (["continue", "--from", "300", "--to", "400", "--to2", "1"], "--param2"),
+        (["continue", "--from", "300", "--to", "400", "--param2", "ks", "--to2", "1e7"], "ignores ks"),
+        (["continue", "--from", "300", "--to", "400", "--param2", "mu"], "--to2"),
+        (["continue", "--from", "300", "--to", "400", "--param2", "mu", "--to2", "0.02", "--map", "m.zarr"], "--curve-out"),
+    ],
+)
+def test_orbit_commands_bad_input_is_one_line_exit_2_before_the_kernels_load(args, needle):
+    code = (
+        "import sys\nfrom rotorrub.cli.main import main\nrc = main(sys.argv[1:])\n"
+        "print(rc, sorted(m for m in sys.modules if m in ('rotorrub.dynamics.integrate.driver', 'rotorrub.rotor.models.rotor')))"
+    )
+    res = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=120)
+    assert res.stdout.strip() == "2 []", (res.stdout, res.stderr)
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0] and "Traceback" not in res.stderr, res.stderr
 
 
 
@@ -271,8 +307,8 @@ def test_floquet_exit_code_follows_failure_kind_and_convergence(capfd, monkeypat
 def test_continue_over_a_deep_cascade_is_announced_and_a_huge_one_refused(capfd, monkeypatch):
     """--max-period 1000 over 100-2500 rad/s: a cascade of ten periods (1 .. 512), announced before it
     starts; a million points per branch is refused without --yes, one line, exit 2."""
-    from rotorrub.cli.main import main
     from rotorrub.rotor.budget import LONG_S, branch_estimate, refusal
+    from rotorrub.cli.main import main
 
     deep = branch_estimate(1, 300, 1000, 8)
     assert deep.seconds > LONG_S and refusal(deep, "x") is None
