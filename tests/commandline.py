@@ -29,3 +29,16 @@ def run(capsys, *args: str) -> tuple[int, str, str]:
         code = exc.code
     out, err = capsys.readouterr()
     return code, out, err
+
+
+# Runs the CLI in a fresh interpreter, then prints its exit code and which kernel modules it imported.
+CHECK_BEFORE_COMPILING = """
+import sys
+from rotorrub.cli import cli
+try:
+    cli(sys.argv[1:])
+except SystemExit as exc:
+    code = exc.code
+compiled = sorted(m for m in sys.modules if m in ("rotorrub.dynamics.integrate.driver", "rotorrub.rotor.models.rotor", "rotorrub.rotor.simulation"))
+print(code, compiled)
+"""

@@ -148,3 +148,13 @@ def reference_rhs(tau: float, y, params, speed: float) -> np.ndarray:
         ays = (-p.cs * vys - p.ks * ys - DFy - p.ms * p.g) / p.ms
         out[8], out[9], out[10], out[11] = y[9], axs * s, y[11], ays * s
     return out
+
+
+def closed_form(p, W, tau):
+    """(X, dX/dtau, Y, dY/dtau) of the steady Jeffcott orbit, lengths / h, at tau = W t."""
+    A = (p.m1 * p.em * W**2 + p.k * p.r0 * np.exp(-1j * p.beta)) / (p.k - p.m1 * W**2 + 1j * p.c1 * W)
+    zs = -1j * p.m1 * p.g / p.k
+    e = np.exp(1j * np.asarray(tau))
+    z = (A * e + zs) / p.h
+    dz = 1j * A * e / p.h
+    return np.stack([z.real, dz.real, z.imag, dz.imag], axis=-1), abs(A) / p.h, abs(zs) / p.h

@@ -176,3 +176,18 @@ def test_the_dynamics_tests_never_touch_the_rotor():
                       if (n == "rotorrub" or n.startswith("rotorrub.")) and not _in(n, ("rotorrub.dynamics",))
                       or n in ("commandline", "reference_model")]
     assert found == []
+
+
+def test_no_plain_function_of_the_cli_takes_more_than_15_parameters():
+    """A command's many options arrive in its click-decorated function; what it calls takes a spec, not a flag soup."""
+    found = []
+    for name, path in MODULES.items():
+        if not _in(name, ("rotorrub.cli",)):
+            continue
+        for fn in ast.walk(ast.parse(path.read_text())):
+            if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)) and not fn.decorator_list:
+                a = fn.args
+                count = len(a.posonlyargs) + len(a.args) + len(a.kwonlyargs) + bool(a.vararg) + bool(a.kwarg)
+                if count > 15:
+                    found.append(f"{name}.{fn.name} takes {count} parameters")
+    assert found == []

@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pytest
 import xarray as xr
-from commandline import own_lines
+from commandline import CHECK_BEFORE_COMPILING, own_lines
 
 import rotorrub
 
@@ -91,16 +91,6 @@ def test_bad_input_is_one_line_exit_2(args, needle):
     assert res.stdout == ""
 
 
-CHECK_BEFORE_COMPILING = """
-import sys
-from rotorrub.cli import cli
-try:
-    cli(sys.argv[1:])
-except SystemExit as exc:
-    code = exc.code
-compiled = sorted(m for m in sys.modules if m in ("rotorrub.dynamics.integrate.driver", "rotorrub.rotor.models.rotor", "rotorrub.rotor.simulation"))
-print(code, compiled)
-"""
 
 
 @pytest.mark.parametrize(

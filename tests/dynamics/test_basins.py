@@ -2,21 +2,12 @@
 
 from __future__ import annotations
 
-
 import json
-
 import math
-
-import subprocess
-
-import sys
-
 from pathlib import Path
 
 import numba as nb
-
 import numpy as np
-
 import pytest
 
 from rotorrub.dynamics.basins import (
@@ -34,12 +25,8 @@ from rotorrub.dynamics.basins import (
     stability,
     status_counts,
 )
-
 from rotorrub.dynamics.integrate import Dopri5
-
 from rotorrub.dynamics.system import RHS_SIG, System
-
-
 
 DATA = Path(__file__).parents[1] / "data"
 
@@ -263,8 +250,8 @@ def test_two_tori_are_two_quasi_periodic_attractors_with_and_without_the_early_s
 def test_the_torus_test_tells_an_invariant_circle_from_a_thin_strange_attractor():
     """Henon's attractor (a = 1.4, b = 0.3) has a section dimension of ~1.2, below the curve threshold of 1.5, like a
     circle; the 0-1 test (K ~ 1) tells it from the rigid rotation of a circle by the golden angle (K ~ 0)."""
-    from rotorrub.dynamics.classify import CURVE_DIMENSION, section_dimension
     from rotorrub.dynamics.basins.mapper import _quasi_periodic
+    from rotorrub.dynamics.classify import CURVE_DIMENSION, section_dimension
 
     x, y, henon = 0.1, 0.1, []
     for i in range(1400):
@@ -360,25 +347,11 @@ def test_continuation_follows_the_large_orbit_until_it_disappears():
     assert large[0] not in steps[2].assignment.ids  # and gone after the jump
 
 
-
-@pytest.mark.parametrize("args", [
-    ["basins", "--speed", "800", "--grid", "z1=-1:1:5", "--grid", "y1=-1:1:5"],
-    ["basins", "--speed", "800", "--grid", "x2=-0.9:0.9:5", "--grid", "y2=-0.9:0.9:5"],
-])
-def test_basins_options_are_checked_before_the_kernels_load(args):
-    from test_cli import CHECK_BEFORE_COMPILING
-
-    res = subprocess.run([sys.executable, "-c", CHECK_BEFORE_COMPILING, *args], capture_output=True, text=True, timeout=120)
-    assert res.stdout.strip() == "2 []", (res.stdout, res.stderr)
-
-
-
 @nb.njit(RHS_SIG, cache=True)
 def blow_up_rhs(t, y, p, out):
     """x' = x^2 (x -> infinity at t = 1/x0), v' = 0."""
     out[0] = y[0] * y[0]
     out[1] = 0.0
-
 
 
 def blow_up() -> System:
@@ -395,4 +368,3 @@ def test_a_block_where_every_start_fails_is_reported_not_raised():
     assert fr.fraction == 1.0 and fr.uncertainty == 0.0
     assert fr.low == pytest.approx(12 / (12 + 1.959963984540054 ** 2)) and fr.high == 1.0  # Wilson at f = 1: n / (n + z^2)
     assert status_counts(res.labels, res.status) == {"blow-up": 12}
-

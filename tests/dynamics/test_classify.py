@@ -2,23 +2,12 @@
 
 from __future__ import annotations
 
-
 import math
 
-
-
-
 import numpy as np
-
 import pytest
 
 from rotorrub.dynamics.classify import classify_motion, poincare_period, zero_one_test
-
-
-
-
-
-
 
 
 def cycle(n, reps=40, noise=0.0, seed=0):

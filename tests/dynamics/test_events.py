@@ -5,16 +5,11 @@ from __future__ import annotations
 import math
 
 import numba as nb
-
 import numpy as np
-
 import pytest
 
 from rotorrub.dynamics.integrate import RK4, Crossing, Dop853, Dopri5, Output, Plane, Rodas, integrate
-
 from rotorrub.dynamics.system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, System
-
-
 
 PERIODS = 3  # of 2 pi
 

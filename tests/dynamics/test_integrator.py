@@ -3,29 +3,15 @@
 from __future__ import annotations
 
 import dataclasses
-
 import math
 
-
-
 import numba as nb
-
 import numpy as np
-
 import pytest
-
 from scipy.integrate import solve_ivp
 
-
-
-
 from rotorrub.dynamics.integrate import RK4, Auto, Dop853, Dopri5, Output, Rodas, integrate
-
-
-
 from rotorrub.dynamics.system import JAC_SIG, RHS_SIG, System
-
-
 
 TWO_PI = 2.0 * math.pi
 

@@ -5,14 +5,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
 import pytest
 
 from rotorrub.dynamics.integrate.control import exp2_approx, log2_approx, pi_factor
-
 from rotorrub.dynamics.integrate.linalg import factor_iteration_matrix, solve_iteration_matrix
-
-
 
 
 def _second_order_jacobian(rng, m):

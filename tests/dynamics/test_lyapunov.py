@@ -2,20 +2,12 @@
 
 from __future__ import annotations
 
-
 import math
 
-
-
 import numpy as np
-
 import pytest
 
-
-
 from rotorrub.dynamics.lyapunov import N_BATCHES, batch_standard_error, max_lyapunov
-
-
 
 
 def lorenz(t, y, p):

@@ -5,17 +5,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
 import pytest
-
 from scipy.linalg import expm
 
-from rotorrub.dynamics.maps import ExplicitMap, PeriodMap, SectionMap, monodromy
-
-from rotorrub.dynamics.tangent import system_from_function
-
 from rotorrub.dynamics.integrate import Dop853
-
+from rotorrub.dynamics.maps import ExplicitMap, PeriodMap, SectionMap, monodromy
+from rotorrub.dynamics.tangent import system_from_function
 
 
 def forced_oscillator(t, y, p):

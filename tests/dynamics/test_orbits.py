@@ -2,19 +2,12 @@
 
 from __future__ import annotations
 
-
 import math
 
-
-
 import numpy as np
-
 import pytest
 
-
 from rotorrub.dynamics.orbits import continue_branch, find_orbit
-
-
 
 TWO_PI = 2.0 * math.pi
 

@@ -2,14 +2,9 @@
 
 from __future__ import annotations
 
-
-
 import numpy as np
 
-
 from rotorrub.dynamics.integrate import Crossing, Dopri5, Output, integrate
-
-
 
 
 def test_the_rotor_contact_event_is_recorded_on_the_clearance_circle():

@@ -26,18 +26,10 @@ from rotorrub.dynamics.integrate import Dopri5, Output, Rodas, integrate
 from rotorrub.rotor.models import rotor_system
 from rotorrub.rotor.params import load_params
 
+from reference_model import closed_form
+
 H = 0.01  # rub clearance [m], far beyond the orbit
 OMEGA_N = math.sqrt(2.5e7 / 32.0)  # 883.9 rad/s, the disk's critical speed with the journal pinned
-
-
-def closed_form(p, W, tau):
-    """(X, dX/dtau, Y, dY/dtau) of the steady Jeffcott orbit, lengths / h, at tau = W t."""
-    A = (p.m1 * p.em * W**2 + p.k * p.r0 * np.exp(-1j * p.beta)) / (p.k - p.m1 * W**2 + 1j * p.c1 * W)
-    zs = -1j * p.m1 * p.g / p.k
-    e = np.exp(1j * np.asarray(tau))
-    z = (A * e + zs) / p.h
-    dz = 1j * A * e / p.h
-    return np.stack([z.real, dz.real, z.imag, dz.imag], axis=-1), abs(A) / p.h, abs(zs) / p.h
 
 
 def settle_periods(p, W, factor=1e-11):

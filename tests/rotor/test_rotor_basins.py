@@ -2,21 +2,15 @@
 
 from __future__ import annotations
 
-
 import json
-
 import math
-
 import subprocess
-
 import sys
 
-
 import numba as nb
-
 import numpy as np
-
 import pytest
+from commandline import CHECK_BEFORE_COMPILING
 
 from rotorrub.dynamics.basins import (
     FAILED,
@@ -26,12 +20,8 @@ from rotorrub.dynamics.basins import (
     grid_starts,
     set_distance,
 )
-
 from rotorrub.dynamics.integrate import Dopri5
-
 from rotorrub.dynamics.system import RHS_SIG, System
-
-
 
 SOLVER = Dopri5(rtol=1e-9, atol=1e-11)
 
@@ -147,8 +137,8 @@ def test_bad_input_is_one_line_exit_2(args, needle):
 def test_rotor_fractions_over_speed_resume_recomputes_only_missing_speeds(tmp_path):
     """A run interrupted during its second speed resumes from the stored first one to the result of
     an uninterrupted run; other settings are refused, naming them."""
-    from rotorrub.rotor.params import ParameterError, load_params
     from rotorrub.rotor.basins import rotor_fractions
+    from rotorrub.rotor.params import ParameterError, load_params
 
     p = load_params("paper-rigid", {"mu": 0.015})
     kw = dict(box={"x1": (-1.5, 1.5), "y1": (-1.5, 1.5)}, samples=6, seed=4, lyapunov_periods=0)
@@ -262,9 +252,9 @@ def test_basins_big_runs_are_refused_in_one_line_unless_yes(capfd, monkeypatch):
 
 
 def test_basins_library_refuses_a_dict_and_a_third_grid_axis():
-    from rotorrub.rotor.specs.basins import BasinsSpec
-    from rotorrub.rotor.params import ParameterError, load_params
     from rotorrub.rotor.basins import rotor_basins, rotor_fractions, run_basins
+    from rotorrub.rotor.params import ParameterError, load_params
+    from rotorrub.rotor.specs.basins import BasinsSpec
 
     p = load_params("paper-rigid")
     with pytest.raises(TypeError, match="rotor_basins: params must be a rotorrub Params, got a dict"):
@@ -343,8 +333,8 @@ def test_a_store_written_before_tori_were_flagged_still_opens(tmp_path):
     import xarray as xr
 
     from rotorrub.dynamics.basins import Assignment, Attractor
-    from rotorrub.rotor.params import load_params
     from rotorrub.rotor.basins import RotorBasins, _read_step, rotor_box
+    from rotorrub.rotor.params import load_params
 
     params = load_params("paper-rigid-calibrated")
     starts = rotor_box(params, {"x1": (-1.5, 1.5)}, 2, 0, None)
@@ -366,3 +356,14 @@ def test_a_store_written_before_tori_were_flagged_still_opens(tmp_path):
     np.testing.assert_allclose(old.attractors[0].points, torus.points)
     assert old.summary()["attractors"][0]["regime"] == "quasi-periodic"  # the description is stored as it was
     assert xr.open_zarr(tmp_path / "f.zarr", group="speed_0001", consolidated=False)["label"].size == 2
+
+
+@pytest.mark.parametrize("args", [
+    ["basins", "--speed", "800", "--grid", "z1=-1:1:5", "--grid", "y1=-1:1:5"],
+    ["basins", "--speed", "800", "--grid", "x2=-0.9:0.9:5", "--grid", "y2=-0.9:0.9:5"],
+])
+def test_basins_options_are_checked_before_the_kernels_load(args):
+    res = subprocess.run([sys.executable, "-c", CHECK_BEFORE_COMPILING, *args], capture_output=True, text=True, timeout=120)
+    assert res.stdout.strip() == "2 []", (res.stdout, res.stderr)
+
+

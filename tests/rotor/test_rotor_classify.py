@@ -3,29 +3,18 @@
 from __future__ import annotations
 
 import json
-
-
 import re
-
 import subprocess
-
 import sys
 
 import numpy as np
-
 import pytest
 
-
 from rotorrub.dynamics.integrate import Auto
-
 from rotorrub.rotor.params import load_params
-
 from rotorrub.rotor.simulation import simulate
-
 from rotorrub.sweeps import Serial, sweep
-
 from rotorrub.sweeps.regimes import regime_records, regime_table
-
 
 
 def test_jeffcott_whirls_forward_once_per_revolution_without_rub():

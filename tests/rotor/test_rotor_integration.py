@@ -3,30 +3,16 @@
 from __future__ import annotations
 
 import dataclasses
-
 import math
 
-
-
-
 import numpy as np
-
 import pytest
-
+from reference_model import reference_rhs
 from scipy.integrate import solve_ivp
 
-
-
-from reference_model import reference_rhs
-
 from rotorrub.dynamics.integrate import RK4, Auto, Dop853, Dopri5, Output, Rodas, integrate
-
 from rotorrub.rotor.models import rotor_system
-
 from rotorrub.rotor.params import load_params
-
-
-
 
 TWO_PI = 2.0 * math.pi
 

@@ -5,13 +5,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
 import pytest
 
-
-
 from rotorrub.rotor.models.trig import atan_ratio, sincos
-
 
 
 def test_sincos_within_one_ulp_of_the_library():

@@ -3,25 +3,17 @@
 from __future__ import annotations
 
 import json
-
 import math
-
 import subprocess
-
 import sys
 
 import numpy as np
-
 import pytest
 
 import rotorrub
-
 from rotorrub.dynamics import lyapunov as lyap
-
 from rotorrub.dynamics.lyapunov import max_lyapunov
-
 from rotorrub.rotor.params import ParameterError, load_params
-
 
 
 def lorenz(t, y, p):

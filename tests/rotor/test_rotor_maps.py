@@ -2,21 +2,14 @@
 
 from __future__ import annotations
 
-
 import numpy as np
-
 import pytest
-
-
-
-
-
 
 
 # --------------------------------------------------------------- the rotor's section keeps its own events
 def _rotor_section_run(p, speed, periods, n_points):
-    from rotorrub.dynamics.section import section_output
     from rotorrub.dynamics.integrate import Dopri5, integrate
+    from rotorrub.dynamics.section import section_output
     from rotorrub.rotor.models import rotor_system
 
     system = rotor_system(p, speed)

@@ -3,21 +3,14 @@
 from __future__ import annotations
 
 import json
-
 import math
-
 import subprocess
-
 import sys
 
 import numpy as np
-
 import pytest
 
 import rotorrub
-
-
-
 
 TWO_PI = 2.0 * math.pi
 
@@ -307,8 +300,8 @@ def test_floquet_exit_code_follows_failure_kind_and_convergence(capfd, monkeypat
 def test_continue_over_a_deep_cascade_is_announced_and_a_huge_one_refused(capfd, monkeypatch):
     """--max-period 1000 over 100-2500 rad/s: a cascade of ten periods (1 .. 512), announced before it
     starts; a million points per branch is refused without --yes, one line, exit 2."""
-    from rotorrub.rotor.budget import LONG_S, branch_estimate, refusal
     from rotorrub.cli.main import main
+    from rotorrub.rotor.budget import LONG_S, branch_estimate, refusal
 
     deep = branch_estimate(1, 300, 1000, 8)
     assert deep.seconds > LONG_S and refusal(deep, "x") is None

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 import xarray as xr
 from commandline import own_lines
-from test_jeffcott import closed_form
+from reference_model import closed_form
 
 from rotorrub.dynamics.integrate import Auto, Settle
 from rotorrub.rotor.params import ParameterError, load_params
