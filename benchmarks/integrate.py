@@ -212,7 +212,7 @@ def with_alarm(seconds, fn, *a, **kw):
 # The plain-Python reference rhs
 # --------------------------------------------------------------------------
 def import_reference_rhs():
-    """The independent plain-Python model the tests use (written from MODEL.md)."""
+    """The independent plain-Python model the tests use (written from docs/model.md)."""
     path = ROOT / "tests" / "reference_model.py"
     spec = importlib.util.spec_from_file_location("_reference_model", path)
     mod = importlib.util.module_from_spec(spec)

@@ -1,14 +1,14 @@
-"""Independent plain-Python reference of the rotor equations (MODEL.md sections 2-5).
+"""Independent plain-Python reference of the rotor equations (docs/model.md sections 2-5).
 
-Written from MODEL.md alone, *not* from ``rotorrub``'s source, so that tests
+Written from docs/model.md alone, *not* from ``rotorrub``'s source, so that tests
 can compare the compiled model against it. The route is deliberately
 different from the package's: the dimensionless state is turned back into SI
-units, the SI equations of motion of MODEL.md section 2 are evaluated as
+units, the SI equations of motion of docs/model.md section 2 are evaluated as
 printed (forces in newtons, accelerations in m/s^2), and the accelerations are
 scaled back to the dimensionless time ``tau = W t`` and lengths ``/ h``.
 The package instead works with a precomputed dimensionless coefficient vector.
 
-The film angle uses the paper's own form (MODEL.md section 4)::
+The film angle uses the paper's own form (docs/model.md section 4)::
 
     a = atan(v/u) - (pi/2) sign(v/u) - (pi/2) sign(v),   u = x - 2y',  v = y + 2x'
 
@@ -44,7 +44,7 @@ def _sign(q: float) -> float:
 
 
 def capone_force(x: float, y: float, xd: float, yd: float) -> tuple[float, float]:
-    """Dimensionless Capone short-bearing force (MODEL.md section 4).
+    """Dimensionless Capone short-bearing force (docs/model.md section 4).
 
     ``x, y`` journal position over the bearing clearance ``c``; ``xd, yd``
     their derivatives with respect to ``tau``. NaN when ``x^2 + y^2 >= 1``.
@@ -76,7 +76,7 @@ def capone_force(x: float, y: float, xd: float, yd: float) -> tuple[float, float
 
 
 def rub_force_si(dx: float, dy: float, h: float, ks1: float, f: float) -> tuple[float, float]:
-    """``D * (Fx, Fy)`` in newtons on the disk (MODEL.md section 3); ``dx, dy`` in metres."""
+    """``D * (Fx, Fy)`` in newtons on the disk (docs/model.md section 3); ``dx, dy`` in metres."""
     r = math.hypot(dx, dy)
     if r <= h:
         return 0.0, 0.0
@@ -85,7 +85,7 @@ def rub_force_si(dx: float, dy: float, h: float, ks1: float, f: float) -> tuple[
 
 
 def film_scale_si(params) -> float:
-    """``mu R L (R/c)^2 (L/(2R))^2`` [N s/m] (MODEL.md section 4)."""
+    """``mu R L (R/c)^2 (L/(2R))^2`` [N s/m] (docs/model.md section 4)."""
     p = params
     return p.mu * p.R * p.L * (p.R / p.c) ** 2 * (p.L / (2.0 * p.R)) ** 2
 
@@ -120,7 +120,7 @@ def reference_rhs(tau: float, y, params, speed: float) -> np.ndarray:
 
     DFx, DFy = rub_force_si(x1 - xs, y1 - ys, h, p.ks1, p.f)
 
-    # Disk (MODEL.md section 2, rows 1-2).
+    # Disk (docs/model.md section 2, rows 1-2).
     ax1 = (-p.c1 * vx1 - p.k * (x1 - x2) + DFx + p.m1 * p.em * W**2 * math.cos(W * t)
            + p.k * p.r0 * math.cos(W * t - p.beta)) / p.m1
     ay1 = (-p.c1 * vy1 - p.k * (y1 - y2) + DFy + p.m1 * p.em * W**2 * math.sin(W * t)

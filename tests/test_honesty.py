@@ -12,7 +12,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import matplotlib
 
@@ -229,26 +228,48 @@ def _ctrl_c_delivered() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
+# ``rotorrub simulate`` with a line on stderr once its second compiled call returns: the run is under way.
+SAY_WHEN_UNDER_WAY = """
+import sys
+import rotorrub.rotor.simulation as sim
+from rotorrub.cli.main import main
+
+real, calls = sim.integrate, []
+
+def integrate(*args, **kwargs):
+    result = real(*args, **kwargs)
+    calls.append(1)
+    if len(calls) == 2:
+        print("UNDER WAY", file=sys.stderr, flush=True)
+    return result
+
+sim.integrate = integrate
+sys.exit(main(sys.argv[1:]))
+"""
+
+
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
-def test_ctrl_c_in_simulate_acts_within_seconds():
-    """A run of about a minute is interrupted within a few seconds of SIGINT (was: at its end)."""
-    proc = subprocess.Popen([sys.executable, "-m", "rotorrub", "simulate", "--speed", "100", "--transient", "20000",
+def test_ctrl_c_in_simulate_stops_the_run_under_way():
+    """A run of 20,000 revolutions, interrupted once under way, stops with one line and exit 130 (was: ran to its end).
+
+    How long Ctrl-C waits (one compiled call) is what benchmarks/interrupt.py measures; here the signal comes at a
+    known point of the run, so nothing depends on the machine's speed."""
+    proc = subprocess.Popen([sys.executable, "-c", SAY_WHEN_UNDER_WAY, "simulate", "--speed", "100", "--transient", "20000",
                              "--periods", "10", "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             preexec_fn=_ctrl_c_delivered)
     try:
-        time.sleep(8.0)  # kernels loaded from the cache, the run under way
-        assert proc.poll() is None, proc.communicate()
-        sent = time.monotonic()
+        seen = [proc.stderr.readline()]  # blocks until the run is under way (a first run also compiles the kernels)
+        while seen[-1] and seen[-1].strip() != "UNDER WAY":
+            seen.append(proc.stderr.readline())
+        assert seen[-1].strip() == "UNDER WAY", "".join(seen)
         proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=60)
-        waited = time.monotonic() - sent
+        out, err = proc.communicate(timeout=600)  # a guard against a hang, not a measurement
     finally:
         if proc.poll() is None:
             proc.kill()
     assert proc.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
     assert json.loads(out)["status"] == "interrupted"  # --json: its one object, also when interrupted
-    assert waited < 20.0, waited  # compiled calls of 0.03-0.09 s; the bound leaves room for a loaded machine
 
 
 def test_chunked_run_agrees_with_one_compiled_call(monkeypatch):

@@ -51,6 +51,13 @@ __all__ = [
 ]
 
 
+def __dir__() -> list[str]:
+    """What ``rotorrub`` exports (``__all__``, the lazy names included) and the module's own dunders;
+    not the submodules and helpers an import leaves in the namespace."""
+    dunders = [k for k in globals() if k.startswith("__") and k.endswith("__")]
+    return sorted(set(__all__) | set(dunders))
+
+
 def __getattr__(name: str):
     if name in _LAZY_MODULES:
         return import_module(_LAZY_MODULES[name])

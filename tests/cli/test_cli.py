@@ -31,7 +31,7 @@ def test_simulate_json_contract_and_files(tmp_path):
     for key in ("rub_fraction", "max_relative_radius", "max_contact_force", "min_film_thickness"):
         assert isinstance(out[key], float) and math.isfinite(out[key])
     assert 0.0 <= out["rub_fraction"] <= 1.0
-    # Contact force is the rub law at the deepest penetration (MODEL.md section 3).
+    # Contact force is the rub law at the deepest penetration (docs/model.md section 3).
     p = rotorrub.load_params("paper-rigid")
     expected_force = p.ks1 * p.h * (out["max_relative_radius"] - 1) * math.hypot(1.0, p.f)
     assert out["max_contact_force"] == pytest.approx(expected_force, rel=1e-12)

@@ -219,7 +219,7 @@ def test_killed_sweep_leaves_no_process(tmp_path, sig):
     proc.send_signal(sig)
     proc.wait(timeout=60)
     gone = time.monotonic()
-    while any(map(_alive, family)) and time.monotonic() - gone < 10:
+    while any(map(_alive, family)) and time.monotonic() - gone < 120:  # a hang guard: ends once they are gone
         time.sleep(0.1)
     alive = {pid: Path(f"/proc/{pid}/cmdline").read_text()[:120] for pid in family if _alive(pid)}
     assert not alive, alive

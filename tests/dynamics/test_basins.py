@@ -403,7 +403,7 @@ def test_basins_options_are_checked_before_the_kernels_load(args):
 def test_cli_fractions_over_speed_json_contract(tmp_path):
     fig = tmp_path / "f.png"
     res = run_cli("basins", "--preset", "paper-rigid", "--set", "mu=0.015", "--speeds", "790:800:10", "--samples", "4",
-                  "--lyapunov-periods", "0", "--workers", "1", "--no-progress", "--out", str(fig), "--json")
+                  "--lyapunov-periods", "0", "--workers", "1", "--quiet", "--out", str(fig), "--json")
     assert res.returncode == 0, res.stderr
     out = json.loads(res.stdout)
     assert set(out) == {"speeds", "results"} and out["speeds"] == [790.0, 800.0]

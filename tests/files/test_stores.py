@@ -22,9 +22,9 @@ from commandline import run as cli
 from rotorrub.files.outputs import FolderLock
 
 FRACTIONS = ["basins", "--speeds", "300:320:10", "--samples", "4", "--transient", "20", "--periods", "8",
-             "--lyapunov-periods", "0", "--workers", "1", "--no-progress"]
+             "--lyapunov-periods", "0", "--workers", "1", "--quiet"]
 ONE_SPEED = ["basins", "--speed", "300", "--samples", "4", "--transient", "20", "--periods", "8",
-             "--lyapunov-periods", "0", "--workers", "1", "--no-progress"]
+             "--lyapunov-periods", "0", "--workers", "1", "--quiet"]
 BRANCH = ["continue", "--from", "300", "--to", "320", "--max-points", "4", "--max-period", "1", "--quiet"]
 
 

@@ -2,7 +2,7 @@
 
 References: the scoring rules of issue 5 applied by hand to hand-made
 regime sequences; the rub onset of a response whose r/h is known in closed
-form; MODEL.md section 6 (with c = 0.11 mm the disk already rubs at
+form; docs/model.md section 6 (with c = 0.11 mm the disk already rubs at
 100 rad/s, with c = 0.05 mm not before 400 rad/s).
 """
 
@@ -155,7 +155,7 @@ def test_calibration_separates_clearances_and_resumes(tmp_path, monkeypatch):
     ranked = Calibration(plan, tmp_path).run()
     doc = json.loads((tmp_path / "calibration.json").read_text())
     by_c = {round(c["c"] * 1e6): c for c in doc["candidates"]}
-    assert by_c[110]["rub_at_lowest"] is True  # MODEL.md section 6: the assumed bearing rubs at 100 rad/s
+    assert by_c[110]["rub_at_lowest"] is True  # docs/model.md section 6: the assumed bearing rubs at 100 rad/s
     # with c = 0.07 mm the onset lies between 200 and 300 rad/s: no contradiction on this 100 rad/s grid
     assert by_c[70]["rub_at_lowest"] is False and by_c[70]["rub_mismatch"] == 0.0
     assert 200.0 < by_c[70]["rub_onset"] < 300.0

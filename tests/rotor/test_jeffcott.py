@@ -1,7 +1,7 @@
 """Pinned journal, no rub: the disk is a linear Jeffcott rotor with a closed-form orbit.
 
 With the journal held at the bearing centre (``bearing="rigid"``) and a clearance
-h = 10 mm that the disk never reaches, MODEL.md section 2 reduces to
+h = 10 mm that the disk never reaches, docs/model.md section 2 reduces to
 
     m1 x'' + c1 x' + k x = m1 em W^2 cos(W t) + k r0 cos(W t - beta)
     m1 y'' + c1 y' + k y = m1 em W^2 sin(W t) + k r0 sin(W t - beta) - m1 g

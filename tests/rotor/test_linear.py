@@ -65,7 +65,7 @@ def test_equilibrium_is_the_ocvirk_short_bearing(preset, speed):
 
 
 def test_disk_touching_the_stator_at_rest_is_flagged():
-    # paper-rigid (MODEL.md section 6): at 100 rad/s the journal sits at e/c ~ 0.91 and the disk presses into the stator.
+    # paper-rigid (docs/model.md section 6): at 100 rad/s the journal sits at e/c ~ 0.91 and the disk presses into the stator.
     p = rotorrub.load_params("paper-rigid")
     assert lin.equilibrium(p, 100.0).touches_stator
     assert lin.equilibrium(p, 100.0).relative_radius > 1.0
@@ -364,7 +364,7 @@ def test_summary_and_report_section_agree_with_the_results(tmp_path):
 
 @pytest.mark.parametrize("speed", [300.0, 1200.0, 2500.0])
 def test_eigenvalues_equal_the_classical_assembly_from_the_bearing_coefficients(speed):
-    # A second route to the same eigenvalues: M q'' + C q' + K q = 0 assembled by hand in SI from MODEL.md section 2
+    # A second route to the same eigenvalues: M q'' + C q' + K q = 0 assembled by hand in SI from docs/model.md section 2
     # (disk k, journal k/2, dampers c1, c2) plus the film's -K d - C d' on the journal, q = (x1, y1, x2, y2).
     p = rotorrub.load_params(CAL)
     mp = lin.modal_point(p, speed)

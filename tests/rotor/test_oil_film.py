@@ -126,7 +126,7 @@ def test_moving_journal_matches_reynolds_integration(state):
     "state",
     [
         (0.4, 0.0, 0.0, 0.2),  # v = y + 2 xd = 0 with u = x - 2 yd = 0: rho = 0 (half-frequency whirl)
-        (0.5, 0.0, 0.0, 0.0),  # v = 0, u > 0: the paper's sign(0) branch (MODEL.md pitfall)
+        (0.5, 0.0, 0.0, 0.0),  # v = 0, u > 0: the paper's sign(0) branch (docs/model.md pitfall)
         (-0.5, 0.0, 0.0, 0.0),  # v = 0, u < 0
         (0.3, -0.2, 0.1, 0.0),  # v = 0, u > 0 while moving
         (0.0, 0.6, 0.0, 0.0),  # u = 0, v > 0
@@ -138,7 +138,7 @@ def test_film_angle_axes_match_reynolds(state):
     """States on the axes of the film-angle atan (u = 0 or v = 0): no wrong branch.
 
     Reference: Reynolds quadrature. The paper's literal sign() form picks the wrong branch at
-    v = 0, u > 0 (MODEL.md section 4).
+    v = 0, u > 0 (docs/model.md section 4).
     """
     ref = np.array(reynolds_force(*state))
     got = np.array(film_force(*state))
@@ -223,7 +223,7 @@ def test_force_blows_up_approaching_the_wall():
 def test_bearing_failure_is_reported_by_the_integrator():
     """Eccentricity past the failure threshold ends the run with status 'bearing-failure'.
 
-    Reference: MODEL.md section 4 (a journal at the wall is a physical failure to be reported,
+    Reference: docs/model.md section 4 (a journal at the wall is a physical failure to be reported,
     never a silent number) and section 6 (with the preset bearing the journal runs at
     eccentricity 0.87-0.91). With the failure threshold lowered to 0.5, a run from rest must
     stop and say so, with a finite last state past the threshold.

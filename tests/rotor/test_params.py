@@ -24,7 +24,7 @@ from rotorrub.rotor.params import (
     to_toml,
 )
 
-# Paper Table 1 / Table 2 (MODEL.md section 6), SI units.
+# Paper Table 1 / Table 2 (docs/model.md section 6), SI units.
 TABLE_1 = dict(m1=32.0, m2=4.0, c1=2100.0, c2=1050.0, ks1=7.5e6, r0=0.02e-3, beta=math.pi / 4, em=0.05e-3, h=0.11e-3, g=9.8, f=0.1)
 TABLE_2 = dict(ms=10.0, cs=2100.0, ks=7.5e6)
 
@@ -38,9 +38,9 @@ def test_presets_are_the_paper_tables():
         for p in (rigid, stator, literal):
             assert getattr(p, key) == pytest.approx(value, rel=1e-15), key
     assert (rigid.stator, stator.stator, literal.stator) == ("rigid", "dynamic", "rigid")
-    assert rigid.k == 2.5e7 and stator.k == 2.5e7  # MODEL.md section 6 assumption
+    assert rigid.k == 2.5e7 and stator.k == 2.5e7  # docs/model.md section 6 assumption
     assert literal.k == 2.5e4  # Table 1 as printed
-    # Assumed bearing values (MODEL.md section 6), kept separate from h.
+    # Assumed bearing values (docs/model.md section 6), kept separate from h.
     assert (rigid.mu, rigid.R, rigid.L, rigid.c) == (0.018, 25e-3, 12e-3, 0.11e-3)
 
 

@@ -96,7 +96,7 @@ def test_rotor_coexistence_at_800_as_reported(tmp_path):
     partial-rub motion. The CLI contract on top: one JSON object, fractions summing to one."""
     fig, store = tmp_path / "b.png", tmp_path / "b.zarr"
     res = run_cli("basins", "--preset", "paper-rigid", "--set", "mu=0.015", "--speed", "800", "--grid", "x1=-1.5:1.5:5",
-                  "--grid", "y1=-1.5:1.5:5", "--workers", "1", "--no-progress", "--out", str(fig), "--store", str(store), "--json")
+                  "--grid", "y1=-1.5:1.5:5", "--workers", "1", "--quiet", "--out", str(fig), "--store", str(store), "--json")
     assert res.returncode == 0, res.stderr
     out = json.loads(res.stdout)
     assert {"attractors", "unresolved", "failed", "entropy"} <= set(out)
@@ -128,19 +128,17 @@ def test_rotor_fractions_over_speed_resume_recomputes_only_missing_speeds(tmp_pa
     assert [r.labels.size for r in whole.results] == [6, 6]
     ids = [{a["id"] for a in r["attractors"]} for r in whole.summary()["results"]]
     assert ids[0] & ids[1]  # the same attractor keeps its id from one speed to the next
-    done = []
-
-    def stop_in_second_speed(n):
-        done.append(n)
-        if sum(done) > 6:
+    def stop_in_second_speed(done, total):
+        assert total == 12  # 6 starts at each of 2 speeds
+        if done > 6:
             raise KeyboardInterrupt
 
     store = tmp_path / "cut.zarr"
     with pytest.raises(KeyboardInterrupt):
         rotor_fractions(p, [780.0, 800.0], store=store, progress=stop_in_second_speed, **kw)
     resumed = []
-    again = rotor_fractions(p, [780.0, 800.0], store=store, resume=True, progress=resumed.append, **kw)
-    assert sum(resumed) == 6  # only the second speed's starts were followed again
+    again = rotor_fractions(p, [780.0, 800.0], store=store, resume=True, progress=lambda d, n: resumed.append((d, n)), **kw)
+    assert resumed[-1] == (12, 12) and min(d for d, _ in resumed) > 6  # only the second speed's starts were followed again
     assert again.summary() == whole.summary()
     with pytest.raises(ParameterError, match="samples"):
         rotor_fractions(p, [780.0, 800.0], store=store, resume=True, **{**kw, "samples": 7})
@@ -167,7 +165,7 @@ def test_fractions_over_speed_agree_with_the_continued_stable_orbit(capfd):
     from rotorrub.cli.main import main
 
     code = main(["basins", "--preset", "paper-rigid", "--set", "mu=0.015", "--speeds", "780:800:10", "--samples", "12",
-                 "--branches", "--json", "--no-progress", "--lyapunov-periods", "0", "--workers", "1"])
+                 "--branches", "--json", "--quiet", "--lyapunov-periods", "0", "--workers", "1"])
     out, _ = capfd.readouterr()
     assert code == 0
     doc = json.loads(out)
@@ -243,12 +241,12 @@ def test_basins_library_refuses_a_dict_and_a_third_grid_axis():
 def _nothing_settled(params, spec, **_):
     """A speed's result where no start settled: 3 unresolved, 1 bearing failure (no integration run)."""
     from rotorrub.dynamics.basins import Assignment
-    from rotorrub.rotor.basins import RotorBasins, rotor_box
+    from rotorrub.rotor.basins import BasinsResult, rotor_box
 
     starts = rotor_box(params, {"x1": (-1.5, 1.5)}, 4, 0, None)
     res = Assignment(labels=np.array([UNRESOLVED, UNRESOLVED, FAILED, UNRESOLVED]),
                      status=np.array(["ok", "ok", "bearing-failure", "ok"], dtype=object), periods=np.full(4, 600))
-    return RotorBasins(params=params, speed=spec.speed, starts=starts, assignment=res, descriptions=[],
+    return BasinsResult(params=params, speed=spec.speed, starts=starts, assignment=res, descriptions=[],
                        settings=MapperSettings(), solver=SOLVER)
 
 
@@ -259,7 +257,7 @@ def test_a_speed_where_no_start_settled_says_so_in_the_json_the_text_and_the_rep
     from rotorrub.reproduce.report import _claim_cell
 
     monkeypatch.setattr(rb, "run_basins", _nothing_settled)
-    args = ["basins", "--preset", "paper-rigid-calibrated", "--speed", "2170", "--samples", "4", "--no-progress", "--workers", "1"]
+    args = ["basins", "--preset", "paper-rigid-calibrated", "--speed", "2170", "--samples", "4", "--quiet", "--workers", "1"]
     assert main([*args, "--json"]) == 0
     out = json.loads(capfd.readouterr().out)
     _every_start_counted(out)
@@ -301,7 +299,7 @@ def test_a_store_written_before_tori_were_flagged_still_opens(tmp_path):
     import xarray as xr
 
     from rotorrub.dynamics.basins import Assignment, Attractor
-    from rotorrub.rotor.basins import RotorBasins, _read_step, rotor_box
+    from rotorrub.rotor.basins import BasinsResult, _read_step, rotor_box
     from rotorrub.rotor.params import load_params
 
     params = load_params("paper-rigid-calibrated")
@@ -311,7 +309,7 @@ def test_a_store_written_before_tori_were_flagged_still_opens(tmp_path):
             "amplitude": 1.0}
     res = Assignment(labels=np.array([1, 1]), status=np.array(["ok", "ok"], dtype=object), periods=np.full(2, 60),
                      attractors=[torus])
-    r = RotorBasins(params=params, speed=2170.0, starts=starts, assignment=res, descriptions=[desc],
+    r = BasinsResult(params=params, speed=2170.0, starts=starts, assignment=res, descriptions=[desc],
                     settings=MapperSettings(scale=0.1), solver=SOLVER)
     from rotorrub.files.stores import quiet_zarr
 

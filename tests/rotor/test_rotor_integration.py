@@ -248,7 +248,7 @@ def test_dopri5_order_on_the_stiff_oil_film_orbit(case255):
     """Full model at 255 rad/s (oil film, rub): DOPRI5 with location converges at order ~5.
 
     3500-7000 steps per period: h |lambda| = 0.9-0.44 for the film's fastest eigenvalue (~ -495
-    per tau, MODEL.md section 8). The stiff component is not yet asymptotic there and its error
+    per tau, docs/model.md section 8). The stiff component is not yet asymptotic there and its error
     falls faster than h^5, so the slope approaches 5 from above (measured 5.47; 5.7 on
     2500-5000). Asserted 4.5 < q < 6.0: order 5, and far from the order 2 of an unlocated kink.
     Smallest error 3.5e-12, ten times the reference's uncertainty (3e-13).

@@ -1,7 +1,7 @@
 """Compiled rotor right-hand side and Jacobian against independent references.
 
 * ``rotor_rhs`` against ``reference_model.reference_rhs``, a plain-Python
-  implementation written from MODEL.md sections 2-5 alone, which evaluates the
+  implementation written from docs/model.md sections 2-5 alone, which evaluates the
   SI equations of motion and rescales (the package uses a precomputed
   dimensionless coefficient vector instead).
 * ``rotor_jac`` (and its ``dfdt``) against central finite differences of
@@ -75,7 +75,7 @@ def compiled_jac(system, t, y):
 @pytest.mark.parametrize("preset, bearing, speed", CASES)
 @pytest.mark.parametrize("contact", [False, True], ids=["free", "contact"])
 def test_rhs_matches_reference_model(preset, bearing, speed, contact):
-    """rotor_rhs = reference_rhs (MODEL.md sections 2-5, independent code) at random states."""
+    """rotor_rhs = reference_rhs (docs/model.md sections 2-5, independent code) at random states."""
     p = load_params(preset, bearing=bearing)
     s = rotor_system(p, speed)
     rng = np.random.default_rng(seed_of(preset, bearing, speed, contact))
@@ -122,7 +122,7 @@ def test_pinned_journal_has_no_dynamics_and_no_influence():
 
 
 def test_rub_force_is_continuous_at_the_clearance():
-    """The rub force starts from zero at r = h (MODEL.md section 3): rhs continuous across it."""
+    """The rub force starts from zero at r = h (docs/model.md section 3): rhs continuous across it."""
     p = load_params("paper-rigid")
     s = rotor_system(p, 255.0)
     rng = np.random.default_rng(4)
@@ -175,7 +175,7 @@ def test_jacobian_at_rest_initial_state():
     """At the default initial state (journal exactly centred, 0/0 film angle) the Jacobian is finite.
 
     Reference: central differences of rotor_rhs (the film force is differentiable at the centre at
-    rest, MODEL.md section 4).
+    rest, docs/model.md section 4).
     """
     p = load_params("paper-rigid")
     s = rotor_system(p, 255.0)

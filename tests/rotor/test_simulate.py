@@ -56,7 +56,7 @@ def test_diagnostics_against_dense_samples(run255):
 
 
 def test_period_one_orbit_has_one_poincare_point(run255):
-    """MODEL.md section 8: from rest the motion at 255 rad/s settles on a period-1 orbit."""
+    """docs/model.md section 8: from rest the motion at 255 rad/s settles on a period-1 orbit."""
     assert run255.distinct_poincare_points() == 1
     sp = run255.spectrum("x1")
     a = sp.amplitude

@@ -2,13 +2,13 @@
 
 Each spec refuses a bad value with a ParameterError naming its field; its
 defaults are the command line's; building one loads no compiled module;
-and the library run from a spec gives what the keyword call gives.
+every job is named by one pattern, and its keyword form builds the spec
+its keywords give, with the spec's defaults.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import json
 import subprocess
 import sys
 
@@ -175,57 +175,121 @@ def test_building_a_spec_loads_no_compiled_module():
     assert res.stdout.strip() == "[]", res.stdout
 
 
-# ---- the library from a spec = the library from keywords (cheap cases) ------------------------------
+# ---- one pattern per job: FooSpec, run_foo(params, spec), one keyword form, FooResult ----------------
+# The keyword form builds the spec and calls the runner, so comparing their results compares a call
+# with itself. What can differ is the mapping in between: a keyword that does not reach its spec
+# field, or a default of its own. These tests check that mapping, and nothing is computed.
+
+JOBS = [
+    # (spec, module, runner, keyword form, result class, positional arguments of the keyword form)
+    ("SimulationSpec", "rotorrub.rotor.simulation", "run_simulation", "simulate", "SimulationResult", ("speed",)),
+    ("LyapunovSpec", "rotorrub.rotor.exponents", "run_lyapunov", "rotor_lyapunov", "LyapunovResult", ("speed",)),
+    ("OrbitSpec", "rotorrub.rotor.orbits", "run_orbit", "rotor_orbit", "OrbitResult", ("speed",)),
+    ("BranchSpec", "rotorrub.rotor.orbits", "run_branch", "rotor_branch", "BranchResult", ()),
+    ("BasinsSpec", "rotorrub.rotor.basins", "run_basins", "rotor_basins", "BasinsResult", ("speed",)),
+    ("FractionsSpec", "rotorrub.rotor.basins", "run_fractions", "rotor_fractions", "FractionsResult", ("speeds",)),
+    ("CampbellSpec", "rotorrub.rotor.linear.campbell", "run_campbell", "campbell", "CampbellResult", ("speeds",)),
+    ("ResponseSpec", "rotorrub.rotor.linear.response", "run_response", "unbalance_response", "ResponseResult", ("speeds",)),
+    ("RunupSpec", "rotorrub.rotor.runup.run", "run_runup", "runup", "RunupResult", ("profile",)),
+]
+SPEC_MODULES = ("rotorrub.rotor.specs", "rotorrub.rotor.specs.orbits", "rotorrub.rotor.specs.basins",
+                "rotorrub.rotor.specs.linear", "rotorrub.rotor.specs.runup")
 
 
-def _same(a: dict, b: dict) -> None:
-    assert json.dumps(a, sort_keys=True, default=str) == json.dumps(b, sort_keys=True, default=str)
+def _spec_class(name: str):
+    import importlib
+
+    for m in SPEC_MODULES:
+        cls = getattr(importlib.import_module(m), name, None)
+        if cls is not None:
+            return cls
+    raise AssertionError(f"no spec class {name}")
 
 
-@pytest.fixture(scope="module")
-def linear_rotor():
-    """A rotor that never rubs (pinned journal, wide clearance): shooting converges in a step or two."""
-    return load_params("paper-rigid", bearing="rigid", h=0.01)
+def test_every_spec_class_is_a_job_of_the_table():
+    """A new spec is added to JOBS (and so to the checks below); CurveSpec's runner also takes the bifurcation."""
+    import importlib
+
+    found = {n for m in SPEC_MODULES for n, v in vars(importlib.import_module(m)).items()
+             if n.endswith("Spec") and isinstance(v, type) and dataclasses.is_dataclass(v)}
+    assert found == {row[0] for row in JOBS} | {"CurveSpec"}
 
 
-def test_orbit_and_branch_from_a_spec(linear_rotor):
-    from rotorrub.rotor.orbits import rotor_branch, rotor_orbit, run_branch, run_orbit
+@pytest.mark.parametrize("row", JOBS, ids=[r[0] for r in JOBS])
+def test_a_job_is_named_by_one_pattern(row):
+    import importlib
+    import inspect
 
-    y0 = np.zeros(linear_rotor.n_states)
-    _same(run_orbit(linear_rotor, OrbitSpec(speed=300.0, y0=tuple(y0))).summary(),
-          rotor_orbit(linear_rotor, 300.0, y0=y0).summary())
-    spec = BranchSpec(start=300.0, to=310.0, y0=tuple(y0), max_points=3, switch=False)
-    _same(run_branch(linear_rotor, spec).summary(),
-          rotor_branch(linear_rotor, "speed", start=300.0, to=310.0, y0=y0, max_points=3, switch=False).summary())
-
-
-def test_basins_and_fractions_from_a_spec(linear_rotor):
-    from rotorrub.rotor.basins import rotor_basins, rotor_fractions, run_basins, run_fractions
-
-    grid = {"x1": (-0.5, 0.5, 2), "y1": (-0.5, 0.5, 2)}
-    kw = {"transient": 20, "periods": 10, "lyapunov_periods": 0}
-    _same(run_basins(linear_rotor, BasinsSpec(speed=300.0, grid=grid, **kw)).summary(),
-          rotor_basins(linear_rotor, 300.0, grid=grid, **kw).summary())
-    _same(run_fractions(linear_rotor, FractionsSpec(speeds=(300.0, 310.0), box=DEFAULT_BOX, samples=2, **kw)).summary(),
-          rotor_fractions(linear_rotor, [300.0, 310.0], box=DEFAULT_BOX, samples=2, **kw).summary())
+    spec_name, module, runner, keyword, result, _ = row
+    mod = importlib.import_module(module)
+    stem = spec_name.removesuffix("Spec")
+    assert runner == "run_" + stem.lower() and result == stem + "Result"
+    run, kw = getattr(mod, runner), getattr(mod, keyword)
+    assert list(inspect.signature(run).parameters)[:2] == ["params", "spec"]
+    assert isinstance(getattr(mod, result), type)
+    assert inspect.signature(run).return_annotation == result
+    assert inspect.signature(kw).return_annotation == result
+    for f in (run, kw):  # progress=, where a job reports it, is keyword-only and None by default
+        par = inspect.signature(f).parameters.get("progress")
+        assert par is None or (par.kind is par.KEYWORD_ONLY and par.default is None and par.annotation == "Progress"), f
 
 
-def test_campbell_and_response_from_a_spec():
-    from rotorrub.rotor.linear import campbell, run_campbell, run_response, unbalance_response
+@pytest.mark.parametrize("row", JOBS, ids=[r[0] for r in JOBS])
+def test_the_keyword_form_takes_every_spec_field_with_the_specs_default(row):
+    import importlib
+    import inspect
 
-    p = load_params("paper-rigid-calibrated")
-    _same(run_campbell(p, CampbellSpec(speeds=(300.0, 400.0))).to_dict(), campbell(p, [300.0, 400.0]).to_dict())
-    _same(run_response(p, ResponseSpec(speeds=(300.0, 400.0), operating=(320.0, 380.0))).to_dict(),
-          unbalance_response(p, [300.0, 400.0], operating=(320.0, 380.0)).to_dict())
+    spec_name, module, _, keyword, _, _ = row
+    spec = _spec_class(spec_name)
+    params = inspect.signature(getattr(importlib.import_module(module), keyword)).parameters
+    for f in dataclasses.fields(spec):
+        assert f.name in params, f"{keyword} has no keyword {f.name}"
+        if f.default is not dataclasses.MISSING:
+            assert params[f.name].default == f.default, f"{keyword}({f.name}=...) defaults to {params[f.name].default!r}, the spec to {f.default!r}"
 
 
-def test_runup_from_a_spec():
-    from rotorrub.rotor.runup import run_runup, runup
+# Values other than the defaults for every field, and the keyword call that should build the same spec.
+_Y0 = tuple(float(v) for v in range(8))
+_SOLVER = shooting_solver(1e-8)
+_PROFILE = Linear(200.0, 210.0, rate=50.0)
+_BOX = {"x1": (-1.0, 1.0), "y1": (-0.5, 0.5)}
+NON_DEFAULT = {
+    "SimulationSpec": dict(speed=300.0, transient=7, periods=9, samples_per_period=4, solver=_SOLVER, y0=_Y0, max_transient=11),
+    "LyapunovSpec": dict(speed=300.0, transient=7, periods=21, n_exponents=2, estimator="tangent", solver=_SOLVER, y0=_Y0),
+    "OrbitSpec": dict(speed=300.0, n=2, y0=_Y0, solver=_SOLVER, tol=1e-7, max_iter=5),
+    "BranchSpec": dict(param="speed", to=310.0, start=300.0, n=2, y0=_Y0, step=0.01, max_points=7, max_period=2,
+                       switch=False, tol=1e-7, solver=_SOLVER),
+    "BasinsSpec": dict(speed=300.0, box=_BOX, samples=3, seed=5, initial={"x2": 0.1}, transient=7, periods=9,
+                       early_stop=False, eps=2, lyapunov_periods=0, solver=_SOLVER),
+    "FractionsSpec": dict(speeds=(300.0, 310.0), box=_BOX, samples=3, seed=5, initial={"x2": 0.1}, transient=7, periods=9,
+                          lyapunov_periods=0, threshold=0.5, solver=_SOLVER),
+    "CampbellSpec": dict(speeds=(300.0, 400.0)),
+    "ResponseSpec": dict(speeds=(300.0, 400.0), operating=(320.0, 380.0)),
+    "RunupSpec": dict(profile=_PROFILE, initial=_Y0, settle=True, samples_per_revolution=8, solver=_SOLVER),
+}
 
-    p = load_params("paper-rigid-calibrated")
-    prof = Linear(200.0, 210.0, rate=50.0)
-    y0 = np.zeros(p.n_states)
-    a = run_runup(p, RunupSpec(profile=prof, initial=tuple(y0), samples_per_revolution=8))
-    b = runup(p, prof, initial=y0, samples_per_revolution=8)
-    _same(a.summary(tracking=True), b.summary(tracking=True))
-    assert np.array_equal(a.keyphasor, b.keyphasor)
+
+# Fields left at their defaults above: alternatives to a field that is set (a grid or a box; a fixed speed
+# where the branch is not in speed; a Settle, which transient="auto" brings).
+UNSET = {"SimulationSpec": {"settle"}, "BranchSpec": {"speed"}, "BasinsSpec": {"grid"}}
+
+
+@pytest.mark.parametrize("row", JOBS, ids=[r[0] for r in JOBS])
+def test_the_keyword_form_runs_the_spec_its_keywords_give(row, monkeypatch):
+    """Every keyword reaches its own spec field: the runner gets the spec built by hand from the same values."""
+    import importlib
+
+    spec_name, module, runner, keyword, _, positional = row
+    mod = importlib.import_module(module)
+    seen = []
+    monkeypatch.setattr(mod, runner, lambda params, spec, **kw: seen.append(spec) or "ran")
+    fields = NON_DEFAULT[spec_name]
+    assert set(fields) | UNSET.get(spec_name, set()) == {f.name for f in dataclasses.fields(_spec_class(spec_name))}
+    args = [fields[k] for k in positional]
+    kwargs = {k: v for k, v in fields.items() if k not in positional}
+    if spec_name == "BranchSpec":
+        args = ["speed"]
+        kwargs.pop("param")
+    p = load_params("paper-rigid")
+    assert getattr(mod, keyword)(p, *args, **kwargs) == "ran"
+    assert seen == [_spec_class(spec_name)(**fields)]

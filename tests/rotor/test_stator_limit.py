@@ -4,7 +4,7 @@ References: the paper's own validation (its section 4 and Fig. 19: with ks = 7.5
 stator-dynamics model reproduces the rigid-stator results), and the first-order perturbation
 argument behind it: the stator moves by O(contact force / ks), so the Poincare points of the
 two models differ by C / ks + O(1/ks^2). At 255 rad/s both models settle on a stable period-1
-orbit with contact (MODEL.md section 8: ~20 periods to 1e-12; 60 are used here).
+orbit with contact (docs/model.md section 8: ~20 periods to 1e-12; 60 are used here).
 """
 
 from __future__ import annotations

@@ -337,6 +337,27 @@ def test_cli_bifurcation_json_figure_and_store(tmp_path):
     assert res.returncode == 0 and (tmp_path / "again.png").exists()
 
 
+# The command line with its executor holding after two blocks are written: the sweep cannot finish
+# before the test kills or interrupts it, however fast the machine (no race, no skip).
+HOLD_AFTER_TWO_BLOCKS = """
+import sys, time
+import rotorrub.sweeps.executors as ex
+from rotorrub.cli.main import main
+
+cls = getattr(ex, sys.argv[1])
+real = cls.imap_unordered
+
+def imap_unordered(self, fn, tasks):
+    for i, result in enumerate(real(self, fn, tasks)):
+        yield result  # the sweep writes it before asking for the next one
+        while i >= 1:
+            time.sleep(0.05)
+
+cls.imap_unordered = imap_unordered
+sys.exit(main(sys.argv[2:]))
+"""
+
+
 def test_kill_minus_9_then_resume_equals_an_uninterrupted_run(tmp_path):
     """A real kill -9 mid-sweep: the store keeps the finished blocks, --resume completes it identically."""
     args = ["bifurcation", "--speeds", "300:339:1", "--transient", "10", "--periods", "5", "--block", "4",
@@ -344,9 +365,9 @@ def test_kill_minus_9_then_resume_equals_an_uninterrupted_run(tmp_path):
     full = tmp_path / "full.zarr"
     assert _cli(*args, "--store", str(full)).returncode == 0
     part = tmp_path / "part.zarr"
-    proc = subprocess.Popen([sys.executable, "-m", "rotorrub", *args, "--store", str(part)],
+    proc = subprocess.Popen([sys.executable, "-c", HOLD_AFTER_TWO_BLOCKS, "Serial", *args, "--store", str(part)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 600  # generous: a loaded machine is slow, not wrong
+    deadline = time.time() + 600  # a guard against a hang, not a measurement
     done = 0
     while time.time() < deadline and proc.poll() is None:
         time.sleep(0.2)
@@ -356,13 +377,11 @@ def test_kill_minus_9_then_resume_equals_an_uninterrupted_run(tmp_path):
             continue
         if done >= 8:
             break
-    if proc.poll() is not None:
-        pytest.skip("the sweep finished before it could be killed")
+    assert proc.poll() is None and done >= 8  # held after two blocks, so it is still running
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     status = xr.open_zarr(part, consolidated=False).status.values
-    assert 8 <= (status >= 0).sum() < status.size
-    assert (status >= 0).sum() % 4 == 0  # whole blocks only
+    assert (status >= 0).sum() == 8  # the two whole blocks written before the hold
     res = _cli(*args, "--store", str(part), "--resume", "--json")
     assert res.returncode == 0, res.stderr
     assert json.loads(res.stdout)["computed_this_run"] == status.size - (status >= 0).sum()
@@ -386,15 +405,15 @@ def test_plots_draw_every_finite_point():
 def test_ctrl_c_exits_130_with_one_line_and_keeps_the_finished_blocks(tmp_path):
     """Ctrl-C reaches the whole process group (parent and pool workers), as in a terminal."""
     store = tmp_path / "c.zarr"
-    cmd = [sys.executable, "-m", "rotorrub", "bifurcation", "--speeds", "300:700:1", "--transient", "20", "--periods", "10",
-           "--block", "4", "--workers", "2", "--store", str(store), "--quiet"]
+    cmd = [sys.executable, "-c", HOLD_AFTER_TWO_BLOCKS, "LocalPool", "bifurcation", "--speeds", "300:339:1", "--transient", "20",
+           "--periods", "10", "--block", "4", "--workers", "2", "--store", str(store), "--quiet"]
 
     def own_group():
         signal.signal(signal.SIGINT, signal.SIG_DFL)
         os.setsid()
 
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=own_group)
-    deadline = time.time() + 600  # generous: a loaded machine is slow, not wrong
+    deadline = time.time() + 600  # a guard against a hang, not a measurement
     while time.time() < deadline and proc.poll() is None:
         time.sleep(0.3)
         try:
@@ -402,8 +421,7 @@ def test_ctrl_c_exits_130_with_one_line_and_keeps_the_finished_blocks(tmp_path):
                 break
         except Exception:  # not created yet
             continue
-    if proc.poll() is not None:
-        pytest.skip("the sweep finished before it could be interrupted")
+    assert proc.poll() is None  # held after two blocks, so it is still running
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
@@ -461,7 +479,7 @@ def test_pool_workers_end_when_the_parent_is_killed(tmp_path):
         assert len(children) >= 2  # the forkserver and its workers
         proc.kill()
         proc.wait()
-        deadline = time.monotonic() + 15
+        deadline = time.monotonic() + 120  # a guard against a hang: the loop ends as soon as they are gone
         while time.monotonic() < deadline and any(_alive(c) for c in children):
             time.sleep(0.2)
         left = [c for c in children if _alive(c)]

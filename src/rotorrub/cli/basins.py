@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import os
-import sys
 from pathlib import Path
 
 import click
@@ -65,14 +64,6 @@ def parse_box(items: tuple[str, ...]) -> dict[str, tuple[float, float]]:
     return _parse_spans(items, "--box", with_n=False)
 
 
-def _progress(total: int, enabled: bool, desc: str):
-    if not enabled:
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=total, unit="start", file=sys.stderr, dynamic_ncols=True, smoothing=0.05, desc=desc)
-
-
 def _stable_branch(p, res) -> list[dict]:
     """The period-1 orbit the basins found first, followed by continuation over the rest of the speed range,
     as its stable orbits at each speed of ``res`` (the fractions' hook; [] when no period-1 attractor was found)."""
@@ -129,7 +120,7 @@ def _check_basins_budget(spec, n_speeds: int, n_states: int, workers: int | None
 @click.option("--resume", is_flag=True, help="Continue the --speeds store given (verified; computes only the speeds not stored or damaged).")
 @click.option("--overwrite", is_flag=True, help="Replace an existing --store (only a store rotorrub wrote, holding nothing else).")
 @json_option()
-@click.option("--progress/--no-progress", default=True, show_default=True, help="Progress bar on stderr.")
+@click.option("--quiet", is_flag=True, help="No progress bar.")
 @click.option("--branches", "with_branches", is_flag=True,
               help="--speeds: also follow the period-1 orbit by continuation over the range, draw its stable part on the "
                    "fractions and check each of its stable orbits against the attractors found there.")
@@ -137,7 +128,7 @@ def _check_basins_budget(spec, n_speeds: int, n_states: int, workers: int | None
 def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, initial, transient, periods, no_early_stop, eps,
            lyapunov_periods, stability_id, stability_size, stability_samples, method, rtol, atol, rk4_steps, workers,
            scheduler, dask_mode, out,
-           store, resume, overwrite, as_json, progress, with_branches,
+           store, resume, overwrite, as_json, quiet, with_branches,
            yes):
     """Coexisting attractors: basins at one speed, or basin fractions over a speed range.
 
@@ -220,8 +211,10 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
     from ..rotor.basins import rotor_box, rotor_grid
 
     try:  # the starts (known states, inside the bearing wall) before the kernels load
-        n_starts = (rotor_grid(p, spec.grid, spec.initial)[0].shape[0] if speed_list is None and spec.grid
-                    else rotor_box(p, spec.box, spec.samples, spec.seed, spec.initial).shape[0])
+        if speed_list is None and spec.grid:
+            rotor_grid(p, spec.grid, spec.initial)
+        else:
+            rotor_box(p, spec.box, spec.samples, spec.seed, spec.initial)
     except ParameterError as exc:
         fail(as_option(exc))
     announce_long(estimate)
@@ -234,20 +227,13 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
             executor = DaskCluster(scheduler, workers=workers)
         else:
             executor = Serial() if workers == 1 else LocalPool(workers)
-    total = n_starts * (1 if speed_list is None else len(speed_list))
-    bar = _progress(total, progress, "basins")
-    if bar is not None and resume and os.path.exists(store):
-        import zarr
-
-        bar.update(n_starts * int(zarr.open_group(store, mode="r", use_consolidated=False).attrs.get("finished", 0)))
-    tick = bar.update if bar is not None else None
     try:
         with one_line_errors(" (nothing stored)"):
             try:
                 if speed_list is None:
-                    res = run_basins(p, spec, executor=executor, progress=tick)
+                    res = run_basins(p, spec, executor=executor, progress=not quiet)
                 else:
-                    res = run_fractions(p, spec, executor=executor, progress=tick, store=store, resume=resume,
+                    res = run_fractions(p, spec, executor=executor, progress=not quiet, store=store, resume=resume,
                                         overwrite=overwrite, say=lambda text: click.echo(text, err=True))
                 summary = res.summary()
                 if with_branches and speed_list is not None:
@@ -263,8 +249,6 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
             except ParameterError as exc:
                 fail(as_option(exc))
     finally:
-        if bar is not None:
-            bar.close()
         executor.close()
     if out:
         with one_line_errors():

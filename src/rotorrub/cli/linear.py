@@ -1,4 +1,4 @@
-"""Linear rotordynamics commands: ``campbell`` and ``response`` (issue 17)."""
+"""Linear rotordynamics commands: ``campbell`` and ``response``."""
 
 from __future__ import annotations
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import sys
 from pathlib import Path
 
 import click
@@ -254,26 +253,11 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
 
     if y0 is None:
         click.echo(f"rotorrub: no --initial: starting from the end of a transient from rest at {param} = {start:g}", err=True)
-    bar = None
-    if not quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(total=None, unit="pt", file=sys.stderr, dynamic_ncols=True, desc="continue")  # branch switching adds branches
-
-    def progress(n_branch: int, value: float) -> None:
-        if bar is not None:
-            bar.update(1)
-            bar.set_postfix_str(f"period-{n_branch} at {param} = {value:.6g}")
-
-    try:
-        with one_line_errors():
-            try:
-                r = run_branch(p, spec, progress=progress)
-            except ParameterError as exc:
-                fail(as_option(exc))
-    finally:
-        if bar is not None:
-            bar.close()
+    with one_line_errors():
+        try:
+            r = run_branch(p, spec, progress=not quiet)
+        except ParameterError as exc:
+            fail(as_option(exc))
     with one_line_errors():
         if out:
             r.plot(out, coordinate=coord, background=bg)
@@ -303,15 +287,10 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
             fail(f"--bifurcation: the branch has {len(bifs)} bifurcation(s) (indices 0..{len(bifs) - 1}); nothing to trace at {bif_index}")
         from ..rotor.orbits import run_curve
 
-        bar2 = None if quiet else __import__("tqdm").tqdm(total=max_points, unit="pt", file=sys.stderr, dynamic_ncols=True, desc="curve")
         try:
-            curve = run_curve(p, bifs[bif_index], curve_spec,
-                              progress=(lambda a, b: bar2.update(1)) if bar2 is not None else None)
+            curve = run_curve(p, bifs[bif_index], curve_spec, progress=not quiet)
         except (ParameterError, ValueError) as exc:
             fail(as_option(exc))
-        finally:
-            if bar2 is not None:
-                bar2.close()
         s["curve"] = {"param": param, "param2": param2, "bifurcation": bif_index, **curve.summary()}
         if curve_out:
             from ..rotor.plots.orbits import plot_curve

@@ -102,7 +102,7 @@ def calibrate(out, c_text, mu_text, top, rigid_step, stator_step, workers, prese
     try:
         with one_line_errors(f"; the finished candidates are in {str(Path(out) / 'calibration.json')!r}: "
                               "rerun the same command to continue"):
-            ranked = Calibration(plan, out, executor=pool, progress=lambda t: click.echo(t, err=True)).run()
+            ranked = Calibration(plan, out, executor=pool, say=lambda t: click.echo(t, err=True)).run()
     finally:
         pool.close()
     best = ranked[0]

@@ -219,7 +219,7 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
             bar = tqdm(total=total, unit="rev", file=sys.stderr, dynamic_ncols=True, smoothing=0.05, desc="runup")
         offset = 0
 
-        def progress(done: int) -> None:
+        def progress(done: int, total: int) -> None:  # one bar over the run and its way back
             bar.n = offset + done
             bar.refresh()
 

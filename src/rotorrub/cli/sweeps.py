@@ -221,7 +221,7 @@ def _sweep_spec(o: SweepOptions):
 
 
 def _run_sweep(o: SweepOptions):
-    """Validate (:func:`_sweep_spec`), load the kernels, run the sweep on the chosen executor; return the SweepRun."""
+    """Validate (:func:`_sweep_spec`), load the kernels, run the sweep on the chosen executor; return the SweepResult."""
     spec, resume, estimate = _sweep_spec(o)
     if not resume:
         announce_long(estimate)

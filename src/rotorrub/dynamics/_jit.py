@@ -88,7 +88,7 @@ _drop_stale_cache()
 FASTMATH = {"contract", "reassoc", "arcp", "nsz", "afn"}  # not "nnan"/"ninf": NaN and inf checks must hold
 # Without reassociation, for code whose association order was chosen for a
 # short dependency chain (the rotor's right-hand side: with "reassoc" LLVM moved
-# a division behind the atan, 7 % of a DOPRI5 step).
+# a division behind the atan, which lengthened the chain and slowed every step).
 FASTMATH_ORDERED = {"contract", "arcp", "nsz", "afn"}
 
 

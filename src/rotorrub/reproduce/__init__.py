@@ -12,19 +12,23 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from ..rotor.progress import Progress
+
 
 def reproduce(out: str | Path, quick: bool = False, *, workers: int | None = None, rigid_preset: str | None = None,
-              stator_preset: str | None = None, progress: bool = False) -> dict[str, Any]:
+              stator_preset: str | None = None, progress: Progress = None) -> dict[str, Any]:
     """Regenerate the paper's Figs 4-19 and the report into ``out``; returns the findings (as ``findings.json``).
 
     >>> f = rotorrub.reproduce("report", quick=True)
     >>> f["scores"]["rigid"]["agree"], f["scores"]["rigid"]["scored"]
 
     Presets default to ``paper-rigid-calibrated`` / ``paper-stator-calibrated``.
-    Sweeps are kept in ``out/data`` and resumed when run again.
+    Sweeps are kept in ``out/data`` and resumed when run again. ``progress``:
+    each sweep's and basin run's (:mod:`rotorrub.rotor.progress`); ``True``
+    also prints what is being done.
     """
     from .plan import make_plan
     from .run import Reproduction
 
     plan = make_plan(quick, rigid_preset, stator_preset)
-    return Reproduction(plan, out, workers=workers, say=print if progress else None, progress=progress).run()
+    return Reproduction(plan, out, workers=workers, say=print if progress is True else None, progress=progress).run()

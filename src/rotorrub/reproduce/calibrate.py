@@ -2,7 +2,7 @@
 
 The paper prints no bearing data, and with the values assumed in the
 presets the disk already rubs at 100 rad/s, where the paper reports no rub
-below 226.6 rad/s (MODEL.md section 6). The search, in two stages:
+below 226.6 rad/s (docs/model.md section 6). The search, in two stages:
 
 1. **Rub onset** on a grid of (c, mu): a fresh speed sweep over
    100-400 rad/s (``rub_step`` apart). Its score ``rub_mismatch`` is the
@@ -10,14 +10,14 @@ below 226.6 rad/s (MODEL.md section 6). The search, in two stages:
    "no rub up to 226.5 rad/s, rub from 226.6 rad/s".
 2. **Regime sequence** for the ``top`` candidates of stage 1 (lowest
    ``rub_mismatch``, ties by the onset nearer 226.6): classified sweeps of
-   both models over the paper's ranges, scored against MODEL.md section 7
+   both models over the paper's ranges, scored against docs/model.md section 7
    by the rules of :mod:`.claims`. The objective (lower is better) is
 
    ``J = rub_mismatch + (1 - A_rigid) + (1 - A_stator)``
 
    with ``A`` the share of scored speeds that agree. The best ``J`` wins.
 
-``mu`` and ``c`` are the two unknowns the issue names; ``R`` and ``L``
+``mu`` and ``c`` are the two unknowns (the paper gives no bearing data); ``R`` and ``L``
 stay at the preset values: the film force scales with ``mu R L^3 / c^2``
 at a given dimensionless journal position, so ``mu`` stands in for them
 there (though not for the clearance ``c``, which also scales the
@@ -33,7 +33,7 @@ import json
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -120,12 +120,12 @@ def _regimes(ds) -> tuple[list, list]:
 class Calibration:
     """A resumable search; ``run()`` does what is missing and returns the ranked candidates."""
 
-    def __init__(self, plan: CalibrationPlan, out: str | Path, executor=None, progress=None) -> None:
+    def __init__(self, plan: CalibrationPlan, out: str | Path, executor=None, say: Callable[[str], None] | None = None) -> None:
         self.plan = plan
         self.out = Path(out)
         own_folder(self.out, "--out", "calibration", signature=RESULT_FILE)
         self.executor = executor
-        self.say = progress or (lambda text: None)
+        self.say = say or (lambda text: None)
         self.done: dict[str, Candidate] = {}
         path = self.out / RESULT_FILE
         if path.exists():

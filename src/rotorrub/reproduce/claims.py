@@ -1,6 +1,6 @@
 """What the paper states, as data, and how our regimes are scored against it.
 
-The stated speed ranges are MODEL.md section 7 (paper section 3), in the
+The stated speed ranges are docs/model.md section 7 (paper section 3), in the
 order the paper states them, with its slips corrected ("642.8 to 609.2"
 is 609.2-642.8). Scoring rules (also printed in the report):
 

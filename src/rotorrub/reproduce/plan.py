@@ -31,7 +31,7 @@ class SpeedFigure:
     caption: str
 
 
-STIFF_KS = 7.5e10  # N/m, Fig. 19 (MODEL.md section 6: the text's 7.5e6 is a slip)
+STIFF_KS = 7.5e10  # N/m, Fig. 19 (docs/model.md section 6: the text's 7.5e6 is a slip)
 
 FIGURES: tuple[SweepFigure | SpeedFigure, ...] = (
     SweepFigure(4, "rigid", "x1", 100.0, 1000.0, "Bifurcation diagram of the rotor-bearing system with the initial deflection, considering nonlinear oil film pressure (rigid stator), x1 against shaft speed, 100-1000 rad/s"),

@@ -21,6 +21,7 @@ import numpy as np
 from ..version import __version__
 from ..files.outputs import check_replaceable, own_folder, remove_tree, save_figure, write_text
 from ..rotor.params import load_params
+from ..rotor.progress import Progress
 from ..sweeps.grid import grid_range
 from .claims import CLAIMS, RIGID_CLAIMS, STATOR_CLAIMS, our_label, rub_onset, score
 from .plan import FIGURES, STIFF_KS, ReproducePlan, SpeedFigure, SweepFigure
@@ -38,7 +39,7 @@ class Reproduction:
     """One run into ``out``; :meth:`run` computes what is missing, then writes the report."""
 
     def __init__(self, plan: ReproducePlan, out: str | Path, workers: int | None = None,
-                 say: Callable[[str], None] | None = None, progress: bool = False) -> None:
+                 say: Callable[[str], None] | None = None, progress: Progress = None) -> None:
         self.plan = plan
         self.out = Path(out)
         self.data = self.out / "data"
@@ -372,7 +373,7 @@ class Reproduction:
         """The period-1 orbit followed in speed (pseudo-arclength, Floquet multipliers) for each model.
 
         Every bifurcation is listed with its speed beside the nearest
-        transition speed the paper states (MODEL.md section 7: the bounds of
+        transition speed the paper states (docs/model.md section 7: the bounds of
         its ranges), and the speeds where a stable orbit coexists with what
         the sweep from rest found are marked (:func:`rotorrub.rotor.orbits.branch_findings`).
         """

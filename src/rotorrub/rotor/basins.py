@@ -66,6 +66,7 @@ from .specs.basins import (
 from ..dynamics.numbers import finite_or_none
 from .params import ParameterError, Params
 from .params.schema import check_params
+from .progress import Progress, Reporter
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -229,7 +230,7 @@ def category_label(regime: str | None, period: int | None) -> str:
 
 
 @dataclass
-class RotorBasins:
+class BasinsResult:
     """Attractors of the rotor at one speed and the starts that reach each.
 
     ``starts`` (N, states) in simulate's units; ``assignment.labels`` the
@@ -405,9 +406,9 @@ def rotor_basins(
     solver: Solver | None = None,
     lyapunov_periods: int = BASIN_LYAPUNOV_PERIODS,
     executor: Any | None = None,
-    progress: Callable[[int], None] | None = None,
+    progress: Progress = None,
     known: list[Attractor] | None = None,
-) -> RotorBasins:
+) -> BasinsResult:
     """Basins of the rotor at ``speed`` [rad/s]: on a ``grid`` ({state: (lo, hi, n)}) or
     ``samples`` random starts in a ``box`` ({state: (lo, hi)}, ``seed``).
 
@@ -425,12 +426,13 @@ def rotor_basins(
     return run_basins(params, spec, executor=executor, progress=progress, known=known)
 
 
-def run_basins(params: Params, spec: BasinsSpec, *, executor: Any | None = None, progress: Callable[[int], None] | None = None,
-               known: list[Attractor] | None = None) -> RotorBasins:
+def run_basins(params: Params, spec: BasinsSpec, *, executor: Any | None = None, progress: Progress = None,
+               known: list[Attractor] | None = None) -> BasinsResult:
     """Run a validated :class:`~rotorrub.rotor.specs.basins.BasinsSpec` (what :func:`rotor_basins` does after building one).
 
-    ``executor``: where the blocks of starts run (None: here); ``progress(k)``
-    after each block of ``k`` starts; ``known`` attractors prime the early stop.
+    ``executor``: where the blocks of starts run (None: here); ``progress`` by
+    start, after each block (:mod:`rotorrub.rotor.progress`); ``known``
+    attractors prime the early stop.
     """
     params = check_params(params, "run_basins")
     settings = _settings(spec.transient, spec.periods, spec.early_stop)
@@ -440,17 +442,19 @@ def run_basins(params: Params, spec: BasinsSpec, *, executor: Any | None = None,
         starts, names, axes = rotor_grid(params, spec.grid, spec.initial)
     else:
         starts = rotor_box(params, spec.box or {}, spec.samples, spec.seed, spec.initial)
-    res = assign(RotorMap(params, spec.speed), spec.solver, starts, settings, known=known, executor=executor, progress=progress)
+    with Reporter(progress, len(starts), "basins", "start") as report:
+        res = assign(RotorMap(params, spec.speed), spec.solver, starts, settings, known=known, executor=executor,
+                     progress=report.advance)
     return _finish(params, spec.speed, starts, res, settings, spec.solver, names, axes, spec.eps, spec.seed, spec.box,
                    spec.lyapunov_periods)
 
 
-def _finish(params, speed, starts, res, settings, solver, names, axes, eps, seed, box, lyapunov_periods) -> RotorBasins:
+def _finish(params, speed, starts, res, settings, solver, names, axes, eps, seed, box, lyapunov_periods) -> BasinsResult:
     descriptions = [describe(params, speed, a, solver=solver, lyapunov_periods=lyapunov_periods) for a in res.attractors]
     entropy = None
     if len(axes) == 2 and min(v.size for v in axes) >= eps:
         entropy = basin_entropy(res.labels.reshape(axes[0].size, axes[1].size), eps)
-    return RotorBasins(params=params, speed=speed, starts=starts, assignment=res, descriptions=descriptions,
+    return BasinsResult(params=params, speed=speed, starts=starts, assignment=res, descriptions=descriptions,
                        settings=settings, solver=solver, grid_names=names, grid_axes=axes, entropy=entropy,
                        seed=seed, box=dict(box) if box else None)
 
@@ -458,7 +462,7 @@ def _finish(params, speed, starts, res, settings, solver, names, axes, eps, seed
 # ---- basin stability -------------------------------------------------------------------
 
 
-def basin_stability(result: RotorBasins, attractor_id: int, size: float, samples: int, seed: int | None = 0,
+def basin_stability(result: BasinsResult, attractor_id: int, size: float, samples: int, seed: int | None = 0,
                     coords: Sequence[str] = ("x1", "dx1", "y1", "dy1"), executor: Any | None = None) -> dict[str, Any]:
     """Share of disturbances of ``size`` (uniform in [-size, size] on ``coords``, lengths / h and
     d/dtau) about the stroboscopic points of attractor ``attractor_id`` that return to it.
@@ -490,12 +494,12 @@ def basin_stability(result: RotorBasins, attractor_id: int, size: float, samples
 
 
 @dataclass
-class RotorFractions:
+class FractionsResult:
     """Basin fractions over shaft speed; attractor ids matched from one speed to the next."""
 
     params: Params
     speeds: np.ndarray
-    results: list[RotorBasins]
+    results: list[BasinsResult]
     branches: Any = None  # hook: stable branches of rotorrub.dynamics.orbits (see compare_with_branches), drawn by plot()
 
     def summary(self) -> dict[str, Any]:
@@ -535,11 +539,11 @@ def rotor_fractions(
     lyapunov_periods: int = BASIN_LYAPUNOV_PERIODS,
     threshold: float = FRACTION_THRESHOLD,
     executor: Any | None = None,
-    progress: Callable[[int], None] | None = None,
+    progress: Progress = None,
     store: str | os.PathLike | None = None,
     resume: bool = False,
     overwrite: bool = False,
-) -> RotorFractions:
+) -> FractionsResult:
     """Basin fractions at each of ``speeds`` [rad/s], the same random starts at every speed.
 
     Attractors are seeded from the previous speed's and matched to them by
@@ -563,12 +567,13 @@ def rotor_fractions(
 
 
 def run_fractions(params: Params, spec: FractionsSpec, *, executor: Any | None = None,
-                  progress: Callable[[int], None] | None = None, store: str | os.PathLike | None = None,
+                  progress: Progress = None, store: str | os.PathLike | None = None,
                   resume: bool = False, overwrite: bool = False,
-                  say: Callable[[str], None] | None = None) -> RotorFractions:
+                  say: Callable[[str], None] | None = None) -> FractionsResult:
     """Run a validated :class:`~rotorrub.rotor.specs.basins.FractionsSpec` (what :func:`rotor_fractions` does after building one).
 
-    ``say``: where a resume reports the stored speeds it found damaged (e.g. a print to stderr).
+    ``progress`` by start, the starts of every speed counted (:mod:`rotorrub.rotor.progress`); ``say``:
+    where a resume reports the stored speeds it found damaged (e.g. a print to stderr).
     """
     params = check_params(params, "run_fractions")
     if store is None:
@@ -580,7 +585,7 @@ def run_fractions(params: Params, spec: FractionsSpec, *, executor: Any | None =
 
 
 def _run_fractions(params: Params, spec: FractionsSpec, executor, progress, store, resume: bool, overwrite: bool,
-                   say) -> RotorFractions:
+                   say) -> FractionsResult:
     speeds = np.array(spec.speeds)
     box, samples, seed, initial, solver = spec.box, spec.samples, spec.seed, spec.initial, spec.solver
     settings = _settings(spec.transient, spec.periods, True)
@@ -589,7 +594,7 @@ def _run_fractions(params: Params, spec: FractionsSpec, executor, progress, stor
                    "samples": int(samples), "seed": seed, "initial": dict(initial or {}), "mapper": settings.__dict__,
                    "lyapunov_periods": int(spec.lyapunov_periods), "threshold": float(spec.threshold),
                    "parameters": params.to_dict(), "solver": _describe_solver(solver)}
-    results: list[RotorBasins] = []
+    results: list[BasinsResult] = []
     if store is not None:
         results = _open_fractions(store, fingerprint, resume, overwrite, say, params, starts, settings, solver, seed, box)
     done = len(results)
@@ -603,10 +608,11 @@ def _run_fractions(params: Params, spec: FractionsSpec, executor, progress, stor
 
     previous = [Attractor(a.points.copy(), a.period, a.tol, a.scale, a.id) for a in results[-1].attractors] if results else None
     next_id = 1 + max((a.id for r in results for a in r.attractors), default=0)
-    continue_fractions(None, speeds[done:], solver, starts, settings, executor=executor, progress=progress,
-                       system_factory=lambda v: RotorMap(params, float(v)), threshold=spec.threshold,
-                       previous=previous, next_id=next_id, on_step=finish)
-    return RotorFractions(params=params, speeds=speeds, results=results)
+    with Reporter(progress, len(starts) * len(speeds), "basins", "start", initial=len(starts) * done) as report:
+        continue_fractions(None, speeds[done:], solver, starts, settings, executor=executor, progress=report.advance,
+                           system_factory=lambda v: RotorMap(params, float(v)), threshold=spec.threshold,
+                           previous=previous, next_id=next_id, on_step=finish)
+    return FractionsResult(params=params, speeds=speeds, results=results)
 
 
 def _describe_solver(solver: Solver) -> dict:
@@ -616,7 +622,7 @@ def _describe_solver(solver: Solver) -> dict:
 
 
 def _open_fractions(store, fingerprint: dict, resume: bool, overwrite: bool, say, params, starts, settings, solver, seed,
-                    box) -> list[RotorBasins]:
+                    box) -> list[BasinsResult]:
     """Create the store (:class:`rotorrub.files.stores.Store`) or read its finished, verified speeds."""
     import zarr
 
@@ -658,7 +664,7 @@ def _open_fractions(store, fingerprint: dict, resume: bool, overwrite: bool, say
     return [_read_step(path, i, params, starts, settings, solver, seed, box) for i in range(finished)]
 
 
-def _write_step(store, index: int, r: RotorBasins) -> None:
+def _write_step(store, index: int, r: BasinsResult) -> None:
     import zarr
 
     from ..files.stores import quiet_zarr
@@ -670,7 +676,7 @@ def _write_step(store, index: int, r: RotorBasins) -> None:
     zarr.open_group(os.fspath(store), mode="a", use_consolidated=False).attrs["finished"] = index + 1
 
 
-def _read_step(path: str, index: int, params, starts, settings, solver, seed, box) -> RotorBasins:
+def _read_step(path: str, index: int, params, starts, settings, solver, seed, box) -> BasinsResult:
     import xarray as xr
 
     from ..dynamics.system import STATUS_NAMES
@@ -687,7 +693,7 @@ def _read_step(path: str, index: int, params, starts, settings, solver, seed, bo
     status = np.array([STATUS_NAMES.get(int(c), "not-computed") for c in ds["status"].values.ravel()], dtype=object)
     res = Assignment(labels=ds["label"].values.ravel().astype(np.int64), status=status,
                      periods=ds["revolutions"].values.ravel().astype(np.int64), attractors=atts)
-    return RotorBasins(params=params, speed=float(ds.attrs["speed"]), starts=starts, assignment=res,
+    return BasinsResult(params=params, speed=float(ds.attrs["speed"]), starts=starts, assignment=res,
                        descriptions=json.loads(ds.attrs["descriptions_json"]), settings=settings, solver=solver,
                        seed=seed, box=dict(box) if box else None)
 
@@ -695,7 +701,7 @@ def _read_step(path: str, index: int, params, starts, settings, solver, seed, bo
 # ---- against the continuation of periodic orbits (rotorrub.dynamics.orbits, once available) ---------------
 
 
-def compare_with_branches(result: RotorFractions, branches: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+def compare_with_branches(result: FractionsResult, branches: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """Check every stable orbit of a continuation against the attractors found at its speed.
 
     ``branches``: one mapping per branch with ``label`` (str), ``speeds``
@@ -725,10 +731,10 @@ def compare_with_branches(result: RotorFractions, branches: Sequence[Mapping[str
     return out
 
 
-# ---- for the reproduction (issue 16 item 5) ---------------------------------------------------
+# ---- for the reproduction ---------------------------------------------------
 
 
-def categories(result: RotorBasins) -> list[dict[str, Any]]:
+def categories(result: BasinsResult) -> list[dict[str, Any]]:
     """Every start of one speed in one category: the attractors grouped by category (``period-n``,
     ``quasi-periodic``, ``chaotic``, ...; :func:`category_label`), then ``unresolved`` and ``failed``
     (with the failure ``kind`` counted), each with :func:`share_json`'s fraction and interval.
@@ -774,13 +780,6 @@ def chaotic_basin_fraction(params: Params, speeds: Sequence[float], *, samples: 
 
 # The compiled layers load on first use (simulation imports the integrator), so that the command
 # line can check its starts before the kernels load.
-def check_speed(speed: float) -> float:
-    """:func:`rotorrub.rotor.simulation.check_speed`."""
-    from .simulation import check_speed as check
-
-    return check(speed)
-
-
 def initial_state(params: Params, y0: np.ndarray | None = None) -> np.ndarray:
     """:func:`rotorrub.rotor.simulation.initial_state` (a pinned journal held at zero)."""
     y = np.zeros(params.n_states) if y0 is None else np.array(y0, dtype=float)

@@ -18,16 +18,17 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
-# Seconds per revolution, the fastest measured (0.20-1.4 ms for simulate at rtol 1e-7; 2.0-3.5 ms
-# for the tangent Lyapunov estimate; sweeps run at rtol 1e-6, about a third fewer steps).
+# Seconds per revolution on a fast core, the low end of what the benchmarks print (benchmarks/integrate.py
+# for simulate at rtol 1e-7, benchmarks/lyapunov.py for the tangent estimate; sweeps run at rtol 1e-6,
+# which takes fewer steps): a lower bound, so an estimate never refuses a run that would fit.
 SIMULATE_S_PER_REV = 2.0e-4
 LYAPUNOV_S_PER_REV = 2.0e-3
 SWEEP_S_PER_REV = 1.3e-4
-# A run-up revolution: 4.7 s of CPU for the 24,829 revolutions of benchmarks/runup.py (paper-rigid-calibrated,
-# 100-2500 rad/s at 20 rad/s^2, 248 steps per revolution).
+# A run-up revolution: the CPU per revolution benchmarks/runup.py prints for its default run
+# (paper-rigid-calibrated, 100-2500 rad/s at 20 rad/s^2).
 RUNUP_S_PER_REV = 1.9e-4
-# A dense sample of a run-up, interpolated, tracked and summarised: 1.6 us measured (279 revolutions at 32 and
-# at 2048 samples per revolution, 0.9 s apart), which dominates from about 200 samples per revolution.
+# A dense sample of a run-up, interpolated, tracked and summarised: the difference of a run-up at 32 and
+# at 2048 samples per revolution, per sample; it dominates the cost at a few hundred samples per revolution.
 RUNUP_S_PER_SAMPLE = 1.0e-6
 
 SWEEP_POINT_ARRAYS = 20  # a store's per-point arrays (18, rotorrub.sweeps.worker.POINT_VARIABLES) and coordinates
@@ -168,9 +169,9 @@ def disk_refusal(points: int, periods: int, n_states: int, folder: str | os.Path
 
 BASIN_ATTRACTORS = 4  # attractors described per speed in the estimate (each: a simulation and, if not periodic, an exponent)
 BASIN_DESCRIBE_PERIODS = 100  # revolutions simulated to describe an attractor (rotorrub.rotor.basins.DESCRIBE_PERIODS)
-SHOOTING_S_PER_REV = LYAPUNOV_S_PER_REV  # one revolution with the monodromy's tangents (about 3 ms at rtol 1e-9)
+SHOOTING_S_PER_REV = LYAPUNOV_S_PER_REV  # one revolution with the monodromy's tangents (benchmarks/orbits.py, item 2)
 SHOOTING_EVALUATIONS = 9  # the most period-map evaluations of one continuation point (corrector, 8 steps + 1)
-ORBIT_START_TRANSIENT = 500  # revolutions from rest before shooting, at most (rotorrub.rotor.orbits.START_TRANSIENT)
+ORBIT_START_TRANSIENT = 500  # revolutions from rest before shooting, at most (rotorrub.rotor.orbits.start_from_rest)
 
 
 def basins_estimate(starts: int, speeds: int, transient: int, periods: int, lyapunov_periods: int, n_states: int,

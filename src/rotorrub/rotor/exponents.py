@@ -16,7 +16,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..dynamics.lyapunov import LyapunovResult, lyapunov_system
+from ..dynamics import lyapunov as generic
+from ..dynamics.lyapunov import lyapunov_system
 from ..dynamics.integrate import Solver
 from .specs import LYAPUNOV_PERIODS, LYAPUNOV_TRANSIENT, LyapunovSpec
 from .models import rotor_system
@@ -30,14 +31,14 @@ if TYPE_CHECKING:
 
 
 @dataclass
-class RotorLyapunov:
+class LyapunovResult:
     """Exponent of the rotor at ``speed`` [rad/s]; ``mle`` and ``uncertainty`` per revolution."""
 
     params: Params
     speed: float
     transient: int
     periods: int
-    result: LyapunovResult
+    result: generic.LyapunovResult  # the generic estimate, per unit tau
 
     @property
     def mle(self) -> float:
@@ -101,7 +102,7 @@ def rotor_lyapunov(
     estimator: str = "tangent",
     solver: Solver | None = None,
     y0: np.ndarray | None = None,
-) -> RotorLyapunov:
+) -> LyapunovResult:
     """Largest Lyapunov exponent of the rotor at ``speed`` [rad/s].
 
     ``transient`` revolutions from ``y0`` (default: at rest, centred) are
@@ -121,7 +122,7 @@ def rotor_lyapunov(
     return run_lyapunov(params, spec)
 
 
-def run_lyapunov(params: Params, spec: LyapunovSpec) -> RotorLyapunov:
+def run_lyapunov(params: Params, spec: LyapunovSpec) -> LyapunovResult:
     """Run a validated :class:`~rotorrub.rotor.specs.LyapunovSpec` (what :func:`rotor_lyapunov` does after building one)."""
     check_params(params, "rotor_lyapunov")
     spec.check_states(params.n_states)
@@ -136,4 +137,4 @@ def run_lyapunov(params: Params, spec: LyapunovSpec) -> RotorLyapunov:
         estimator=spec.estimator,
         solver=spec.solver,
     )
-    return RotorLyapunov(params=params, speed=speed, transient=int(transient), periods=int(periods), result=res)
+    return LyapunovResult(params=params, speed=speed, transient=int(transient), periods=int(periods), result=res)

@@ -40,14 +40,12 @@ from .models.rotor import ACC_MAX_RADIUS, ACC_MIN_AMPLITUDE
 from ..dynamics.orbits import Branch, Orbit, continue_branch, find_orbit
 from .params import ParameterError, Params
 from .params.schema import check_params
+from .progress import Progress, Reporter
 from .params.nondim import coefficients
 from .simulation import check_speed, failure_kind, initial_state, simulate
 
 if TYPE_CHECKING:
     import xarray as xr
-
-START_TRANSIENT = 500  # most revolutions from rest before shooting (ends early once the samples repeat)
-
 
 def _frozen(params: Params) -> tuple[int, ...]:
     return (4, 5, 6, 7) if params.bearing == "rigid" else ()
@@ -76,7 +74,7 @@ def start_from_rest(params: Params, speed: float, n: int = 1, solver: Solver | N
 
 
 @dataclass
-class RotorOrbit:
+class OrbitResult:
     """A periodic orbit of the rotor at ``speed`` [rad/s] (see :class:`rotorrub.dynamics.orbits.Orbit`)."""
 
     params: Params
@@ -153,7 +151,7 @@ def rotor_orbit(
     solver: Solver | None = None,
     tol: float = ORBIT_TOL,
     max_iter: int = ORBIT_MAX_ITER,
-) -> RotorOrbit:
+) -> OrbitResult:
     """The rotor's period-``n`` orbit at ``speed`` [rad/s] near ``y0`` and its Floquet multipliers.
 
     ``y0``: dimensionless state at tau = 0 (lengths / h, d/dtau); default:
@@ -171,7 +169,7 @@ def rotor_orbit(
     return run_orbit(params, spec)
 
 
-def run_orbit(params: Params, spec: OrbitSpec) -> RotorOrbit:
+def run_orbit(params: Params, spec: OrbitSpec) -> OrbitResult:
     """Run a validated :class:`~rotorrub.rotor.specs.orbits.OrbitSpec` (what :func:`rotor_orbit` does after building one)."""
     params = check_params(params, "run_orbit")
     speed, n = spec.speed, spec.n
@@ -185,11 +183,11 @@ def run_orbit(params: Params, spec: OrbitSpec) -> RotorOrbit:
                           p=system.p, message=f"the transient from rest failed: {msg}")
             # The failed run is the transient (simulate's method), not a shooting run: its tolerance says
             # whether a bearing failure is trusted.
-            return RotorOrbit(params, speed, orbit, start, default_solver())
+            return OrbitResult(params, speed, orbit, start, default_solver())
     else:
         y, start = initial_state(params, spec.y0), "given"
     orbit = find_orbit(system, y, n=n, solver=spec.solver, tol=spec.tol, max_iter=spec.max_iter, frozen=_frozen(params))
-    return RotorOrbit(params, speed, orbit, start, spec.solver)
+    return OrbitResult(params, speed, orbit, start, spec.solver)
 
 
 def _parameter_function(params: Params, spec: BranchSpec) -> Callable[[float], np.ndarray]:
@@ -214,7 +212,7 @@ _full_rub.detail = "the orbit's smallest |disk| reaches h: full annular rub begi
 
 
 @dataclass
-class RotorBranch:
+class BranchResult:
     """Branches of rotor orbits in ``param`` (see :class:`rotorrub.dynamics.orbits.Branch`), with the JSON and dataset views."""
 
     params: Params
@@ -319,8 +317,8 @@ def rotor_branch(
     tol: float = ORBIT_TOL,
     switch: bool = True,
     max_period: int = BRANCH_MAX_PERIOD,
-    progress: Callable[[int, float], None] | None = None,
-) -> RotorBranch:
+    progress: Progress = None,
+) -> BranchResult:
     """Continue the rotor's period-``n`` orbit in ``param`` from ``start`` to ``to`` (see :func:`rotorrub.dynamics.orbits.continue_branch`).
 
     ``param="speed"`` [rad/s] (``start`` required) or any numeric key of the
@@ -343,10 +341,11 @@ def rotor_branch(
     return run_branch(params, spec, progress=progress)
 
 
-def run_branch(params: Params, spec: BranchSpec, progress: Callable[[int, float], None] | None = None) -> RotorBranch:
+def run_branch(params: Params, spec: BranchSpec, *, progress: Progress = None) -> BranchResult:
     """Run a validated :class:`~rotorrub.rotor.specs.orbits.BranchSpec` (what :func:`rotor_branch` does after building one).
 
-    ``progress(n, value)`` is called after each point (``n``: the branch's period).
+    ``progress`` by point, after each (:mod:`rotorrub.rotor.progress`; the total is ``max_points``
+    without branch switching, unknown (0) with it).
     """
     params = check_params(params, "run_branch")
     spec.check_params(params)
@@ -362,20 +361,22 @@ def run_branch(params: Params, spec: BranchSpec, progress: Callable[[int, float]
         y, st, msg = start_from_rest(at, run_speed, n)
         note = "transient from rest"
         if st != "ok":
-            return RotorBranch(params, param, spec.speed, Branch(n=n, status=st, message=f"the transient from rest failed: {msg}"),
+            return BranchResult(params, param, spec.speed, Branch(n=n, status=st, message=f"the transient from rest failed: {msg}"),
                                solver, note)
     else:
         y, note = initial_state(params, spec.y0), "given"
     tests = {"grazing": _grazing}
     if params.stator == "rigid":
         tests["grazing-full-rub"] = _full_rub
-    br = continue_branch(system, y, None, param=p_of, to=spec.to, start=start, n=n, solver=solver,
-                         step=spec.step, max_points=spec.max_points, tol=spec.tol, tests=tests, switch=spec.switch,
-                         max_period=spec.max_period, frozen=_frozen(params), progress=progress)
-    return RotorBranch(params, param, spec.speed, br, solver, note)
+    with Reporter(progress, 0 if spec.switch else spec.max_points, "continue", "pt") as report:
+        br = continue_branch(system, y, None, param=p_of, to=spec.to, start=start, n=n, solver=solver,
+                             step=spec.step, max_points=spec.max_points, tol=spec.tol, tests=tests, switch=spec.switch,
+                             max_period=spec.max_period, frozen=_frozen(params),
+                             progress=lambda n_branch, value: report.advance(1, f"period-{n_branch} at {param} = {value:.6g}"))
+    return BranchResult(params, param, spec.speed, br, solver, note)
 
 
-def stable_orbits_at(result: RotorBranch, speeds, *, skip: Callable[[float, np.ndarray], bool] | None = None) -> list[dict[str, Any]]:
+def stable_orbits_at(result: BranchResult, speeds, *, skip: Callable[[float, np.ndarray], bool] | None = None) -> list[dict[str, Any]]:
     """The branch's stable orbits at given ``speeds`` [rad/s] (where the branch passes them stably).
 
     Branch points do not land on given speeds: between two stable
@@ -403,7 +404,7 @@ def stable_orbits_at(result: RotorBranch, speeds, *, skip: Callable[[float, np.n
     return out
 
 
-def branch_findings(result: RotorBranch, sweep: xr.Dataset | None = None, *, coordinate: str = "x1",
+def branch_findings(result: BranchResult, sweep: xr.Dataset | None = None, *, coordinate: str = "x1",
                     rtol: float = 1e-3) -> dict[str, Any]:
     """What the reproduction reports of a speed branch: every bifurcation, and where a stable orbit coexists.
 
@@ -466,11 +467,11 @@ def rotor_curve(
     step: float = BRANCH_STEP,
     max_points: int = CURVE_MAX_POINTS,
     solver: Solver | None = None,
-    progress: Callable[[float, float], None] | None = None,
+    progress: Progress = None,
 ):
     """The curve of a located bifurcation of a rotor branch in the plane (``param``, ``param2``).
 
-    ``bifurcation``: one of :attr:`RotorBranch.bifurcations` (fold, period
+    ``bifurcation``: one of :attr:`BranchResult.bifurcations` (fold, period
     doubling, Neimark-Sacker or grazing; branch points are refused) found on a
     branch in ``param``. ``param2`` (a numeric key, SI) goes from its value in
     ``params`` (or ``start2``) towards ``to2``; ``param`` follows the curve.
@@ -486,8 +487,11 @@ def rotor_curve(
     return run_curve(params, bifurcation, spec, progress=progress)
 
 
-def run_curve(params: Params, bifurcation, spec: CurveSpec, progress: Callable[[float, float], None] | None = None):
-    """Run a validated :class:`~rotorrub.rotor.specs.orbits.CurveSpec` from ``bifurcation`` (what :func:`rotor_curve` does)."""
+def run_curve(params: Params, bifurcation, spec: CurveSpec, *, progress: Progress = None):
+    """Run a validated :class:`~rotorrub.rotor.specs.orbits.CurveSpec` from ``bifurcation`` (what :func:`rotor_curve` does).
+
+    ``progress`` by point, after each, out of at most ``max_points`` (:mod:`rotorrub.rotor.progress`).
+    """
     from ..dynamics.orbits.curves import continue_curve
 
     spec.check_params(params)
@@ -504,7 +508,8 @@ def run_curve(params: Params, bifurcation, spec: CurveSpec, progress: Callable[[
         raise ParameterError(f"to2: {exc}") from None
     base_speed = bifurcation.value if param == "speed" else spec.speed
     system = rotor_system(params, base_speed)
-    return continue_curve(system, bifurcation.state, None, bifurcation=bifurcation, test=_rotor_test(bifurcation.kind),
-                          p_of2=p_of2, start=bifurcation.value, start2=spec.start2_value(params), to2=spec.to2,
-                          solver=spec.solver, step=spec.step, max_points=spec.max_points,
-                          frozen=_frozen(params), progress=progress)
+    with Reporter(progress, spec.max_points, "curve", "pt") as report:
+        return continue_curve(system, bifurcation.state, None, bifurcation=bifurcation, test=_rotor_test(bifurcation.kind),
+                              p_of2=p_of2, start=bifurcation.value, start2=spec.start2_value(params), to2=spec.to2,
+                              solver=spec.solver, step=spec.step, max_points=spec.max_points,
+                              frozen=_frozen(params), progress=lambda a, b: report.advance())

@@ -23,6 +23,7 @@ from ..dynamics.integrate import Output, Settle, Solver, Trajectory, integrate
 from ..dynamics.integrate.settle import history_length, settled_period_n
 from ..dynamics.integrate.solvers import describe as describe_solver
 from .specs import (  # noqa: F401  (check_speed, default_solver: public names of this module too)
+    DEFAULT_MAX_TRANSIENT,
     DEFAULT_PERIODS,
     DEFAULT_SAMPLES_PER_PERIOD,
     DEFAULT_TRANSIENT,
@@ -49,8 +50,6 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 FULL_RUB_FRACTION = 0.999  # contact this share of the time or more is a full (annular) rub
-# Failure statuses of the numerics: the integrator, not the rotor, stopped the run.
-NUMERICAL_FAILURES = ("blow-up", "step-underflow", "max-steps")
 # A bearing failure is trusted as physical only from a solver with error control at
 # rtol <= LOOSE_RTOL: looser steps (or RK4's uncontrolled ones) can carry the
 # journal out of the bearing by their own error (rtol 1 did, at a speed where
@@ -347,6 +346,7 @@ def simulate(
     solver: Solver | None = None,
     y0: np.ndarray | None = None,
     settle: Settle | None = None,
+    max_transient: int = DEFAULT_MAX_TRANSIENT,
 ) -> SimulationResult:
     """Integrate the rotor at ``speed`` [rad/s] and keep the sampled window.
 
@@ -355,14 +355,14 @@ def simulate(
     and ``samples_per_period`` dense samples per revolution (0 for none).
     ``transient="auto"`` discards until the Poincare samples repeat (the
     :class:`~rotorrub.dynamics.integrate.Settle` criterion, ``settle`` or its
-    defaults), at most 500 revolutions; with an integer ``transient`` and a
+    defaults), at most ``max_transient`` (500) revolutions; with an integer ``transient`` and a
     ``settle``, the integer is the maximum. A failed run does not raise: it
     is in ``result.status``, with ``result.failure_kind`` saying whether the
     rotor (``physical``: bearing failure) or the numerics (``numerical``)
     failed, and ``result.settled`` whether the sampled window had settled.
     Raises :class:`~rotorrub.rotor.params.ParameterError` for unusable input;
-    Ctrl-C (KeyboardInterrupt) acts within a fraction of a second
-    (:func:`integrate_in_chunks`).
+    Ctrl-C (KeyboardInterrupt) acts at the end of the compiled call under way,
+    a short one (:func:`integrate_in_chunks`).
 
     ``y0`` is the dimensionless initial state (:func:`initial_state`;
     default all zero). ``solver`` defaults to :func:`default_solver`:
@@ -374,7 +374,8 @@ def simulate(
     is refused (a flag is not a speed).
     """
     spec = SimulationSpec(speed=speed, transient=transient, periods=periods, samples_per_period=samples_per_period,
-                          solver=solver, y0=None if y0 is None else tuple(np.ravel(y0)), settle=settle)
+                          solver=solver, y0=None if y0 is None else tuple(np.ravel(y0)), settle=settle,
+                          max_transient=max_transient)
     return run_simulation(params, spec)
 
 
@@ -409,7 +410,8 @@ def run_simulation(params: Params, spec: SimulationSpec) -> SimulationResult:
 # ---- interruptible integration ---------------------------------------------------
 # The compiled loop cannot see Ctrl-C: Python raises KeyboardInterrupt only
 # when a compiled call returns. So a run is integrated in calls of about
-# CHUNK_RHS right-hand-side evaluations (about 0.1-0.3 s on one core), sized
+# CHUNK_RHS right-hand-side evaluations (short, so Ctrl-C acts promptly;
+# benchmarks/interrupt.py prints the longest call and the cost), sized
 # from the evaluations per revolution counted so far: deterministic (counts,
 # not clocks, decide the chunks), so a run gives the same result every time.
 CHUNK_RHS = 500_000

@@ -21,7 +21,7 @@ _LAZY = {
     "STATUS_LABELS": "store",
     "StoreError": "store",
     "open_dataset": "store",
-    "SweepRun": "run",
+    "SweepResult": "run",
     "run_sweep": "run",
     "sweep": "run",
 }

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import signal
-import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -19,6 +18,7 @@ from ..dynamics.integrate.settle import Settle
 from ..dynamics.integrate.solvers import Solver
 from ..files.stores import Store
 from ..rotor.params import ParameterError, Params
+from ..rotor.progress import Progress, Reporter
 from ..rotor.specs import sweep_solver
 from . import store as st
 from .executors import Executor, LocalPool, Serial
@@ -28,7 +28,7 @@ from .worker import ClassifyTask, run_block, run_classify
 
 
 @dataclass
-class SweepRun:
+class SweepResult:
     """What :func:`run_sweep` did: the Dataset, and counts for a summary."""
 
     dataset: xr.Dataset
@@ -65,10 +65,10 @@ def run_sweep(
     resume: bool = False,
     overwrite: bool = False,
     executor: Executor | None = None,
-    progress: bool = False,
+    progress: Progress = None,
     adopt_bifurcation: bool = False,
     say: Callable[[str], None] | None = None,
-) -> SweepRun:
+) -> SweepResult:
     """Compute every block of ``spec`` not yet in ``store`` and return the Dataset.
 
     ``store`` is a path to a Zarr directory, or ``None`` for an in-memory
@@ -87,6 +87,8 @@ def run_sweep(
     have their data) and the damaged ones are recomputed, with a line to
     ``say`` (e.g. a print to stderr). On an interruption or failure the
     executor's workers are stopped at once (``abort``), not waited for.
+    ``progress`` by point (:mod:`rotorrub.rotor.progress`; a classification
+    of adopted points counts again from 0, over those points).
     """
     if store is None and resume:
         raise ParameterError("--resume needs a --store to resume from")
@@ -106,7 +108,7 @@ def run_sweep(
 
 
 def _run_locked(spec: SweepSpec, store: Any, resume: bool, overwrite: bool, executor: Executor | None,
-                progress: bool, adopt_bifurcation: bool, say: Callable[[str], None] | None) -> SweepRun:
+                progress: Progress, adopt_bifurcation: bool, say: Callable[[str], None] | None) -> SweepResult:
     import zarr
 
     names = spec.params.state_names
@@ -149,7 +151,7 @@ def _run_locked(spec: SweepSpec, store: Any, resume: bool, overwrite: bool, exec
         executor = LocalPool() if len(todo) > 1 else Serial()
     start = time.perf_counter()
     computed = 0
-    bar = _progress(spec.n_points, done_points, progress)
+    bar = Reporter(progress, spec.n_points, "sweep", "pt", initial=done_points)
     writer = st.BlockWriter(group, spec)
     try:
         tasks = (spec.task(key) for key in todo)
@@ -159,10 +161,7 @@ def _run_locked(spec: SweepSpec, store: Any, resume: bool, overwrite: bool, exec
             n = len(result.indices)
             computed += n
             failed = int(np.sum(result.values["status"] > 0))
-            if bar is not None:
-                bar.update(n)
-                if failed:
-                    bar.set_postfix_str(f"{failed} failed in last block", refresh=False)
+            bar.advance(n, f"{failed} failed in last block" if failed else None)
         if spec.lyapunov_periods > 0:
             computed += _classify_stored(group, spec, executor, bar)
     except BaseException:
@@ -173,26 +172,23 @@ def _run_locked(spec: SweepSpec, store: Any, resume: bool, overwrite: bool, exec
             abort()
         raise
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
         if own_executor:
             executor.close()
     wall = time.perf_counter() - start
     ds = st.open_dataset(store_obj)
     if store is None:
         ds = ds.load()
-    return SweepRun(dataset=ds, spec=spec, store=store if store is not None else store_obj, computed_points=computed,
+    return SweepResult(dataset=ds, spec=spec, store=store if store is not None else store_obj, computed_points=computed,
                     wall_s=wall, status_counts=st.status_counts(group), repaired_points=repaired)
 
 
-def _classify_stored(group, spec: SweepSpec, executor: Executor, bar) -> int:
+def _classify_stored(group, spec: SweepSpec, executor: Executor, bar: Reporter) -> int:
     """Exponents for stored points left 'non-periodic' (an adopted bifurcation store)."""
     todo = st.unclassified(group, spec)
     if not todo:
         return 0
-    if bar is not None:
-        bar.reset(total=sum(len(v) for v in todo.values()))
-        bar.set_description("classify")
+    bar.restart(sum(len(v) for v in todo.values()), "classify")
 
     def tasks():
         for key, indices in todo.items():
@@ -206,8 +202,7 @@ def _classify_stored(group, spec: SweepSpec, executor: Executor, bar) -> int:
         with _deferred_interrupt():
             st.write_classification(group, spec, task.key, list(task.indices), values)
         n += len(task.indices)
-        if bar is not None:
-            bar.update(len(task.indices))
+        bar.advance(len(task.indices))
     return n
 
 
@@ -242,14 +237,6 @@ def _block_points(spec: SweepSpec, key: tuple[int, int, int]) -> int:
     return i1 - i0
 
 
-def _progress(total: int, initial: int, enabled: bool):
-    if not enabled:
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=total, initial=initial, unit="pt", file=sys.stderr, dynamic_ncols=True, smoothing=0.05, desc="sweep")
-
-
 def sweep(
     params: Params,
     name: str = "speed",
@@ -273,7 +260,7 @@ def sweep(
     resume: bool = False,
     overwrite: bool = False,
     executor: Executor | None = None,
-    progress: bool = False,
+    progress: Progress = None,
     lyapunov_periods: int = 0,
 ) -> xr.Dataset:
     """Sweep ``name`` (``"speed"`` [rad/s] or a parameter key, SI) over ``values``.

@@ -167,7 +167,7 @@ def _add_poincare(group: zarr.Group, spec: SweepSpec, state_names: tuple[str, ..
 
     Through zarr directly because xarray can only declare an array without
     writing it from a dask array, and importing dask and building its graph
-    took 2.4 s of the parent's CPU at the start of every sweep (measured),
+    would cost the parent seconds of CPU at the start of every sweep,
     while the workers waited.
     """
     sibling = group["final_state"]

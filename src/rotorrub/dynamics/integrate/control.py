@@ -2,7 +2,7 @@
 
 The factor ``0.9 * err**-(k_i) * err_prev**(k_p)`` is computed once per step and
 the next step cannot start before it, so its latency adds to every step: the
-library's ``log`` and ``exp`` took ~40 ns of a ~550 ns DOPRI5 step (measured).
+library's ``log`` and ``exp`` are a noticeable share of a cheap explicit step.
 A step-size factor needs no more than a few digits, so here ``log2`` and
 ``exp2`` are a split of the float into exponent and mantissa and a short
 polynomial each:

@@ -157,7 +157,7 @@ def dop853_step(rhs, p, t, y, f0, h, K, ytmp, y1, f1, rtol, atol):
     The tableau is written out row by row (zero entries left out), each
     stage's state with the newest slope added last: only that multiply-add
     waits for the evaluation just made. (A loop over the tableau accumulated
-    in memory, and the chain of stores and loads cost ~40 % more a step.)
+    in memory, and the chain of stores and loads made every step dearer.)
     The error norm is computed before the last evaluation, which it does not
     need, so that it runs in that evaluation's shadow.
     """

@@ -166,8 +166,8 @@ from .steps import (
 # (three quarters of that bound), checked only where Hairer's free stage
 # estimate of h |lambda| exceeds SUSPECT_LIMIT; RODAS hands back once
 # h * rho < NONSTIFF_LIMIT, where the explicit method's stable step, at its
-# cost per step, is as cheap as the RODAS step (a RODAS step costs ~2.2
-# DOPRI5 steps or ~1.2 DOP853 steps). A switch needs a streak of positive
+# cost per step, is as cheap as the RODAS step (RODAS_COST: a RODAS step
+# in steps of the explicit method). A switch needs a streak of positive
 # checks (each counts STIFF_CHECK_EVERY steps, a negative one restarts it) of
 # SWITCH_COUNT << level steps, one level per direction (hysteresis): a phase
 # left within BACKOFF_SHORT times the streak that ended it, at a pace (time

@@ -141,8 +141,8 @@ def _solve(J, gh, lu, piv, b, second_order, work, m):
 
 # The public kernels call a sized body with a constant size where the size
 # is one of the rotor's (m = 4: rigid stator, 6: stator dynamics): with a
-# constant trip count the compiler unrolls the short loops completely
-# (RODAS steps 1,700 -> 1,250 ns at m = 4, measured).
+# constant trip count the compiler unrolls the short loops completely,
+# which makes a RODAS step markedly cheaper.
 
 
 @jit

@@ -76,7 +76,7 @@ class Dopri5(_Adaptive):
     """Explicit Dormand-Prince 5(4) with its order-4 error estimate.
 
     Best where the oil-film mode is not stiff (high speeds); at low speed it
-    is stability-limited (MODEL.md section 8)."""
+    is stability-limited (docs/model.md section 8)."""
 
     method_code = layout.METHOD_DOPRI5
     name = "dopri5"

@@ -193,7 +193,6 @@ class _Continuer:
         self.switch = switch
         self.max_period_n = max_period_n  # the largest period n switched to
         self.progress = progress
-        self.points_done = 0
         self.rejoined: list[tuple[int, float]] = []  # (period n, value) where a switched branch came back down
 
     # ---- parameter --------------------------------------------------------
@@ -341,7 +340,6 @@ class _Continuer:
             tv_new = self.test_values(pt_new, branch)
             rejoins = self.detect(pmap, branch, z, t, Fm, tv, z_new, t_new, tv_new)
             branch.points.append(pt_new)
-            self.points_done += 1
             if self.progress is not None:
                 self.progress(branch.n, pt_new.value)
             if leaving:

@@ -1,4 +1,4 @@
-"""The designer's linear rotordynamics (issue 17), rotor-specific.
+"""The designer's linear rotordynamics, rotor-specific.
 
 ``equilibrium`` (static equilibrium under gravity) -> ``coefficients``
 (linearised film stiffness and damping) -> ``modes`` (eigenvalues, whirl,

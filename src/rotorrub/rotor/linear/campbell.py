@@ -1,4 +1,4 @@
-"""The Campbell diagram over a speed grid: modes, threshold, critical speeds, as one result (issue 17, items 2-3)."""
+"""The Campbell diagram over a speed grid: modes, threshold, critical speeds, as one result."""
 
 from __future__ import annotations
 
@@ -10,21 +10,16 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..specs.linear import CampbellSpec, check_speed_grid
+from ..specs.linear import CampbellSpec
 from ..params import Params
 from ..params.schema import check_params
+from ..progress import Progress, Reporter
 from .coefficients import NAMES
 from .modes import BODIES, CriticalSpeed, ModalPoint, Threshold, find_critical_speeds, find_threshold, modal_point
 
 if TYPE_CHECKING:
     import xarray as xr
     from matplotlib.figure import Figure
-
-
-def check_speeds(speeds) -> np.ndarray:
-    """Speeds as a float array [rad/s]; ParameterError (a ValueError) unless finite, > 0, increasing, at least one
-    (:func:`rotorrub.rotor.specs.linear.check_speed_grid`)."""
-    return np.array(check_speed_grid(speeds))
 
 
 def provenance(params: Params) -> dict:
@@ -65,7 +60,7 @@ class CampbellResult:
         return [p.speed for p in self.points if p.equilibrium.touches_stator]
 
     def to_dict(self) -> dict:
-        """The issue's JSON object: ``points``, ``threshold`` (or None), ``critical_speeds`` (SI units)."""
+        """The JSON object: ``points``, ``threshold`` (or None), ``critical_speeds`` (SI units)."""
         return {
             "points": [p.to_dict() for p in self.points],
             "threshold": None if self.threshold is None else self.threshold.to_dict(),
@@ -137,7 +132,7 @@ class CampbellResult:
         return plot_campbell(self, path)
 
 
-def campbell(params: Params, speeds, *, progress: bool = False) -> CampbellResult:
+def campbell(params: Params, speeds, *, progress: Progress = None) -> CampbellResult:
     """Equilibrium, bearing coefficients and modes at each of ``speeds`` [rad/s] (increasing), with the threshold and critical speeds.
 
     The threshold is refined to 0.01 rad/s and the critical speeds to
@@ -150,15 +145,13 @@ def campbell(params: Params, speeds, *, progress: bool = False) -> CampbellResul
     return run_campbell(params, CampbellSpec(speeds=speeds), progress=progress)
 
 
-def run_campbell(params: Params, spec: CampbellSpec, *, progress: bool = False) -> CampbellResult:
+def run_campbell(params: Params, spec: CampbellSpec, *, progress: Progress = None) -> CampbellResult:
     """Run a validated :class:`~rotorrub.rotor.specs.linear.CampbellSpec` (what :func:`campbell` does after building one);
-    ``progress``: a progress bar on stderr."""
+    ``progress`` by speed (:mod:`rotorrub.rotor.progress`)."""
     params = check_params(params, "run_campbell")
-    s = np.array(spec.speeds)
-    it = s
-    if progress:
-        from tqdm import tqdm
-
-        it = tqdm(s, desc="campbell", unit="speed", leave=False)
-    points = [modal_point(params, w) for w in it]
+    points = []
+    with Reporter(progress, len(spec.speeds), "campbell", "speed") as report:
+        for w in spec.speeds:
+            points.append(modal_point(params, w))
+            report.advance()
     return CampbellResult(params, points, find_threshold(params, points), find_critical_speeds(params, points))

@@ -1,4 +1,4 @@
-"""Linearised bearing coefficients of the Capone film at the static equilibrium (issue 17, item 2).
+"""Linearised bearing coefficients of the Capone film at the static equilibrium.
 
 The field's convention: about the equilibrium the film force on the journal
 is ``-K d - C d'`` with ``d`` the journal's displacement [m] in the model's

@@ -1,4 +1,4 @@
-"""Static equilibrium of the rotor under gravity (issue 17, item 1).
+"""Static equilibrium of the rotor under gravity.
 
 Unbalance and bow are synchronous forcing, not static load, so the
 equilibrium is the rest point of the model with ``em = r0 = 0`` and the rub
@@ -7,8 +7,8 @@ presses into the stator at rest is flagged (:attr:`Equilibrium.touches_stator`),
 not modelled.
 
 The journal carries the bearing load ``W = (m2 + m1/2) g`` [N] (the disk's
-weight reaches it through the shaft's ``k/2`` coupling, MODEL.md section 2).
-The Ocvirk short bearing (the Capone film at rest, MODEL.md section 4) gives
+weight reaches it through the shaft's ``k/2`` coupling, docs/model.md section 2).
+The Ocvirk short bearing (the Capone film at rest, docs/model.md section 4) gives
 the start in closed form; Newton's method on the model's own right-hand side,
 with its analytic Jacobian, then solves ``rhs = 0`` for every position
 (disk, journal, stator) to rounding.

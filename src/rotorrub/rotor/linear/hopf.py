@@ -1,4 +1,4 @@
-"""Super- or subcritical: what the nonlinear model does at the stability threshold (issue 17, item 3).
+"""Super- or subcritical: what the nonlinear model does at the stability threshold.
 
 The linear analysis says where the equilibrium loses stability, not what
 replaces it. Here the full model (oil film and rub, ``em = r0 = 0``) is

@@ -1,4 +1,4 @@
-"""Eigenvalues of the linearised rotor: Campbell diagram, whirl, log decrement, stability threshold, critical speeds (issue 17, item 3).
+"""Eigenvalues of the linearised rotor: Campbell diagram, whirl, log decrement, stability threshold, critical speeds.
 
 The linear model is the model's own analytic Jacobian
 (:func:`rotorrub.rotor.models.rotor.rotor_jac`) at the static equilibrium, without
@@ -179,7 +179,7 @@ class ModalPoint:
         return self.max_real < 0.0
 
     def to_dict(self) -> dict:
-        """The issue's JSON point (SI; bearing fields None for a pinned bearing)."""
+        """The JSON point (SI; bearing fields None for a pinned bearing)."""
         eq = self.equilibrium
         return {
             "speed": self.speed,

@@ -1,4 +1,4 @@
-"""The linear results as numbers and as a markdown section for the reproduction report (issue 17, item 6).
+"""The linear results as numbers and as a markdown section for the reproduction report.
 
 Nothing here computes anything new: it runs :func:`~rotorrub.rotor.linear.campbell.campbell`
 and :func:`~rotorrub.rotor.linear.response.unbalance_response` and says what they

@@ -1,6 +1,6 @@
-"""Linear synchronous unbalance response: Bode and polar data, API 684 amplification factors, separation margins, clearance speed (issue 17, item 4).
+"""Linear synchronous unbalance response: Bode and polar data, API 684 amplification factors, separation margins, clearance speed.
 
-The disk carries the model's synchronous forcing (MODEL.md section 2):
+The disk carries the model's synchronous forcing (docs/model.md section 2):
 unbalance ``m1 em Omega^2`` and bow ``k r0`` at angle ``-beta``, both turning
 with the shaft, i.e. the complex force amplitudes (``f(t) = Re(F e^{i Omega t})``)
 
@@ -38,6 +38,7 @@ from scipy.optimize import brentq, minimize_scalar
 from ..specs.linear import ResponseSpec
 from ..params import Params
 from ..params.schema import check_params
+from ..progress import Progress, Reporter
 from .campbell import provenance
 from .equilibrium import Equilibrium, equilibrium
 from .modes import _bodies, state_matrix
@@ -262,7 +263,7 @@ class ResponseResult:
         return bool(self.points) and self.points[0].max_relative_radius() >= 1.0
 
     def to_dict(self) -> dict:
-        """The issue's JSON object: ``points``, ``peaks``, ``clearance_speed`` (SI: rad/s, m, deg)."""
+        """The JSON object: ``points``, ``peaks``, ``clearance_speed`` (SI: rad/s, m, deg)."""
         return {"points": [p.to_dict() for p in self.points], "peaks": [k.to_dict() for k in self.peaks], "clearance_speed": self.clearance_speed}
 
     def to_dataset(self) -> xr.Dataset:
@@ -307,7 +308,7 @@ class ResponseResult:
         return plot_response(self, path)
 
 
-def unbalance_response(params: Params, speeds, *, operating: tuple[float, float] | None = None, progress: bool = False) -> ResponseResult:
+def unbalance_response(params: Params, speeds, *, operating: tuple[float, float] | None = None, progress: Progress = None) -> ResponseResult:
     """Linear synchronous response over ``speeds`` [rad/s] (increasing) with its peaks (AF, separation margin from ``operating`` [rad/s]) and clearance speed.
 
     Raises :class:`~rotorrub.rotor.linear.equilibrium.EquilibriumError` (naming
@@ -318,15 +319,13 @@ def unbalance_response(params: Params, speeds, *, operating: tuple[float, float]
     return run_response(params, ResponseSpec(speeds=speeds, operating=operating), progress=progress)
 
 
-def run_response(params: Params, spec: ResponseSpec, *, progress: bool = False) -> ResponseResult:
+def run_response(params: Params, spec: ResponseSpec, *, progress: Progress = None) -> ResponseResult:
     """Run a validated :class:`~rotorrub.rotor.specs.linear.ResponseSpec` (what :func:`unbalance_response` does after building one);
-    ``progress``: a progress bar on stderr."""
+    ``progress`` by speed (:mod:`rotorrub.rotor.progress`)."""
     params = check_params(params, "run_response")
-    s = np.array(spec.speeds)
-    it = s
-    if progress:
-        from tqdm import tqdm
-
-        it = tqdm(s, desc="response", unit="speed", leave=False)
-    points = [response_point(params, w) for w in it]
+    points = []
+    with Reporter(progress, len(spec.speeds), "response", "speed") as report:
+        for w in spec.speeds:
+            points.append(response_point(params, w))
+            report.advance()
     return ResponseResult(params, points, find_peaks(params, points, spec.operating), clearance_speed(params, points), spec.operating)

@@ -6,7 +6,7 @@ All quantities here are dimensionless in the *bearing clearance* ``c``:
 
     (px, py) = mu * Omega * R * L * (R/c)**2 * (L/(2R))**2 * (fx, fy)      [N]
 
-(MODEL.md section 4). The formula is the paper's eqs (3)-(4) with its
+(docs/model.md section 4). The formula is the paper's eqs (3)-(4) with its
 transcription errors corrected; the film angle ``a`` is evaluated through its
 robust equivalent ``a = atan2(v, u) - pi`` with ``u = x - 2 yd`` and
 ``v = y + 2 xd``, so that ``cos a = -u/rho`` and ``sin a = -v/rho``

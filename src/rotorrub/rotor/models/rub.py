@@ -5,7 +5,7 @@ Dimensionless in the rub clearance ``h``: ``dx = (x1 - xs)/h``,
 
     F / (ks1 h) = -(1 - 1/r) * (dx - f dy,  f dx + dy)
 
-and zero otherwise (paper eqs 5 and 9; MODEL.md section 3). The friction term
+and zero otherwise (paper eqs 5 and 9; docs/model.md section 3). The friction term
 follows a rotor surface moving from +x towards +y. The force is continuous at
 ``r = 1`` (it starts from zero) but its derivative jumps there: integrators
 locate that surface with :func:`contact_gap`.

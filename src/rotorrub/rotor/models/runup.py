@@ -25,7 +25,7 @@ angular acceleration), ``d/dt = W d/dphi`` turns ``m q'' = F`` into
 constant-speed right-hand side at the instantaneous ``W`` (its coefficients
 rescaled from the reference speed), plus ``-a q_phi`` on each acceleration,
 plus the unbalance's tangential term ``(em/h) a (sin phi, -cos phi)``
-(MODEL.md section 2 with ``m1 em (W^2 cos phi + W' sin phi, W^2 sin phi -
+(docs/model.md section 2 with ``m1 em (W^2 cos phi + W' sin phi, W^2 sin phi -
 W' cos phi)``). Both extra terms fold into the rotor's coefficients (extra
 damping ``a``; ``em/h a`` on the forcing's sine part), so the rotor's own
 right-hand side and Jacobian carry them unchanged. The bow force rotates with phi; the film sees the journal's

@@ -1,4 +1,4 @@
-"""Dimensionless coefficients of the rotor equations (MODEL.md section 5).
+"""Dimensionless coefficients of the rotor equations (docs/model.md section 5).
 
 Lengths are divided by the rub clearance ``h`` and time is ``tau = Omega t``;
 each equation is divided by ``m Omega**2 h`` of its own mass. The coefficients

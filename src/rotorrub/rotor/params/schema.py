@@ -1,6 +1,6 @@
 """Physical parameters of the rotor-disk-bearing-stator system, in SI units.
 
-Keys are the symbols of MODEL.md. :class:`Params` is immutable and validated
+Keys are the symbols of docs/model.md. :class:`Params` is immutable and validated
 on construction; every error is a :class:`ParameterError` whose message names
 the field and says how to fix it.
 """
@@ -22,7 +22,7 @@ def _f(unit: str, doc: str, rule: str) -> Any:
     return field(metadata={"unit": unit, "doc": doc, "rule": rule})
 
 
-# The state vector of the rotor models (MODEL.md section 2): disk, journal and,
+# The state vector of the rotor models (docs/model.md section 2): disk, journal and,
 # with stator dynamics, stator centre, each as (x, dx/dtau, y, dy/dtau).
 STATE_NAMES_RIGID = ("x1", "dx1", "y1", "dy1", "x2", "dx2", "y2", "dy2")
 STATE_NAMES_DYNAMIC = STATE_NAMES_RIGID + ("xs", "dxs", "ys", "dys")

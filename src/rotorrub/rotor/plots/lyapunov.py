@@ -16,7 +16,7 @@ from ...files.outputs import save_figure
 def plot_lyapunov(result: Any, path: str | os.PathLike | None = None, ax: Axes | None = None) -> Figure:
     """Running estimate of the largest exponent per revolution against revolutions measured.
 
-    ``result`` is a :class:`rotorrub.rotor.exponents.RotorLyapunov`. The band is the
+    ``result`` is a :class:`rotorrub.rotor.exponents.LyapunovResult`. The band is the
     final value +- its batch-means uncertainty.
     """
     fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(8, 4.5), constrained_layout=True)

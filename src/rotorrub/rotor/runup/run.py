@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
 
 import numpy as np
 
@@ -20,6 +19,7 @@ from ..models.rotor import merge_accumulators
 from ..models.runup import runup_system
 from ..params import Params
 from ..params.schema import ParameterError, check_params
+from ..progress import Progress, Reporter
 from ..specs import DEFAULT_MAX_TRANSIENT
 from ..specs.runup import MAX_STEPS_PER_CALL, RUNUP_SAMPLES_PER_REV, RunupSpec
 from ..simulation import initial_state, simulate
@@ -27,9 +27,9 @@ from .profiles import Profile
 from .result import RunupResult
 
 # The compiled loop cannot see Ctrl-C or SIGTERM: Python raises them only when a call returns. So the run
-# is integrated in calls of about CHUNK_STEPS trial steps (0.05-0.3 s), sized from the steps per revolution
+# is integrated in calls of about CHUNK_STEPS trial steps (short, so a stop acts promptly), sized from the steps per revolution
 # counted so far (counts, not clocks: the same run gives the same result), and no call may take more than
-# MAX_STEPS_PER_CALL trial steps (jobs.runup): a call that reaches it is retaken with fewer revolutions,
+# MAX_STEPS_PER_CALL trial steps (rotor.specs.runup): a call that reaches it is retaken with fewer revolutions,
 # and one revolution that needs more is a numerical failure (max-steps), never an endless loop.
 CHUNK_STEPS = 50_000
 RETAKE_SHARE = 8  # a retaken call covers this many times fewer revolutions
@@ -58,7 +58,7 @@ def runup(
     settle: bool | None = None,
     samples_per_revolution: int = RUNUP_SAMPLES_PER_REV,
     solver: Solver | None = None,
-    progress: Callable[[int], None] | None = None,
+    progress: Progress = None,
 ) -> RunupResult:
     """Integrate the rotor through ``profile`` and keep what order tracking and spectra need.
 
@@ -71,8 +71,8 @@ def runup(
     ``phi = 2 pi n`` (exact, the integrator lands on it) and
     ``samples_per_revolution`` dense samples per revolution, uniform in
     shaft angle. ``solver`` defaults to the one of ``simulate`` (``auto``,
-    rtol 1e-7, atol 1e-9 on the dimensionless state). ``progress(k)`` is
-    called with the number of revolutions done after each chunk.
+    rtol 1e-7, atol 1e-9 on the dimensionless state). ``progress``: by
+    revolution (:mod:`rotorrub.rotor.progress`).
 
     A physical failure (bearing failure, blow-up) does not raise: the run
     stops there and ``result.status`` says so. Raises
@@ -102,10 +102,10 @@ def _allocate(shape: tuple[int, int], what: str) -> np.ndarray:
                              "ask for fewer revolutions or samples per revolution") from None
 
 
-def run_runup(params: Params, spec: RunupSpec, progress: Callable[[int], None] | None = None) -> RunupResult:
+def run_runup(params: Params, spec: RunupSpec, *, progress: Progress = None) -> RunupResult:
     """Run a validated :class:`~rotorrub.rotor.specs.runup.RunupSpec` (what :func:`runup` does after building one).
 
-    ``progress(k)`` is called with the number of revolutions done after each chunk. A constant-speed
+    ``progress`` by revolution, after each compiled call (:mod:`rotorrub.rotor.progress`). A constant-speed
     start that fails is a result too: no revolutions, its status, ``start["status"]`` saying so.
     A KeyboardInterrupt (Ctrl-C, or SIGTERM through the command line's handler) propagates within one
     compiled call, at most :data:`~rotorrub.rotor.specs.runup.MAX_STEPS_PER_CALL` trial steps.
@@ -135,6 +135,16 @@ def run_runup(params: Params, spec: RunupSpec, progress: Callable[[int], None] |
     dense = _allocate((total * K, n + 1), "dense samples")
     call_solver = dataclasses.replace(solver, max_steps=min(int(solver.max_steps), MAX_STEPS_PER_CALL))
     y = np.concatenate([y_rotor, [0.0]])
+    report = Reporter(progress, total, "runup", "rev")
+    try:
+        status, t_fail, done = _integrate_runup(system, y, solver, call_solver, K, total, keyphasor, dense, acc, counts, report)
+    finally:
+        report.close()
+    return result(keyphasor[:done], dense[: done * K], status, t_fail)
+
+
+def _integrate_runup(system, y, solver, call_solver, K, total, keyphasor, dense, acc, counts, report):
+    """The run-up's compiled calls, filling ``keyphasor`` and ``dense``; returns ``(status, t_fail, revolutions done)``."""
     done = 0
     status, t_fail = "ok", None
     chunk = 0
@@ -162,6 +172,5 @@ def run_runup(params: Params, spec: RunupSpec, progress: Callable[[int], None] |
         rate = (traj.n_accepted + traj.n_rejected) / chunk
         chunk = 0
         y = traj.y_final
-        if progress is not None:
-            progress(done)
-    return result(keyphasor[:done], dense[: done * K], status, t_fail)
+        report.update(done)
+    return status, t_fail, done

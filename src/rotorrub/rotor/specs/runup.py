@@ -19,7 +19,7 @@ from . import check_state, default_solver
 
 RUNUP_SAMPLES_PER_REV = 32  # dense samples per revolution, uniform in shaft angle
 MIN_SAMPLES_PER_REV = 8
-# The most trial steps one compiled call of a run-up may take (0.3-2 s; the time Ctrl-C waits at most):
+# The most trial steps one compiled call of a run-up may take (this bounds the time Ctrl-C waits):
 # about 1600 times the 250 steps per revolution a run-up takes, so one revolution needing more is a
 # numerical failure (max-steps), not a run to wait for.
 MAX_STEPS_PER_CALL = 400_000
