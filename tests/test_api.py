@@ -5,6 +5,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 import rotorrub
 
 
@@ -30,3 +32,47 @@ def test_listing_the_exports_loads_no_compiled_layer():
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
     assert res.stdout.strip() == "[]", res.stdout
+
+
+def test_progress_is_one_type_everywhere():
+    """Every function of the rotor layer, the sweeps and the reproduction that takes ``progress`` takes a
+    :data:`rotorrub.rotor.progress.Progress`, keyword-only, None by default."""
+    import importlib
+    import inspect
+
+    modules = ["rotorrub.rotor.simulation", "rotorrub.rotor.exponents", "rotorrub.rotor.orbits", "rotorrub.rotor.basins",
+               "rotorrub.rotor.runup.run", "rotorrub.rotor.linear.campbell", "rotorrub.rotor.linear.response",
+               "rotorrub.sweeps.run", "rotorrub.reproduce", "rotorrub.reproduce.run"]
+    found = []
+    for name in modules:
+        mod = importlib.import_module(name)
+        for fname, f in vars(mod).items():
+            if fname.startswith("_") or getattr(f, "__module__", None) != mod.__name__ or not callable(f):
+                continue
+            par = inspect.signature(f).parameters.get("progress")
+            if par is not None:
+                found.append(f"{name}.{fname}")
+                assert par.annotation == "Progress" and par.default is None, f"{name}.{fname}: {par}"
+                assert par.kind is par.KEYWORD_ONLY or isinstance(f, type), f"{name}.{fname}: {par}"
+    assert len(found) >= 15, found  # the jobs' runners and keyword forms, the sweep, the reproduction
+
+
+def test_a_progress_callable_gets_done_and_total(capsys):
+    from rotorrub.rotor.progress import Reporter
+
+    seen = []
+    with Reporter(lambda done, total: seen.append((done, total)), 10, "job", "unit", initial=4) as report:
+        report.advance(2)
+        report.update(9, "note")
+        report.restart(3, "second stage")
+        report.advance()
+    assert seen == [(6, 10), (9, 10), (1, 3)]
+    with Reporter(True, 5, "job", "unit") as report:
+        report.advance(5)
+    assert "5/5" in capsys.readouterr().err
+    for quiet in (None, False):
+        with Reporter(quiet, 5, "job", "unit") as report:
+            report.advance(5)
+        assert capsys.readouterr().err == ""
+    with pytest.raises(TypeError, match="progress"):
+        Reporter("yes", 5, "job", "unit")

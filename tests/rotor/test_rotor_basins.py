@@ -247,7 +247,7 @@ def _nothing_settled(params, spec, **_):
     res = Assignment(labels=np.array([UNRESOLVED, UNRESOLVED, FAILED, UNRESOLVED]),
                      status=np.array(["ok", "ok", "bearing-failure", "ok"], dtype=object), periods=np.full(4, 600))
     return BasinsResult(params=params, speed=spec.speed, starts=starts, assignment=res, descriptions=[],
-                       settings=MapperSettings(), solver=SOLVER)
+                        settings=MapperSettings(), solver=SOLVER)
 
 
 
@@ -310,7 +310,7 @@ def test_a_store_written_before_tori_were_flagged_still_opens(tmp_path):
     res = Assignment(labels=np.array([1, 1]), status=np.array(["ok", "ok"], dtype=object), periods=np.full(2, 60),
                      attractors=[torus])
     r = BasinsResult(params=params, speed=2170.0, starts=starts, assignment=res, descriptions=[desc],
-                    settings=MapperSettings(scale=0.1), solver=SOLVER)
+                     settings=MapperSettings(scale=0.1), solver=SOLVER)
     from rotorrub.files.stores import quiet_zarr
 
     ds = r.to_dataset()

@@ -455,7 +455,7 @@ def _finish(params, speed, starts, res, settings, solver, names, axes, eps, seed
     if len(axes) == 2 and min(v.size for v in axes) >= eps:
         entropy = basin_entropy(res.labels.reshape(axes[0].size, axes[1].size), eps)
     return BasinsResult(params=params, speed=speed, starts=starts, assignment=res, descriptions=descriptions,
-                       settings=settings, solver=solver, grid_names=names, grid_axes=axes, entropy=entropy,
+                        settings=settings, solver=solver, grid_names=names, grid_axes=axes, entropy=entropy,
                        seed=seed, box=dict(box) if box else None)
 
 
@@ -694,7 +694,7 @@ def _read_step(path: str, index: int, params, starts, settings, solver, seed, bo
     res = Assignment(labels=ds["label"].values.ravel().astype(np.int64), status=status,
                      periods=ds["revolutions"].values.ravel().astype(np.int64), attractors=atts)
     return BasinsResult(params=params, speed=float(ds.attrs["speed"]), starts=starts, assignment=res,
-                       descriptions=json.loads(ds.attrs["descriptions_json"]), settings=settings, solver=solver,
+                        descriptions=json.loads(ds.attrs["descriptions_json"]), settings=settings, solver=solver,
                        seed=seed, box=dict(box) if box else None)
 
 

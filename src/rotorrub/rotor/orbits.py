@@ -47,6 +47,7 @@ from .simulation import check_speed, failure_kind, initial_state, simulate
 if TYPE_CHECKING:
     import xarray as xr
 
+
 def _frozen(params: Params) -> tuple[int, ...]:
     return (4, 5, 6, 7) if params.bearing == "rigid" else ()
 
@@ -64,7 +65,7 @@ def _multipliers_json(mult) -> list[list[float | None]]:
     return [[_num(m.real), _num(m.imag)] for m in mult]
 
 
-def start_from_rest(params: Params, speed: float, n: int = 1, solver: Solver | None = None) -> tuple[np.ndarray, str, str | None]:
+def start_from_rest(params: Params, speed: float, n: int = 1) -> tuple[np.ndarray, str, str | None]:
     """The state at the end of a transient from rest (``transient="auto"``, at most 500 revolutions).
 
     Returns ``(state, status, message)``.
@@ -362,7 +363,7 @@ def run_branch(params: Params, spec: BranchSpec, *, progress: Progress = None) -
         note = "transient from rest"
         if st != "ok":
             return BranchResult(params, param, spec.speed, Branch(n=n, status=st, message=f"the transient from rest failed: {msg}"),
-                               solver, note)
+                                solver, note)
     else:
         y, note = initial_state(params, spec.y0), "given"
     tests = {"grazing": _grazing}

@@ -180,7 +180,7 @@ def _run_locked(spec: SweepSpec, store: Any, resume: bool, overwrite: bool, exec
     if store is None:
         ds = ds.load()
     return SweepResult(dataset=ds, spec=spec, store=store if store is not None else store_obj, computed_points=computed,
-                    wall_s=wall, status_counts=st.status_counts(group), repaired_points=repaired)
+                       wall_s=wall, status_counts=st.status_counts(group), repaired_points=repaired)
 
 
 def _classify_stored(group, spec: SweepSpec, executor: Executor, bar: Reporter) -> int:

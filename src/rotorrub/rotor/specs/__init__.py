@@ -89,8 +89,8 @@ def check_positive(field_name: str, value: object, at_most: float | None = None,
 def check_speeds(values: object, field_name: str = "speeds") -> tuple[float, ...]:
     """Each of ``values`` a shaft speed by :func:`~rotorrub.rotor.params.schema.check_speed` (the same messages).
 
-    A float array is checked at once (a grid of millions of speeds is checked in milliseconds, so a
-    budget refusal of it is quick); anything else speed by speed, so a flag or a string is refused.
+    A float array is checked at once, vectorised (so a budget refusal of a grid of millions of speeds
+    is quick); anything else speed by speed, so a flag or a string is refused.
     """
     arr = np.asarray(values) if isinstance(values, np.ndarray) else None
     if arr is not None and arr.dtype.kind == "f":
