@@ -1,12 +1,14 @@
 """rotorrub: nonlinear dynamics of a rub-impact rotor-disk-bearing system.
 
 Layers, data flowing one way (ARCHITECTURE.md; tests/test_architecture.py
-checks them): ``errors``, ``system`` (the compiled System contract) ->
-``params`` (TOML presets, SI units, validation, nondimensionalisation) ->
-``models`` (the rotor's compiled right-hand sides) -> the generic
-``integrate`` and ``analysis`` (any System) -> ``jobs`` (validated specs),
-``plots`` and ``io`` (take results) -> the rotor layer (``simulation``,
-``exponents``) -> ``sweeps`` -> ``reproduce`` -> ``cli``.
+checks them): ``dynamics`` (the generic library: any System) and ``files``
+(the one writer, the stores) -> ``rotor`` (the application: ``params``,
+``models``, ``specs``, the jobs, ``plots``) -> ``sweeps`` -> ``reproduce``
+-> ``cli``. Every job is a spec ``FooSpec`` (``rotorrub.rotor.specs``), its
+runner ``run_foo(params, spec)``, one keyword form (``rotorrub.simulate``,
+``rotorrub.rotor_orbit``, ...) and a result ``FooResult``; ``progress=`` is
+one type everywhere (:mod:`rotorrub.rotor.progress`). ``dir(rotorrub)``
+lists the exports.
 
 The compiled layers load on first use (``rotorrub.simulate`` and friends), so
 that ``import rotorrub`` and the parameter layer stay instant and the command
