@@ -253,6 +253,7 @@ def test_ctrl_c_in_simulate_acts_within_seconds():
 
 def test_chunked_run_agrees_with_one_compiled_call(monkeypatch):
     """Second method: the same run as one call of integrate(); many small chunks forced."""
+    import rotorrub.dynamics.integrate.chunks as chunks
     import rotorrub.rotor.simulation as sim
     from rotorrub.dynamics.integrate import Output, Settle, integrate
     from rotorrub.rotor.models import rotor_system
@@ -260,7 +261,7 @@ def test_chunked_run_agrees_with_one_compiled_call(monkeypatch):
     p = load_params("paper-rigid")
     monkeypatch.setattr(sim, "CHUNK_RHS", 20_000)  # a few revolutions per call
     calls = []
-    monkeypatch.setattr(sim, "integrate", lambda *a, **k: calls.append(1) or integrate(*a, **k))
+    monkeypatch.setattr(chunks, "integrate", lambda *a, **k: calls.append(1) or integrate(*a, **k))
     for speed, transient, settle in ((255.0, 300, Settle()), (361.0, 60, None)):
         calls.clear()
         r = simulate(p, speed, transient=transient, periods=30, samples_per_period=16, settle=settle)

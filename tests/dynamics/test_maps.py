@@ -1,4 +1,4 @@
-"""The discrete-map protocol (rotorrub.dynamics.maps) against closed forms: monodromy matrices and return maps."""
+"""Flows and their maps (rotorrub.dynamics.maps) against closed forms: monodromy matrices, return maps, times."""
 
 from __future__ import annotations
 
@@ -9,8 +9,7 @@ import pytest
 from scipy.linalg import expm
 
 from rotorrub.dynamics.integrate import Dop853
-from rotorrub.dynamics.maps import ExplicitMap, PeriodMap, SectionMap, monodromy
-from rotorrub.dynamics.tangent import system_from_function
+from rotorrub.dynamics.maps import ExplicitMap, Flow, monodromy
 
 
 def forced_oscillator(t, y, p):
@@ -19,11 +18,11 @@ def forced_oscillator(t, y, p):
 
 
 
-def test_period_map_monodromy_is_the_matrix_exponential():
+def test_stroboscopic_map_monodromy_is_the_matrix_exponential():
     """For a linear forced flow y' = A y + b(t), the period map's Jacobian is exp(A T) (any start)."""
     zeta, w = 0.1, 1.7
-    system, y0 = system_from_function(forced_oscillator, [0.3, -0.2], [zeta, w], period=2 * math.pi)
-    step = monodromy(PeriodMap(system, Dop853(rtol=1e-11, atol=1e-13)), y0)
+    flow = Flow(forced_oscillator, [0.3, -0.2], [zeta, w], period=2 * math.pi)
+    step = monodromy(flow.stroboscopic(solver=Dop853(rtol=1e-11, atol=1e-13)), flow.y0)
     A = np.array([[0.0, 1.0], [-(w**2), -2 * zeta * w]])
     assert step.ok
     np.testing.assert_allclose(step.V, expm(2 * math.pi * A), atol=1e-9)
@@ -35,9 +34,9 @@ def test_period_map_monodromy_is_the_matrix_exponential():
 
 
 
-def test_period_map_iterates_like_the_integrator_over_several_periods():
-    system, y0 = system_from_function(forced_oscillator, [0.3, -0.2], [0.1, 1.7], period=2 * math.pi)
-    m = PeriodMap(system, Dop853(rtol=1e-11, atol=1e-13))
+def test_stroboscopic_map_iterates_like_the_integrator_over_several_periods():
+    flow = Flow(forced_oscillator, [0.3, -0.2], [0.1, 1.7], period=2 * math.pi)
+    m, y0 = flow.stroboscopic(solver=Dop853(rtol=1e-11, atol=1e-13)), flow.y0
     three = m.iterate(y0, steps=3)
     one = y0
     t = 0.0
@@ -72,8 +71,7 @@ def test_section_map_of_a_spiral_contracts_by_the_closed_form():
     """y' = [[-a, -w], [w, -a]] y returns to the half-line y2 = 0, y1 > 0 after 2 pi / w: r -> r exp(-2 pi a / w)."""
     a, w = 0.05, 1.3
     spiral = lambda t, y, p: np.array([-p[0] * y[0] - p[1] * y[1], p[1] * y[0] - p[0] * y[1]])  # noqa: E731
-    system, _ = system_from_function(spiral, [1.0, 0.0], [a, w], period=1.0)
-    m = SectionMap(system, normal=[0.0, 1.0], offset=0.0, direction=1)
+    m = Flow(spiral, [1.0, 0.0], [a, w]).section(normal=[0.0, 1.0], offset=0.0, direction=1)
     step = monodromy(m, np.array([1.0, 0.0]))
     factor = math.exp(-2 * math.pi * a / w)
     assert step.ok

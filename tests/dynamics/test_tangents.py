@@ -17,7 +17,7 @@ import pytest
 
 from rotorrub.dynamics.integrate import Dopri5
 from rotorrub.dynamics.lyapunov import max_lyapunov
-from rotorrub.dynamics.maps import PeriodMap, monodromy
+from rotorrub.dynamics.maps import Flow, monodromy
 from rotorrub.dynamics.orbits import continue_branch, find_orbit
 from rotorrub.dynamics.tangent import compilations, system_from_function
 
@@ -68,8 +68,8 @@ def test_default_jacobian_and_monodromy_are_the_analytic_ones(f, jac, y0, p, per
         exact.jac(0.7, yy, exact.p, Ja, np.empty(n))
         default.jac(0.7, yy, default.p, Jd, np.empty(n))
         assert np.abs(Jd - Ja).max() <= 1e-14 * max(1.0, np.abs(Ja).max())
-    Ma = monodromy(PeriodMap(exact), y).V
-    Md = monodromy(PeriodMap(default), y).V
+    Ma = monodromy(Flow(exact).stroboscopic(exact.period), y).V
+    Md = monodromy(Flow(default).stroboscopic(default.period), y).V
     assert np.abs(Md - Ma).max() <= 1e-12 * np.abs(Ma).max()
 
 
@@ -86,13 +86,13 @@ def test_non_analytic_right_hand_sides_fall_back_to_central_differences_and_say_
         return np.array([y[1], -0.2 * y[1] - y[0] - y[0] ** 3 + math.cos(t + 0.0 * y[0])])
 
     exact, y = system_from_function(duffing, [0.3, -0.2], [0.2, 1.0, 1.0], jac=duffing_jac, period=TWO_PI)
-    Ma = monodromy(PeriodMap(exact), y).V
+    Ma = monodromy(Flow(exact).stroboscopic(exact.period), y).V
     for f, why in ((duffing_abs, "abs"), (duffing_hidden, "differs from central differences"),
                    (duffing_math, "does not compile for a complex state")):
         s, _ = system_from_function(f, [0.3, -0.2], [0.2, 1.0, 1.0], period=TWO_PI)
         assert s.derivatives == "central-difference" and why in s.derivatives_note and s.jvp is None
         # eps^(2/3) products: the monodromy to well below the integrator's tolerance
-        assert np.abs(monodromy(PeriodMap(s), y).V - Ma).max() <= 1e-8 * np.abs(Ma).max()
+        assert np.abs(monodromy(Flow(s).stroboscopic(s.period), y).V - Ma).max() <= 1e-8 * np.abs(Ma).max()
 
 
 @pytest.mark.parametrize("guess", [[0.89, -1.29], [3.3, -0.85]], ids=["stable", "saddle"])

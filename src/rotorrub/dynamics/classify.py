@@ -42,19 +42,57 @@ MLE_FLOOR = 0.005
 CURVE_DIMENSION = 1.5  # section points below this dimension lie on a curve
 
 
-def poincare_period(points: np.ndarray, tol: float = PERIOD_TOL, max_period: int = MAX_PERIOD) -> int:
-    """Period n: the smallest ``n <= max_period`` with all samples repeating their n-th predecessor within
-    ``tol`` x size, else 0 (``max_period`` bounds the period n, a count of sampling periods, not a time)."""
+def poincare_period(points: np.ndarray, tol: float = PERIOD_TOL, max_period: int = MAX_PERIOD, *, floor: float = 0.0,
+                    latest: bool = False) -> int:
+    """Period n: the smallest ``n <= max_period`` on which the samples repeat their n-th predecessor, else 0.
+
+    The one "does it repeat with period n" test of the package's Python
+    code (the compiled loop's twin is
+    :func:`rotorrub.dynamics.integrate.settle.settled_period_n`).
+    ``max_period`` bounds the period n, a count of sampling periods, not a
+    time; sizes ``S`` are floored at ``floor`` (the state's typical
+    magnitude: an orbit at the origin has no size of its own).
+
+    * ``latest=False`` (the loose test of rule 1): every sample repeats
+      its n-th predecessor, ``max |P_j - P_{j-n}| <= tol * S`` over all
+      samples, ``S = max(max |P|, floor)``; ``n <= len / 2``; 0 for fewer
+      than 2 samples or a non-finite one.
+    * ``latest=True`` (the settle rule of :mod:`.integrate.settle`): for lag
+      n the latest ``w = max(2 n, 8)`` samples, each compared with its n-th
+      predecessor, ``max |P_j - P_{j-n}| / S <= tol`` with ``S`` over those
+      ``w + n`` samples; a shorter lag within ``100 tol`` blocks longer ones
+      (a decaying spiral passes lag 2 before lag 1) and too few samples or a
+      non-finite mismatch give 0.
+    """
     pts = np.asarray(points, dtype=float)
     if pts.ndim == 1:
         pts = pts[:, None]
+    if latest:
+        return _latest_period(pts, tol, floor, max_period)
     if pts.shape[0] < 2 or not np.all(np.isfinite(pts)):
         return 0
-    scale = float(np.abs(pts).max())
-    limit = tol * scale
+    limit = tol * max(float(np.abs(pts).max()), floor)
     for n in range(1, min(max_period, pts.shape[0] // 2) + 1):
         if np.abs(pts[n:] - pts[:-n]).max() <= limit:
             return n
+    return 0
+
+
+def _latest_period(samples: np.ndarray, tol: float, floor: float, max_period_n: int) -> int:
+    count = samples.shape[0]
+    for n in range(1, max_period_n + 1):
+        w = max(2 * n, 8)
+        if count < w + n:
+            return 0
+        recent = samples[count - w - n:]
+        size = max(float(np.abs(recent).max()), floor)
+        r = float(np.abs(recent[n:] - recent[:-n]).max()) / size
+        if not math.isfinite(r):
+            return 0
+        if r <= tol:
+            return n
+        if r <= 100.0 * tol:
+            return 0
     return 0
 
 

@@ -1,8 +1,9 @@
 """Lyapunov exponents of any system: tangent equations (with QR) and Benettin's two trajectories.
 
-Works on every :class:`~rotorrub.dynamics.system.System` (the rotor, or a Python
-function compiled by :func:`.tangent.system_from_function`) and on discrete
-maps. The numerical contract:
+Works on every flow (:class:`~.maps.Flow`: a Python function compiled here,
+or a compiled :class:`~rotorrub.dynamics.system.System` such as the rotor;
+autonomous ones need no period: their time-``interval`` map is iterated) and
+on every map of :mod:`.maps`. The numerical contract:
 
 * **Flows, tangent method** (default). After ``t_transient`` time units the
   state is integrated together with ``k`` tangent vectors
@@ -39,10 +40,9 @@ from numpy.typing import ArrayLike
 
 from .errors import ParameterError
 from .integrate import Solver
+from .maps import DiscreteMap, ExplicitMap, Flow, dynamical_system
 from .numbers import finite_or_none
 from .system import System
-from .maps import DiscreteMap, ExplicitMap, PeriodMap
-from .tangent import system_from_function
 
 N_BATCHES = 10
 
@@ -200,21 +200,21 @@ def lyapunov_system(
     d0: float = 1e-8,
     seed: int = 1,
 ) -> LyapunovResult:
-    """Exponents of a compiled system, renormalising every ``system.period``: :func:`map_lyapunov` of its :class:`~.maps.PeriodMap`.
+    """Exponents of a compiled system, renormalising every ``system.period``: :func:`map_lyapunov` of its :class:`~.maps.StroboscopicMap`.
 
     ``transient_intervals`` periods are integrated first (state only);
     then ``intervals`` periods are measured. A failure (e.g. the rotor's
     bearing failure) ends the run with the intervals done so far and the
     status in the result. Solver default: ``auto`` at rtol 1e-8, atol 1e-10.
     """
-    return map_lyapunov(PeriodMap(system, solver), y0, intervals=intervals, transient_intervals=transient_intervals,
+    return map_lyapunov(Flow(system).stroboscopic(system.period, solver), y0, intervals=intervals, transient_intervals=transient_intervals,
                         k=k, estimator=estimator, d0=d0, seed=seed)
 
 
 def max_lyapunov(
-    f: Callable,
-    y0: ArrayLike,
-    p: ArrayLike = (),
+    system: Flow | DiscreteMap | System | Callable,
+    y0: ArrayLike | None = None,
+    p: ArrayLike | None = None,
     t_total: float = 1000.0,
     *,
     t_transient: float = 0.0,
@@ -227,28 +227,36 @@ def max_lyapunov(
     d0: float = 1e-8,
     seed: int = 1,
 ) -> LyapunovResult:
-    """Largest Lyapunov exponent (``.mle``, per unit time of ``f``) of any flow or map.
+    """Largest Lyapunov exponent (``.mle``, per unit time of the system) of any flow or map.
 
     >>> def lorenz(t, y, p):
     ...     return np.array([p[0] * (y[1] - y[0]), y[0] * (p[1] - y[2]) - y[1], y[0] * y[1] - p[2] * y[2]])
     >>> max_lyapunov(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3], 2000.0, t_transient=50.0).mle  # ~0.91
 
-    ``f(t, y, p) -> dy/dt`` (numba-compilable Python using numpy arrays; it
-    is compiled here), or with ``discrete=True`` a map ``f(y, p) -> y_next``.
+    ``system``: a :class:`~.maps.Flow` (autonomous or forced; ``y0`` and
+    ``p`` default to its own), a map (:class:`~.maps.StroboscopicMap`,
+    :class:`~.maps.SectionMap`, :class:`~.maps.ExplicitMap`), or their
+    keyword form (:func:`~.maps.dynamical_system`): ``f(t, y, p) -> dy/dt``
+    (numba-compilable Python using numpy arrays; it is compiled here, once
+    per process for each function), or with ``discrete=True`` a map
+    ``f(y, p) -> y_next``; a compiled System.
     ``jac(t, y, p)`` (maps: ``jac(y, p)``) returns the Jacobian; without it
     a flow's tangent vectors are exact by the complex step, or central
     differences where ``f`` is not analytic in ``y``
-    (:mod:`.tangent`), and a map's use directional differences. ``f`` is
-    compiled once per process: a second call with it compiles nothing. ``t_transient`` (the time
-    discarded first) and ``t_total`` (the measuring time after it) are in
-    the time units of ``f`` (maps: iterations). Vectors are renormalised
-    every ``interval`` (maps: every iteration; ``interval`` is not used).
+    (:mod:`.tangent`), and a map's use directional differences.
+    ``t_transient`` (the time discarded first) and ``t_total`` (the
+    measuring time after it) are in the time units of the system (maps: in
+    units of the map's ``step_time``: iterations, returns, or the
+    stroboscopic interval's time). A flow's vectors are renormalised every
+    ``interval`` time units (its time-``interval`` map; no period is
+    needed); a map's after every iteration (``interval`` is not used).
     ``d0`` is the initial separation of the two trajectories of
     ``benettin``, in the units of ``y``; ``seed`` seeds the random initial
     tangent directions. ``n_exponents > 1`` gives the leading spectrum
     (``.exponents``, QR). ``estimator="benettin"`` uses two nearby
     trajectories instead. Integration: ``solver`` (default ``auto`` at rtol
-    1e-8, atol 1e-10). See the module docstring for the uncertainty.
+    1e-8, atol 1e-10; a map given as an object keeps its own). See the
+    module docstring for the uncertainty.
     Raises ParameterError for a function of the wrong shape, a non-finite
     start, a non-finite or non-positive ``t_total`` or ``interval``, a
     negative ``t_transient``, ``t_total`` shorter than one ``interval``, or a
@@ -259,27 +267,27 @@ def max_lyapunov(
             raise ParameterError(f"{label}: must be a finite number, got {v!r}")
     if t_total <= 0 or interval <= 0 or t_transient < 0:
         raise ParameterError("t_total and interval must be > 0 and t_transient >= 0")
-    if discrete:
-        return _map_lyapunov(f, y0, p, int(round(t_total)), int(round(t_transient)), jac, n_exponents, estimator, d0, seed)
-    system, y0 = system_from_function(f, y0, p, jac=jac, period=interval)
-    return lyapunov_system(
-        system,
-        y0,
-        intervals=_intervals(t_total, interval),
-        transient_intervals=int(round(t_transient / interval)),
-        k=n_exponents,
-        estimator=estimator,
-        solver=solver,
-        d0=d0,
-        seed=seed,
-    )
+    obj = dynamical_system(system, y0, p, discrete=discrete, jac=jac)
+    if isinstance(obj, ExplicitMap):
+        return _map_lyapunov(obj, int(round(t_total)), int(round(t_transient)), n_exponents, estimator, d0, seed)
+    if isinstance(obj, Flow):
+        step_map, start = obj.stroboscopic(interval, solver), obj.start()
+    else:
+        step_map, start = obj, obj.flow.start(y0)
+    step = step_map.step_time
+    return map_lyapunov(step_map, start, intervals=_intervals(t_total, step), transient_intervals=int(round(t_transient / step)),
+                        k=_exponent_count(n_exponents, step_map.n_states), estimator=estimator, d0=d0, seed=seed)
 
 
-def _map_lyapunov(g, y0, p, n_iter, transient_intervals, jac, k, estimator, d0, seed) -> LyapunovResult:
-    step_map = ExplicitMap(g, y0, p, jac=jac)
+def _exponent_count(k: int, n: int) -> int:
+    if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 1 <= k <= n:
+        raise ParameterError(f"n_exponents: must lie in 1..{n}, got {k!r}")
+    return int(k)
+
+
+def _map_lyapunov(step_map: ExplicitMap, n_iter: int, transient_intervals: int, k: int, estimator: str, d0: float,
+                  seed: int) -> LyapunovResult:
     if n_iter < 1:
         raise ParameterError("t_total: give at least one iteration")
-    if not 1 <= k <= step_map.n_states:
-        raise ParameterError(f"n_exponents: must lie in 1..{step_map.n_states}, got {k}")
-    return map_lyapunov(step_map, step_map.y0, intervals=n_iter, transient_intervals=transient_intervals, k=k, estimator=estimator,
-                        d0=d0, seed=seed)
+    return map_lyapunov(step_map, step_map.y0, intervals=n_iter, transient_intervals=transient_intervals,
+                        k=_exponent_count(k, step_map.n_states), estimator=estimator, d0=d0, seed=seed)

@@ -1,35 +1,49 @@
-"""Discrete maps: the one notion the estimators (Lyapunov exponents, periodic orbits) iterate.
+"""Flows and their maps: the one notion every estimator consumes.
 
-A map advances a state ``y`` at time ``t`` by one iteration and, on request,
-carries tangent vectors ``V`` (columns) along: ``V -> M V`` with ``M`` the
-map's Jacobian at ``y`` (for a flow, the monodromy matrix of one return,
-from the tangent equations). Three kinds:
+A dynamical system is given once, as one of four objects, and every
+estimator (:func:`~.orbits.find_orbit`, :func:`~.orbits.continue_branch`,
+:func:`~.orbits.continue_curve`, :func:`~.lyapunov.max_lyapunov`,
+:func:`~.section.poincare_section`, the basin mapper
+:func:`~.basins.assign`) takes it:
 
-* :class:`PeriodMap`: the stroboscopic (period) map of a periodically forced
-  flow, ``y(t) -> y(t + T)``, ``T = system.period``; tangents from the
-  variational equations integrated with the state
-  (:func:`.tangent.tangent_system`, contact location and the model's failure
-  checks kept).
-* :class:`ExplicitMap`: ``y_next = g(y, p)`` written in numpy (compiled
-  with numba); tangents from ``jac(y, p)`` or directional differences.
+* :class:`Flow`: ``dy/dt = f(t, y, p)``, from a plain Python function in
+  numpy (compiled here with numba, exact tangents by the complex step:
+  :func:`.tangent.system_from_function`) or a compiled
+  :class:`~.system.System`. Autonomous (``period=None``: it has no period)
+  or forced with period ``T``. :meth:`Flow.integrate` integrates it from
+  ``t0`` to any ``t1``; :meth:`Flow.stroboscopic` and :meth:`Flow.section`
+  give its maps.
+* :class:`StroboscopicMap`: ``y(t) -> y(t + tau)``, ``tau`` the forcing
+  period of a forced flow, or any interval (an autonomous flow's time-tau
+  map); tangents from the variational equations integrated with the state
+  (:func:`.tangent.tangent_system`, the system's events and the model's
+  failure checks kept).
 * :class:`SectionMap`: the Poincare (first-return) map of an autonomous flow
   through a hyperplane (the plane as the integrator's event, as
   :func:`.section.poincare_section`); tangents by central differences of
   whole returns (the return time varies with the start, so the tangent
   equations alone do not give its Jacobian).
+* :class:`ExplicitMap`: ``y_next = g(y, p)`` written in numpy (compiled
+  with numba); tangents from ``jac(y, p)`` or directional differences.
 
-Contract: :meth:`DiscreteMap.iterate` returns a :class:`MapStep` with the
-new state and time, ``status`` (``"ok"`` or the failure the integrator or
-the model reported, e.g. the rotor's ``"bearing-failure"``, or ``"blow-up"``
-for a non-finite map value) and, when tangents were asked for, ``V``
-advanced. ``step_time`` is the time one iteration covers (``T``; 1 for a
-map; the mean return time is not fixed for a section, whose
-``step_time`` is 1: exponents then come per return). A map never raises for
-a failed iteration: the caller reads ``status``.
+:func:`dynamical_system` is the one constructor behind the estimators'
+keyword forms (``f, y0, p, period=, discrete=, jac=``).
+
+Contract of the maps: :meth:`DiscreteMap.iterate` returns a
+:class:`MapStep` with the new state and time, ``status`` (``"ok"`` or the
+failure the integrator or the model reported, e.g. the rotor's
+``"bearing-failure"``, or ``"blow-up"`` for a non-finite map value) and,
+when tangents were asked for, ``V`` advanced (``V -> M V``, ``M`` the map's
+Jacobian at ``y``: for a flow, the monodromy matrix of one iteration).
+``step_time`` is the time one iteration covers (``tau``; 1 for an explicit
+map; 1 for a section, whose return time is not fixed: exponents then come
+per return). A map never raises for a failed iteration: the caller reads
+``status``.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
@@ -39,9 +53,155 @@ from numpy.typing import ArrayLike
 
 from .errors import ParameterError
 from .integrate import Solver, integrate
+from .integrate.output import Crossing, Output, Plane
+from .integrate.solve import Trajectory
 from .integrate.solvers import Auto, Dopri5
 from .system import System
-from .tangent import _check_function, tangent_parameters, tangent_system
+from .tangent import _check_function, system_from_function, tangent_parameters, tangent_system
+
+
+def default_flow_solver() -> Solver:
+    """Integration settings of a flow's runs and its stroboscopic map: ``auto`` at rtol 1e-8, atol 1e-10."""
+    return Auto(rtol=1e-8, atol=1e-10)
+
+
+def _positive_time(label: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) or not (
+            math.isfinite(float(value)) and float(value) > 0):
+        raise ParameterError(f"{label}: must be a finite number > 0, got {value!r}")
+    return float(value)
+
+
+class Flow:
+    """The flow of ``dy/dt = f(t, y, p)``: autonomous (``period=None``) or forced with period ``period``.
+
+    ``f``: a Python function ``f(t, y, p) -> dy/dt`` in numpy (compiled here
+    with numba, once per process for each function: a second Flow of it
+    compiles nothing; optional ``jac(t, y, p) -> J``, without it the
+    Jacobian and tangents are exact by the complex step where ``f`` allows,
+    else central differences, see :mod:`.tangent`), or a compiled
+    :class:`~.system.System` (its ``jac``; ``p`` defaults to its
+    parameters; its ``period`` field is only the compiled loop's sampling
+    interval, so a Flow of it is forced only when ``period`` is given, as
+    the keyword forms do: :func:`dynamical_system`). ``y0``: the initial state
+    (required with a function: its size fixes the system; a System's
+    starts may be given to each estimator instead).
+
+    Raises ParameterError for a function of the wrong shape, a non-finite
+    start, a period that is not a finite number > 0, or a ``jac`` given
+    with a System. A Flow of a Python function pickles (to worker
+    processes) as its function, parameters and start, and compiles again
+    where it is unpickled; the function must then be importable (module
+    level).
+    """
+
+    def __init__(self, f: Callable | System, y0: ArrayLike | None = None, p: ArrayLike | None = None, *,
+                 period: float | None = None, jac: Callable | None = None, name: str = "user system") -> None:
+        self.f, self.jac, self.name = f, jac, name
+        if isinstance(f, System):
+            if jac is not None:
+                raise ParameterError("jac: a compiled System carries its own Jacobian; leave jac out")
+            self.period = None if period is None else _positive_time("period", period)
+            self.p = f.p if p is None else np.ascontiguousarray(np.atleast_1d(np.asarray(p, dtype=float)))
+            self.system = f if p is None else replace(f, p=self.p)
+            self.y0 = None if y0 is None else self.check_state(y0)
+            return
+        if not callable(f):
+            raise ParameterError("f: give a function f(t, y, p), a compiled System, or (discrete=True) a map g(y, p)")
+        if y0 is None:
+            raise ParameterError("y0: a flow of a Python function needs its initial state (its size fixes the system)")
+        self.period = None if period is None else _positive_time("period", period)
+        # The compiled system's own period is only the compiled loop's sampling interval: every run sets it.
+        self.system, self.y0 = system_from_function(f, y0, () if p is None else p, jac=jac,
+                                                    period=1.0 if self.period is None else self.period, name=name)
+        self.p = self.system.p
+
+    def __repr__(self) -> str:
+        kind = "autonomous" if self.period is None else f"period={self.period!r}"
+        return f"Flow({self.name!r}, {self.n_states} states, {kind})"
+
+    def __getstate__(self) -> dict:
+        if isinstance(self.f, System):
+            return dict(self.__dict__)
+        return {"f": self.f, "y0": self.y0, "p": self.p, "period": self.period, "jac": self.jac, "name": self.name}
+
+    def __setstate__(self, state: dict) -> None:
+        if "system" in state:
+            self.__dict__.update(state)
+        else:
+            self.__init__(state["f"], state["y0"], state["p"], period=state["period"], jac=state["jac"],
+                          name=state["name"])
+
+    @property
+    def n_states(self) -> int:
+        return self.system.n_states
+
+    @property
+    def autonomous(self) -> bool:
+        return self.period is None
+
+    def check_state(self, y: ArrayLike) -> np.ndarray:
+        """``y`` as a C-contiguous float vector of this flow's size; ParameterError otherwise."""
+        y = np.ascontiguousarray(np.asarray(y, dtype=float).ravel())
+        if y.size != self.n_states:
+            raise ParameterError(f"y0: {self.system.name} has {self.n_states} states, got {y.size}")
+        if not np.all(np.isfinite(y)):
+            raise ParameterError("y0: the initial state must be a non-empty array of finite numbers")
+        return y
+
+    def start(self, y0: ArrayLike | None = None) -> np.ndarray:
+        """``y0`` checked, or the flow's own initial state; ParameterError when neither is given."""
+        if y0 is not None:
+            return self.check_state(y0)
+        if self.y0 is None:
+            raise ParameterError("y0: give the initial state (this flow has none of its own)")
+        return self.y0.copy()
+
+    def with_start(self, y0: ArrayLike | None = None, p: ArrayLike | None = None) -> Flow:
+        """The same flow from another initial state and/or at other parameters (nothing is compiled again)."""
+        other = object.__new__(Flow)
+        other.__dict__.update(self.__dict__)
+        if p is not None:
+            other.p = np.ascontiguousarray(np.atleast_1d(np.asarray(p, dtype=float)))
+            if other.p.size != self.p.size:
+                raise ParameterError(f"p: {self.system.name} has {self.p.size} parameters, got {other.p.size}")
+            other.system = replace(self.system, p=other.p)
+        if y0 is not None:
+            other.y0 = self.check_state(y0)
+        return other
+
+    def sampled(self, interval: float) -> System:
+        """The compiled system sampled every ``interval`` time units (the compiled loop's period)."""
+        return replace(self.system, period=float(interval))
+
+    def integrate(self, t1: float, *, y0: ArrayLike | None = None, t0: float = 0.0, samples: int = 1,
+                  solver: Solver | None = None, output: Output | None = None) -> Trajectory:
+        """Integrate from ``(t0, y0)`` to ``t1`` (any time after ``t0``, not only whole periods).
+
+        ``samples`` equally spaced states are kept (``Trajectory.samples``,
+        at ``t0 + (t1 - t0) k / samples``, ``k = 1 ... samples``; the steps
+        land on them exactly); ``output`` adds dense samples (per sampling
+        interval), crossings and extremes (:class:`~.integrate.Output`).
+        Default solver: ``auto`` at rtol 1e-8, atol 1e-10. Never raises for
+        a numerical failure (the trajectory's ``status`` says it); raises
+        ParameterError for ``t1 <= t0``, non-finite times or ``samples < 1``.
+        """
+        if not (math.isfinite(float(t0)) and math.isfinite(float(t1)) and float(t1) > float(t0)):
+            raise ParameterError(f"t1: must be a finite time after t0 = {t0!r}, got {t1!r}")
+        if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
+            raise ParameterError(f"samples: must be an integer >= 1, got {samples!r}")
+        interval = (float(t1) - float(t0)) / int(samples)
+        return integrate(self.sampled(interval), self.start(y0), solver or default_flow_solver(), transient=0,
+                         periods=int(samples), t0=float(t0), output=output)
+
+    def stroboscopic(self, interval: float | None = None, solver: Solver | None = None) -> StroboscopicMap:
+        """The map ``y(t) -> y(t + interval)``; ``interval`` defaults to the forcing period (an autonomous flow has none: give it)."""
+        return StroboscopicMap(self, interval=interval, solver=solver)
+
+    def section(self, normal: ArrayLike, offset: float = 0.0, direction: int = 1, *, solver: Solver | None = None,
+                t_max: float = 1e5, eps: float = 1e-6) -> SectionMap:
+        """The first-return map through ``normal . y = offset`` (:class:`SectionMap`)."""
+        return SectionMap(self, normal, offset, direction, solver=solver, t_max=t_max, eps=eps)
 
 
 @dataclass
@@ -72,21 +232,32 @@ class DiscreteMap(Protocol):
 
 
 @dataclass
-class PeriodMap:
-    """Stroboscopic map of a periodically forced flow over ``system.period`` (``steps`` periods per call).
+class StroboscopicMap:
+    """``y(t) -> y(t + interval)`` of a :class:`Flow` (``steps`` intervals per call).
 
-    ``solver`` default ``auto`` at rtol 1e-8, atol 1e-10. The tangent system
-    is built once per number of columns of ``V``. ``iterate(..., p=...)``
-    evaluates the map at other parameters (continuation) without rebuilding
-    anything.
+    ``interval`` defaults to the flow's forcing period; an autonomous flow
+    has none, so there it must be given (the map is then the flow's
+    time-``interval`` map). ``solver`` default ``auto`` at rtol 1e-8, atol
+    1e-10. The tangent system is built once per number of columns of
+    ``V``. ``iterate(..., p=...)`` evaluates the map at other parameters
+    (continuation) without rebuilding anything. Raises ParameterError for
+    an autonomous flow without ``interval`` or an interval that is not a
+    finite number > 0.
     """
 
-    system: System
+    flow: Flow
+    interval: float | None = None
     solver: Solver | None = None
     _tangent: dict[int, System] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
-        self.solver = self.solver or Auto(rtol=1e-8, atol=1e-10)
+        if self.interval is None:
+            if self.flow.period is None:
+                raise ParameterError("interval: an autonomous flow has no period; give the map's time interval")
+            self.interval = self.flow.period
+        self.interval = _positive_time("interval", self.interval)
+        self.solver = self.solver or default_flow_solver()
+        self.system = self.flow.sampled(self.interval)
 
     @property
     def n_states(self) -> int:
@@ -94,11 +265,11 @@ class PeriodMap:
 
     @property
     def step_time(self) -> float:
-        return self.system.period
+        return self.interval
 
     def iterate(self, y: np.ndarray, t: float = 0.0, *, steps: int = 1, V: np.ndarray | None = None,
                 p: np.ndarray | None = None) -> MapStep:
-        n, T = self.system.n_states, self.system.period
+        n, T = self.system.n_states, self.interval
         p = self.system.p if p is None else np.ascontiguousarray(p, dtype=float)
         y = np.asarray(y, dtype=float)
         if V is None:
@@ -155,6 +326,10 @@ class ExplicitMap:
         self._g = nb.njit(self.g)
         self._jac = nb.njit(self.jac) if self.jac is not None else None
 
+    def with_start(self, y0: ArrayLike | None = None, p: ArrayLike | None = None) -> ExplicitMap:
+        """The same map from another initial state and/or at other parameters."""
+        return ExplicitMap(self.g, self.y0 if y0 is None else y0, self.p if p is None else p, jac=self.jac)
+
     def iterate(self, y: np.ndarray, t: float = 0.0, *, steps: int = 1, V: np.ndarray | None = None) -> MapStep:
         g, p = self._g, self.p
         for i in range(steps):
@@ -174,23 +349,47 @@ class ExplicitMap:
         return MapStep(y, t + steps, V=V)
 
 
+def section_output(system: System, normal: ArrayLike, offset: float, direction: int, n_points: int,
+                   samples_per_period: int = 0) -> Output:
+    """The output that records ``n_points`` crossings of the plane by ``system``'s flow and then ends the run (status ``done``).
+
+    The crossings are those of event ``system.n_events`` (the first after
+    the system's own) in the trajectory. Raises ParameterError for a normal
+    of the wrong size, not finite or zero, a direction not in (-1, 0, 1), or
+    ``n_points < 1``.
+    """
+    n = system.n_states
+    normal = np.asarray(normal, dtype=float).ravel()
+    if normal.shape != (n,) or not np.all(np.isfinite(normal)) or not np.any(normal):
+        raise ParameterError(f"normal: expected {n} finite numbers, not all zero")
+    if direction not in (-1, 0, 1):
+        raise ParameterError(f"direction: must be -1, 0 or +1, got {direction!r}")
+    if isinstance(n_points, bool) or int(n_points) < 1:
+        raise ParameterError(f"n_points: must be >= 1, got {n_points!r}")
+    try:
+        plane = Plane(tuple(normal), float(offset))
+    except ValueError as err:
+        raise ParameterError(str(err)) from None
+    return Output(samples_per_period=samples_per_period,
+                  crossings=(Crossing(plane, direction=int(direction), max_points=int(n_points), stop=True),))
+
+
 @dataclass
 class SectionMap:
-    """First-return map of an autonomous flow through the plane ``normal . y = offset`` (crossing in ``direction``).
+    """First-return map of an autonomous :class:`Flow` through the plane ``normal . y = offset`` (crossing in ``direction``).
 
-    ``system``: a compiled System (e.g. from
-    :func:`.tangent.system_from_function`); the section system (the plane as
-    one more event of the integrator, recorded,
-    :func:`.section.section_output`) is built once. ``iterate`` integrates
-    to the next crossing within ``t_max``; tangents by central differences of
-    returns with relative step ``eps`` (the return time varies with the
-    start, so the tangent equations alone do not give the map's Jacobian).
-    The returned ``t`` counts returns (``step_time`` 1). Default solver:
-    DOPRI5 at rtol 1e-10, atol 1e-12 (the crossing is located to the
-    integrator's local error).
+    The plane is one more event of the integrator, recorded
+    (:func:`section_output`). ``iterate`` integrates to the next crossing
+    within ``t_max`` time units; tangents by central differences of returns
+    with relative step ``eps`` (the return time varies with the start, so
+    the tangent equations alone do not give the map's Jacobian). The
+    returned ``t`` counts returns (``step_time`` 1). Default solver: DOPRI5
+    at rtol 1e-10, atol 1e-12 (the crossing is located to the integrator's
+    local error). Raises ParameterError for a forced flow (its section is
+    its stroboscopic map) and for a bad plane.
     """
 
-    system: System
+    flow: Flow
     normal: ArrayLike
     offset: float = 0.0
     direction: int = 1
@@ -200,18 +399,18 @@ class SectionMap:
     step_time: float = field(init=False, default=1.0)
 
     def __post_init__(self) -> None:
-        from .section import section_output
-
+        if not self.flow.autonomous:
+            raise ParameterError("flow: a forced flow's section is its stroboscopic map (flow.stroboscopic())")
+        self.t_max = _positive_time("t_max", self.t_max)
         self.solver = self.solver or Dopri5(rtol=1e-10, atol=1e-12)
-        self._flow = replace(self.system, period=float(self.t_max))
-        self._output = section_output(self._flow, self.normal, self.offset, self.direction, 1)
+        self._output = section_output(self.flow.system, self.normal, self.offset, self.direction, 1)
 
     @property
     def n_states(self) -> int:
-        return self.system.n_states
+        return self.flow.n_states
 
     def _return(self, y: np.ndarray) -> tuple[np.ndarray | None, str]:
-        tr = integrate(self._flow, np.asarray(y, dtype=float), self.solver, transient=0, periods=1, output=self._output)
+        tr = self.flow.integrate(self.t_max, y0=y, solver=self.solver, output=self._output)
         if tr.crossing_y.shape[0] < 1:
             return None, f"no return to the section within t_max = {self.t_max:g} ({tr.status})"
         return tr.crossing_y[0], "ok"
@@ -240,3 +439,50 @@ def monodromy(step_map: Any, y: np.ndarray, t: float = 0.0, steps: int = 1) -> M
     """The map's Jacobian ``M`` over ``steps`` iterations at ``(t, y)``: ``MapStep.V`` is ``M`` (n x n)."""
     n = step_map.n_states
     return step_map.iterate(np.asarray(y, dtype=float), t, steps=steps, V=np.eye(n))
+
+
+DynamicalSystem = Flow | StroboscopicMap | SectionMap | ExplicitMap
+
+
+def dynamical_system(system: Any, y0: ArrayLike | None = None, p: ArrayLike | None = None, *,
+                     period: float | None = None, discrete: bool = False, jac: Callable | None = None) -> DynamicalSystem:
+    """The one constructor behind every estimator's keyword form: a :class:`Flow` or a map.
+
+    ``system``: a :class:`Flow` or a map (returned as is, or from the start
+    ``y0`` and at the parameters ``p`` when given), a compiled
+    :class:`~.system.System` (a Flow forced over the system's own period,
+    with its parameters unless ``p`` is given), a function ``f(t, y, p)`` (a Flow, autonomous
+    unless ``period`` names its forcing period; optional
+    ``jac(t, y, p)``), or with ``discrete=True`` a map ``g(y, p)`` (an
+    :class:`ExplicitMap`; optional ``jac(y, p)``). Raises ParameterError
+    for a combination that does not fit (a period or ``jac`` given with an
+    object that carries its own, ``discrete`` with a flow, a period with a
+    map) and for unusable input (shapes, a non-finite start).
+    """
+    if isinstance(system, (Flow, StroboscopicMap, SectionMap, ExplicitMap)):
+        if period is not None or jac is not None:
+            raise ParameterError(f"period, jac: a {type(system).__name__} carries its own; leave them out")
+        if discrete and not isinstance(system, ExplicitMap):
+            raise ParameterError(f"discrete: a {type(system).__name__} is given as it is; leave discrete out")
+        if y0 is None and p is None:
+            return system
+        if isinstance(system, (Flow, ExplicitMap)):
+            return system.with_start(y0, p)
+        if p is not None:
+            raise ParameterError(f"p: a {type(system).__name__}'s parameters are its flow's; give the Flow at p")
+        return system
+    if isinstance(system, System):
+        if discrete:
+            raise ParameterError("discrete: a compiled System is a flow; give a Python map g(y, p) for discrete=True")
+        if period is not None and not math.isclose(float(period), system.period):
+            raise ParameterError(f"period: the System's own period is {system.period!r}; leave period out")
+        return Flow(system, y0, p, period=system.period)
+    if not callable(system):
+        raise ParameterError("system: give a Flow, a map, a compiled System, a function f(t, y, p) or a map g(y, p)")
+    if y0 is None:
+        raise ParameterError("y0: give the initial state")
+    if discrete:
+        if period is not None:
+            raise ParameterError("period: a map has no forcing period; give either period=T (flow) or discrete=True")
+        return ExplicitMap(system, y0, () if p is None else p, jac=jac)
+    return Flow(system, y0, p, period=period, jac=jac)

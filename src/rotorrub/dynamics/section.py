@@ -22,42 +22,18 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import ParameterError
-from .integrate import Solver, integrate
-from .integrate.output import Crossing, Output, Plane
+from .integrate import Solver
 from .integrate.solvers import Dopri5
+from .maps import Flow, dynamical_system, section_output
 from .system import System
-from .tangent import system_from_function
 
-
-def section_output(system: System, normal: ArrayLike, offset: float, direction: int, n_points: int,
-                   samples_per_period: int = 0) -> Output:
-    """The output that records ``n_points`` crossings of the plane by ``system``'s flow and then ends the run (status ``done``).
-
-    The crossings are those of event ``system.n_events`` (the first after
-    the system's own) in the trajectory. Raises ParameterError for a normal
-    of the wrong size, not finite or zero, a direction not in (-1, 0, 1), or
-    ``n_points < 1``.
-    """
-    n = system.n_states
-    normal = np.asarray(normal, dtype=float).ravel()
-    if normal.shape != (n,) or not np.all(np.isfinite(normal)) or not np.any(normal):
-        raise ParameterError(f"normal: expected {n} finite numbers, not all zero")
-    if direction not in (-1, 0, 1):
-        raise ParameterError(f"direction: must be -1, 0 or +1, got {direction!r}")
-    if isinstance(n_points, bool) or int(n_points) < 1:
-        raise ParameterError(f"n_points: must be >= 1, got {n_points!r}")
-    try:
-        plane = Plane(tuple(normal), float(offset))
-    except ValueError as err:
-        raise ParameterError(str(err)) from None
-    return Output(samples_per_period=samples_per_period,
-                  crossings=(Crossing(plane, direction=int(direction), max_points=int(n_points), stop=True),))
+__all__ = ["poincare_section", "section_output"]
 
 
 def poincare_section(
-    f: Callable,
-    y0: ArrayLike,
-    p: ArrayLike = (),
+    system: Flow | System | Callable,
+    y0: ArrayLike | None = None,
+    p: ArrayLike | None = None,
     *,
     normal: ArrayLike,
     offset: float = 0.0,
@@ -68,24 +44,32 @@ def poincare_section(
     jac: Callable | None = None,
     solver: Solver | None = None,
 ) -> np.ndarray:
-    """States where the flow of ``f(t, y, p)`` crosses ``normal . y = offset``; shape (points, states).
+    """States where the flow crosses ``normal . y = offset``; shape (points, states).
 
-    ``t_transient`` time units are integrated first; then crossings are
-    recorded until ``n_points`` or ``t_max`` time units (fewer rows if the
-    flow stops crossing). Default solver: DOPRI5 at rtol 1e-10, atol 1e-12.
+    ``system``: a :class:`~.maps.Flow` (``y0`` and ``p`` default to its
+    own) or its keyword form (:func:`~.maps.dynamical_system`): a function
+    ``f(t, y, p)`` (compiled here; optional ``jac``) or a compiled System
+    (its events and monitor kept). ``t_transient`` time units are
+    integrated first; then crossings are recorded until ``n_points`` or
+    ``t_max`` time units (fewer rows if the flow stops crossing). Default
+    solver: DOPRI5 at rtol 1e-10, atol 1e-12. Raises ParameterError for a
+    bad plane, ``n_points < 1``, a non-positive ``t_max``, a negative
+    ``t_transient`` or a transient that fails.
     """
     if isinstance(n_points, bool) or int(n_points) < 1:
         raise ParameterError(f"n_points: must be >= 1, got {n_points!r}")
     if not (t_max > 0 and math.isfinite(t_max)) or not (t_transient >= 0 and math.isfinite(t_transient)):
         raise ParameterError("t_max: must be a positive number, and t_transient a number >= 0")
     solver = solver or Dopri5(rtol=1e-10, atol=1e-12)
-    system, y = system_from_function(f, y0, p, jac=jac, period=float(t_max))
-    output = section_output(system, normal, offset, direction, int(n_points))
+    flow = dynamical_system(system, y0, p, jac=jac)
+    if not isinstance(flow, Flow):
+        raise ParameterError(f"system: a section is taken of a flow, not of a {type(flow).__name__}")
+    y = flow.start()
+    output = section_output(flow.system, normal, offset, direction, int(n_points))
     if t_transient > 0:
-        pre = integrate(System(rhs=system.rhs, jac=system.jac, p=system.p, state_names=system.state_names,
-                               period=float(t_transient)), y, solver, transient=0, periods=1)
+        pre = flow.integrate(float(t_transient), y0=y, solver=solver)
         if not pre.ok:
             raise ParameterError(f"t_transient: the transient failed ({pre.status} at t = {pre.t_fail:.6g})")
         y = pre.y_final
-    tr = integrate(system, y, solver, transient=0, periods=1, t0=float(t_transient), output=output)
-    return tr.crossing_y
+    return flow.integrate(float(t_transient) + float(t_max), y0=y, t0=float(t_transient), solver=solver,
+                          output=output).crossing_y

@@ -19,8 +19,9 @@ import numpy as np
 from ..dynamics.classify import window_settled
 from ..dynamics.poincare import distinct_points
 from ..dynamics.spectrum import Spectrum, amplitude_spectrum
-from ..dynamics.integrate import Output, Settle, Solver, Trajectory, integrate
-from ..dynamics.integrate.settle import history_length, settled_period_n
+from ..dynamics.integrate import Settle, Solver, Trajectory
+from ..dynamics.integrate.chunks import CHUNK_RHS
+from ..dynamics.integrate.chunks import integrate_in_chunks as integrate_interruptibly
 from ..dynamics.integrate.solvers import describe as describe_solver
 from .specs import (  # noqa: F401  (check_speed, default_solver: public names of this module too)
     DEFAULT_PERIODS,
@@ -407,115 +408,20 @@ def run_simulation(params: Params, spec: SimulationSpec) -> SimulationResult:
 
 
 # ---- interruptible integration ---------------------------------------------------
-# The compiled loop cannot see Ctrl-C: Python raises KeyboardInterrupt only
-# when a compiled call returns. So a run is integrated in calls of about
-# CHUNK_RHS right-hand-side evaluations (about 0.1-0.3 s on one core), sized
-# from the evaluations per revolution counted so far: deterministic (counts,
-# not clocks, decide the chunks), so a run gives the same result every time.
-CHUNK_RHS = 500_000
-PROBE_PERIODS = 2  # the first call, which measures the evaluations per revolution
-
-
-def _chunk(done: int, rhs: int, remaining: int) -> int:
-    """Revolutions in the next call: about CHUNK_RHS evaluations at the rate seen so far."""
-    if done == 0:
-        return min(PROBE_PERIODS, remaining)
-    per_rev = max(rhs / done, 1.0)
-    return int(min(max(CHUNK_RHS // per_rev, 1), remaining))
 
 
 def integrate_in_chunks(
     system, y0: np.ndarray, solver: Solver, *, transient: int, periods: int, samples_per_period: int,
     settle: Settle | None = None,
 ) -> Trajectory:
-    """:func:`~rotorrub.dynamics.integrate.integrate` of the rotor, in calls Ctrl-C can interrupt between.
+    """:func:`rotorrub.dynamics.integrate.integrate_in_chunks` of the rotor, in calls Ctrl-C can interrupt between.
 
-    Same contract and result layout as one call of ``integrate`` (samples at
-    tau = 2 pi k, ``samples_per_period`` dense samples per revolution, the
-    monitor's accumulators over the sampled window, the
-    :class:`~rotorrub.dynamics.integrate.Settle` test after every transient
-    revolution, on the same ring buffer as the compiled loop's);
-    ``transient`` and ``periods`` are counts of revolutions.
-    Each call starts its step-size sequence afresh from the state at a
-    sampling time, so results agree with a single call to the tolerance
-    (measured: 1e-8 at 100 rad/s, 1e-12 at 361 rad/s, rtol 1e-7), not
-    bit for bit; chaotic runs then diverge like any perturbed chaotic run.
-    A KeyboardInterrupt propagates within one call's time.
+    ``transient`` and ``periods`` are counts of revolutions; calls of about
+    :data:`CHUNK_RHS` right-hand-side evaluations; the monitor's
+    accumulators folded by :func:`~rotorrub.rotor.models.rotor.merge_accumulators`.
+    Results agree with a single call to the tolerance (measured: 1e-8 at
+    100 rad/s, 1e-12 at 361 rad/s, rtol 1e-7), not bit for bit.
     """
-    period = system.period  # the sampling period T (one revolution: 2 pi in tau)
-    n = system.n_states
-    y = np.array(y0, dtype=float)
-    counts = dict(n_accepted=0, n_rejected=0, n_rhs=0, n_jac=0, n_events=0, n_switches=0, n_stiff_steps=0)
-
-    def add(tr: Trajectory) -> None:
-        for key in counts:
-            counts[key] += getattr(tr, key)
-
-    samples = np.full((periods, n), np.nan)
-    dense = np.full((periods * samples_per_period, n), np.nan)
-    acc = np.array(system.acc_init, dtype=np.float64)
-    settling = settle is not None and transient > 0
-    hist = np.empty((history_length(int(settle.max_order)) if settling else 1, n))
-    period_n = 0  # the period n the transient settled on (0: none)
-    k = 0  # revolutions done
-    status, t_end, t_fail = "ok", 0.0, None
-    # transient: discarded, ended early once the samples repeat (Settle)
-    while k < transient:
-        m = _chunk(k, counts["n_rhs"], transient - k)
-        if settling:
-            tr = integrate(system, y, solver, transient=0, periods=m, t0=k * period)
-        else:
-            tr = integrate(system, y, solver, transient=m - 1, periods=1, t0=k * period)
-        add(tr)
-        t_end = tr.t_end
-        if not tr.ok:
-            status, t_fail = tr.status, tr.t_fail
-            break
-        y = tr.y_final
-        if settling:
-            for j in range(m):
-                kk = k + j + 1
-                hist[(kk - 1) % hist.shape[0]] = tr.samples[j]
-                if int(settle.min_transient) <= kk < transient:
-                    period_n = int(settled_period_n(hist, kk, int(settle.max_order), float(settle.tol)))
-                    if period_n:
-                        y = tr.samples[j].copy()
-                        k = kk
-                        break
-            if period_n:
-                break
-        k += m
-    used = k if status == "ok" else transient
-    # the sampled window
-    done = 0
-    rec_rhs = 0
-    while status == "ok" and done < periods:
-        m = _chunk(done, rec_rhs, periods - done) if done else _chunk(k, counts["n_rhs"], periods)
-        tr = integrate(system, y, solver, transient=0, periods=m, output=Output(samples_per_period=samples_per_period),
-                       t0=(used + done) * period)
-        add(tr)
-        rec_rhs += tr.n_rhs
-        t_end = tr.t_end
-        samples[done:done + m] = tr.samples
-        dense[done * samples_per_period:(done + m) * samples_per_period] = tr.dense
-        merge_accumulators(acc, tr.acc)
-        if not tr.ok:
-            status, t_fail = tr.status, tr.t_fail
-            break
-        y = tr.y_final
-        done += m
-    t_rec = used * period
-    return Trajectory(
-        samples=samples,
-        sample_t=t_rec + period * np.arange(1, periods + 1),
-        dense=dense,
-        dense_t=t_rec + period / max(samples_per_period, 1) * np.arange(1, periods * samples_per_period + 1),
-        y_final=np.array(y, dtype=float) if status == "ok" else np.array(tr.y_final, dtype=float),
-        acc=acc,
-        status=status,
-        t_end=float(t_end),
-        t_fail=t_fail,
-        transient=used,
-        settled_order=period_n,
-        **counts,
-    )
+    return integrate_interruptibly(system, y0, solver, transient=transient, periods=periods,
+                                   samples_per_period=samples_per_period, settle=settle,
+                                   merge_accumulators=merge_accumulators, chunk_rhs=CHUNK_RHS)

@@ -12,7 +12,7 @@ is :mod:`rotorrub.rotor.basins`.
 
 from .attractors import Attractor, match_attractors, set_distance
 from .continuation import ParameterStep, continue_fractions
-from .mapper import FAILED, UNRESOLVED, Assignment, MapperSettings, assign, follow
+from .mapper import FAILED, UNRESOLVED, Assignment, MapperSettings, SampledFlow, assign, follow, sampled_system
 from .measures import (
     Entropy,
     Fraction,
@@ -28,6 +28,6 @@ from .measures import (
 
 __all__ = [
     "FAILED", "UNRESOLVED", "Assignment", "Attractor", "Entropy", "Fraction", "MapperSettings", "ParameterStep",
-    "assign", "basin_entropy", "basin_fractions", "box_starts", "continue_fractions", "follow", "grid_starts",
-    "match_attractors", "perturbed_starts", "set_distance", "stability", "status_counts", "wilson_interval",
+    "SampledFlow", "assign", "basin_entropy", "basin_fractions", "box_starts", "continue_fractions", "follow", "grid_starts",
+    "match_attractors", "perturbed_starts", "sampled_system", "set_distance", "stability", "status_counts", "wilson_interval",
 ]

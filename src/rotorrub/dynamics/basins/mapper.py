@@ -12,14 +12,14 @@ system); after every chunk its stroboscopic samples are tested, in order:
    on one attractor found before (:func:`.attractors.find_on`): the start
    belongs to it.
 3. **new periodic orbit** (also early): the latest samples repeat with some
-   period ``n <= max_order`` within ``settle_tol * S`` (the test of
-   :mod:`rotorrub.dynamics.integrate.settle`, here with the size floor ``scale``), so
+   period ``n <= max_order`` within ``settle_tol * S`` (the settle rule,
+   :func:`rotorrub.dynamics.classify.poincare_period` with ``latest=True``, here with the size floor ``scale``), so
    the start has reached a period-n orbit; if that orbit is not a known one,
    it is a new attractor of ``n`` points.
 4. **maximum reached**: after ``transient + periods`` samples the last
    ``periods`` are the start's Poincare set. If they repeat with a period
    ``n <= max_order`` within ``period_tol * S`` (the loose test of
-   :func:`rotorrub.dynamics.classify.poincare_period`), it is a period-n
+   :func:`rotorrub.dynamics.classify.poincare_period`, size floored at ``scale``), it is a period-n
    orbit; otherwise a cloud. A periodic set or a cloud is assigned to the
    known attractor it matches (:func:`.attractors.same_attractor`, a cloud
    merging into it). A cloud matching none becomes a new attractor only if
@@ -80,6 +80,7 @@ from ..integrate import Solver
 from .attractors import Attractor, add_attractor, find_on, same_attractor
 
 if TYPE_CHECKING:
+    from ..maps import Flow, StroboscopicMap
     from ..system import System  # typing only: the system module compiles its defaults on import
 
 UNRESOLVED = -1  # label of a start that never settled on an attractor
@@ -139,33 +140,6 @@ class Outcome:
     final: np.ndarray
 
 
-def settled_period(samples: np.ndarray, tol: float, floor: float, max_period_n: int) -> int:
-    """Period n: the smallest n <= max_period_n on which the latest samples repeat, or 0 (the rule of
-    :func:`rotorrub.dynamics.integrate.settle.settled_order`, sizes floored at ``floor``).
-
-    For lag n the window is the latest ``w = max(2 n, 8)`` samples, each
-    compared with its n-th predecessor: ``max |P_j - P_{j-n}| <= tol * S``,
-    ``S = max(max |P|, floor)`` over the ``w + n`` samples. A shorter lag
-    within 100 x tol blocks longer ones (a decaying spiral passes lag 2
-    before lag 1).
-    """
-    count = samples.shape[0]
-    for n in range(1, max_period_n + 1):
-        w = max(2 * n, 8)
-        if count < w + n:
-            return 0
-        recent = samples[count - w - n:]
-        size = max(float(np.abs(recent).max()), floor)
-        r = float(np.abs(recent[n:] - recent[:-n]).max()) / size
-        if not math.isfinite(r):
-            return 0
-        if r <= tol:
-            return n
-        if r <= 100.0 * tol:
-            return 0
-    return 0
-
-
 def follow(system: System, solver: Solver, y0: np.ndarray, known: list[Attractor], settings: MapperSettings) -> Outcome:
     """Follow one start until it is assigned (module docstring); may append to or grow ``known``."""
     from ..integrate import integrate  # the compiled loop loads here, so this package imports light
@@ -191,12 +165,12 @@ def follow(system: System, solver: Solver, y0: np.ndarray, known: list[Attractor
             i = find_on(known, buf[k - s.hits:k])
             if i >= 0:
                 return Outcome(i, "ok", k, y.copy())
-        period_n = settled_period(buf[:k], s.settle_tol, s.scale, s.max_order)
+        period_n = poincare_period(buf[:k], s.settle_tol, s.max_order, floor=s.scale, latest=True)
         if period_n:
             new = Attractor(buf[k - period_n:k].copy(), period_n, s.tol, s.scale)
             return Outcome(add_attractor(known, new), "ok", k, y.copy())
     pts = buf[s.transient:]
-    period_n = _loose_period(pts, s)
+    period_n = poincare_period(pts, s.period_tol, s.max_order, floor=s.scale)
     if period_n:
         new = Attractor(pts[-period_n:].copy(), period_n, s.tol, s.scale)
         return Outcome(add_attractor(known, new), "ok", k, y.copy())
@@ -248,17 +222,6 @@ def _quasi_periodic(pts: np.ndarray, s: MapperSettings) -> bool:
     # The state of largest spread carries the motion (another may be constant on the attractor).
     k = zero_one_test(pts[:, int(np.argmax(np.ptp(pts, axis=0)))])
     return bool(math.isfinite(k) and k < ZERO_ONE_REGULAR)
-
-
-def _loose_period(pts: np.ndarray, s: MapperSettings) -> int:
-    """:func:`~rotorrub.dynamics.classify.poincare_period` with the size floored at ``scale``."""
-    if np.abs(pts).max() >= s.scale:
-        return poincare_period(pts, s.period_tol, s.max_order)
-    limit = s.period_tol * s.scale
-    for n in range(1, min(s.max_order, pts.shape[0] // 2) + 1):
-        if np.abs(pts[n:] - pts[:-n]).max() <= limit:
-            return n
-    return 0
 
 
 # ---- blocks of starts (the unit of parallel work) ---------------------------------
@@ -340,9 +303,40 @@ class _SerialExec:
             yield fn(t)
 
 
+@dataclass(frozen=True)
+class SampledFlow:
+    """Picklable zero-argument factory of a flow's compiled system sampled every ``interval``
+    (a :class:`~rotorrub.dynamics.maps.Flow` of a module-level function travels to worker processes
+    as the function and compiles again there)."""
+
+    flow: Flow
+    interval: float
+
+    def __call__(self) -> System:
+        return self.flow.sampled(self.interval)
+
+
+def sampled_system(system: Flow | StroboscopicMap | Callable[[], System]) -> Callable[[], System]:
+    """The mapper's picklable factory of the sampled System: a forced Flow over its period, a
+    StroboscopicMap over its interval, or a factory (such as the rotor's) as it is."""
+    from ..maps import Flow, StroboscopicMap
+
+    if isinstance(system, StroboscopicMap):
+        return SampledFlow(system.flow, system.interval)
+    if isinstance(system, Flow):
+        if system.period is None:
+            from ..errors import ParameterError
+
+            raise ParameterError("system: an autonomous flow has no period; give flow.stroboscopic(interval) to sample it")
+        return SampledFlow(system, system.period)
+    if not callable(system):
+        raise TypeError("system: give a Flow, a StroboscopicMap or a zero-argument factory of a compiled System")
+    return system
+
+
 def assign(
-    make_system: Callable[[], System],
-    solver: Solver,
+    system: Flow | StroboscopicMap | Callable[[], System],
+    solver: Solver | None,
     starts: np.ndarray,
     settings: MapperSettings | None = None,
     *,
@@ -354,6 +348,12 @@ def assign(
 ) -> Assignment:
     """Assign every row of ``starts`` (N, states) to an attractor of the stroboscopic map.
 
+    ``system``: a forced :class:`~rotorrub.dynamics.maps.Flow` (sampled
+    once per period), a :class:`~rotorrub.dynamics.maps.StroboscopicMap`
+    (over its interval: an autonomous flow's), or a picklable zero-argument
+    factory of the compiled System (its ``period`` the sampling interval).
+    ``solver``: the integration settings (None: the map's own, else
+    ``auto`` at rtol 1e-8, atol 1e-10).
     ``known`` attractors (e.g. from the previous parameter value) and
     ``seeds`` (starts followed first and not counted, e.g. points of the
     previous value's attractors) prime the early stop. ``executor`` is any
@@ -368,7 +368,11 @@ def assign(
     with it on they may differ only where the early stop could (module
     docstring), and the set of attractors found does not.
     """
+    from ..maps import default_flow_solver
+
     settings = settings or MapperSettings()
+    solver = solver or getattr(system, "solver", None) or default_flow_solver()
+    make_system = sampled_system(system)
     starts = np.ascontiguousarray(np.atleast_2d(np.asarray(starts, dtype=float)))
     executor = executor or _SerialExec()
     found: list[Attractor] = [] if known is None else list(known)
@@ -376,9 +380,9 @@ def assign(
         a.id = a.id or i + 1
     seed_out: list[int] = []
     if seeds is not None and len(seeds):
-        system = make_system()
+        seed_system = make_system()
         for y in np.atleast_2d(seeds):
-            out = follow(system, solver, y, found, settings)
+            out = follow(seed_system, solver, y, found, settings)
             seed_out.append(found[out.label].id if out.label >= 0 else out.label)
     n = starts.shape[0]
     workers = max(1, int(getattr(executor, "workers", 1)))

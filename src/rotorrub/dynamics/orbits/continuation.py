@@ -57,8 +57,11 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..integrate import Solver
+from ..maps import ExplicitMap, Flow
+from ..system import System
 from .maps import Evaluation, ShootingMap, make_map
 from .shooting import newton, residual_of, spectrum
 
@@ -531,9 +534,9 @@ class _Continuer:
 
 
 def continue_branch(
-    system_or_function,
-    y0,
-    p=None,
+    system: Flow | ExplicitMap | System | Callable,
+    y0: ArrayLike | None = None,
+    p: ArrayLike | None = None,
     param: int | Callable[[float], np.ndarray] = 0,
     to: float = 1.0,
     *,
@@ -556,7 +559,7 @@ def continue_branch(
 ) -> Branch:
     """The branch of period-``n`` orbits through ``y0`` as ``p[param]`` goes from its value towards ``to``.
 
-    ``system_or_function``, ``y0``, ``p``, ``period``, ``discrete``, ``n``,
+    ``system``, ``y0``, ``p``, ``period``, ``discrete``, ``n``,
     ``jac``, ``solver``, ``frozen`` as in :func:`~.shooting.find_orbit`.
     ``param``: the index of the continued entry of ``p``, or a function
     ``value -> p vector`` (for a parameter that enters several entries, as
@@ -581,7 +584,7 @@ def continue_branch(
             raise ValueError(f"{label}: must be a finite number > 0, got {v!r}")
     if isinstance(max_points, bool) or not isinstance(max_points, (int, np.integer)) or max_points < 2:
         raise ValueError(f"max_points: must be an integer >= 2, got {max_points!r}")
-    pmap, y0, p0 = make_map(system_or_function, y0, p, period=period, discrete=discrete, n=n, jac=jac, solver=solver,
+    pmap, y0, p0 = make_map(system, y0, p, period=period, discrete=discrete, n=n, jac=jac, solver=solver,
                             frozen=frozen)
     if callable(param):
         if start is None:

@@ -42,8 +42,11 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..integrate import Solver
+from ..maps import ExplicitMap, Flow
+from ..system import System
 from .continuation import Bifurcation
 from .maps import ShootingMap, make_map
 from .shooting import newton, spectrum
@@ -164,9 +167,9 @@ class _Tracer:
 
 
 def continue_curve(
-    system_or_function,
-    y0,
-    p=None,
+    system: Flow | ExplicitMap | System | Callable,
+    y0: ArrayLike | None = None,
+    p: ArrayLike | None = None,
     *,
     bifurcation: Bifurcation | None = None,
     kind: str | None = None,
@@ -201,6 +204,8 @@ def continue_curve(
     ``test(multipliers, evaluation, state) -> float`` (the evaluation
     carries the monitor's accumulators as ``.acc``). The second parameter
     goes from its start towards ``to2``; the first follows the curve.
+    ``system``, ``y0``, ``p``, ``period``, ``discrete``, ``n``, ``jac``,
+    ``solver``, ``frozen`` as in :func:`~.shooting.find_orbit`.
     Raises ValueError for a fold or unusable input.
     """
     if bifurcation is not None:
@@ -213,7 +218,7 @@ def continue_curve(
     g = {"period-doubling": lambda m, ev, y: pd_test(m), "neimark-sacker": lambda m, ev, y: ns_test(m)}.get(kind) or test
     if g is None and kind != "fold":
         raise ValueError(f"test: give the test function of {kind!r} (test(multipliers, evaluation, state) -> float)")
-    pmap, y0, p0 = make_map(system_or_function, y0, p, period=period, discrete=discrete, n=n, jac=jac, solver=solver,
+    pmap, y0, p0 = make_map(system, y0, p, period=period, discrete=discrete, n=n, jac=jac, solver=solver,
                             frozen=frozen)
     if p_of2 is None:
         i, j = int(param), int(param2)

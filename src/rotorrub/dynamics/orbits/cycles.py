@@ -29,8 +29,9 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from ..tangent import system_from_function
 from ..integrate import Solver
+from ..maps import Flow
+from ..tangent import system_from_function
 from .maps import ShootingMap
 from .shooting import armijo_step, residual_of, spectrum
 
@@ -115,7 +116,7 @@ def find_limit_cycle(
         raise ValueError(f"period: the period guess must be a finite number > 0, got {period!r}")
     T = float(period)
     system = _scaled_system(f, jac, y, np.append(p, T))
-    pmap = ShootingMap(system=system, n=1, solver=solver, y_full=y)
+    pmap = ShootingMap(flow=Flow(system, period=1.0), n=1, solver=solver, y_full=y)  # one period is s = 1
     size = y.size
 
     def flow(yv):

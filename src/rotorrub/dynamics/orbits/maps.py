@@ -26,17 +26,16 @@ pinned journal, would otherwise give a spurious multiplier 1).
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ..maps import PeriodMap
-from ..tangent import system_from_function
+from ..errors import ParameterError
 from ..integrate import Solver
 from ..integrate.solvers import Auto
-from ..system import System
+from ..maps import ExplicitMap, Flow, StroboscopicMap, dynamical_system
 
 
 MAX_STEPS_PER_PERIOD = 20_000  # trial steps per forcing period before a shooting run gives up
@@ -75,18 +74,18 @@ class Evaluation:
 
 
 class ShootingMap:
-    """``y -> P^n(y, p)`` of a flow (compiled :class:`~rotorrub.dynamics.system.System`) or a Python map.
+    """``y -> P^n(y, p)`` of a forced :class:`~rotorrub.dynamics.maps.Flow` (over its period) or a Python map ``g``.
 
     Build it with :func:`make_map`. ``full(y_free)`` expands free states to
     the full state vector; ``trajectories`` counts the trajectory-equivalents
     spent (a run with tangent vectors counts as one, see ``tangent_runs``).
     """
 
-    def __init__(self, *, system: System | None = None, g: Callable | None = None, jac: Callable | None = None,
+    def __init__(self, *, flow: Flow | None = None, g: Callable | None = None, jac: Callable | None = None,
                  n: int = 1, solver: Solver | None = None, frozen: Sequence[int] = (), y_full: np.ndarray) -> None:
         if n < 1:
             raise ValueError(f"n: the period multiple must be an integer >= 1, got {n!r}")
-        self.system = system
+        self.flow = flow
         self.g = g
         self.jac = jac
         self.n = int(n)
@@ -105,11 +104,16 @@ class ShootingMap:
         self.tangent_runs = 0
         # The iteration itself is the generic stroboscopic map's (rotorrub.dynamics.maps); its tangent
         # system is compiled once per map (closures of user systems cost a compilation each) and shared by with_n.
-        self._period = PeriodMap(system, self.solver) if system is not None else None
+        self._period = StroboscopicMap(flow, solver=self.solver) if flow is not None else None
+
+    @property
+    def system(self):
+        """The compiled system sampled once per forcing period (None for a map)."""
+        return None if self._period is None else self._period.system
 
     @property
     def discrete(self) -> bool:
-        return self.system is None
+        return self.flow is None
 
     @property
     def size(self) -> int:
@@ -123,7 +127,7 @@ class ShootingMap:
         if hasattr(self.solver, "max_steps") and dataclasses.is_dataclass(self.solver):
             other.solver = replace(self.solver, max_steps=MAX_STEPS_PER_PERIOD * other.n)
         if self._period is not None:
-            other._period = PeriodMap(self.system, other.solver, _tangent=self._period._tangent)
+            other._period = StroboscopicMap(self.flow, solver=other.solver, _tangent=self._period._tangent)
         other.state_runs = 0
         other.tangent_runs = 0
         return other
@@ -181,49 +185,30 @@ class ShootingMap:
         return J
 
 
-def make_map(system_or_function, y0, p, *, period: float | None = None, discrete: bool = False, n: int = 1,
-             jac: Callable | None = None, solver: Solver | None = None, frozen: Sequence[int] = ()) -> tuple[ShootingMap, np.ndarray, np.ndarray]:
-    """The period map of a System, a flow ``f(t, y, p)`` (with ``period``) or a map ``g(y, p)`` (``discrete=True``).
+def make_map(system, y0: ArrayLike | None, p: ArrayLike | None, *, period: float | None = None, discrete: bool = False,
+             n: int = 1, jac: Callable | None = None, solver: Solver | None = None,
+             frozen: Sequence[int] = ()) -> tuple[ShootingMap, np.ndarray, np.ndarray]:
+    """The n-fold period map of a forced flow or a map, given as :func:`~rotorrub.dynamics.maps.dynamical_system` takes it.
 
-    Returns ``(map, y0, p)`` as float arrays. A Python flow is compiled once
-    per process (:func:`~rotorrub.dynamics.tangent.system_from_function`
-    keeps it per function), with exact tangents by default.
-    Raises ValueError (or the package's ParameterError) for unusable input.
+    ``system``: a forced :class:`~rotorrub.dynamics.maps.Flow`, an
+    :class:`~rotorrub.dynamics.maps.ExplicitMap`, a compiled System, a flow
+    ``f(t, y, p)`` with ``period=T`` or a map ``g(y, p)`` with
+    ``discrete=True``. ``y0`` and ``p`` default to the object's own. Returns
+    ``(map, y0, p)`` as float arrays. A Python flow is compiled once per
+    process (:func:`~rotorrub.dynamics.tangent.system_from_function` keeps
+    it per function), with exact tangents by default. Raises
+    ParameterError (a ValueError) for unusable input.
     """
-    y0 = np.ascontiguousarray(np.asarray(y0, dtype=float).ravel())
-    if y0.size == 0 or not np.all(np.isfinite(y0)):
-        raise ValueError("y0: the initial state must be a non-empty array of finite numbers")
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n: the period multiple must be an integer >= 1, got {n!r}")
-    if isinstance(system_or_function, System):
-        system = system_or_function
-        if discrete:
-            raise ValueError("discrete: a compiled System is a flow; give a Python map g(y, p) for discrete=True")
-        if period is not None and not math.isclose(float(period), system.period):
-            raise ValueError(f"period: the System's own period is {system.period!r}; leave period out")
-        p = system.p if p is None else p
-        p = np.ascontiguousarray(np.atleast_1d(np.asarray(p, dtype=float)))
-        if y0.size != system.n_states:
-            raise ValueError(f"y0: {system.name} has {system.n_states} states, got {y0.size}")
-        return ShootingMap(system=system, n=n, solver=solver, frozen=frozen, y_full=y0), y0, p
-    if not callable(system_or_function):
-        raise ValueError("system: give a rotorrub.dynamics.system.System, a function f(t, y, p) or a map g(y, p)")
-    p = np.ascontiguousarray(np.atleast_1d(np.asarray(() if p is None else p, dtype=float)))
-    if discrete:
-        if period is not None:
-            raise ValueError("period: a map has no forcing period; give either period=T (flow) or discrete=True")
-        g = system_or_function
-        for label, fn, shape in (("g(y, p)", g, (y0.size,)), ("jac(y, p)", jac, (y0.size, y0.size))):
-            if fn is None:
-                continue
-            try:
-                out = np.asarray(fn(y0.copy(), p), dtype=float)
-            except Exception as exc:  # the user's function: one line naming what it raised
-                raise ValueError(f"{label}: calling it with y0 raised {type(exc).__name__}: {exc}") from None
-            if out.shape != shape:
-                raise ValueError(f"{label}: must return shape {shape}, got {out.shape}")
-        return ShootingMap(g=g, jac=jac, n=n, frozen=frozen, y_full=y0), y0, p
-    if period is None or not (float(period) > 0 and math.isfinite(float(period))):
-        raise ValueError(f"period: a forced flow needs its forcing period T > 0 (period=T), or discrete=True for a map; got {period!r}")
-    system, _ = system_from_function(system_or_function, y0, p, jac=jac, period=float(period))
-    return ShootingMap(system=system, n=n, solver=solver, frozen=frozen, y_full=y0), y0, p
+        raise ParameterError(f"n: the period multiple must be an integer >= 1, got {n!r}")
+    obj = dynamical_system(system, y0, p, period=period, discrete=discrete, jac=jac)
+    if isinstance(obj, ExplicitMap):
+        # Evaluated in Python (a handful of calls per Newton step): nothing to compile.
+        return ShootingMap(g=obj.g, jac=obj.jac, n=n, frozen=frozen, y_full=obj.y0), obj.y0.copy(), obj.p.copy()
+    if not isinstance(obj, Flow):
+        raise ParameterError(f"system: periodic orbits are found on a forced Flow or a map, not a {type(obj).__name__}")
+    if obj.period is None:
+        raise ParameterError("period: a forced flow needs its forcing period T > 0 (period=T), or discrete=True for a map; "
+                             "an autonomous flow's cycles: find_limit_cycle")
+    y = obj.start()
+    return ShootingMap(flow=obj, n=n, solver=solver, frozen=frozen, y_full=y), y, obj.p.copy()

@@ -31,8 +31,11 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..integrate import Solver
+from ..maps import ExplicitMap, Flow
+from ..system import System
 from .maps import Evaluation, ShootingMap, make_map
 
 ARMIJO = 1e-4
@@ -148,9 +151,9 @@ def orbit_from(pmap: ShootingMap, y: np.ndarray, p: np.ndarray, ev: Evaluation, 
 
 
 def find_orbit(
-    system_or_function,
-    y0,
-    p=None,
+    system: Flow | ExplicitMap | System | Callable,
+    y0: ArrayLike | None = None,
+    p: ArrayLike | None = None,
     *,
     period: float | None = None,
     discrete: bool = False,
@@ -163,7 +166,10 @@ def find_orbit(
 ) -> Orbit:
     """A period-``n`` orbit near ``y0`` and its Floquet multipliers (see the module docstring).
 
-    ``system_or_function``: a compiled :class:`~rotorrub.dynamics.system.System`
+    ``system``: a forced :class:`~rotorrub.dynamics.maps.Flow` or an
+    :class:`~rotorrub.dynamics.maps.ExplicitMap` (``y0`` and ``p`` default
+    to its own), or their keyword form (:func:`~rotorrub.dynamics.maps.dynamical_system`):
+    a compiled :class:`~rotorrub.dynamics.system.System`
     (its own period; ``p`` defaults to its parameters), a forced flow
     ``f(t, y, p) -> dy/dt`` in numpy with its forcing period ``period=T``
     (compiled here, once per process; optional ``jac(t, y, p)``: without it
@@ -189,7 +195,7 @@ def find_orbit(
         raise ValueError(f"tol: must be a finite number > 0, got {tol!r}")
     if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
         raise ValueError(f"max_iter: must be an integer >= 1, got {max_iter!r}")
-    pmap, y0, p = make_map(system_or_function, y0, p, period=period, discrete=discrete, n=n, jac=jac, solver=solver,
+    pmap, y0, p = make_map(system, y0, p, period=period, discrete=discrete, n=n, jac=jac, solver=solver,
                            frozen=frozen)
     y = y0[pmap.free]
     y, ev, status, it, msg = newton(pmap, y, p, tol=tol, max_iter=max_iter)
