@@ -136,7 +136,7 @@ def test_one_writer_writes_every_file():
 
     A result's own ``to_netcdf`` method is allowed where it hands its Dataset to ``write_netcdf``.
     """
-    zarr_writers = {"rotorrub.files.stores", "rotorrub.sweeps.store", "rotorrub.rotor.basins"}
+    zarr_writers = {"rotorrub.files.stores", "rotorrub.sweeps.store"}
     found = []
     for name, path in MODULES.items():
         if _calls(path, "savefig") and name != "rotorrub.files.outputs":
@@ -176,3 +176,74 @@ def test_the_dynamics_tests_never_touch_the_rotor():
                       if (n == "rotorrub" or n.startswith("rotorrub.")) and not _in(n, ("rotorrub.dynamics",))
                       or n in ("commandline", "reference_model")]
     assert found == []
+
+
+# ---- one rotor-model interface (issue 23 item 3) ------------------------------------------------
+
+# Arrays that are one state (a plain index is a state's) and arrays of states along their last axis (rows
+# first: only the last index of ``A[rows, k]`` is a state's), by the names the code gives them.
+STATE_VECTORS = {"y", "y0", "y_final", "y_old", "y_new", "state", "trial", "final", "final_state", "eq_state", "corner"}
+STATE_ROWS = {"starts", "poincare", "samples", "pts", "longer", "dense", "d", "mid", "ts", "pm", "time_series", "keyphasor",
+              "final_state", "vecs", "states", "traj"}
+# Where a state's index may be written: the models' own package (the kernels and rotorrub.rotor.models.model).
+STATE_LAYOUT_OWNER = "rotorrub.rotor.models"
+SCANNED = ("rotorrub.rotor", "rotorrub.sweeps", "rotorrub.cli", "rotorrub.reproduce")
+
+
+def _int_literal(node: ast.AST) -> bool:
+    """An integer written in the source: ``4``, ``-1``, a slice ``4:8`` or a list/tuple of them (``[0, 2]``)."""
+    if isinstance(node, ast.Constant):
+        return isinstance(node.value, int) and not isinstance(node.value, bool)
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+        return _int_literal(node.operand)
+    if isinstance(node, ast.Slice):
+        bounds = [b for b in (node.lower, node.upper) if b is not None]
+        return bool(bounds) and all(_int_literal(b) for b in bounds)
+    if isinstance(node, (ast.List, ast.Tuple)):
+        return bool(node.elts) and all(_int_literal(e) for e in node.elts)
+    return False
+
+
+def _state_index_literals(tree: ast.AST) -> list[tuple[int, str]]:
+    """``(line, source)`` of every ``A[..., k]`` / ``A[k]`` on a state array ``A`` with a literal state index ``k``,
+    and every literal tuple of four consecutive state indices (``(4, 5, 6, 7)``: a station written by hand)."""
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Subscript):
+            value = node.value
+            name = value.id if isinstance(value, ast.Name) else value.attr if isinstance(value, ast.Attribute) else None
+            index = node.slice
+            if isinstance(index, ast.Tuple):
+                # The state axis is the last one; rows before it (``[:, 0]``, ``[ok, 8]``) do not matter.
+                literal = name in STATE_ROWS | STATE_VECTORS and _int_literal(index.elts[-1])
+            else:
+                literal = name in STATE_VECTORS and _int_literal(index)
+            if literal:
+                out.append((node.lineno, ast.unparse(node)))
+        elif isinstance(node, (ast.Tuple, ast.List)) and len(node.elts) == 4 and all(
+                isinstance(e, ast.Constant) and type(e.value) is int for e in node.elts):
+            values = [e.value for e in node.elts]
+            if values == list(range(values[0], values[0] + 4)) and values[0] > 0:
+                out.append((node.lineno, ast.unparse(node)))
+    return sorted(out)
+
+
+def test_state_indices_live_in_the_models_only():
+    """No state index written outside rotorrub.rotor.models: the rotor layer, sweeps, command line and
+    reproduction read the layout from the model (rotorrub.rotor.models.model.RotorModel: stations, pinned states)."""
+    found = []
+    for name, path in sorted(MODULES.items()):
+        if not _in(name, SCANNED) or _in(name, (STATE_LAYOUT_OWNER,)):
+            continue
+        found += [f"{name}:{line}: {text}" for line, text in _state_index_literals(ast.parse(path.read_text()))]
+    assert found == []
+
+
+def test_the_state_index_scan_sees_what_it_looks_for():
+    """The scan flags the patterns the rule is about (so an empty result means something)."""
+    flagged = _state_index_literals(ast.parse(
+        "y[4:8] = 0.0\nstarts[:, 4:8] = 0.0\nr = np.hypot(starts[:, 4], starts[:, 6])\n"
+        "frozen = (4, 5, 6, 7)\npts = r.poincare[:, [0, 2]]\nx1 = pts[:, 0]\nrows = d[:, 0] - d[:, 8]\n"
+        "y0[4] += 0.01\n"))
+    assert [line for line, _ in flagged] == [1, 2, 3, 3, 4, 5, 6, 7, 7, 8]
+    assert _state_index_literals(ast.parse("y[model.disk.x] = 1.0\nfirst = pts[0]\nz = xs[:, 0]\nlast = samples[-1]\n")) == []

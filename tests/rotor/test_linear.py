@@ -26,6 +26,7 @@ import rotorrub
 import rotorrub.rotor.linear as lin
 from rotorrub.rotor.linear.equilibrium import static_coefficients
 from rotorrub.rotor.models.rotor import rotor_rhs
+from rotorrub.rotor.models.model import rotor_model
 
 CAL = "paper-rigid-calibrated"
 
@@ -59,7 +60,7 @@ def test_equilibrium_is_the_ocvirk_short_bearing(preset, speed):
     assert eq.sommerfeld == pytest.approx(som, rel=1e-9)
     assert eq.min_film_thickness == pytest.approx(p.c * (1 - eps), rel=1e-9)
     # And it is a rest point of the model itself (rub-free, unforced): every acceleration vanishes.
-    f = np.zeros(p.n_states)
+    f = np.zeros(rotor_model(p).n_states)
     rotor_rhs(0.0, eq.state, static_coefficients(p, speed), f)
     assert np.max(np.abs(f)) < 1e-12
 

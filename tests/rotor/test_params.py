@@ -12,7 +12,6 @@ import pytest
 from rotorrub.rotor.params import (
     ParameterError,
     Params,
-    check_initial_journal,
     check_params,
     check_speed,
     coefficients,
@@ -23,6 +22,7 @@ from rotorrub.rotor.params import (
     preset_text,
     to_toml,
 )
+from rotorrub.rotor.models.model import rotor_model
 
 # Paper Table 1 / Table 2 (MODEL.md section 6), SI units.
 TABLE_1 = dict(m1=32.0, m2=4.0, c1=2100.0, c2=1050.0, ks1=7.5e6, r0=0.02e-3, beta=math.pi / 4, em=0.05e-3, h=0.11e-3, g=9.8, f=0.1)
@@ -68,7 +68,7 @@ def test_nondimensional_coefficients_by_hand():
 
 def test_overrides_and_files(tmp_path):
     p = load_params("paper-rigid", ks=7.5e10, stator="dynamic")
-    assert p.ks == 7.5e10 and p.stator == "dynamic" and p.n_states == 12
+    assert p.ks == 7.5e10 and p.stator == "dynamic" and rotor_model(p).n_states == 12
     assert load_params("paper-rigid", {"mu": "0.02"}).mu == 0.02  # strings as from --set
     f = tmp_path / "mine.toml"
     f.write_text('extends = "paper-stator"\n[stator]\nks = 1e8  # N/m\n')
@@ -282,12 +282,13 @@ def test_initial_journal_inside_the_clearance():
     y = np.zeros(8)
     limit = p.max_eccentricity * p.c / p.h  # in units of h
     y[4], y[6] = 0.6 * limit, 0.79 * limit  # hypot = 0.99 of the limit
-    check_initial_journal(p, y)
+    rotor_model(p).check_journal_start(p, y)
     y[6] = 0.81 * limit  # hypot = 1.006 of the limit
     with pytest.raises(ParameterError, match="outside the bearing clearance"):
-        check_initial_journal(p, y)
+        rotor_model(p).check_journal_start(p, y)
     # A pinned journal (rigid bearing) has no clearance to leave.
-    check_initial_journal(Params(**{**p.to_dict(), "bearing": "rigid"}), y)
+    rigid = Params(**{**p.to_dict(), "bearing": "rigid"})
+    rotor_model(rigid).check_journal_start(rigid, y)
 
 
 def test_a_speed_too_low_to_scale_is_refused_by_the_library_itself():

@@ -21,6 +21,7 @@ from rotorrub.dynamics.basins import (
 )
 from rotorrub.dynamics.integrate import Dopri5
 from rotorrub.dynamics.system import RHS_SIG, System
+from rotorrub.rotor.models.model import rotor_model
 
 SOLVER = Dopri5(rtol=1e-9, atol=1e-11)
 
@@ -306,7 +307,7 @@ def test_a_store_written_before_tori_were_flagged_still_opens(tmp_path):
 
     params = load_params("paper-rigid-calibrated")
     starts = rotor_box(params, {"x1": (-1.5, 1.5)}, 2, 0, None)
-    torus = Attractor(np.random.default_rng(0).normal(size=(50, params.n_states)), 0, 0.02, 0.1, 1, True)
+    torus = Attractor(np.random.default_rng(0).normal(size=(50, rotor_model(params).n_states)), 0, 0.02, 0.1, 1, True)
     desc = {"id": 1, "regime": "quasi-periodic", "period": None, "mle": 0.0, "rub": "partial", "whirl": "forward",
             "amplitude": 1.0}
     res = Assignment(labels=np.array([1, 1]), status=np.array(["ok", "ok"], dtype=object), periods=np.full(2, 60),

@@ -13,6 +13,7 @@ from scipy.integrate import solve_ivp
 from rotorrub.dynamics.integrate import RK4, Auto, Dop853, Dopri5, Output, Rodas, integrate
 from rotorrub.rotor.models import rotor_system
 from rotorrub.rotor.params import load_params
+from rotorrub.rotor.models.model import rotor_model
 
 TWO_PI = 2.0 * math.pi
 
@@ -60,7 +61,7 @@ def scipy_piecewise(params, speed, y0, t_ends, rtol=1e-12, atol=1e-12):
 
 def settled_state(params, speed, transient):
     """A state on (or near) the attractor, used only as an initial condition."""
-    tr = integrate(rotor_system(params, speed), np.zeros(params.n_states), Dopri5(rtol=1e-10, atol=1e-12),
+    tr = integrate(rotor_system(params, speed), np.zeros(rotor_model(params).n_states), Dopri5(rtol=1e-10, atol=1e-12),
                    transient=transient, periods=1)
     assert tr.ok
     return tr.samples[0].copy()
@@ -356,7 +357,7 @@ def test_reduced_second_order_solve_matches_full_lu(preset, overrides):
     assert s.second_order
     full = dataclasses.replace(s, second_order=False)
     sol = Rodas(rtol=1e-10, atol=1e-12)
-    y0 = np.zeros(p.n_states)
+    y0 = np.zeros(rotor_model(p).n_states)
     a = integrate(s, y0, sol, transient=0, periods=4)
     b = integrate(full, y0, sol, transient=0, periods=4)
     assert a.status == b.status == "ok"

@@ -19,6 +19,7 @@ from reference_model import reference_rhs
 
 from rotorrub.rotor.models import rotor_system
 from rotorrub.rotor.params import load_params
+from rotorrub.rotor.models.model import rotor_model
 
 CASES = [
     # (preset, bearing, speed)
@@ -40,7 +41,7 @@ def random_state(rng, params, contact: bool) -> np.ndarray:
 
     The journal sits at eccentricity < 0.9 of the bearing clearance c (state is in units of h).
     """
-    n = params.n_states
+    n = rotor_model(params).n_states
     y = rng.normal(0.0, 0.6, n)
     if n == 12:
         y[8], y[10] = rng.normal(0.0, 0.05, 2)
@@ -97,7 +98,7 @@ def test_rhs_at_rest_initial_state(preset):
     p = load_params(preset)
     W = 255.0
     s = rotor_system(p, W)
-    y = np.zeros(p.n_states)
+    y = np.zeros(rotor_model(p).n_states)
     got = compiled_rhs(s, 0.0, y)
     np.testing.assert_allclose(got, reference_rhs(0.0, y, p, W), rtol=1e-13, atol=1e-15)
     assert got[7] == pytest.approx(-p.g / (W * W * p.h), rel=1e-14)

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import rotorrub
+from rotorrub.rotor.models.model import rotor_model
 
 TWO_PI = 2.0 * math.pi
 
@@ -63,7 +64,7 @@ def test_floquet_and_continue_json_contracts(tmp_path):
     assert res.returncode == 0, res.stderr
     s = json.loads(res.stdout)
     assert {"speed", "n", "state", "multipliers", "max_abs", "stable", "residual", "status"} <= set(s)
-    assert s["status"] == "ok" and s["stable"] and list(s["state"]) == list(rotorrub.load_params("paper-rigid").state_names)
+    assert s["status"] == "ok" and s["stable"] and list(s["state"]) == list(rotor_model(rotorrub.load_params("paper-rigid")).states)
     assert "transient from rest" in res.stderr and (tmp_path / "m.png").stat().st_size > 0
     assert abs(max(math.hypot(*m) for m in s["multipliers"]) - s["max_abs"]) < 1e-12
     res = run_cli("continue", "--preset", "paper-rigid", "--param", "speed", "--from", "360", "--to", "380", "--json",

@@ -17,6 +17,7 @@ import rotorrub
 from rotorrub.rotor.runup import Constant, Exponential, Linear, Table
 from rotorrub.rotor.runup.spectra import full_spectrum
 from rotorrub.rotor.runup.tracking import order_table
+from rotorrub.rotor.models.model import rotor_model
 
 
 def steady_jeffcott(speed, *, m1, c1, k, em, r0, beta):
@@ -165,7 +166,7 @@ def test_constant_profile_reproduces_simulate(preset, speed):
     revs, K = 12, 16
     sim = rotorrub.simulate(p, speed, transient=0, periods=revs, samples_per_period=K)
     r = rotorrub.runup(p, Constant(speed, revs * 2 * np.pi / speed * (1 - 1e-12)), settle=False, samples_per_revolution=K)
-    n = p.n_states
+    n = rotor_model(p).n_states
     scale = np.max(np.abs(sim.poincare[:, [0, 2]]))
     assert r.revolutions == revs and r.status == "ok"
     assert np.max(np.abs(r.keyphasor[:, :n] - sim.poincare)) < 1e-5 * scale
@@ -378,7 +379,7 @@ def test_run_up_and_coast_down_show_the_hysteresis_of_the_rub_resonance():
     K = 32
     for r in (up, down):
         k = int(np.argmin(np.abs(r.profile.speed(r.keyphasor[:, -1] / r.speed_ref) - W)))
-        steady = rotorrub.simulate(p, W, transient="auto", periods=4, samples_per_period=K, y0=r.keyphasor[k, : p.n_states])
+        steady = rotorrub.simulate(p, W, transient="auto", periods=4, samples_per_period=K, y0=r.keyphasor[k, : rotor_model(p).n_states])
         assert steady.settled_order == 1
         z = steady.coordinate("x1") + 1j * steady.coordinate("y1")
         amp = float(np.mean(order_table(z, K, scale=p.h)["amplitude_1x"]))

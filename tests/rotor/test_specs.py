@@ -20,8 +20,9 @@ from rotorrub.rotor.runup.profiles import Linear
 from rotorrub.rotor.specs import default_solver
 from rotorrub.rotor.specs.basins import DEFAULT_BOX, BasinsSpec, FractionsSpec
 from rotorrub.rotor.specs.linear import CampbellSpec, ResponseSpec
-from rotorrub.rotor.specs.orbits import BranchSpec, CurveSpec, OrbitSpec, shooting_solver
+from rotorrub.rotor.specs.orbits import BranchSpec, CurveSpec, OrbitSpec
 from rotorrub.rotor.specs.runup import RunupSpec
+from rotorrub.rotor.models.model import rotor_model
 
 GRID = {"x1": (-1.0, 1.0, 3), "y1": (-1.0, 1.0, 3)}
 BAD = [
@@ -113,12 +114,12 @@ def _cli_defaults(command: str) -> dict:
 def test_the_specs_defaults_are_the_command_lines():
     floquet, orbit = _cli_defaults("floquet"), _defaults(OrbitSpec)
     assert (floquet["n"], floquet["tol"], floquet["max_iter"]) == (orbit["n"], orbit["tol"], orbit["max_iter"])
-    assert floquet["rtol"] == shooting_solver().rtol
+    assert floquet["rtol"] == default_solver("shooting").rtol
     cont, branch = _cli_defaults("continue"), _defaults(BranchSpec)
     for option, name in (("param", "param"), ("n", "n"), ("step", "step"), ("max_points", "max_points"),
                          ("max_period", "max_period")):
         assert cont[option] == branch[name], option
-    assert cont["rtol"] == shooting_solver().rtol
+    assert cont["rtol"] == default_solver("shooting").rtol
     assert _defaults(CurveSpec)["step"] == cont["step"]
     basins, one, over = _cli_defaults("basins"), _defaults(BasinsSpec), _defaults(FractionsSpec)
     for name in ("transient", "periods", "eps", "lyapunov_periods"):
@@ -134,8 +135,8 @@ def test_the_specs_defaults_are_the_command_lines():
 
 
 def test_a_spec_fills_its_solver_and_normalises_its_fields():
-    assert OrbitSpec(speed=300).solver == shooting_solver()
-    assert BranchSpec(start=300, to=400).solver == shooting_solver()
+    assert OrbitSpec(speed=300).solver == default_solver("shooting")
+    assert BranchSpec(start=300, to=400).solver == default_solver("shooting")
     assert BasinsSpec(speed=800, grid={"x1": (-1, 1, 3)}).grid == {"x1": (-1.0, 1.0, 3)}
     assert FractionsSpec(speeds=np.array([700.0, 710.0]), box=DEFAULT_BOX, samples=4).speeds == (700.0, 710.0)
     assert RunupSpec(profile=Linear(200.0, 210.0, 50.0)).settle is True
@@ -191,7 +192,7 @@ def linear_rotor():
 def test_orbit_and_branch_from_a_spec(linear_rotor):
     from rotorrub.rotor.orbits import rotor_branch, rotor_orbit, run_branch, run_orbit
 
-    y0 = np.zeros(linear_rotor.n_states)
+    y0 = np.zeros(rotor_model(linear_rotor).n_states)
     _same(run_orbit(linear_rotor, OrbitSpec(speed=300.0, y0=tuple(y0))).summary(),
           rotor_orbit(linear_rotor, 300.0, y0=y0).summary())
     spec = BranchSpec(start=300.0, to=310.0, y0=tuple(y0), max_points=3, switch=False)
@@ -224,7 +225,7 @@ def test_runup_from_a_spec():
 
     p = load_params("paper-rigid-calibrated")
     prof = Linear(200.0, 210.0, rate=50.0)
-    y0 = np.zeros(p.n_states)
+    y0 = np.zeros(rotor_model(p).n_states)
     a = run_runup(p, RunupSpec(profile=prof, initial=tuple(y0), samples_per_revolution=8))
     b = runup(p, prof, initial=y0, samples_per_revolution=8)
     _same(a.summary(tracking=True), b.summary(tracking=True))

@@ -14,10 +14,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import click
+import numpy as np
 
 from ..dynamics.integrate.solvers import SOLVERS  # the solver objects only (import-cheap)
 
-from ..rotor.params import ParameterError, check_initial_journal, is_preset_name, load_params, parse_assignments, preset_names
+from ..rotor.models.model import rotor_model
+from ..rotor.params import ParameterError, Params, is_preset_name, load_params, parse_assignments, preset_names
 
 
 # Exit codes of a run that completed (its JSON is still printed). 2 is bad input
@@ -369,7 +371,7 @@ def check_figure(label: str, path) -> None:
              "(formats that keep rotorrub's mark, so a later run may replace the file)")
 
 
-def initial_state(items: tuple[str, ...], names: tuple[str, ...], params=None):
+def parse_initial_state(items: tuple[str, ...], names: tuple[str, ...], params: Params | None = None) -> np.ndarray:
     """The dimensionless initial state from ``--initial STATE=VALUE`` items (exit 2 on bad input).
 
     Lengths in units of h, derivatives d/dtau, every other entry 0. A state
@@ -378,8 +380,6 @@ def initial_state(items: tuple[str, ...], names: tuple[str, ...], params=None):
     outside the clearance (``hypot(x2, y2) >= max_eccentricity c / h``).
     Checked here, before the kernels load.
     """
-    import numpy as np
-
     y0 = np.zeros(len(names))
     try:
         values = parse_assignments(items, option="--initial", example="x1=0.5")
@@ -395,12 +395,14 @@ def initial_state(items: tuple[str, ...], names: tuple[str, ...], params=None):
         if not np.isfinite(y0[names.index(key)]):
             fail(f"--initial {key}: must be finite")
     if params is not None:
-        pinned = [k for k in values if k in ("x2", "dx2", "y2", "dy2") and y0[names.index(k)] != 0.0]
-        if params.bearing == "rigid" and pinned:
+        model = rotor_model(params)
+        held = {model.states[i] for i in model.pinned(params.bearing)}
+        pinned = [k for k in values if k in held and y0[names.index(k)] != 0.0]
+        if pinned:
             fail(f"--initial {pinned[0]}: the journal is pinned at the bearing centre with bearing = rigid, so it "
                  "would be ignored; drop it or --set bearing=oil-film")
         try:
-            check_initial_journal(params, y0, label="--initial")
+            model.check_journal_start(params, y0, label="--initial")
         except ParameterError as exc:
             fail(str(exc))
     return y0

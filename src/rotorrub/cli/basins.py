@@ -12,8 +12,9 @@ import click
 from ..rotor.specs import check_count, check_positive, default_solver
 from ..rotor.specs.basins import MAX_EPS, MAX_START, BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
 from ..rotor.params import ParameterError
-from .app import announce_long, as_option, build_spec, check_budget, check_figure, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options, yes_option
+from .app import announce_long, as_option, build_spec, check_budget, check_figure, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options, yes_option
 from .app import EXIT_OK, check_workers_option, finish, json_option
+from ..rotor.models.model import rotor_model
 
 
 MAX_ATTRACTOR_ID = 1_000_000  # ids count the attractors a run found: far fewer than this
@@ -153,7 +154,7 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
     summary's `failed` and `unresolved` record them).
     """
     p = params_from_options(preset, params_file, sets)
-    names = p.state_names
+    names = rotor_model(p).states
     if (speed is None) == (speeds is None):
         fail("give either --speed W (one speed) or --speeds START:STOP:STEP (a range)")
     speed_list = None
@@ -201,7 +202,7 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
         except StoreError as exc:
             fail(str(exc))
     solver = solver_from_options(method, rtol, atol, rk4_steps)
-    y0 = initial_state(initial, names)
+    y0 = parse_initial_state(initial, names)
     init = {k.partition("=")[0].strip(): float(y0[names.index(k.partition("=")[0].strip())]) for k in initial}
     if speed_list is None:
         spec = build_spec(BasinsSpec, speed=speed, grid=grid_spec, box=box_spec,

@@ -10,10 +10,12 @@ from pathlib import Path
 
 import click
 
-from ..rotor.specs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, ORBIT_MAX_ITER, ORBIT_TOL, SHOOTING_RTOL, BranchSpec, CurveSpec, OrbitSpec, shooting_solver
+from ..rotor.specs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, ORBIT_MAX_ITER, ORBIT_TOL, BranchSpec, CurveSpec, OrbitSpec
+from ..rotor.specs import SHOOTING_RTOL, shooting_solver
 from ..rotor.params import ParameterError
-from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, yes_option
+from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, yes_option
 from .app import EXIT_OK, finish, json_option
+from ..rotor.models.model import rotor_model
 
 
 def _check_rtol(rtol: float):
@@ -69,7 +71,7 @@ def _check_store(store: str | None, overwrite: bool) -> None:
 
 
 def _start_state(initial, names):
-    return initial_state(initial, names) if initial else None
+    return parse_initial_state(initial, names) if initial else None
 
 
 def _open_store(option: str, path: str):
@@ -113,14 +115,14 @@ def floquet(preset, params_file, sets, speed, n, initial, from_store, rtol, tol,
         fail("give either --initial or --from-store, not both")
     check_figure("--out", out)
     check_folder("--data", data)
-    y0 = _start_state(initial, p.state_names)
+    y0 = _start_state(initial, rotor_model(p).states)
     if from_store:
-        y0 = _start_from_store(from_store, spec.speed, p.state_names, p)
+        y0 = _start_from_store(from_store, spec.speed, rotor_model(p).states, p)
     if y0 is not None:
         spec = dataclasses.replace(spec, y0=tuple(y0))
     from ..rotor.budget import orbit_estimate
 
-    check_budget(orbit_estimate(spec.n, spec.max_iter, p.n_states, y0 is None), "--n/--max-iter", yes)
+    check_budget(orbit_estimate(spec.n, spec.max_iter, rotor_model(p).n_states, y0 is None), "--n/--max-iter", yes)
     with one_line_errors():
         load_kernels()
         from ..rotor.datasets import write_netcdf
@@ -162,7 +164,7 @@ def _orbit_dataset(r, solver):
     ds = xr.Dataset(
         {"state": ("state_name", np.asarray(r.state, dtype=float)),
          "multiplier_real": ("multiplier", r.multipliers.real), "multiplier_imag": ("multiplier", r.multipliers.imag)},
-        coords={"state_name": list(r.params.state_names)},
+        coords={"state_name": list(rotor_model(r.params).states)},
     )
     ds.attrs.update(provenance_attrs(r.params, solver))
     ds.attrs.update({"speed": r.speed, "n": r.n, "status": r.status, "residual": float(r.residual) if math.isfinite(r.residual) else -1.0,
@@ -215,8 +217,8 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
     spec = build_spec(BranchSpec, param=param, to=to, start=start, speed=speed, n=n, step=step, max_points=max_points,
                       max_period=max_period, switch=max_period > 1, solver=solver)
     _check_params(spec, p)
-    if coord not in p.state_names:
-        fail(f"--coord: unknown state {coord!r}; states are {', '.join(p.state_names)}")
+    if coord not in rotor_model(p).states:
+        fail(f"--coord: unknown state {coord!r}; states are {', '.join(rotor_model(p).states)}")
     if not 0 <= bif_index <= BRANCH_MAX_POINTS * 64:  # checked with or without --param2: never silently unused
         fail(f"--bifurcation: an index >= 0 into the branch's bifurcations (there are far fewer than "
              f"{BRANCH_MAX_POINTS * 64}), got {bif_index}")
@@ -240,12 +242,12 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
         dims = [d for d in design_map["status"].dims if d != "direction"] if "status" in design_map else []
         if sorted(dims) != sorted([param, param2]):
             fail(f"--map: the store is a map over {' x '.join(dims) or 'nothing'}, not {param} x {param2}")
-    y0 = _start_state(initial, p.state_names)
+    y0 = _start_state(initial, rotor_model(p).states)
     if y0 is not None:
         spec = dataclasses.replace(spec, y0=tuple(y0))
     from ..rotor.budget import branch_estimate
 
-    check_budget(branch_estimate(spec.n, spec.max_points, spec.max_period if spec.switch else spec.n, p.n_states,
+    check_budget(branch_estimate(spec.n, spec.max_points, spec.max_period if spec.switch else spec.n, rotor_model(p).n_states,
                                  curve_spec.max_points if curve_spec is not None else 0),
                  "--max-points/--max-period/--n", yes)
     load_kernels()

@@ -14,8 +14,9 @@ import click
 from ..rotor.specs import DEFAULT_MAX_TRANSIENT, default_solver
 from ..rotor.specs.runup import RUNUP_SAMPLES_PER_REV, RunupSpec
 from ..rotor.params import ParameterError
-from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
+from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
 from .app import INVOCATION, finish, json_option
+from ..rotor.models.model import rotor_model
 
 KINDS = ("overview", "bode", "polar", "waterfall", "full-spectrum", "spectrogram", "orbit", "keyphasor", "centreline")
 # This command's overrides of cli.app.OPTION_NAMES: a profile's speed is its start; the RK4 bound is the spec's.
@@ -182,7 +183,7 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
     p = params_from_options(preset, params_file, sets)
     prof = build_profile(profile, start, end, rate, tau, coast_down)
     solver = solver_from_options(method, rtol, atol, rk4_steps)
-    y0 = initial_state(initial, p.state_names) if initial else None
+    y0 = parse_initial_state(initial, rotor_model(p).states) if initial else None
     spec = build_spec(RunupSpec, _OPTION, profile=prof, initial=None if y0 is None else tuple(y0),
                       samples_per_revolution=samples_per_rev, solver=solver)
     _check_scaling(p, prof)
@@ -196,7 +197,7 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
     if data and back is not None:
         _check_creatable("--data", _reverse_data(data))
     total = prof.revolutions + (back.revolutions if back else 0)
-    estimate = runup_estimate(prof.revolutions, spec.samples_per_revolution, p.n_states,
+    estimate = runup_estimate(prof.revolutions, spec.samples_per_revolution, rotor_model(p).n_states,
                               settle_revolutions=DEFAULT_MAX_TRANSIENT + 1 if spec.settle else 0,
                               reverse_revolutions=back.revolutions if back else 0)
     check_budget(estimate, _budget_options(prof, both), yes, announce=False)
@@ -228,7 +229,7 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
             if back is not None and result.status == "ok":
                 offset = result.revolutions
                 # From where the first run ended (a whole revolution, phase 0, at the profile's end speed).
-                back_spec = dataclasses.replace(spec, profile=back, initial=tuple(result.keyphasor[-1, : p.n_states]), settle=False)
+                back_spec = dataclasses.replace(spec, profile=back, initial=tuple(result.keyphasor[-1, : rotor_model(p).n_states]), settle=False)
                 reverse = run_runup(p, back_spec, progress=progress if bar else None)
         except ParameterError as exc:
             fail(as_option(exc, _OPTION))

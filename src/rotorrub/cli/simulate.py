@@ -7,8 +7,9 @@ import click
 from ..rotor import specs as specs
 from ..rotor.specs import LyapunovSpec, SimulationSpec
 from ..rotor.params import ParameterError
-from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, check_scaling, cli, fail, fmt_num, initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
+from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, check_scaling, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
 from .app import INVOCATION, finish, json_option
+from ..rotor.models.model import rotor_model
 
 
 @cli.command(epilog=EXIT_CODES_HELP)
@@ -39,12 +40,12 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
         fail(f"--samples-per-period: must be >= 4 for the figure and spectrum, got {samples_per_period}")
     check_figure("--out", out)
     check_folder("--data", data)
-    if coord not in (names := p.state_names):
+    if coord not in (names := rotor_model(p).states):
         fail(f"--coord: unknown state {coord!r}; states are {', '.join(names)}")
     spec = build_spec(SimulationSpec, speed=speed, transient=transient, periods=periods, samples_per_period=samples_per_period,
-                      solver=solver_from_options(method, rtol, atol, rk4_steps), y0=initial_state(initial, names, p))
+                      solver=solver_from_options(method, rtol, atol, rk4_steps), y0=parse_initial_state(initial, names, p))
     check_scaling(p, spec.speed)
-    estimate = simulate_estimate(transient, periods, samples_per_period, p.n_states)
+    estimate = simulate_estimate(transient, periods, samples_per_period, rotor_model(p).n_states)
     check_budget(estimate, "--periods/--transient/--samples-per-period", yes)
     INVOCATION.done.update({"speed": spec.speed})
     with one_line_errors():  # Ctrl-C: one line, exit 130 (the run checks for it between compiled calls)
@@ -85,7 +86,7 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
 @click.option("--estimator", type=click.Choice(["tangent", "benettin"]), default="tangent", show_default=True,
               help="tangent: variational equations with the analytic Jacobian; benettin: two nearby trajectories.")
 @click.option("--exponents", "n_exponents", type=int, default=1, show_default=True, help="Number of exponents (QR; tangent only).")
-@click.option("--rtol", type=float, default=specs.lyapunov_solver().rtol, show_default=True, help="Relative tolerance of the integration.")
+@click.option("--rtol", type=float, default=specs.default_solver("lyapunov").rtol, show_default=True, help="Relative tolerance of the integration.")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure of the running estimate (the paper's Figs 12-13).")
 @json_option()
 @yes_option
@@ -106,13 +107,13 @@ def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, n_
     spec = build_spec(LyapunovSpec, speed=speed, transient=transient, periods=periods, n_exponents=n_exponents,
                       estimator=estimator, solver=solver)
     try:
-        spec.check_states(p.n_states)
+        spec.check_states(rotor_model(p).n_states)
     except ParameterError as exc:
         fail(as_option(exc))
     check_scaling(p, spec.speed)
     from ..rotor.budget import lyapunov_estimate
 
-    check_budget(lyapunov_estimate(transient, periods, n_exponents, p.n_states), "--periods/--transient", yes)
+    check_budget(lyapunov_estimate(transient, periods, n_exponents, rotor_model(p).n_states), "--periods/--transient", yes)
     load_kernels()
     from ..rotor.exponents import run_lyapunov
 

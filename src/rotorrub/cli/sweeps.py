@@ -8,10 +8,11 @@ from pathlib import Path
 
 import click
 
-from ..rotor.specs import CLASSIFY_LYAPUNOV_PERIODS, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods, sweep_solver
+from ..rotor.specs import CLASSIFY_LYAPUNOV_PERIODS, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods, default_solver
 from ..rotor.params import ParameterError
 from .app import SWEEP_EXIT_HELP, announce_long, as_option, check_budget, check_figure, cli, fail, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
 from .app import EXIT_OK, INVOCATION, check_workers_option, emit_json, finish, json_option
+from ..rotor.models.model import rotor_model
 
 
 FOLLOW = ("none", "up", "down", "both")  # --follow; the sweep spec's continuation calls "none" "fresh"
@@ -68,7 +69,7 @@ def _sweep_options(f):
         click.option("--max-transient", type=int, default=DEFAULT_MAX_TRANSIENT, show_default=True, help="Most revolutions discarded by --transient auto."),
         click.option("--settle-tol", type=float, default=1e-6, show_default=True, help="--transient auto: relative tolerance of the repeat test."),
         click.option("--periods", type=int, default=DEFAULT_PERIODS, show_default=True, help="Revolutions sampled per point (one Poincare point each)."),
-        solver_options(rtol=sweep_solver().rtol, atol=sweep_solver().atol),
+        solver_options(rtol=default_solver("sweep").rtol, atol=default_solver("sweep").atol),
         click.option("--block", type=int, help="Points per task and store chunk (default 8; 32 with continuation)."),
         click.option("--workers", type=int, help="Local worker processes (default: all cores)."),
         click.option("--scheduler", metavar="ADDRESS", help="Run on a Dask distributed scheduler, e.g. tcp://10.0.0.5:8786."),
@@ -175,7 +176,7 @@ def _check_run_options(o: SweepOptions, p) -> bool:
         fail("give --resume or --overwrite, not both")
     if o.scheduler and o.dask_mode:
         fail("give --scheduler or --dask local, not both")
-    if o.coord not in (names := p.state_names):
+    if o.coord not in (names := rotor_model(p).states):
         fail(f"--coord: unknown state {o.coord!r}; states are {', '.join(names)}")
     _check_store(o.store, resume, o.overwrite, o.continue_existing)
     check_workers_option(o.workers)
@@ -302,7 +303,7 @@ def _check_size(p, o: SweepOptions, option: str, option2: str):
         return None
     revs = max(transient, 0) + max(o.periods, 0) + max(o.lyapunov_periods, 0)
     cores = o.workers if o.workers else default_workers()
-    estimate = sweep_estimate(points, revs, max(o.periods, 0), p.n_states, SWEEP_POINT_ARRAYS, o.block or 32, cores)
+    estimate = sweep_estimate(points, revs, max(o.periods, 0), rotor_model(p).n_states, SWEEP_POINT_ARRAYS, o.block or 32, cores)
     names = option + ("/--num" if values is not None and o.num else "")
     names += (f" x {option2}" + ("/--num2" if o.num2 else "")) if values2 is not None else ""
     counts = "/--periods/--max-transient" + ("/--lyapunov-periods" if o.lyapunov_periods else "")
@@ -310,7 +311,7 @@ def _check_size(p, o: SweepOptions, option: str, option2: str):
     if o.store and not o.yes and not Path(o.store).exists():
         from ..rotor.budget import disk_refusal
 
-        why = disk_refusal(points, max(o.periods, 0), p.n_states, Path(o.store).absolute().parent, f"{names}/--periods")
+        why = disk_refusal(points, max(o.periods, 0), rotor_model(p).n_states, Path(o.store).absolute().parent, f"{names}/--periods")
         if why:
             fail(why)
     return estimate
@@ -445,7 +446,7 @@ def plot(store, out, kind, coord, by_regime):
 @click.option("--max-transient", type=int, default=DEFAULT_MAX_TRANSIENT, show_default=True, help="Most revolutions discarded by --transient auto.")
 @click.option("--periods", type=int, default=DEFAULT_PERIODS, show_default=True, help="Revolutions sampled per point.")
 @click.option("--lyapunov-periods", type=int, default=CLASSIFY_LYAPUNOV_PERIODS, show_default=True, help="Revolutions of the Lyapunov estimate at non-periodic points.")
-@solver_options(rtol=sweep_solver().rtol, atol=sweep_solver().atol)
+@solver_options(rtol=default_solver("sweep").rtol, atol=default_solver("sweep").atol)
 @click.option("--workers", type=int, help="Local worker processes (default: all cores).")
 @click.option("--scheduler", metavar="ADDRESS", help="Run on a Dask distributed scheduler.")
 @click.option("--dask", "dask_mode", type=click.Choice(["local"]), help="Run on a Dask LocalCluster started here.")

@@ -37,6 +37,7 @@ from .outputs import FolderLock, OutputError, check_replaceable
 MARK = "rotorrub_store"  # root attribute of every store rotorrub writes: its kind ("sweep", "basins", ...)
 # Stores written before MARK existed, recognised by the attribute only their kind writes.
 LEGACY_MARKS = {"sweep_json": "sweep", "fractions_json": "fractions"}
+FINISHED = "finished"  # root attribute of a growing store: how many of its groups are complete
 
 
 class StoreError(ParameterError):
@@ -258,6 +259,76 @@ class Store:
             shutil.rmtree(partial, ignore_errors=True)
             raise
         shutil.rmtree(aside, ignore_errors=True)  # what an interruption leaves here, the next run removes
+
+    # ---- a store that grows by whole groups (e.g. one per speed) -------------------------------
+
+    def create_growing(self, attrs: dict, *, overwrite: bool = False) -> None:
+        """Create an empty store of groups to come: a root with ``attrs`` and :data:`FINISHED` = 0 (caller holds the lock).
+
+        Not consolidated: the groups are added one by one, and a consolidated
+        root would hide them.
+        """
+        import zarr
+
+        self.create(lambda folder: zarr.open_group(folder, mode="w").attrs.update({FINISHED: 0, **attrs}),
+                    overwrite=overwrite, consolidated=False)
+
+    def open_to_resume(self, settings_attr: str, settings: dict) -> Any:
+        """The store to resume, open for writing (a zarr group; the caller holds the lock).
+
+        :meth:`check_resumable`, then every node's metadata (:func:`metadata_damage`),
+        then the settings recorded in the root attribute ``settings_attr``
+        (JSON) against ``settings``: a :class:`StoreError` naming what
+        differs, or what is damaged.
+        """
+        import zarr
+
+        self.check_resumable()
+        path = str(self.path)
+        broken = metadata_damage(path)
+        if broken:
+            raise StoreError(f"--resume: store {path!r}: the metadata (zarr.json) of {', '.join(broken[:4])} are damaged; "
+                             "start it again with --overwrite")
+        root = zarr.open_group(path, mode="r+", use_consolidated=False)
+        stored = json.loads(root.attrs.get(settings_attr, "{}"))
+        diff = settings_differences(stored, json.loads(json.dumps(settings, sort_keys=True)))
+        if diff:
+            raise StoreError(f"--resume: store {path!r} was made with other settings ({', '.join(diff)}); "
+                             f"use the same options, or a new {self.option}")
+        return root
+
+    def finished_groups(self, root: Any, name: Callable[[int], str],
+                        on_damage: Callable[[int, int, dict[str, str]], None] | None = None) -> int:
+        """How many of the groups ``name(0), name(1), ...`` are finished and sound (every chunk read back).
+
+        Only groups counted in :data:`FINISHED` count: one being written when a
+        run stopped is redone. The groups build on each other, so the first
+        damaged one and all after it are dropped (``on_damage(index, finished,
+        {array: why})`` is told) and the count set back to it.
+        """
+        finished = int(root.attrs.get(FINISHED, 0))
+        for i in range(finished):
+            why = array_damage(root[name(i)]) if name(i) in root else {"": "missing"}
+            if why:
+                if on_damage is not None:
+                    on_damage(i, finished, why)
+                root.attrs[FINISHED] = finished = i
+                break
+        return finished
+
+    def append_group(self, name: str, index: int, ds: Any) -> None:
+        """Write Dataset ``ds`` as group ``name``, the ``index``-th of the store, then count it finished.
+
+        Every chunk is written, so a lost one shows on resume; the count moves
+        only once the group is complete, so an interrupted write is never read
+        back as finished.
+        """
+        import zarr
+
+        path = str(self.path)
+        with quiet_zarr():
+            ds.to_zarr(path, group=name, mode="w", consolidated=False, write_empty_chunks=True)
+        zarr.open_group(path, mode="a", use_consolidated=False).attrs[FINISHED] = index + 1
 
     def remove_leftovers(self) -> None:
         """Remove the old copy an interrupted overwrite left beside the store (only under the lock)."""

@@ -242,7 +242,7 @@ def _claim_cell(cell: dict[str, Any]) -> str:
     """A model's cell; a findings file written before the categories were recorded keeps its old cell."""
     if "categories" not in cell:
         return f"{cell['chaotic_fraction']:.2f} +- {cell['uncertainty']:.2f} ({cell['attractors']})"
-    from ..rotor.basins import claim_cell
+    from .basins_claim import claim_cell
 
     return f"{claim_cell(cell)} ({cell['attractors']})"
 

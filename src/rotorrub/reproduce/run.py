@@ -409,7 +409,7 @@ class Reproduction:
 
     def _basins(self) -> None:
         """The central claim on basins: the chaotic basin fraction with a rigid stator against stator dynamics."""
-        from ..rotor.basins import central_claim_basins
+        from .basins_claim import central_claim_basins
         from ..sweeps import LocalPool
 
         pairs = [("calibrated", "rigid", "stator", self.rigid, self.stator)]

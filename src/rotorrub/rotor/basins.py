@@ -26,7 +26,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..dynamics.classify import classify_motion, zero_one_test
 from ..dynamics.basins import (
     FAILED,
     UNRESOLVED,
@@ -44,7 +43,6 @@ from ..dynamics.basins import (
     perturbed_starts,
     stability,
     status_counts,
-    wilson_interval,
 )
 from ..dynamics.integrate import Solver
 from .specs import default_solver
@@ -53,7 +51,6 @@ from .specs.basins import (
     BASIN_LYAPUNOV_PERIODS,
     BASIN_PERIODS,
     BASIN_TRANSIENT,
-    DEFAULT_BOX,
     FRACTION_THRESHOLD,
     FRACTIONS_SEED,
     BasinsSpec,
@@ -66,6 +63,8 @@ from .specs.basins import (
 from ..dynamics.numbers import finite_or_none
 from .params import ParameterError, Params
 from .params.schema import check_params
+from .classification import classify_run
+from .models.model import rotor_model
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -97,7 +96,7 @@ class RotorMap:
 
 
 def _index(params: Params, name: str, field_name: str) -> int:
-    names = params.state_names
+    names = rotor_model(params).states
     if name not in names:
         raise ParameterError(f"{field_name}: unknown state {name!r}; states are {', '.join(names)}")
     return names.index(name)
@@ -106,10 +105,11 @@ def _index(params: Params, name: str, field_name: str) -> int:
 def check_starts(params: Params, starts: np.ndarray, field_name: str = "grid") -> None:
     """Refuse starts outside the physical region: the journal at or beyond the bearing wall,
     ``|(x2, y2)| >= c / h`` (oil-film bearing; a pinned journal is held at zero anyway)."""
-    if params.bearing == "rigid" or starts.shape[1] < 8:
+    model = rotor_model(params)
+    if model.pinned(params.bearing) or starts.shape[1] < model.n_states:
         return
     wall = params.c / params.h
-    r = np.hypot(starts[:, 4], starts[:, 6])
+    r = model.journal_radius(starts)
     if np.any(r >= wall):
         raise ParameterError(
             f"{field_name}: starts put the journal at |(x2, y2)| = {float(r.max()):.4g} h, at or beyond the bearing wall "
@@ -119,10 +119,10 @@ def check_starts(params: Params, starts: np.ndarray, field_name: str = "grid") -
 
 def base_state(params: Params, initial: Mapping[str, float] | None = None) -> np.ndarray:
     """The state of the coordinates not varied: at rest, centred, or as set in ``initial``."""
-    y = np.zeros(params.n_states)
+    y = np.zeros(rotor_model(params).n_states)
     for name, value in (initial or {}).items():
         y[_index(params, name, "initial")] = float(value)
-    return initial_state(params, y)
+    return rotor_model(params).hold_pinned(y, params.bearing)
 
 
 def rotor_grid(params: Params, grid: Mapping[str, tuple[float, float, int]],
@@ -143,7 +143,7 @@ def rotor_grid(params: Params, grid: Mapping[str, tuple[float, float, int]],
         names.append(name)
         values.append(v)
     starts, _ = grid_starts(base_state(params, initial), axes)
-    starts = np.array([initial_state(params, y) for y in starts]) if params.bearing == "rigid" else starts
+    rotor_model(params).hold_pinned(starts, params.bearing)
     check_starts(params, starts, "grid")
     return starts, tuple(names), values
 
@@ -161,10 +161,7 @@ def rotor_box(params: Params, box: Mapping[str, tuple[float, float]], samples: i
     for i, lo, hi in spans:
         corner[i] = max(abs(lo), abs(hi))
     check_starts(params, corner[None, :], "box")
-    starts = box_starts(base, spans, samples, seed)
-    if params.bearing == "rigid":
-        starts[:, 4:8] = 0.0
-    return starts
+    return rotor_model(params).hold_pinned(box_starts(base, spans, samples, seed), params.bearing)
 
 
 # ---- describing an attractor -----------------------------------------------------
@@ -189,23 +186,13 @@ def describe(params: Params, speed: float, attractor: Attractor, *, solver: Solv
                            "zero_one": None, "rub": None, "whirl": None, "amplitude": None, "status": r.status}
     if r.status != "ok":
         return out
-    pts = r.poincare
-    mle = unc = math.nan
-    regime, period_n = classify_motion(pts)
-    if regime != "period-n" and lyapunov_periods >= 20:
-        from .exponents import rotor_lyapunov
-
-        ly = rotor_lyapunov(params, speed, transient=0, periods=lyapunov_periods, y0=r.trajectory.y_final, solver=solver)
-        if ly.status == "ok":
-            mle, unc = ly.mle, ly.uncertainty
-            pts = np.concatenate([pts, ly.result.samples])
-            regime, period_n = classify_motion(pts, mle, unc)
+    m = classify_run(params, speed, r.poincare, r.trajectory.y_final, solver=solver, lyapunov_periods=lyapunov_periods)
     out.update({
-        "regime": regime,
-        "period": int(period_n) if regime == "period-n" else None,
-        "mle": finite_or_none(mle),
-        "uncertainty": finite_or_none(unc),
-        "zero_one": finite_or_none(zero_one_test(pts[:, 0])),
+        "regime": m.regime,
+        "period": m.period_n if m.regime == "period-n" else None,
+        "mle": finite_or_none(m.mle),
+        "uncertainty": finite_or_none(m.uncertainty),
+        "zero_one": finite_or_none(m.zero_one),
         "rub": r.rub_type,
         "whirl": r.whirl,
         "amplitude": finite_or_none(r.amplitude_range[1]),
@@ -312,7 +299,7 @@ class RotorBasins:
             ent = {"basin": e.basin, "boundary": e.boundary, "eps": e.eps, "fractal_boundary": e.fractal_boundary}
         return {
             "speed": self.speed,
-            "states": list(self.params.state_names),
+            "states": list(rotor_model(self.params).states),
             "starts": int(self.labels.size),
             "attractors": atts,
             "unresolved": share_json(fr[UNRESOLVED]),
@@ -327,7 +314,7 @@ class RotorBasins:
         from .datasets import provenance_attrs
         from ..dynamics.system import STATUS_CODES, STATUS_NAMES
 
-        names = list(self.params.state_names)
+        names = list(rotor_model(self.params).states)
         if self.grid_axes:
             dims = tuple(self.grid_names)
             shape = tuple(v.size for v in self.grid_axes)
@@ -459,9 +446,10 @@ def _finish(params, speed, starts, res, settings, solver, names, axes, eps, seed
 
 
 def basin_stability(result: RotorBasins, attractor_id: int, size: float, samples: int, seed: int | None = 0,
-                    coords: Sequence[str] = ("x1", "dx1", "y1", "dy1"), executor: Any | None = None) -> dict[str, Any]:
-    """Share of disturbances of ``size`` (uniform in [-size, size] on ``coords``, lengths / h and
-    d/dtau) about the stroboscopic points of attractor ``attractor_id`` that return to it.
+                    coords: Sequence[str] | None = None, executor: Any | None = None) -> dict[str, Any]:
+    """Share of disturbances of ``size`` (uniform in [-size, size] on the states ``coords``, default the
+    disk's four; lengths / h and d/dtau) about the stroboscopic points of attractor ``attractor_id``
+    that return to it.
 
     The designer's robustness figure: 1 means every such kick dies out on
     the same orbit. Disturbances are followed like any start, the known
@@ -473,10 +461,9 @@ def basin_stability(result: RotorBasins, attractor_id: int, size: float, samples
         raise ParameterError(f"stability: no attractor {attractor_id}; ids are {', '.join(str(a.id) for a in result.attractors)}")
     if not (size > 0 and math.isfinite(size)):
         raise ParameterError(f"stability_size: must be > 0 (lengths / h), got {size!r}")
-    idx = [_index(result.params, c, "coords") for c in coords]
-    starts = perturbed_starts(target, size, samples, seed, idx)
-    if result.params.bearing == "rigid":
-        starts[:, 4:8] = 0.0
+    # Default: kick the disk (its four states), the body a disturbance reaches first.
+    idx = list(rotor_model(result.params).disk.indices) if coords is None else [_index(result.params, c, "coords") for c in coords]
+    starts = rotor_model(result.params).hold_pinned(perturbed_starts(target, size, samples, seed, idx), result.params.bearing)
     known = [Attractor(a.points.copy(), a.period, a.tol, a.scale, a.id) for a in result.attractors]
     res = assign(RotorMap(result.params, result.speed), result.solver, starts, result.settings, known=known, executor=executor)
     st = stability(res.labels, attractor_id)
@@ -615,59 +602,39 @@ def _describe_solver(solver: Solver) -> dict:
     return describe_solver(solver)
 
 
+def _step_group(index: int) -> str:
+    return f"speed_{index:04d}"
+
+
 def _open_fractions(store, fingerprint: dict, resume: bool, overwrite: bool, say, params, starts, settings, solver, seed,
                     box) -> list[RotorBasins]:
-    """Create the store (:class:`rotorrub.files.stores.Store`) or read its finished, verified speeds."""
-    import zarr
-
+    """Create the store (:class:`rotorrub.files.stores.Store`, one group per speed) or read its finished, verified speeds."""
     from .datasets import provenance_attrs
-    from ..files.stores import Store, StoreError, array_damage, metadata_damage, settings_differences
+    from ..files.stores import Store
 
     target = Store(Path(store), "fractions")
     path = os.fspath(store)
     if not resume:
-        attrs = {"finished": 0, "title": "rotorrub basin fractions over speed",
-                 "fractions_json": json.dumps(fingerprint, sort_keys=True), **provenance_attrs(params, solver)}
-        # Not consolidated: the speeds are added group by group, and a consolidated root would hide them.
-        target.create(lambda folder: zarr.open_group(folder, mode="w").attrs.update(attrs), overwrite=overwrite,
-                      consolidated=False)
+        target.create_growing({"title": "rotorrub basin fractions over speed",
+                               "fractions_json": json.dumps(fingerprint, sort_keys=True),
+                               **provenance_attrs(params, solver)}, overwrite=overwrite)
         return []
-    target.check_resumable()  # the caller holds the lock
-    broken = metadata_damage(path)
-    if broken:
-        raise StoreError(f"--resume: store {path!r}: the metadata (zarr.json) of {', '.join(broken[:4])} are damaged; "
-                         "start it again with --overwrite")
-    root = zarr.open_group(path, mode="r+", use_consolidated=False)
-    stored = json.loads(root.attrs.get("fractions_json", "{}"))
-    diff = settings_differences(stored, json.loads(json.dumps(fingerprint, sort_keys=True)))
-    if diff:
-        raise StoreError(f"--resume: store {path!r} was made with other settings ({', '.join(diff)}); "
-                         "use the same options, or a new --store")
-    # Only speeds marked finished count: a group being written when the run stopped is redone. Each speed
-    # continues from the one before, so a damaged speed is computed again with every speed after it.
-    finished = int(root.attrs.get("finished", 0))
-    for i in range(finished):
-        name = f"speed_{i:04d}"
-        why = array_damage(root[name]) if name in root else {"": "missing"}
-        if why:
-            if say is not None:
-                say(f"rotorrub: speed {i + 1} of {path!r} is damaged ({'; '.join(f'{k}: {v}' for k, v in why.items())}); "
-                    f"computing it and the {finished - i - 1} after it again")
-            root.attrs["finished"] = finished = i
-            break
+    root = target.open_to_resume("fractions_json", fingerprint)
+
+    def damaged(i: int, finished: int, why: dict[str, str]) -> None:
+        if say is not None:
+            say(f"rotorrub: speed {i + 1} of {path!r} is damaged ({'; '.join(f'{k}: {v}' for k, v in why.items())}); "
+                f"computing it and the {finished - i - 1} after it again")
+
+    # Each speed continues from the one before, so a damaged speed is computed again with every speed after it.
+    finished = target.finished_groups(root, _step_group, damaged)
     return [_read_step(path, i, params, starts, settings, solver, seed, box) for i in range(finished)]
 
 
 def _write_step(store, index: int, r: RotorBasins) -> None:
-    import zarr
+    from ..files.stores import Store
 
-    from ..files.stores import quiet_zarr
-
-    with quiet_zarr():
-        r.to_dataset().to_zarr(os.fspath(store), group=f"speed_{index:04d}", mode="w", consolidated=False,
-                               write_empty_chunks=True)  # every chunk on disk, so a lost one shows on resume
-    # Marked after the group is complete, so an interrupted write is never read back as finished.
-    zarr.open_group(os.fspath(store), mode="a", use_consolidated=False).attrs["finished"] = index + 1
+    Store(Path(store), "fractions").append_group(_step_group(index), index, r.to_dataset())
 
 
 def _read_step(path: str, index: int, params, starts, settings, solver, seed, box) -> RotorBasins:
@@ -675,7 +642,7 @@ def _read_step(path: str, index: int, params, starts, settings, solver, seed, bo
 
     from ..dynamics.system import STATUS_NAMES
 
-    ds = xr.open_zarr(path, group=f"speed_{index:04d}", consolidated=False).load()
+    ds = xr.open_zarr(path, group=_step_group(index), consolidated=False).load()
     atts = []
     # Stores written before tori were recognised have no flag: their clouds read as not quasi-periodic.
     torus = ds["attractor_quasi_periodic"].values if "attractor_quasi_periodic" in ds else np.zeros(ds.sizes["attractor"])
@@ -725,53 +692,6 @@ def compare_with_branches(result: RotorFractions, branches: Sequence[Mapping[str
     return out
 
 
-# ---- for the reproduction (issue 16 item 5) ---------------------------------------------------
-
-
-def categories(result: RotorBasins) -> list[dict[str, Any]]:
-    """Every start of one speed in one category: the attractors grouped by category (``period-n``,
-    ``quasi-periodic``, ``chaotic``, ...; :func:`category_label`), then ``unresolved`` and ``failed``
-    (with the failure ``kind`` counted), each with :func:`share_json`'s fraction and interval.
-    The fractions sum to 1."""
-    s = result.summary()
-    n = s["starts"]
-    counts: dict[str, int] = {}
-    for a in s["attractors"]:
-        key = category_label(a["regime"], a["period"])
-        counts[key] = counts.get(key, 0) + a["count"]
-    out = []
-    for key, c in counts.items():
-        f = c / n
-        low, high = wilson_interval(c, n)
-        out.append({"category": key, **share_json(Fraction(f, math.sqrt(f * (1 - f) / n), c, low, high))})
-    out.append({"category": "unresolved", **s["unresolved"]})
-    out.append({"category": "failed", **s["failed"]})
-    return out
-
-
-def chaotic_basin_fraction(params: Params, speeds: Sequence[float], *, samples: int = 100,
-                           box: Mapping[str, tuple[float, float]] | None = None, seed: int = 0,
-                           executor: Any | None = None) -> list[dict[str, Any]]:
-    """Per speed: the share of random starts (disk position in ``box``, default x1, y1 in
-    [-1.5, 1.5] h, at rest otherwise) ending on a chaotic attractor, its standard error and 95 %
-    Wilson ``chaotic_interval``, the number of attractors, the ``unresolved`` and ``failed`` shares
-    (:func:`share_json` objects) and every category (:func:`categories`). The reproduction
-    compares this between a rigid stator and stator dynamics (calibrated and uncalibrated bearing)
-    at the speeds where chaos is found."""
-    box = box or DEFAULT_BOX
-    fr = rotor_fractions(params, speeds, box=box, samples=samples, seed=seed, executor=executor)
-    out = []
-    for r in fr.results:
-        cats = categories(r)
-        n = r.labels.size
-        count = next((c["count"] for c in cats if c["category"] == "chaotic"), 0)
-        f = count / n
-        out.append({"speed": r.speed, "chaotic_fraction": f, "uncertainty": math.sqrt(f * (1 - f) / n),
-                    "chaotic_interval": list(wilson_interval(count, n)), "starts": int(n),
-                    "attractors": len(r.attractors), "unresolved": cats[-2], "failed": cats[-1], "categories": cats})
-    return out
-
-
 # The compiled layers load on first use (simulation imports the integrator), so that the command
 # line can check its starts before the kernels load.
 def check_speed(speed: float) -> float:
@@ -779,75 +699,3 @@ def check_speed(speed: float) -> float:
     from .simulation import check_speed as check
 
     return check(speed)
-
-
-def initial_state(params: Params, y0: np.ndarray | None = None) -> np.ndarray:
-    """:func:`rotorrub.rotor.simulation.initial_state` (a pinned journal held at zero)."""
-    y = np.zeros(params.n_states) if y0 is None else np.array(y0, dtype=float)
-    if params.bearing == "rigid":
-        y[4:8] = 0.0
-    return y
-
-
-def claim_cell(cell: Mapping[str, Any]) -> str:
-    """One model's cell of the basins table: the chaotic fraction and every other category present,
-    each with its 95 % Wilson interval; a speed where no start settled says so instead of 0.00."""
-    def part(c: Mapping[str, Any]) -> str:
-        lo, hi = c["interval"]
-        return f"{c['category']} {c['fraction']:.2f} [{lo:.2f}, {hi:.2f}]"
-
-    cats = cell["categories"]
-    settled = [c for c in cats if c["category"] not in ("unresolved", "failed") and c["count"]]
-    rest = [c for c in cats if c["category"] in ("unresolved", "failed") and c["count"]]
-    if not settled:
-        return "no start settled: " + "; ".join(part(c) + _kinds(c) for c in rest)
-    # The chaotic share leads every cell, also at 0 (with its interval): it is what the claim is about.
-    settled.sort(key=lambda c: c["category"] != "chaotic")
-    lo, hi = cell["chaotic_interval"]
-    chaotic = [] if settled[0]["category"] == "chaotic" else [f"chaotic 0.00 [{lo:.2f}, {hi:.2f}]"]
-    return "; ".join(chaotic + [part(c) + _kinds(c) for c in settled + rest])
-
-
-def _kinds(c: Mapping[str, Any]) -> str:
-    kinds = c.get("kind") or {}
-    return " (" + ", ".join(f"{k} {n}" for k, n in kinds.items()) + ")" if kinds else ""
-
-
-def central_claim_basins(models: Mapping[str, Params], speeds: Sequence[float], *, samples: int = 100, seed: int = 0,
-                         box: Mapping[str, tuple[float, float]] | None = None, executor: Any | None = None) -> dict[str, Any]:
-    """The paper's central claim (stator dynamics turn chaos into periodic motion) on basins.
-
-    ``models``: label -> parameters, e.g. ``{"rigid": ..., "stator": ...,
-    "stator-calibrated": ...}``. At every speed, each model's chaotic basin
-    fraction (:func:`chaotic_basin_fraction`, the same seeded starts) and
-    its number of attractors. Returns ``{"speeds", "rows": [{speed, <label>:
-    {chaotic_fraction, uncertainty, chaotic_interval, starts, attractors,
-    unresolved, failed, categories}}], "lines": side-by-side text (cells of
-    :func:`claim_cell`), "multi": {label: speeds with more than one attractor},
-    "verdict"}``; the verdict compares the first model with each other one:
-    the claim holds on these speeds for a model whose chaotic fraction is
-    below the first model's by more than 3 standard errors wherever the
-    first has any chaos.
-    """
-    labels = list(models)
-    per = {k: chaotic_basin_fraction(p, speeds, samples=samples, box=box, seed=seed, executor=executor) for k, p in models.items()}
-    rows, lines = [], ["speed [rad/s]  " + "  ".join(f"{k:>24}" for k in labels)]
-    for i, w in enumerate(speeds):
-        row: dict[str, Any] = {"speed": float(w)}
-        cells = []
-        for k in labels:
-            c = per[k][i]
-            row[k] = {key: c[key] for key in ("chaotic_fraction", "uncertainty", "chaotic_interval", "starts", "attractors",
-                                              "unresolved", "failed", "categories")}
-            cells.append(claim_cell(row[k]))
-        rows.append(row)
-        lines.append(f"{float(w):>13.1f}  " + "  ".join(f"{t:>24}" for t in cells))
-    base = labels[0]
-    verdicts = []
-    for k in labels[1:]:
-        chaotic = [r for r in rows if r[base]["chaotic_fraction"] > 0]
-        held = [r for r in chaotic if r[base]["chaotic_fraction"] - r[k]["chaotic_fraction"]
-                > 3 * math.hypot(r[base]["uncertainty"], r[k]["uncertainty"])]
-        verdicts.append(f"{k}: chaotic basin smaller than with {base} at {len(held)} of {len(chaotic)} speeds where {base} has chaos")
-    multi = {k: [r["speed"] for r in rows if r[k]["attractors"] > 1] for k in labels}
-    return {"speeds": [float(w) for w in speeds], "rows": rows, "lines": lines, "multi": multi, "verdict": "; ".join(verdicts)}

@@ -34,14 +34,15 @@ import numpy as np
 
 from ..dynamics.integrate import Solver
 from .specs import default_solver
-from .specs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, CURVE_MAX_POINTS, ORBIT_MAX_ITER, ORBIT_TOL, BranchSpec, CurveSpec, OrbitSpec, shooting_solver
+from .specs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, CURVE_MAX_POINTS, ORBIT_MAX_ITER, ORBIT_TOL, BranchSpec, CurveSpec, OrbitSpec
 from .models import rotor_system
 from .models.rotor import ACC_MAX_RADIUS, ACC_MIN_AMPLITUDE
 from ..dynamics.orbits import Branch, Orbit, continue_branch, find_orbit
 from .params import ParameterError, Params
 from .params.schema import check_params
 from .params.nondim import coefficients
-from .simulation import check_speed, failure_kind, initial_state, simulate
+from .simulation import check_speed, failure_kind, simulate
+from .models.model import initial_state, rotor_model
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -50,7 +51,8 @@ START_TRANSIENT = 500  # most revolutions from rest before shooting (ends early 
 
 
 def _frozen(params: Params) -> tuple[int, ...]:
-    return (4, 5, 6, 7) if params.bearing == "rigid" else ()
+    """The states shooting leaves out: the pinned ones (their multipliers would be trivial)."""
+    return rotor_model(params).pinned(params.bearing)
 
 
 def _num(v) -> float | None:
@@ -106,7 +108,7 @@ class RotorOrbit:
         None when nothing failed (``ok``, or Newton stopping short: ``not-converged``, see :attr:`converged`)."""
         if self.orbit.status in ("ok", "not-converged"):
             return None
-        return failure_kind(self.orbit.status, self.solver or shooting_solver())
+        return failure_kind(self.orbit.status, self.solver or default_solver("shooting"))
 
     @property
     def max_relative_radius(self) -> float:
@@ -120,7 +122,7 @@ class RotorOrbit:
         out = {
             "speed": self.speed,
             "n": o.n,
-            "state": _state_dict(self.params.state_names, o.state),
+            "state": _state_dict(rotor_model(self.params).states, o.state),
             "multipliers": _multipliers_json(o.multipliers),
             "max_abs": _num(o.max_abs) if o.multipliers.size else None,
             "stable": o.stable,
@@ -180,7 +182,7 @@ def run_orbit(params: Params, spec: OrbitSpec) -> RotorOrbit:
         y, st, msg = start_from_rest(params, speed, n)
         start = "transient from rest"
         if st != "ok":
-            nan = np.full(params.n_states - len(_frozen(params)), np.nan + 0j)
+            nan = np.full(len(rotor_model(params).free(params.bearing)), np.nan + 0j)
             orbit = Orbit(state=y, multipliers=nan, eigenvectors=np.diag(nan), residual=math.nan, status=st, n=n,
                           p=system.p, message=f"the transient from rest failed: {msg}")
             # The failed run is the transient (simulate's method), not a shooting run: its tolerance says
@@ -199,18 +201,32 @@ def _parameter_function(params: Params, spec: BranchSpec) -> Callable[[float], n
     return lambda v: coefficients(params.replace(**{spec.param: float(v)}), spec.speed)
 
 
-def _grazing(pt) -> float:
-    return float(pt.acc[ACC_MAX_RADIUS]) - 1.0
+# The rotor's own bifurcation tests: the monitor's extreme over the orbit, minus 1, changes sign
+# at a grazing point. Name -> (accumulator slot, what the zero means).
+GRAZING_TESTS = {
+    "grazing": (ACC_MAX_RADIUS, "the orbit's largest |disk - stator| reaches h: rub begins (or contact is lost) on this orbit"),
+    "grazing-full-rub": (ACC_MIN_AMPLITUDE, "the orbit's smallest |disk| reaches h: full annular rub begins or ends"),
+}
 
 
-_grazing.detail = "the orbit's largest |disk - stator| reaches h: rub begins (or contact is lost) on this orbit"
+def grazing_distance(kind: str, acc) -> float:
+    """Test ``kind`` of :data:`GRAZING_TESTS` on an orbit's monitor accumulators: its radius [h] minus 1 (0 at grazing)."""
+    return float(acc[GRAZING_TESTS[kind][0]]) - 1.0
 
 
-def _full_rub(pt) -> float:
-    return float(pt.acc[ACC_MIN_AMPLITUDE]) - 1.0
+def _branch_test(kind: str) -> Callable[[Any], float]:
+    """Test ``kind`` on a branch point (for :func:`~rotorrub.dynamics.orbits.continue_branch`), with its ``detail``."""
+    def test(pt) -> float:
+        return grazing_distance(kind, pt.acc)
+
+    test.detail = GRAZING_TESTS[kind][1]  # type: ignore[attr-defined]
+    return test
 
 
-_full_rub.detail = "the orbit's smallest |disk| reaches h: full annular rub begins or ends"
+def _grazing_tests(params: Params) -> dict[str, Callable[[Any], float]]:
+    """The grazing tests that apply: full annular rub only about a stator fixed at the origin."""
+    kinds = ["grazing"] + (["grazing-full-rub"] if rotor_model(params).stator is None else [])
+    return {kind: _branch_test(kind) for kind in kinds}
 
 
 @dataclass
@@ -239,7 +255,7 @@ class RotorBranch:
 
     def summary(self) -> dict[str, Any]:
         """What ``rotorrub continue --json`` prints."""
-        names = self.params.state_names
+        names = rotor_model(self.params).states
         out_branches = []
         for br in self.branches:
             out_branches.append({
@@ -263,7 +279,7 @@ class RotorBranch:
         from .datasets import provenance_attrs
 
         pts = [(i, br.n, pt) for i, br in enumerate(self.branches) for pt in br.points]
-        names = list(self.params.state_names)
+        names = list(rotor_model(self.params).states)
         k = max((pt.multipliers.size for _, _, pt in pts), default=0)
 
         def mult(pt):
@@ -366,9 +382,7 @@ def run_branch(params: Params, spec: BranchSpec, progress: Callable[[int, float]
                                solver, note)
     else:
         y, note = initial_state(params, spec.y0), "given"
-    tests = {"grazing": _grazing}
-    if params.stator == "rigid":
-        tests["grazing-full-rub"] = _full_rub
+    tests = _grazing_tests(params)
     br = continue_branch(system, y, None, param=p_of, to=spec.to, start=start, n=n, solver=solver,
                          step=spec.step, max_points=spec.max_points, tol=spec.tol, tests=tests, switch=spec.switch,
                          max_period=spec.max_period, frozen=_frozen(params), progress=progress)
@@ -426,7 +440,7 @@ def branch_findings(result: RotorBranch, sweep: xr.Dataset | None = None, *, coo
     }
     if sweep is None or result.param != "speed":
         return out
-    names = list(result.params.state_names)
+    names = list(rotor_model(result.params).states)
     j = names.index(coordinate)
     speeds = np.asarray(sweep["speed"].values, dtype=float)
     pts = sweep["poincare"].sel(state=coordinate)
@@ -446,12 +460,12 @@ def branch_findings(result: RotorBranch, sweep: xr.Dataset | None = None, *, coo
     return out
 
 
-def _rotor_test(kind: str):
-    if kind == "grazing":
-        return lambda mult, ev, state: float(ev.acc[ACC_MAX_RADIUS]) - 1.0
-    if kind == "grazing-full-rub":
-        return lambda mult, ev, state: float(ev.acc[ACC_MIN_AMPLITUDE]) - 1.0
-    return None
+def _curve_test(kind: str) -> Callable[[Any, Any, Any], float] | None:
+    """Test ``kind`` of :data:`GRAZING_TESTS` on a curve's evaluation (for
+    :func:`~rotorrub.dynamics.orbits.curves.continue_curve`); None for the generic bifurcations."""
+    if kind not in GRAZING_TESTS:
+        return None
+    return lambda mult, ev, state: grazing_distance(kind, ev.acc)
 
 
 def rotor_curve(
@@ -504,7 +518,7 @@ def run_curve(params: Params, bifurcation, spec: CurveSpec, progress: Callable[[
         raise ParameterError(f"to2: {exc}") from None
     base_speed = bifurcation.value if param == "speed" else spec.speed
     system = rotor_system(params, base_speed)
-    return continue_curve(system, bifurcation.state, None, bifurcation=bifurcation, test=_rotor_test(bifurcation.kind),
+    return continue_curve(system, bifurcation.state, None, bifurcation=bifurcation, test=_curve_test(bifurcation.kind),
                           p_of2=p_of2, start=bifurcation.value, start2=spec.start2_value(params), to2=spec.to2,
                           solver=spec.solver, step=spec.step, max_points=spec.max_points,
                           frozen=_frozen(params), progress=progress)

@@ -39,10 +39,10 @@ from .models.rotor import (
     ACC_TIME,
     merge_accumulators,
 )
-from .models.rotor_system import rotor_system
 from ..dynamics.numbers import finite_or_none
 from .params import Params
-from .params.schema import ParameterError, check_initial_journal, check_params
+from .params.schema import check_params
+from .models.model import initial_state, rotor_model, rotor_system
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -177,7 +177,7 @@ class SimulationResult:
     @property
     def min_film_thickness(self) -> float:
         """Smallest oil-film thickness c (1 - e_max) [m]; NaN with a pinned bearing."""
-        if self.params.bearing == "rigid" or self.trajectory.acc[ACC_TIME] <= 0:
+        if rotor_model(self.params).pinned(self.params.bearing) or self.trajectory.acc[ACC_TIME] <= 0:
             return math.nan
         return self.params.c * (1.0 - float(self.trajectory.acc[ACC_MAX_ECC]))
 
@@ -205,11 +205,10 @@ class SimulationResult:
     def winding(self) -> float:
         """Mean turns of the disk about the stator centre per shaft revolution (signed; from the time series)."""
         ts = self.time_series
-        if ts.shape[0] < 4 or not np.all(np.isfinite(ts[:, [0, 2]])):
+        model = rotor_model(self.params)
+        if ts.shape[0] < 4 or not np.all(np.isfinite(ts[:, model.disk.positions])):
             return math.nan
-        dyn = self.params.stator == "dynamic"
-        dx = ts[:, 0] - (ts[:, 8] if dyn else 0.0)
-        dy = ts[:, 2] - (ts[:, 10] if dyn else 0.0)
+        dx, dy = model.rub_offset(ts)
         angle = np.unwrap(np.arctan2(dy, dx))
         return float((angle[-1] - angle[0]) / (2 * math.pi) / ((ts.shape[0] - 1) / self.samples_per_period))
 
@@ -229,11 +228,12 @@ class SimulationResult:
 
     def distinct_poincare_points(self, rtol: float = 1e-4) -> int:
         """Number of distinct Poincare points in the (x1, y1) plane, within ``rtol`` times the orbit size."""
-        pts = self.poincare[:, [0, 2]]
+        disk = rotor_model(self.params).disk
+        pts = self.poincare[:, disk.positions]
         if not np.any(np.isfinite(pts)):
             return 0
-        # Orbit size: the x1 excursion where a time series exists, else the points' own reach.
-        excursion = float(np.nanmax(np.ptp(self.coordinate("x1")))) if self.time_series.size else 0.0
+        # Orbit size: the disk's x excursion where a time series exists, else the points' own reach.
+        excursion = float(np.nanmax(np.ptp(self.time_series[:, disk.x]))) if self.time_series.size else 0.0
         scale = max(excursion, float(np.nanmax(np.abs(pts))), 1e-12)
         return distinct_points(pts, rtol * scale)
 
@@ -318,25 +318,6 @@ def _tolerance(solver: Solver) -> str:
     return "RK4 without error control" if rtol is None else f"rtol {rtol:g}"
 
 
-def initial_state(params: Params, y0: np.ndarray | None = None) -> np.ndarray:
-    """The dimensionless initial state (lengths / h, derivatives d/dtau; order :attr:`Params.state_names`).
-
-    Default: everything at rest at its centre (zeros). A pinned journal is held at zero.
-    Raises ParameterError for a wrong length, a non-finite value, or an oil-film journal
-    starting at or beyond the failure eccentricity (``hypot(x2, y2) >= max_eccentricity c / h``).
-    """
-    n = params.n_states
-    y = np.zeros(n) if y0 is None else np.array(y0, dtype=float)
-    if y.shape != (n,):
-        raise ParameterError(f"initial state: expected {n} values for the {params.stator} stator, got {y.size}")
-    if not np.all(np.isfinite(y)):
-        raise ParameterError("initial state: all values must be finite numbers")
-    check_initial_journal(params, y)
-    if params.bearing == "rigid":
-        y[4:8] = 0.0
-    return y
-
-
 def simulate(
     params: Params,
     speed: float,
@@ -364,7 +345,7 @@ def simulate(
     Ctrl-C (KeyboardInterrupt) acts within a fraction of a second
     (:func:`integrate_in_chunks`).
 
-    ``y0`` is the dimensionless initial state (:func:`initial_state`;
+    ``y0`` is the dimensionless initial state (:func:`~rotorrub.rotor.models.model.initial_state`;
     default all zero). ``solver`` defaults to :func:`default_solver`:
     ``auto`` (DOP853 switching to RODAS where the film is stiff) at rtol
     1e-7, atol 1e-9 on the dimensionless state.

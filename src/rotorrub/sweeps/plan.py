@@ -36,6 +36,7 @@ from ..dynamics.integrate.solvers import describe as describe_solver
 from ..rotor.specs import DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_count, check_lyapunov_periods
 from ..rotor.params import ParameterError, Params, check_params, check_speed
 from .grid import MAX_POINTS, Axis
+from ..rotor.models.model import rotor_model
 
 CONTINUATIONS = ("fresh", "up", "down", "both")
 DEFAULT_BLOCK = {"fresh": 8, "continued": 32}
@@ -115,8 +116,8 @@ class SweepSpec:
         check_count("block", self.block, 1, high=MAX_POINTS)
         if self.y0 is not None:
             y0 = tuple(float(v) for v in self.y0)
-            if len(y0) != self.params.n_states or not all(math.isfinite(v) for v in y0):
-                raise ParameterError(f"initial state: expected {self.params.n_states} finite values, got {self.y0!r}")
+            if len(y0) != rotor_model(self.params).n_states or not all(math.isfinite(v) for v in y0):
+                raise ParameterError(f"initial state: expected {rotor_model(self.params).n_states} finite values, got {self.y0!r}")
             object.__setattr__(self, "y0", y0)
         # Every value of each axis must make valid parameters (e.g. ks > 0).
         for ax in self.axes:

@@ -19,12 +19,13 @@ from ..dynamics.integrate.settle import Settle
 from ..dynamics.integrate.solvers import Solver
 from ..files.stores import Store
 from ..rotor.params import ParameterError, Params
-from ..rotor.specs import sweep_solver
+from ..rotor.specs import default_solver
 from . import store as st
 from .executors import Executor, LocalPool, Serial
 from .grid import Axis
 from .plan import DEFAULT_LEAD, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, SweepSpec
 from .worker import ClassifyTask, run_block, run_classify
+from ..rotor.models.model import rotor_model
 
 
 @dataclass
@@ -109,7 +110,7 @@ def _run_locked(spec: SweepSpec, store: Any, resume: bool, overwrite: bool, exec
                 progress: bool, adopt_bifurcation: bool, say: Callable[[str], None] | None) -> SweepRun:
     import zarr
 
-    names = spec.params.state_names
+    names = rotor_model(spec.params).states
     own_executor = executor is None
     if own_executor and not resume:
         executor = LocalPool() if len(spec.keys()) > 1 else Serial()
@@ -318,7 +319,7 @@ def sweep(
         params=params,
         axis=Axis(name, np.asarray(values, dtype=float), log=log),
         axis2=None if param2 is None else Axis(param2, np.asarray(values2, dtype=float), log=log2),
-        solver=solver or sweep_solver(),
+        solver=solver or default_solver("sweep"),
         speed=speed,  # SweepSpec checks it (check_speed: a bool is not a speed)
         continuation=continuation,
         periods=periods,

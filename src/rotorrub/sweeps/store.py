@@ -39,6 +39,7 @@ from ..files.stores import MARK, DamagedStoreError, Store, StoreError, array_dam
 from .plan import SweepSpec, differences
 from ..dynamics.classify import REGIMES
 from .worker import POINT_VARIABLES, BlockResult
+from ..rotor.models.model import rotor_model
 
 NOT_COMPUTED = -1
 STATUS_LABELS = {NOT_COMPUTED: "not-computed", **{code: name for name, code in STATUS_CODES.items()}}
@@ -426,7 +427,7 @@ def mark_pending(group: zarr.Group, spec: SweepSpec | Layout, keys: list[tuple[i
 
 def rewrite_coordinates(group: zarr.Group, spec: SweepSpec, names: list[str]) -> None:
     """Write the coordinate arrays ``names`` again from the sweep's settings (they are the spec's, not computed)."""
-    template = _template(spec, spec.params.state_names)
+    template = _template(spec, rotor_model(spec.params).states)
     with quiet_zarr():
         for name in names:
             _writable(group, name)[...] = np.asarray(template[name].values)

@@ -15,12 +15,13 @@ import numpy as np
 from ..dynamics.integrate import Solver
 from ..rotor.params import Params
 
-from ..dynamics.classify import REGIME_CODES, classify_motion, zero_one_test
+from ..dynamics.classify import REGIME_CODES
+from ..rotor.classification import classify_run
 from ..dynamics.poincare import distinct_points
 from ..rotor.models.rotor import STATUS_CODES
-from ..rotor.params.schema import journal_eccentricity
-from ..rotor.simulation import initial_state, simulate
+from ..rotor.simulation import simulate
 from .plan import BlockTask
+from ..rotor.models.model import initial_state, rotor_model
 
 SAMPLES_PER_PERIOD = 16  # dense samples per revolution: enough to follow the whirl angle (rub type and whirl direction)
 RUB_CODES = {"none": 0, "partial": 1, "full": 2}
@@ -66,14 +67,14 @@ def run_block(task: BlockTask) -> BlockResult:
     """Integrate the task's points in order (continuing the state if asked)."""
     n_store = len(task.indices)
     first_params = task.points[0][0]
-    n_states = first_params.n_states
+    n_states = rotor_model(first_params).n_states
     poincare = np.full((n_store, task.periods, n_states), np.nan)
     final = np.full((n_store, n_states), np.nan)
     values = {name: np.full(n_store, fill, dtype=dtype) for name, (dtype, fill) in POINT_VARIABLES.items()}
     fresh = initial_state(first_params, None if task.y0 is None else np.asarray(task.y0))
     y = fresh
     for n, (params, speed) in enumerate(task.points):
-        if y is not fresh and journal_eccentricity(params, y) >= params.max_eccentricity:
+        if y is not fresh and rotor_model(params).journal_eccentricity(params, y) >= params.max_eccentricity:
             # Continued across a smaller clearance c: the last journal position lies outside this bearing.
             y = fresh
         r = simulate(
@@ -100,7 +101,8 @@ def run_block(task: BlockTask) -> BlockResult:
         values["min_amplitude"][k] = lo
         values["max_amplitude"][k] = hi
         values["distinct_points"][k] = (
-            distinct_points(r.poincare[:, [0, 2]], DISTINCT_RTOL * max(hi, 1e-12)) if r.status == "ok" else -1
+            distinct_points(r.poincare[:, rotor_model(params).disk.positions], DISTINCT_RTOL * max(hi, 1e-12))
+            if r.status == "ok" else -1
         )
         values["transient_used"][k] = r.transient_used
         values["settled_order"][k] = r.settled_order
@@ -129,24 +131,16 @@ class ClassifyTask:
 
 def run_classify(task: ClassifyTask) -> tuple[ClassifyTask, dict[str, np.ndarray]]:
     """Exponent, regime and 0-1 test of stored points, continuing from their final states."""
-    from ..rotor.exponents import rotor_lyapunov
-
     n = len(task.indices)
     out = {"mle": np.full(n, math.nan), "uncertainty": np.full(n, math.nan), "zero_one": np.full(n, math.nan),
            "period": np.zeros(n, dtype="i2"), "regime": np.full(n, REGIME_CODES["unsettled"], dtype="i1")}
     for k, ((params, speed), pts, y) in enumerate(zip(task.points, task.poincare, task.final_state, strict=True)):
-        ly = rotor_lyapunov(params, speed, transient=0, periods=task.lyapunov_periods, y0=y, solver=task.solver)
-        x1 = pts[:, 0]
-        if ly.status == "ok":
-            out["mle"][k], out["uncertainty"][k] = ly.mle, ly.uncertainty
-            longer = np.concatenate([pts, ly.result.samples])
-            regime, period_n = classify_motion(longer, ly.mle, ly.uncertainty)
-            x1 = longer[:, 0]
-        else:
-            regime, period_n = "failed", 0
-        out["regime"][k] = REGIME_CODES[regime]
-        out["period"][k] = period_n
-        out["zero_one"][k] = zero_one_test(x1)
+        m = classify_run(params, speed, pts, y, solver=task.solver, lyapunov_periods=task.lyapunov_periods,
+                         exponent_needed=True)
+        out["mle"][k], out["uncertainty"][k] = m.mle, m.uncertainty
+        out["regime"][k] = REGIME_CODES[m.regime]
+        out["period"][k] = m.period_n
+        out["zero_one"][k] = m.zero_one
     return task, out
 
 
@@ -154,19 +148,10 @@ def _classify(task: BlockTask, params, speed: float, r, values: dict, k: int) ->
     """Period n, rub type, whirl, 0-1 test; the Lyapunov exponent where the point is not periodic."""
     values["rub"][k] = RUB_CODES[r.rub_type]
     values["whirl"][k] = WHIRL_CODES[r.whirl]
-    x1 = r.poincare[:, 0]
-    regime, period_n = classify_motion(r.poincare)
-    if regime != "period-n" and task.lyapunov_periods > 0:
-        from ..rotor.exponents import rotor_lyapunov
-
-        ly = rotor_lyapunov(params, speed, transient=0, periods=task.lyapunov_periods, y0=r.trajectory.y_final,
-                            solver=task.solver)
-        if ly.status == "ok":
-            values["mle"][k] = ly.mle
-            values["uncertainty"][k] = ly.uncertainty
-            longer = np.concatenate([r.poincare, ly.result.samples])  # more section points for the curve test
-            x1 = longer[:, 0]
-            regime, period_n = classify_motion(longer, ly.mle, ly.uncertainty)
-    values["regime"][k] = REGIME_CODES[regime]
-    values["period"][k] = period_n
-    values["zero_one"][k] = zero_one_test(x1)
+    m = classify_run(params, speed, r.poincare, r.trajectory.y_final, solver=task.solver,
+                     lyapunov_periods=task.lyapunov_periods)
+    values["mle"][k] = m.mle
+    values["uncertainty"][k] = m.uncertainty
+    values["regime"][k] = REGIME_CODES[m.regime]
+    values["period"][k] = m.period_n
+    values["zero_one"][k] = m.zero_one

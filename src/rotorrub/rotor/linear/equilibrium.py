@@ -25,6 +25,7 @@ from scipy.optimize import brentq
 from ..models.rotor import rotor_jac, rotor_rhs
 from ..params import Params
 from ..params.nondim import I_FA, I_FB, I_G, I_KR1, I_KRS, coefficients, film_scale
+from ..models.model import BEARING, DISK, STATOR, rotor_model
 
 
 class EquilibriumError(ValueError):
@@ -126,13 +127,6 @@ def static_coefficients(params: Params, speed: float) -> np.ndarray:
     return q
 
 
-def _position_slots(params: Params) -> list[int]:
-    slots = [0, 2]
-    if params.bearing != "rigid":
-        slots += [4, 6]
-    if params.stator == "dynamic":
-        slots += [8, 10]
-    return slots
 
 
 def equilibrium(params: Params, speed: float, *, tol: float = 1e-13, max_iter: int = 50) -> Equilibrium:
@@ -153,10 +147,12 @@ def equilibrium(params: Params, speed: float, *, tol: float = 1e-13, max_iter: i
         raise ValueError(f"speed must be a positive number of rad/s, got {speed!r}")
     p = params
     q = static_coefficients(p, W)
-    n = p.n_states
+    model = rotor_model(p)
+    n = model.n_states
+    disk, journal, stator = model.disk, model.stations[BEARING], model.stator
     y = np.zeros(n)
     load = bearing_load(p)
-    pinned = p.bearing == "rigid"
+    pinned = bool(model.pinned(p.bearing))
     if not pinned:
         eps0 = ocvirk_eccentricity(p, W)
         if eps0 >= p.max_eccentricity:
@@ -168,14 +164,16 @@ def equilibrium(params: Params, speed: float, *, tol: float = 1e-13, max_iter: i
             )
         psi = math.atan2(math.pi * math.sqrt(1.0 - eps0 * eps0), 4.0 * eps0) if eps0 > 0 else 0.5 * math.pi
         phi = -0.5 * math.pi + psi  # the journal sits psi ahead of the load line in the sense of rotation
-        y[4] = eps0 * p.c * math.cos(phi) / p.h
-        y[6] = eps0 * p.c * math.sin(phi) / p.h
-    y[0] = y[4]
-    y[2] = y[6] - p.m1 * p.g / (p.k * p.h)
-    if p.stator == "dynamic":
-        y[10] = -p.ms * p.g / (p.ks * p.h)
-    slots = _position_slots(p)
-    rows = [s + 1 for s in slots]
+        y[journal.x] = eps0 * p.c * math.cos(phi) / p.h
+        y[journal.y] = eps0 * p.c * math.sin(phi) / p.h
+    y[disk.x] = y[journal.x]
+    y[disk.y] = y[journal.y] - p.m1 * p.g / (p.k * p.h)
+    if stator is not None:
+        y[stator.y] = -p.ms * p.g / (p.ks * p.h)
+    # Newton on the positions; the static equations are the rows of their accelerations.
+    moving = model.moving_stations(p.bearing)
+    slots = [i for s in moving for i in s.positions]
+    rows = [i for s in moving for i in (s.dx, s.dy)]
     f = np.zeros(n)
     J = np.zeros((n, n))
     dfdt = np.zeros(n)
@@ -197,7 +195,7 @@ def equilibrium(params: Params, speed: float, *, tol: float = 1e-13, max_iter: i
         for _halve in range(60):
             trial = y.copy()
             trial[slots] += step
-            if pinned or (p.h / p.c) ** 2 * (trial[4] ** 2 + trial[6] ** 2) < 1.0:
+            if pinned or (p.h / p.c) ** 2 * (trial[journal.x] ** 2 + trial[journal.y] ** 2) < 1.0:
                 break
             step *= 0.5
         y = trial
@@ -206,9 +204,15 @@ def equilibrium(params: Params, speed: float, *, tol: float = 1e-13, max_iter: i
 
 def _finish(p: Params, W: float, y: np.ndarray, load: float) -> Equilibrium:
     h = p.h
-    disk = (float(y[0] * h), float(y[2] * h))
-    journal = (float(y[4] * h), float(y[6] * h)) if p.bearing != "rigid" else (0.0, 0.0)
-    stator = (float(y[8] * h), float(y[10] * h)) if p.stator == "dynamic" else (0.0, 0.0)
+    model = rotor_model(p)
+
+    def at(station: str, moves: bool = True) -> tuple[float, float]:
+        s = model.station(station)
+        return (float(y[s.x] * h), float(y[s.y] * h)) if s is not None and moves else (0.0, 0.0)
+
+    disk = at(DISK)
+    journal = at(BEARING, not model.pinned(p.bearing))
+    stator = at(STATOR)
     if p.bearing == "rigid":
         ecc = att = som = hmin = None
     else:

@@ -28,6 +28,7 @@ import numpy as np
 
 from ..params import Params
 from .equilibrium import equilibrium
+from ..models.model import BEARING, rotor_model
 
 _SMALL = 1e-3  # a whirl below this share of the clearance has died out
 
@@ -72,7 +73,8 @@ def _whirl_amplitude(params: Params, speed: float, y0: np.ndarray, transient: in
     sim = simulate(params, speed, transient=transient, periods=20, samples_per_period=32, y0=y0)
     if sim.status != "ok":
         return math.nan, math.nan, None
-    dev = sim.time_series[:, [4, 6]] - eq.state[[4, 6]]
+    journal = rotor_model(params).stations[BEARING].positions
+    dev = sim.time_series[:, journal] - eq.state[journal]
     amp = float(np.sqrt(np.max(np.sum(dev**2, axis=1))) * params.h / params.c)
     return amp, float(sim.rub_fraction), sim.poincare[-1].copy()
 
@@ -91,7 +93,7 @@ def hopf_character(params: Params, threshold: float, *, above: tuple[float, floa
     for d in sorted(above):
         w = (1.0 + d) * threshold
         y0 = equilibrium(p, w).state.copy()
-        y0[4] += 0.01 * p.c / p.h
+        y0[rotor_model(p).stations[BEARING].x] += 0.01 * p.c / p.h  # a kick off the equilibrium, for the whirl to grow from
         amps[d], rubs[d], last = _whirl_amplitude(p, w, y0, transient)
     a_below = math.nan
     if last is not None:

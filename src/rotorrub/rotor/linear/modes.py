@@ -34,28 +34,16 @@ from ..models.rotor import rotor_jac
 from ..params import Params
 from .coefficients import BearingCoefficients, bearing_coefficients
 from .equilibrium import Equilibrium, equilibrium, static_coefficients
+from ..models.model import POSITION_UNIT, Station, rotor_model
 
 BODIES = ("disk", "journal", "stator")
 _REAL_TOL = 1e-9  # |Im| below this share of |lambda| is a real (non-oscillating) eigenvalue
 _DEGENERATE_TOL = 1e-7  # eigenvalues this close (relative) share an eigenspace
 
 
-def _kept_states(params: Params) -> list[int]:
-    keep = [0, 1, 2, 3]
-    if params.bearing != "rigid":
-        keep += [4, 5, 6, 7]
-    if params.stator == "dynamic":
-        keep += [8, 9, 10, 11]
-    return keep
-
-
-def _bodies(params: Params) -> list[str]:
-    out = ["disk"]
-    if params.bearing != "rigid":
-        out.append("journal")
-    if params.stator == "dynamic":
-        out.append("stator")
-    return out
+def bodies(params: Params) -> list[Station]:
+    """The moving bodies, indexed into :func:`state_matrix`'s rows (the pinned journal left out)."""
+    return rotor_model(params).free_stations(params.bearing)
 
 
 def state_matrix(eq: Equilibrium) -> np.ndarray:
@@ -63,12 +51,14 @@ def state_matrix(eq: Equilibrium) -> np.ndarray:
     p = eq.params
     W = eq.speed
     q = static_coefficients(p, W)
-    n = p.n_states
+    n = rotor_model(p).n_states
     J = np.zeros((n, n))
     rotor_jac(0.0, eq.state.copy(), q, J, np.zeros(n))
-    keep = _kept_states(p)
+    model = rotor_model(p)
+    keep = model.free(p.bearing)
     J = J[np.ix_(keep, keep)]
-    s = np.array([p.h if i % 2 == 0 else W * p.h for i in range(len(keep))])
+    # A length in h is a length times h; a d/dtau in h/rad is a velocity times W h.
+    s = np.array([p.h if model.units[i] == POSITION_UNIT else W * p.h for i in keep])
     return W * (s[:, None] * J / s[None, :])
 
 
@@ -97,12 +87,12 @@ class Mode:
         return float(-self.lam.real / abs(self.lam)) if self.lam != 0 else 0.0
 
 
-def _whirl_forms(vecs: np.ndarray, bodies: list[str]) -> tuple[np.ndarray, np.ndarray]:
+def _whirl_forms(vecs: np.ndarray, bodies: list[Station]) -> tuple[np.ndarray, np.ndarray]:
     """Hermitian forms (forward minus backward, total motion) over the positional parts of ``vecs`` (columns)."""
     rows = []
-    for b in range(len(bodies)):
-        X = vecs[4 * b]
-        Y = vecs[4 * b + 2]
+    for b in bodies:
+        X = vecs[b.x]
+        Y = vecs[b.y]
         rows.append((X, Y))
     m = vecs.shape[1]
     Hw = np.zeros((m, m), complex)
@@ -115,7 +105,7 @@ def _whirl_forms(vecs: np.ndarray, bodies: list[str]) -> tuple[np.ndarray, np.nd
     return Hw, G
 
 
-def modes_of(A: np.ndarray, bodies: list[str]) -> list[Mode]:
+def modes_of(A: np.ndarray, bodies: list[Station]) -> list[Mode]:
     """Modes of the state matrix ``A`` [1/s]: one per conjugate pair (Im > 0) and each real eigenvalue, sorted by frequency."""
     lam, V = np.linalg.eig(A)
     scale = max(float(np.max(np.abs(lam))), 1e-300)
@@ -143,7 +133,7 @@ def modes_of(A: np.ndarray, bodies: list[str]) -> list[Mode]:
             v = vecs[:, j]
             li = complex(lam[i])
             real = abs(li.imag) <= _REAL_TOL * abs(li)
-            energy = {bodies[b]: float(abs(v[4 * b]) ** 2 + abs(v[4 * b + 2]) ** 2) for b in range(len(bodies))}
+            energy = {b.name: float(abs(v[b.x]) ** 2 + abs(v[b.y]) ** 2) for b in bodies}
             tot = sum(energy.values()) or 1.0
             part = {k: e / tot for k, e in energy.items()}
             if real:
@@ -151,8 +141,8 @@ def modes_of(A: np.ndarray, bodies: list[str]) -> list[Mode]:
                 logdec = None
                 li = complex(li.real, 0.0)
             else:
-                fwd = sum(abs(v[4 * b] + 1j * v[4 * b + 2]) ** 2 for b in range(len(bodies)))
-                bwd = sum(abs(v[4 * b] - 1j * v[4 * b + 2]) ** 2 for b in range(len(bodies)))
+                fwd = sum(abs(v[b.x] + 1j * v[b.y]) ** 2 for b in bodies)
+                bwd = sum(abs(v[b.x] - 1j * v[b.y]) ** 2 for b in bodies)
                 whirl = "forward" if fwd >= bwd else "backward"
                 logdec = -2.0 * math.pi * li.real / abs(li.imag)
             out.append(Mode(li, whirl, logdec, part))
@@ -198,7 +188,7 @@ def modal_point(params: Params, speed: float) -> ModalPoint:
     """Linear analysis at one speed [rad/s]; raises :class:`~rotorrub.rotor.linear.equilibrium.EquilibriumError` where no equilibrium exists."""
     eq = equilibrium(params, speed)
     A = state_matrix(eq)
-    return ModalPoint(float(speed), eq, bearing_coefficients(eq), modes_of(A, _bodies(params)))
+    return ModalPoint(float(speed), eq, bearing_coefficients(eq), modes_of(A, bodies(params)))
 
 
 def max_real_part(params: Params, speed: float) -> float:

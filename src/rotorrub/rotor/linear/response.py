@@ -40,7 +40,8 @@ from ..params import Params
 from ..params.schema import check_params
 from .campbell import provenance
 from .equilibrium import Equilibrium, equilibrium
-from .modes import _bodies, state_matrix
+from .modes import bodies, state_matrix
+from ..models.model import DISK
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -113,11 +114,13 @@ def response_point(params: Params, speed: float) -> ResponsePoint:
     W = float(speed)
     p = params
     F = p.m1 * p.em * W * W + p.k * p.r0 * np.exp(-1j * p.beta)
+    moving = bodies(p)
+    disk = next(s for s in moving if s.name == DISK)
     b = np.zeros(A.shape[0], complex)
-    b[1] = F / p.m1
-    b[3] = -1j * F / p.m1
+    b[disk.dx] = F / p.m1
+    b[disk.dy] = -1j * F / p.m1
     U = np.linalg.solve(1j * W * np.eye(A.shape[0]) - A, b)
-    amps = {name: (complex(U[4 * i]), complex(U[4 * i + 2])) for i, name in enumerate(_bodies(p))}
+    amps = {s.name: (complex(U[s.x]), complex(U[s.y])) for s in moving}
     return ResponsePoint(W, eq, amps)
 
 

@@ -1,8 +1,24 @@
-"""Forces and compiled right-hand sides: oil film, rub-impact, the rotor system."""
+"""Rotor models: their state layout (:mod:`.model`, no compiled code) and their forces and compiled right-hand sides.
 
-from .oil_film import film_force, film_force_jac
-from ..params.schema import STATE_NAMES_DYNAMIC, STATE_NAMES_RIGID
-from .rotor_system import rotor_system
-from .rub import rub_force
+The compiled kernels load on first use of their names, so that reading a
+model's layout (:func:`rotor_model`) loads none.
+"""
 
-__all__ = ["STATE_NAMES_DYNAMIC", "STATE_NAMES_RIGID", "film_force", "film_force_jac", "rotor_system", "rub_force"]
+from importlib import import_module
+
+from .model import BEARING, DISK, RIGID_STATOR, STATOR, STATOR_DYNAMICS, RotorModel, Station, rotor_model, rotor_system
+
+_LAZY = {
+    "film_force": "rotorrub.rotor.models.oil_film",
+    "film_force_jac": "rotorrub.rotor.models.oil_film",
+    "rub_force": "rotorrub.rotor.models.rub",
+}
+
+__all__ = ["BEARING", "DISK", "RIGID_STATOR", "STATOR", "STATOR_DYNAMICS", "RotorModel", "Station", "film_force",
+           "film_force_jac", "rotor_model", "rotor_system", "rub_force"]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        return getattr(import_module(_LAZY[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -39,15 +39,15 @@ from ..params.nondim import (
     I_PINNED,
 )
 from ...dynamics.system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, STATUS_NAMES, STATUS_PHYSICAL_LIMIT
+from .oil_film import film_force, film_force_and_jac
+from .rub import contact_gap, rub_force, rub_force_jac
+from .trig import sincos
 
 STATUS_BEARING_FAILURE = STATUS_PHYSICAL_LIMIT  # the rotor's physical limit: the journal reached the bearing wall
 BEARING_FAILURE = "bearing-failure"
 # The rotor's run statuses by name, as stored in sweep stores (CF flag values).
 STATUS_CODES = {**{name: code for code, name in STATUS_NAMES.items() if code != STATUS_PHYSICAL_LIMIT},
                 BEARING_FAILURE: STATUS_PHYSICAL_LIMIT}
-from .oil_film import film_force, film_force_and_jac
-from .rub import contact_gap, rub_force, rub_force_jac
-from .trig import sincos
 
 
 # Accumulator slots written by `monitor` (all over the recorded window).

@@ -69,6 +69,7 @@ from ..params.nondim import (
 from ..params.schema import Params
 from ...dynamics.system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, System
 from .rotor import ACC_INIT, BEARING_FAILURE, N_EVENTS, rotor_events, rotor_jac, rotor_monitor, rotor_rhs
+from .model import rotor_model
 
 # ---- layout of the parameter vector ------------------------------------
 R_BASE = 0  # N_COEFFS constant-speed coefficients at the reference speed
@@ -232,7 +233,7 @@ def runup_system(params: Params, speed_ref: float, profile_block: np.ndarray) ->
     take the start speed, so that a constant profile is exactly the
     constant-speed model. The sampling period is one revolution, ``2 pi``.
     """
-    names = params.state_names + ("s",)
+    names = rotor_model(params).runup_states
     return System(
         rhs=runup_rhs,
         jac=runup_jac,

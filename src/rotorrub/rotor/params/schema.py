@@ -22,12 +22,6 @@ def _f(unit: str, doc: str, rule: str) -> Any:
     return field(metadata={"unit": unit, "doc": doc, "rule": rule})
 
 
-# The state vector of the rotor models (MODEL.md section 2): disk, journal and,
-# with stator dynamics, stator centre, each as (x, dx/dtau, y, dy/dtau).
-STATE_NAMES_RIGID = ("x1", "dx1", "y1", "dy1", "x2", "dx2", "y2", "dy2")
-STATE_NAMES_DYNAMIC = STATE_NAMES_RIGID + ("xs", "dxs", "ys", "dys")
-
-
 @dataclass(frozen=True)
 class Params:
     """All inputs of the rotor model.
@@ -87,10 +81,6 @@ class Params:
         return dataclasses.asdict(self)
 
     @property
-    def n_states(self) -> int:
-        return len(self.state_names)
-
-    @property
     def unused_keys(self) -> dict[str, str]:
         """Keys the chosen models ignore, each with the reason (``{"ks": "stator = rigid", ...}``)."""
         out = {}
@@ -117,11 +107,6 @@ class Params:
                     else "bearing = oil-film"
                 )
                 raise ParameterError(f"{name}: unused with {unused[name]}, so {action} changes nothing; set {fix}")
-
-    @property
-    def state_names(self) -> tuple[str, ...]:
-        """The model's state vector, in order (lengths / h, derivatives d/dtau; see :mod:`rotorrub.rotor.models.rotor`)."""
-        return STATE_NAMES_DYNAMIC if self.stator == "dynamic" else STATE_NAMES_RIGID
 
 
 FIELDS = {fl.name: fl for fl in dataclasses.fields(Params)}
@@ -337,30 +322,3 @@ def check_params(params: Any, where: str) -> Params:
     )
 
 
-# Position entries of the journal in the state vector (lengths / h).
-_JOURNAL_X, _JOURNAL_Y = STATE_NAMES_RIGID.index("x2"), STATE_NAMES_RIGID.index("y2")
-
-
-def journal_eccentricity(params: Params, state: Any) -> float:
-    """Journal eccentricity ratio |journal| / c of a dimensionless state (positions in units of h)."""
-    return math.hypot(float(state[_JOURNAL_X]), float(state[_JOURNAL_Y])) * params.h / params.c
-
-
-def check_initial_journal(params: Params, state: Any, label: str = "initial state") -> None:
-    """Refuse an initial journal at or beyond the bearing-failure eccentricity.
-
-    With the oil film, the journal must start inside the clearance:
-    ``hypot(x2, y2) < max_eccentricity * c / h`` (positions in units of h);
-    at or beyond it the film law has no meaning and the run would be a
-    bearing failure at tau = 0 (or, outside c, grind to max-steps). A
-    pinned journal (``bearing = rigid``) is held at the centre anyway.
-    """
-    if params.bearing == "rigid":
-        return
-    ecc = journal_eccentricity(params, state)
-    if not ecc < params.max_eccentricity:
-        limit = params.max_eccentricity * params.c / params.h
-        raise ParameterError(
-            f"{label}: the journal (x2, y2) starts outside the bearing clearance: |journal| = "
-            f"{ecc * params.c / params.h:.4g} h, must be < max_eccentricity c/h = {limit:.4g} h; give smaller x2, y2"
-        )

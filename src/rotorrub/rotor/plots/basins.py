@@ -16,6 +16,7 @@ from matplotlib.patches import Patch
 from ...files.outputs import save_figure
 
 from .sweep import REGIME_COLOURS
+from ..models.model import rotor_model
 
 _CYCLE = ["tab:blue", "tab:green", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "navy", "teal", "maroon"]
 UNRESOLVED_COLOUR = "tab:orange"
@@ -53,7 +54,7 @@ def plot_basins(result: Any, path: str | os.PathLike | None = None) -> Figure:
     fig, ax = plt.subplots(figsize=(7.5, 6.2), constrained_layout=True)
     cmap = ListedColormap([to_rgb(c) for c in colours])
     norm = BoundaryNorm(np.arange(len(codes) + 1) - 0.5, len(codes))
-    names = list(result.params.state_names)
+    names = list(rotor_model(result.params).states)
     img = result.image
     if img is not None and img.ndim == 2:
         ix, iy = result.grid_names
@@ -63,7 +64,8 @@ def plot_basins(result: Any, path: str | os.PathLike | None = None) -> Figure:
         xlab, ylab = ix, iy
         kx, ky = names.index(ix), names.index(iy)
     else:
-        kx, ky = (names.index(result.grid_names[0]), None) if result.grid_names else (0, 2)
+        disk = rotor_model(result.params).disk
+        kx, ky = (names.index(result.grid_names[0]), None) if result.grid_names else (disk.x, disk.y)
         xs = result.starts[:, kx]
         ys = result.starts[:, ky] if ky is not None else np.zeros_like(xs)
         ax.scatter(xs, ys, c=np.vectorize(lut.get)(result.labels), cmap=cmap, norm=norm, s=12, linewidths=0)

@@ -11,6 +11,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ...files.outputs import save_figure
+from ..models.model import rotor_model
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -46,7 +47,7 @@ def plot_branches(result: Any, path: str | os.PathLike | None = None, *, coordin
     Returns the Figure (saved to ``path`` if given).
     """
     fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(9, 5), constrained_layout=True)
-    names = list(result.params.state_names)
+    names = list(rotor_model(result.params).states)
     if coordinate not in names:
         raise ValueError(f"coordinate: unknown state {coordinate!r}; states are {', '.join(names)}")
     j = names.index(coordinate)

@@ -17,6 +17,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ...files.outputs import save_figure
+from ..models.model import rotor_model
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -168,7 +169,7 @@ def plot_keyphasor(results: Sequence[Any], ax: Axes, steady=None, coordinate: st
             coll.set(sizes=[22], zorder=3, edgecolor="k", linewidth=0.4, label=f"steady, {coll.get_label()}")
     for r in results:
         i = r.state_names.index(coordinate)
-        w = r.profile.speed(r.keyphasor[:, -1] / r.speed_ref)
+        w = r.profile.speed(r.keyphasor[:, rotor_model(r.params).n_states] / r.speed_ref)  # the time state
         ax.plot(w, r.keyphasor[:, i], "-", lw=0.8, zorder=2, label=f"keyphasor samples, {_label(r)}")
     _shade_rub(ax, results[0])
     ax.set(xlabel="shaft speed [rad/s]", ylabel=f"{coordinate} / h at phi = 2 pi n",
@@ -179,9 +180,7 @@ def plot_keyphasor(results: Sequence[Any], ax: Axes, steady=None, coordinate: st
 def plot_orbit(result: Any, ax: Axes) -> None:
     """The disk relative to the stator over the whole run, coloured by speed, against the clearance circle."""
     d = result.dense
-    dyn = result.params.stator == "dynamic"
-    x = d[:, 0] - (d[:, 8] if dyn else 0.0)
-    y = d[:, 2] - (d[:, 10] if dyn else 0.0)
+    x, y = rotor_model(result.params).rub_offset(d)
     step = max(1, x.size // 200_000)
     sc = ax.scatter(x[::step], y[::step], c=result.speed[::step], s=0.3, cmap="viridis", rasterized=True)
     th = np.linspace(0, 2 * np.pi, 400)

@@ -10,6 +10,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 from ...files.outputs import save_figure
+from ..models.model import rotor_model
 
 
 _TIME_SERIES_PERIODS = 20
@@ -55,12 +56,12 @@ def plot_simulation(result: Any, path: str | os.PathLike | None = None, coordina
         a_pm.set_xlim(a_ph.get_xlim())
         a_pm.set_ylim(a_ph.get_ylim())
 
-    dx = ts[ok, 0] - (ts[ok, 8] if dyn else 0.0)
-    dy = ts[ok, 2] - (ts[ok, 10] if dyn else 0.0)
+    model = rotor_model(result.params)
+    dx, dy = model.rub_offset(ts[ok])
     th = np.linspace(0, 2 * np.pi, 400)
     a_orb.plot(np.cos(th), np.sin(th), "r--", lw=1, label="clearance r = h")
     a_orb.plot(dx, dy, lw=0.6, label="disk relative to stator" if dyn else "disk")
-    a_orb.plot(pm[:, 0] - (pm[:, 8] if dyn else 0.0), pm[:, 2] - (pm[:, 10] if dyn else 0.0), ".", ms=3, color="k")
+    a_orb.plot(*model.rub_offset(pm), ".", ms=3, color="k")
     a_orb.set_aspect("equal", adjustable="datalim")
     a_orb.set(xlabel="(x1 - xs) / h" if dyn else "x1 / h", ylabel="(y1 - ys) / h" if dyn else "y1 / h", title="(e) disk orbit")
     a_orb.legend(loc="upper right", fontsize=8)

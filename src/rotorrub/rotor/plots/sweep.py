@@ -208,10 +208,10 @@ def cell_edges(values: np.ndarray, log: bool) -> np.ndarray:
 
 
 def _mesh(ax, ds, a1, a2, grid, **kw):
-    x, y = (cell_edges(ds[a].values, ds[a].attrs.get("scale") == "log") for a in (a1, a2))
-    mesh = ax.pcolormesh(x, y, grid, shading="flat", rasterized=True, **kw)
-    ax.set_xlim(x[0], x[-1])  # the grid's cells exactly, not matplotlib's autoscaled margin
-    ax.set_ylim(y[0], y[-1])
+    x_edges, y_edges = (cell_edges(ds[a].values, ds[a].attrs.get("scale") == "log") for a in (a1, a2))
+    mesh = ax.pcolormesh(x_edges, y_edges, grid, shading="flat", rasterized=True, **kw)
+    ax.set_xlim(x_edges[0], x_edges[-1])  # the grid's cells exactly, not matplotlib's autoscaled margin
+    ax.set_ylim(y_edges[0], y_edges[-1])
     return mesh
 
 

@@ -17,6 +17,7 @@ from ..params import ParameterError, Params
 from .profiles import Profile
 from .spectra import FullSpectrum, ShortTimeSpectra, full_spectrum, short_time_full_spectra
 from .tracking import rub_intervals, track
+from ..models.model import rotor_model
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -59,7 +60,7 @@ class RunupResult:
 
     def __post_init__(self) -> None:
         if not self.state_names:
-            self.state_names = self.params.state_names
+            self.state_names = rotor_model(self.params).states
 
     # ---- time bases --------------------------------------------------
     @property
@@ -74,7 +75,7 @@ class RunupResult:
     @property
     def time(self) -> np.ndarray:
         """Time of each dense sample [s]."""
-        return self.dense[:, -1] / self.speed_ref
+        return self.dense[:, rotor_model(self.params).n_states] / self.speed_ref
 
     @property
     def speed(self) -> np.ndarray:
@@ -98,8 +99,8 @@ class RunupResult:
     def tracking(self) -> dict[str, np.ndarray]:
         """One entry per revolution (see :func:`rotorrub.rotor.runup.tracking.track`): speed, 1X/2X/1/2X, centreline, rub."""
         p = self.params
-        return track(self.dense, self.samples_per_revolution, h=p.h, c=p.c, dynamic=p.stator == "dynamic",
-                     pinned=p.bearing == "rigid", speed_ref=self.speed_ref, speed_of_time=self.profile.speed)
+        return track(self.dense, self.samples_per_revolution, h=p.h, c=p.c, model=rotor_model(p),
+                     pinned=bool(rotor_model(p).pinned(p.bearing)), speed_ref=self.speed_ref, speed_of_time=self.profile.speed)
 
     @property
     def rub_intervals(self) -> list[list]:

@@ -22,9 +22,10 @@ from ..params import Params
 from ..params.schema import ParameterError, check_params
 from ..specs import DEFAULT_MAX_TRANSIENT
 from ..specs.runup import MAX_STEPS_PER_CALL, RUNUP_SAMPLES_PER_REV, RunupSpec
-from ..simulation import initial_state, simulate
+from ..simulation import simulate
 from .profiles import Profile
 from .result import RunupResult
+from ..models.model import initial_state, rotor_model
 
 # The compiled loop cannot see Ctrl-C or SIGTERM: Python raises them only when a call returns. So the run
 # is integrated in calls of about CHUNK_STEPS trial steps (0.05-0.3 s), sized from the steps per revolution
@@ -113,7 +114,7 @@ def run_runup(params: Params, spec: RunupSpec, progress: Callable[[int], None] |
     check_params(params, "runup")
     profile, solver, K = spec.profile, spec.solver, spec.samples_per_revolution
     w_ref = profile.start
-    n = params.n_states
+    n = rotor_model(params).n_states
     y_rotor = initial_state(params, spec.initial)
     start_info: dict = {"settled": False}
     system = runup_system(params, w_ref, profile.block())
@@ -156,7 +157,7 @@ def run_runup(params: Params, spec: RunupSpec, progress: Callable[[int], None] |
         counts["stiff_steps"] += traj.n_stiff_steps
         if not traj.ok:
             status, t_fail = traj.status, traj.t_fail
-            done += int(np.isfinite(traj.samples[:, 0]).sum())
+            done += int(np.isfinite(traj.samples[:, rotor_model(params).disk.x]).sum())  # the revolutions reached
             break
         done += chunk
         rate = (traj.n_accepted + traj.n_rejected) / chunk

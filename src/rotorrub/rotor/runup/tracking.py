@@ -19,7 +19,11 @@ the orbit of an order is an ellipse whose major semi-axis is
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
+
+from ..models.model import BEARING, RotorModel
 
 ORDERS = {"1x": 1.0, "2x": 2.0, "half_x": 0.5}
 FILTER_REVOLUTIONS = 16
@@ -91,7 +95,8 @@ def order_table(z: np.ndarray, K: int, scale: float) -> dict[str, np.ndarray]:
     return out
 
 
-def track(dense: np.ndarray, K: int, *, h: float, c: float, dynamic: bool, pinned: bool, speed_ref: float, speed_of_time) -> dict[str, np.ndarray]:
+def track(dense: np.ndarray, K: int, *, h: float, c: float, model: RotorModel, pinned: bool, speed_ref: float,
+          speed_of_time: Callable[[np.ndarray], np.ndarray]) -> dict[str, np.ndarray]:
     """The per-revolution table of a run-up from its dense samples (rows: rotor state + scaled time).
 
     ``speed_of_time(t)`` is the profile's Omega(t) [rad/s]. Keys: ``time``,
@@ -108,14 +113,15 @@ def track(dense: np.ndarray, K: int, *, h: float, c: float, dynamic: bool, pinne
     n_rev = dense.shape[0] // K
     d = dense[: n_rev * K]
     mid = d[K // 2 - 1 :: K]  # phi = 2 pi k + pi
-    t_mid = mid[:, -1] / speed_ref
+    t_mid = mid[:, model.n_states] / speed_ref  # the run-up's time state, after the rotor's
     out: dict[str, np.ndarray] = {"time": t_mid, "speed": np.asarray(speed_of_time(t_mid), dtype=float)}
-    z1 = d[:, 0] + 1j * d[:, 2]
+    disk, journal, stator = model.disk, model.stations[BEARING], model.stator
+    z1 = d[:, disk.x] + 1j * d[:, disk.y]
     out.update(order_table(z1, K, h))
     out["x"] = h * z1.real.reshape(n_rev, K).mean(axis=1)
     out["y"] = h * z1.imag.reshape(n_rev, K).mean(axis=1)
     if not pinned:
-        z2 = d[:, 4] + 1j * d[:, 6]
+        z2 = d[:, journal.x] + 1j * d[:, journal.y]
         for key, v in order_table(z2, K, h).items():
             out[f"journal_{key}"] = v
         jx = h * z2.real.reshape(n_rev, K).mean(axis=1)
@@ -124,7 +130,7 @@ def track(dense: np.ndarray, K: int, *, h: float, c: float, dynamic: bool, pinne
         jx = jy = np.zeros(n_rev)
     out["journal_x"], out["journal_y"] = jx, jy
     out["journal_eccentricity"] = np.hypot(jx, jy) / c
-    rel = z1 - ((d[:, 8] + 1j * d[:, 10]) if dynamic else 0.0)
+    rel = z1 - ((d[:, stator.x] + 1j * d[:, stator.y]) if stator is not None else 0.0)
     r = np.abs(rel).reshape(n_rev, K)
     touch = r > 1.0
     out["rub_fraction"] = touch.mean(axis=1)

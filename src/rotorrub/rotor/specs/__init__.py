@@ -120,28 +120,45 @@ def check_state(value: object | None) -> tuple[float, ...] | None:
     return tuple(float(v) for v in y)
 
 
-def default_solver() -> Solver:
-    """The method of ``simulate`` when none is given: ``auto`` at rtol 1e-7, atol 1e-9 (see benchmarks/integrate.py)."""
-    return Auto(rtol=1e-7, atol=1e-9)
+SolverUse = Literal["simulation", "sweep", "lyapunov", "shooting"]
+SHOOTING_RTOL = 1e-9  # rtol of the shooting runs (atol = rtol / 100)
 
 
-def sweep_solver() -> Solver:
-    """Default method of sweeps: ``auto`` with DOPRI5 for the explicit part, at rtol 1e-6, atol 1e-8.
+def shooting_solver(rtol: float = SHOOTING_RTOL) -> Solver:
+    """The method of the shooting runs: ``auto`` at ``rtol`` (default 1e-9), atol = rtol / 100.
 
-    Ten times looser than :func:`default_solver`: the contract is that
-    period-n Poincare points agree with rtol 1e-7 to about 1e-6 h (three
-    orders below what a bifurcation diagram resolves) and the noise floor
-    stays below the settle tolerance (1e-6), so transients still end early.
-    DOPRI5 is the explicit partner because at this accuracy it is the
-    cheaper one (the work-precision table of ``benchmarks/integrate.py``
-    compares the methods at these tolerances).
+    Tighter than a plain simulation: Newton's method converges only as far
+    as the period map is reproducible, and the multipliers come from the
+    same run. ValueError for an unusable ``rtol``.
     """
-    return Auto(rtol=1e-6, atol=1e-8, explicit="dopri5")
+    return Auto(rtol=rtol, atol=rtol * 1e-2)
 
 
-def lyapunov_solver() -> Solver:
-    """The method of a Lyapunov estimate when none is given: ``auto`` at rtol 1e-8, atol 1e-10."""
-    return Auto(rtol=1e-8, atol=1e-10)
+def default_solver(use: SolverUse = "simulation") -> Solver:
+    """The method of each job when none is given (tolerances on the dimensionless state):
+
+    * ``"simulation"`` (``simulate``, basins, run-ups): ``auto`` at rtol 1e-7,
+      atol 1e-9 (see benchmarks/integrate.py);
+    * ``"sweep"``: ``auto`` with DOPRI5 for the explicit part, rtol 1e-6, atol
+      1e-8. Ten times looser than a simulation: the contract is that period-n
+      Poincare points agree with rtol 1e-7 to about 1e-6 h (three orders below
+      what a bifurcation diagram resolves) and the noise floor stays below the
+      settle tolerance (1e-6), so transients still end early. DOPRI5 is the
+      explicit partner because at this accuracy it is the cheaper one (the
+      work-precision table of ``benchmarks/integrate.py``);
+    * ``"lyapunov"``: ``auto`` at rtol 1e-8, atol 1e-10;
+    * ``"shooting"`` (periodic orbits, branches, curves): :func:`shooting_solver`,
+      rtol 1e-9, atol 1e-11.
+    """
+    if use == "simulation":
+        return Auto(rtol=1e-7, atol=1e-9)
+    if use == "sweep":
+        return Auto(rtol=1e-6, atol=1e-8, explicit="dopri5")
+    if use == "lyapunov":
+        return Auto(rtol=1e-8, atol=1e-10)
+    if use == "shooting":
+        return shooting_solver()
+    raise ValueError(f"default_solver: unknown use {use!r}; one of simulation, sweep, lyapunov, shooting")
 
 
 @dataclass(frozen=True)
@@ -191,7 +208,7 @@ class LyapunovSpec:
     renormalised once each. ``estimator``: ``"tangent"`` (variational
     equations with the analytic Jacobian) or ``"benettin"`` (two nearby
     trajectories, the largest exponent only). ``n_exponents`` > 1: the leading
-    spectrum by QR (tangent only). ``solver`` None = :func:`lyapunov_solver`.
+    spectrum by QR (tangent only). ``solver`` None = :func:`default_solver` ("lyapunov").
     """
 
     speed: float
@@ -213,7 +230,7 @@ class LyapunovSpec:
         if self.estimator == "benettin" and self.n_exponents > 1:
             raise ParameterError("n_exponents: the two-trajectory (benettin) estimator gives only the largest; use the tangent estimator")
         if self.solver is None:
-            set_(self, "solver", lyapunov_solver())
+            set_(self, "solver", default_solver("lyapunov"))
         set_(self, "y0", check_state(self.y0))
 
     def check_states(self, n_states: int) -> None:

@@ -12,29 +12,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...dynamics.integrate.solvers import Auto, Solver
+from ...dynamics.integrate.solvers import Solver
 from ..params.nondim import coefficients
 from ..params.schema import NUMERIC_KEYS, ParameterError, Params, check_speed
-from . import check_count, check_finite, check_positive, check_state
+from . import check_count, check_finite, check_positive, check_state, default_solver
 
 MAX_ORBIT_PERIOD = 64  # the longest orbit period [revolutions] shooting is asked for
 ORBIT_TOL = 1e-8  # Newton converges when max|P(y) - y| <= tol max(1, max|y|)
 ORBIT_MAX_ITER = 30  # most Newton steps
-SHOOTING_RTOL = 1e-9  # rtol of the shooting runs (atol = rtol / 100)
 BRANCH_STEP = 0.02  # first arclength step, (state / h) + (share of the range) units
 MAX_STEP = 1.0  # a first step across the whole range would see no branch at all
 BRANCH_MAX_POINTS = 300  # most points per branch
 BRANCH_MAX_PERIOD = 4  # period doublings followed up to this period
 CURVE_MAX_POINTS = 100  # most points of a bifurcation curve
-
-
-def shooting_solver(rtol: float = SHOOTING_RTOL) -> Solver:
-    """The method of the shooting runs: ``auto`` at ``rtol`` (default 1e-9), atol = rtol / 100.
-
-    Tighter than a plain simulation: Newton's method converges only as far
-    as the period map is reproducible. ValueError for an unusable ``rtol``.
-    """
-    return Auto(rtol=rtol, atol=rtol * 1e-2)
 
 
 def check_orbit_period(value: object, field_name: str = "n") -> int:
@@ -78,7 +68,7 @@ class OrbitSpec:
     ``y0``: dimensionless state at tau = 0 (lengths / h, d/dtau); None = the
     end of a transient from rest. Newton stops when max|P(y) - y| <=
     ``tol`` max(1, max|y|) or after ``max_iter`` steps. ``solver`` None =
-    :func:`shooting_solver`.
+    :func:`~rotorrub.rotor.specs.default_solver` ("shooting").
     """
 
     speed: float
@@ -96,7 +86,7 @@ class OrbitSpec:
         set_(self, "max_iter", check_count("max_iter", self.max_iter, 1))
         set_(self, "y0", check_state(self.y0))
         if self.solver is None:
-            set_(self, "solver", shooting_solver())
+            set_(self, "solver", default_solver("shooting"))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -110,7 +100,7 @@ class BranchSpec:
     the first arclength step; at most ``max_points`` points per branch;
     period doublings switch to the doubled branch (``switch``) up to period
     ``max_period``. ``tol``: Newton's tolerance. ``solver`` None =
-    :func:`shooting_solver`.
+    :func:`~rotorrub.rotor.specs.default_solver` ("shooting").
     """
 
     param: str = "speed"
@@ -153,7 +143,7 @@ class BranchSpec:
         set_(self, "tol", check_tolerance("tol", self.tol))
         set_(self, "y0", check_state(self.y0))
         if self.solver is None:
-            set_(self, "solver", shooting_solver())
+            set_(self, "solver", default_solver("shooting"))
 
     def check_params(self, params: Params) -> None:
         """The rules that need the model: ``param`` is a key it uses, ``start``/``to`` values it accepts, a range it responds to."""
@@ -188,7 +178,7 @@ class CurveSpec:
     ``param2`` (a numeric key, SI) goes from ``start2`` (None = its value in
     the parameters) towards ``to2``; ``param`` follows the curve. ``speed``
     [rad/s]: the shaft speed held when ``param`` is not speed. ``step``,
-    ``max_points``: as a branch's. ``solver`` None = :func:`shooting_solver`.
+    ``max_points``: as a branch's. ``solver`` None = :func:`~rotorrub.rotor.specs.default_solver` ("shooting").
     """
 
     param: str = "speed"
@@ -218,7 +208,7 @@ class CurveSpec:
         set_(self, "step", check_positive("step", self.step, at_most=MAX_STEP, unit="(a share of the range plus state / h: 1 crosses the whole range)"))
         set_(self, "max_points", check_count("max_points", self.max_points, 2))
         if self.solver is None:
-            set_(self, "solver", shooting_solver())
+            set_(self, "solver", default_solver("shooting"))
 
     def check_params(self, params: Params) -> None:
         """The rules that need the model: both keys used by it, ``start2``/``to2`` values it accepts."""

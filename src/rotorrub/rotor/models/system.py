@@ -9,8 +9,9 @@ from .rotor import ACC_INIT, BEARING_FAILURE, N_EVENTS, rotor_events, rotor_jac,
 from .rotor_tangent import KERNELS as tangent_kernels
 
 
-def rotor_system(params: Params, speed: float) -> System:
-    """The rotor at shaft speed ``speed`` [rad/s] as a :class:`~rotorrub.dynamics.system.System`.
+def jeffcott_system(params: Params, speed: float, state_names: tuple[str, ...]) -> System:
+    """The Jeffcott rotor (either stator) at shaft speed ``speed`` [rad/s] as a :class:`~rotorrub.dynamics.system.System`,
+    its states named ``state_names`` (:attr:`.model.RotorModel.states`).
 
     Time is ``tau = speed * t`` and the sampling period is one shaft
     revolution, ``2 pi``.
@@ -19,7 +20,7 @@ def rotor_system(params: Params, speed: float) -> System:
         rhs=rotor_rhs,
         jac=rotor_jac,
         p=coefficients(params, speed),
-        state_names=params.state_names,
+        state_names=state_names,
         events=rotor_events,  # g[0]: the disk-stator contact (rotor.EVENT_CONTACT)
         n_events=N_EVENTS,
         monitor=rotor_monitor,
