@@ -17,10 +17,10 @@ import pytest
 
 from rotorrub.rotor.params import ParameterError, load_params
 from rotorrub.rotor.runup.profiles import Linear
-from rotorrub.rotor.specs import default_solver
+from rotorrub.rotor.specs import default_solver, shooting_solver
 from rotorrub.rotor.specs.basins import DEFAULT_BOX, BasinsSpec, FractionsSpec
 from rotorrub.rotor.specs.linear import CampbellSpec, ResponseSpec
-from rotorrub.rotor.specs.orbits import BranchSpec, CurveSpec, OrbitSpec, shooting_solver
+from rotorrub.rotor.specs.orbits import BranchSpec, CurveSpec, OrbitSpec
 from rotorrub.rotor.specs.runup import RunupSpec
 
 GRID = {"x1": (-1.0, 1.0, 3), "y1": (-1.0, 1.0, 3)}
@@ -113,12 +113,12 @@ def _cli_defaults(command: str) -> dict:
 def test_the_specs_defaults_are_the_command_lines():
     floquet, orbit = _cli_defaults("floquet"), _defaults(OrbitSpec)
     assert (floquet["n"], floquet["tol"], floquet["max_iter"]) == (orbit["n"], orbit["tol"], orbit["max_iter"])
-    assert floquet["rtol"] == shooting_solver().rtol
+    assert floquet["rtol"] == default_solver("shooting").rtol
     cont, branch = _cli_defaults("continue"), _defaults(BranchSpec)
     for option, name in (("param", "param"), ("n", "n"), ("step", "step"), ("max_points", "max_points"),
                          ("max_period", "max_period")):
         assert cont[option] == branch[name], option
-    assert cont["rtol"] == shooting_solver().rtol
+    assert cont["rtol"] == default_solver("shooting").rtol
     assert _defaults(CurveSpec)["step"] == cont["step"]
     basins, one, over = _cli_defaults("basins"), _defaults(BasinsSpec), _defaults(FractionsSpec)
     for name in ("transient", "periods", "eps", "lyapunov_periods"):
@@ -134,8 +134,8 @@ def test_the_specs_defaults_are_the_command_lines():
 
 
 def test_a_spec_fills_its_solver_and_normalises_its_fields():
-    assert OrbitSpec(speed=300).solver == shooting_solver()
-    assert BranchSpec(start=300, to=400).solver == shooting_solver()
+    assert OrbitSpec(speed=300).solver == default_solver("shooting")
+    assert BranchSpec(start=300, to=400).solver == default_solver("shooting")
     assert BasinsSpec(speed=800, grid={"x1": (-1, 1, 3)}).grid == {"x1": (-1.0, 1.0, 3)}
     assert FractionsSpec(speeds=np.array([700.0, 710.0]), box=DEFAULT_BOX, samples=4).speeds == (700.0, 710.0)
     assert RunupSpec(profile=Linear(200.0, 210.0, 50.0)).settle is True

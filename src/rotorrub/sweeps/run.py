@@ -19,12 +19,13 @@ from ..dynamics.integrate.solvers import Solver
 from ..files.stores import Store
 from ..rotor.params import ParameterError, Params
 from ..rotor.progress import Progress, Reporter
-from ..rotor.specs import sweep_solver
+from ..rotor.specs import default_solver
 from . import store as st
 from .executors import Executor, LocalPool, Serial
 from .grid import Axis
 from .plan import DEFAULT_LEAD, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, SweepSpec
 from .worker import ClassifyTask, run_block, run_classify
+from ..rotor.models.model import rotor_model
 
 
 @dataclass
@@ -111,7 +112,7 @@ def _run_locked(spec: SweepSpec, store: Any, resume: bool, overwrite: bool, exec
                 progress: Progress, adopt_bifurcation: bool, say: Callable[[str], None] | None) -> SweepResult:
     import zarr
 
-    names = spec.params.state_names
+    names = rotor_model(spec.params).states
     own_executor = executor is None
     if own_executor and not resume:
         executor = LocalPool() if len(spec.keys()) > 1 else Serial()
@@ -305,7 +306,7 @@ def sweep(
         params=params,
         axis=Axis(name, np.asarray(values, dtype=float), log=log),
         axis2=None if param2 is None else Axis(param2, np.asarray(values2, dtype=float), log=log2),
-        solver=solver or sweep_solver(),
+        solver=solver or default_solver("sweep"),
         speed=speed,  # SweepSpec checks it (check_speed: a bool is not a speed)
         continuation=continuation,
         periods=periods,

@@ -22,9 +22,10 @@ from ..params.schema import ParameterError, check_params
 from ..progress import Progress, Reporter
 from ..specs import DEFAULT_MAX_TRANSIENT
 from ..specs.runup import MAX_STEPS_PER_CALL, RUNUP_SAMPLES_PER_REV, RunupSpec
-from ..simulation import initial_state, simulate
+from ..simulation import simulate
 from .profiles import Profile
 from .result import RunupResult
+from ..models.model import initial_state, rotor_model
 
 # The compiled loop cannot see Ctrl-C or SIGTERM: Python raises them only when a call returns. So the run
 # is integrated in calls of about CHUNK_STEPS trial steps (short, so a stop acts promptly), sized from the steps per revolution
@@ -113,7 +114,7 @@ def run_runup(params: Params, spec: RunupSpec, *, progress: Progress = None) -> 
     check_params(params, "runup")
     profile, solver, K = spec.profile, spec.solver, spec.samples_per_revolution
     w_ref = profile.start
-    n = params.n_states
+    n = rotor_model(params).n_states
     y_rotor = initial_state(params, spec.initial)
     start_info: dict = {"settled": False}
     system = runup_system(params, w_ref, profile.block())
@@ -137,13 +138,14 @@ def run_runup(params: Params, spec: RunupSpec, *, progress: Progress = None) -> 
     y = np.concatenate([y_rotor, [0.0]])
     report = Reporter(progress, total, "runup", "rev")
     try:
-        status, t_fail, done = _integrate_runup(system, y, solver, call_solver, K, total, keyphasor, dense, acc, counts, report)
+        status, t_fail, done = _integrate_runup(system, y, solver, call_solver, K, total, keyphasor, dense, acc, counts, report,
+                                                rotor_model(params).disk.x)
     finally:
         report.close()
     return result(keyphasor[:done], dense[: done * K], status, t_fail)
 
 
-def _integrate_runup(system, y, solver, call_solver, K, total, keyphasor, dense, acc, counts, report):
+def _integrate_runup(system, y, solver, call_solver, K, total, keyphasor, dense, acc, counts, report, disk_x):
     """The run-up's compiled calls, filling ``keyphasor`` and ``dense``; returns ``(status, t_fail, revolutions done)``."""
     done = 0
     status, t_fail = "ok", None
@@ -166,7 +168,7 @@ def _integrate_runup(system, y, solver, call_solver, K, total, keyphasor, dense,
         counts["stiff_steps"] += traj.n_stiff_steps
         if not traj.ok:
             status, t_fail = traj.status, traj.t_fail
-            done += int(np.isfinite(traj.samples[:, 0]).sum())
+            done += int(np.isfinite(traj.samples[:, disk_x]).sum())  # the revolutions reached
             break
         done += chunk
         rate = (traj.n_accepted + traj.n_rejected) / chunk
