@@ -231,10 +231,10 @@ def _ctrl_c_delivered() -> None:
 # ``rotorrub simulate`` with a line on stderr once its second compiled call returns: the run is under way.
 SAY_WHEN_UNDER_WAY = """
 import sys
-import rotorrub.rotor.simulation as sim
+import rotorrub.dynamics.integrate.chunks as chunks
 from rotorrub.cli.main import main
 
-real, calls = sim.integrate, []
+real, calls = chunks.integrate, []
 
 def integrate(*args, **kwargs):
     result = real(*args, **kwargs)
@@ -243,7 +243,7 @@ def integrate(*args, **kwargs):
         print("UNDER WAY", file=sys.stderr, flush=True)
     return result
 
-sim.integrate = integrate
+chunks.integrate = integrate
 sys.exit(main(sys.argv[1:]))
 """
 
