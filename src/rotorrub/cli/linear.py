@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 
+from pathlib import Path
+
 import click
 
 from ..rotor.specs.linear import CampbellSpec, ResponseSpec
@@ -89,6 +91,167 @@ _OUT = click.option("--out", type=click.Path(dir_okay=False), help="Figure file 
 _DATA = click.option("--data", type=click.Path(dir_okay=False), help="NetCDF file with every number (SI units, parameters in the attributes).")
 _JSON = json_option("Print one JSON object on stdout (SI units).")
 _QUIET = click.option("--quiet", is_flag=True, help="No progress bar.")
+_MODES_OUT = click.option("--modes-out", type=click.Path(dir_okay=False),
+                          help="Finite-element rotor: figure of the mode shapes (shaft line and each node's orbit) at --modes-at.")
+_MODES_AT = click.option("--modes-at", type=float, metavar="SPEED",
+                         help="Finite-element rotor: the speed [rad/s] of --modes-out (default: the first of --speeds).")
+_UCS_OUT = click.option("--ucs-out", type=click.Path(dir_okay=False),
+                        help="Finite-element rotor: figure of the undamped critical speed map (API 684) against bearing stiffness.")
+
+
+def _check_speed_option(value: float, option: str) -> float:
+    from ..rotor.params.schema import check_speed
+
+    try:
+        return check_speed(value, option)
+    except ParameterError as exc:
+        fail(str(exc))
+
+
+# ---- finite-element rotors (issue 24) -------------------------------------------------------------
+
+
+def _fe_source(preset: str | None, params_file: str | None):
+    """The finite-element rotor named by --preset / --params (a preset name or a Path), or None for the Jeffcott rotor."""
+    if preset and params_file:
+        return None  # params_from_options says "give either"
+    from ..rotor.fe.files import is_fe_source, preset_names
+
+    if preset is not None and preset in preset_names():
+        return preset
+    if params_file is not None and params_file.strip() and Path(params_file).expanduser().is_file() and is_fe_source(Path(params_file)):
+        return Path(params_file)
+    return None
+
+
+def _fe_rotor(source, params_file, sets):
+    from ..rotor.fe.files import load_rotor
+    from ..rotor.params import parse_assignments
+
+    try:
+        overrides = parse_assignments(sets, example="unbalance.0.magnitude=2e-4")
+    except ParameterError as exc:
+        fail(str(exc))
+    try:
+        return load_rotor(source, overrides)
+    except ParameterError as exc:
+        msg = str(exc)
+        if msg.partition(":")[0] in overrides:
+            fail(f"--set {msg}")
+        if params_file is not None and params_file not in msg:
+            fail(f"--params {params_file}: {msg}")
+        fail(msg)
+
+
+def _fe_speeds(text: str):
+    """``--speeds`` for a finite-element rotor: 0 allowed (the rotor at rest), else each a speed by the usual rule."""
+    from ..rotor.fe.linear import check_speeds
+
+    values = _speeds(text)
+    try:
+        return check_speeds(values)
+    except ParameterError as exc:
+        fail(f"--{exc}")
+
+
+def _fe_common(source, params_file, sets, speeds, figures, data):
+    s = _fe_speeds(speeds)
+    for option, path in figures:
+        check_figure(option, path)
+    check_folder("--data", data)
+    return _fe_rotor(source, params_file, sets), s
+
+
+def _fe_campbell(source, params_file, sets, speeds, out, data, as_json, quiet, table, hopf, modes_out, modes_at, ucs_out):
+    if hopf:
+        fail("--hopf: a finite-element rotor has no nonlinear model yet (part 2 of issue 24); drop --hopf")
+    rotor, s = _fe_common(source, params_file, sets, speeds, (("--out", out), ("--modes-out", modes_out), ("--ucs-out", ucs_out)), data)
+    if ucs_out and (not rotor.bearings or all(b.rigid for b in rotor.bearings)):
+        fail("--ucs-out: the undamped critical speed map varies the bearings' stiffness; this rotor has no flexible bearing")
+    from ..rotor.fe import linear as fel
+
+    with one_line_errors():
+        r = fel.campbell(rotor, s, progress=not quiet)
+    if r.unstable:
+        click.echo(f"rotorrub: linearly unstable at {len(r.unstable)} of {len(s)} speeds ({min(r.unstable):g}-{max(r.unstable):g} rad/s): "
+                   "a log decrement is negative there", err=True)
+    with one_line_errors():
+        if modes_out:
+            from ..rotor.fe.plots import plot_mode_shapes
+
+            plot_mode_shapes(rotor, float(s[0]) if modes_at is None else modes_at, path=modes_out)
+        ucs = fel.ucs_map(rotor, speed_range=(float(s[0]), float(s[-1]))) if ucs_out else None
+        if ucs is not None:
+            ucs.plot(ucs_out)
+
+    def lines():
+        d = fel.describe(rotor)
+        yield f"{rotor.source}: {d['nodes']} nodes, {d['dof']} degrees of freedom, {d['mass']:.4g} kg; {len(s)} speeds {s[0]:g}-{s[-1]:g} rad/s"
+        th = r.threshold
+        if th is None:
+            state = "unstable already at the lowest speed" if not r.points[0].stable else "stable over the whole range"
+            yield f"  stability threshold: none in the range ({state})"
+        else:
+            yield f"  stability threshold {th.speed:.2f} rad/s, whirl {th.whirl_frequency:.2f} rad/s ({th.frequency_ratio:.3f}X, {th.whirl})"
+        yield "  critical speeds: " + ((", ".join(f"{c.speed:.2f} ({c.whirl})" for c in r.critical) + " rad/s") if r.critical else "none in the range")
+        first = r.points[0]
+        osc = [m for m in first.modes if m.whirl is not None][:6]
+        yield f"  at {first.speed:g} rad/s: " + ", ".join(f"{m.frequency:.2f} rad/s {m.whirl} (log dec {m.log_decrement:.3g})" for m in osc)
+        if ucs is not None:
+            yield "  undamped critical speeds at the softest / stiffest bearing: " + " / ".join(
+                ", ".join(f"{v:.1f}" for v in row if v == v) for row in (ucs.speeds[0], ucs.speeds[-1])) + " rad/s"
+        if table:
+            yield from _fe_table(rotor, s)
+        for label, path in (("mode shapes", modes_out), ("UCS map", ucs_out)):
+            if path:
+                yield f"  {label}: {path}"
+
+    extra = {"ucs": ucs.to_dict()} if ucs is not None else {}
+    _output(r, out, data, as_json, lines, extra)
+
+
+def _fe_table(rotor, speeds):
+    from ..rotor.fe.assembly import COEFFICIENTS
+
+    yield "  " + " ".join(f"{h:>11}" for h in ("speed", "node", *COEFFICIENTS))
+    for w in speeds:
+        for b in rotor.bearings:
+            if b.rigid:
+                continue
+            c = b.at(float(w))
+            yield "  " + " ".join(f"{format(v, '.5g'):>11}" for v in (w, b.n, *(c[k] for k in COEFFICIENTS)))
+
+
+def _fe_response(source, params_file, sets, speeds, operating, out, data, as_json, quiet):
+    op = _operating(operating)
+    if op is not None:
+        from ..rotor.specs.linear import check_operating
+
+        try:
+            op = check_operating(op)
+        except ParameterError as exc:
+            fail(f"--{exc}")
+    rotor, s = _fe_common(source, params_file, sets, speeds, (("--out", out),), data)
+    if not rotor.unbalances:
+        fail(f"{rotor.source}: no unbalance to respond to; add [[unbalance]] tables (node, magnitude [kg m], phase [deg]) "
+             "to the rotor file or to a machine file that names it (rotor = \"file.toml\")")
+    from ..rotor.fe import linear as fel
+
+    with one_line_errors():
+        r = fel.unbalance_response(rotor, s, operating=op, progress=not quiet)
+
+    def lines():
+        ub = ", ".join(f"node {u.node}: {u.magnitude:g} kg m at {u.phase * 57.29577951308232:g} deg" for u in rotor.unbalances)
+        yield f"{rotor.source}: {len(s)} speeds {s[0]:g}-{s[-1]:g} rad/s; unbalance {ub}"
+        shown = sorted({u.node for u in rotor.unbalances} | {d.n for d in rotor.disks})
+        for n in shown:
+            for k in r.peaks.get(n, []):
+                yield (f"  node {n}: peak {k.speed:.2f} rad/s, {k.amplitude:.4g} m, AF {fmt_num(k.amplification_factor)}"
+                       + ("" if k.separation_margin is None else f", separation margin {k.separation_margin:.1f} %"))
+            if not r.peaks.get(n):
+                yield f"  node {n}: no response peak inside the range"
+
+    _output(r, out, data, as_json, lines)
 
 
 @cli.command()
@@ -100,12 +263,27 @@ _QUIET = click.option("--quiet", is_flag=True, help="No progress bar.")
 @_QUIET
 @click.option("--table", is_flag=True, help="Print the equilibrium and bearing-coefficient table (one row per speed; SI units).")
 @click.option("--hopf", is_flag=True, help="Also say whether the bifurcation at the threshold is super- or subcritical (simulates the full model on both sides; a few seconds). Adds the key \"hopf\" to --json.")
-def campbell(preset, params_file, sets, speeds, out, data, as_json, quiet, table, hopf):
+@_MODES_OUT
+@_MODES_AT
+@_UCS_OUT
+def campbell(preset, params_file, sets, speeds, out, data, as_json, quiet, table, hopf, modes_out, modes_at, ucs_out):
     """Static equilibrium, film coefficients, eigenvalues (Campbell diagram, whirl, log decrement), stability threshold, critical speeds.
 
     The rotor linearised about its static equilibrium under gravity (em = r0 = 0,
-    rub left out: said when the disk touches the stator at rest).
+    rub left out: said when the disk touches the stator at rest). A
+    finite-element rotor (`--preset fe-...`, or `--params` with a rotor file,
+    a ROSS file or a machine file) gets its damped modes about the
+    undeformed shaft, and optionally its mode shapes (`--modes-out`) and
+    undamped critical speed map (`--ucs-out`).
     """
+    if modes_at is not None:
+        _check_speed_option(modes_at, "--modes-at")
+    fe = _fe_source(preset, params_file)
+    if fe is not None:
+        return _fe_campbell(fe, params_file, sets, speeds, out, data, as_json, quiet, table, hopf, modes_out, modes_at, ucs_out)
+    for option, value in (("--modes-out", modes_out), ("--modes-at", modes_at), ("--ucs-out", ucs_out)):
+        if value is not None:
+            fail(f"{option}: only for a finite-element rotor (--preset fe-..., or --params with a rotor, ROSS or machine file)")
     p = _common(preset, params_file, sets, out, data)
     spec = build_spec(CampbellSpec, speeds=_speeds(speeds))
     s = spec.speeds
@@ -160,6 +338,9 @@ def response(preset, params_file, sets, speeds, operating, out, data, as_json, q
     `--set r0=0` for the unbalance alone. Amplitudes are major semi-axes of
     the orbits [m]; phase is the lag behind the unbalance [deg].
     """
+    fe = _fe_source(preset, params_file)
+    if fe is not None:
+        return _fe_response(fe, params_file, sets, speeds, operating, out, data, as_json, quiet)
     p = _common(preset, params_file, sets, out, data)
     spec = build_spec(ResponseSpec, speeds=_speeds(speeds), operating=_operating(operating))
     s, op = spec.speeds, spec.operating

@@ -50,11 +50,29 @@ def _flatten(doc: dict[str, Any], source: str) -> dict[str, Any]:
     return flat
 
 
+def fe_document_kind(doc: dict[str, Any]) -> str | None:
+    """What a parsed TOML document is, when it is not a parameter file: ``"ross"`` (ROSS's ``Rotor.save``:
+    ``ross_version``), ``"machine"`` (``rotor = "file.toml"``), ``"rotorrub"`` (a finite-element rotor file:
+    ``[[section]]`` tables), else None (:mod:`rotorrub.rotor.fe.files`)."""
+    if "ross_version" in doc:
+        return "ross"
+    if isinstance(doc.get("rotor"), str):
+        return "machine"
+    if isinstance(doc.get("section"), list):
+        return "rotorrub"
+    return None
+
+
 def _parse(text: str, source: str) -> dict[str, Any]:
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"{source}: malformed TOML ({exc})") from None
+    kind = fe_document_kind(doc)
+    if kind is not None:
+        what = {"ross": "a ROSS rotor file", "machine": "a machine file", "rotorrub": "a finite-element rotor file"}[kind]
+        raise ParameterError(f"{source}: {what}, not a parameter file of the Jeffcott rotor; so far only `campbell` and "
+                             "`response` take finite-element rotors (the nonlinear commands follow in part 2)")
     return _flatten(doc, source)
 
 

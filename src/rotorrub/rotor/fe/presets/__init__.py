@@ -1,0 +1,1 @@
+"""Packaged finite-element rotor presets (commented TOML; `rotorrub show-preset NAME`)."""
