@@ -97,8 +97,8 @@ def record(name: str, rotor, unbalances) -> None:
                 break
         out["modes"].append(rows)
         out["bearings"].append([{"node": int(b.n), **{k: float(v) for k, v in zip(
-            ("kxx", "kxy", "kyx", "kyy"), np.asarray(b.K(w))[:2, :2].ravel())}, **{k: float(v) for k, v in zip(
-            ("cxx", "cxy", "cyx", "cyy"), np.asarray(b.C(w))[:2, :2].ravel())}} for b in rotor.bearing_elements])
+            ("kxx", "kxy", "kyx", "kyy"), np.asarray(b.K(w))[:2, :2].ravel(), strict=True)}, **{k: float(v) for k, v in zip(
+            ("cxx", "cxy", "cyx", "cyy"), np.asarray(b.C(w))[:2, :2].ravel(), strict=True)}} for b in rotor.bearing_elements])
     resp = rotor.run_unbalance_response(node=[u[0] for u in unbalances], unbalance_magnitude=[u[1] for u in unbalances],
                                         unbalance_phase=[u[2] for u in unbalances], frequency=np.array(SPEEDS))
     fr = resp.forced_resp

@@ -28,12 +28,12 @@ def closed_form(n: int) -> float:
     """The n-th natural frequency [rad/s] of the pinned-pinned Timoshenko beam (module docs)."""
     nu = STEEL.poisson
     kappa = 6 * (1 + nu) / (7 + 6 * nu)  # Cowper (1966), solid circle
-    A, I = math.pi * D**2 / 4, math.pi * D**4 / 64
+    area, inertia = math.pi * D**2 / 4, math.pi * D**4 / 64
     k = n * math.pi / L
-    kga = kappa * STEEL.G * A
-    a = STEEL.rho * A * STEEL.rho * I
-    b = -(STEEL.rho * A * (STEEL.E * I * k**2 + kga) + STEEL.rho * I * kga * k**2)
-    c = kga * k**2 * STEEL.E * I * k**2
+    kga = kappa * STEEL.G * area
+    a = STEEL.rho * area * STEEL.rho * inertia
+    b = -(STEEL.rho * area * (STEEL.E * inertia * k**2 + kga) + STEEL.rho * inertia * kga * k**2)
+    c = kga * k**2 * STEEL.E * inertia * k**2
     return math.sqrt((-b - math.sqrt(b * b - 4 * a * c)) / (2 * a))
 
 

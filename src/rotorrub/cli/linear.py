@@ -166,7 +166,9 @@ def _fe_campbell(source, params_file, sets, speeds, out, data, as_json, quiet, t
     if hopf:
         fail("--hopf: a finite-element rotor has no nonlinear model yet (part 2 of issue 24); drop --hopf")
     rotor, s = _fe_common(source, params_file, sets, speeds, (("--out", out), ("--modes-out", modes_out), ("--ucs-out", ucs_out)), data)
-    if ucs_out and (not rotor.bearings or all(b.rigid for b in rotor.bearings)):
+    from ..rotor.fe.linear import supports
+
+    if ucs_out and not supports(rotor):
         fail("--ucs-out: the undamped critical speed map varies the bearings' stiffness; this rotor has no flexible bearing")
     from ..rotor.fe import linear as fel
 
@@ -177,9 +179,7 @@ def _fe_campbell(source, params_file, sets, speeds, out, data, as_json, quiet, t
                    "a log decrement is negative there", err=True)
     with one_line_errors():
         if modes_out:
-            from ..rotor.fe.plots import plot_mode_shapes
-
-            plot_mode_shapes(rotor, float(s[0]) if modes_at is None else modes_at, path=modes_out)
+            fel.plot_mode_shapes(rotor, float(s[0]) if modes_at is None else modes_at, path=modes_out)
         ucs = fel.ucs_map(rotor, speed_range=(float(s[0]), float(s[-1]))) if ucs_out else None
         if ucs is not None:
             ucs.plot(ucs_out)

@@ -44,6 +44,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 from ..params.schema import ParameterError
 from .assembly import COEFFICIENTS, Bearing, FERotor, harmonic_response, reduced, state_matrix
+from .whirl import mode_whirl, node_whirl
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -51,7 +52,6 @@ if TYPE_CHECKING:
 
 _REAL_TOL = 1e-9
 _DEGENERATE_TOL = 1e-7
-_MOVING = 1e-6
 
 
 @dataclass(frozen=True)
@@ -72,26 +72,6 @@ class FEMode:
     @property
     def damping_ratio(self) -> float:
         return float(-self.lam.real / abs(self.lam)) if self.lam != 0 else 0.0
-
-
-def node_whirl(shape: np.ndarray) -> list[str | None]:
-    """Per node "forward", "backward" or None (not moving, or a straight line) of a shape (n_nodes x 2 complex)."""
-    X, Y = shape[:, 0], shape[:, 1]
-    fwd, bwd = np.abs(X + 1j * Y), np.abs(X - 1j * Y)
-    big = max(float(np.max(fwd + bwd)), 1e-300)
-    out: list[str | None] = []
-    for f, b in zip(fwd, bwd, strict=True):
-        if f + b <= _MOVING * big or abs(f - b) <= 1e-12 * (f + b):
-            out.append(None)
-        else:
-            out.append("forward" if f > b else "backward")
-    return out
-
-
-def mode_whirl(shape: np.ndarray) -> str:
-    """"forward" / "backward" when every moving node turns that way, else "mixed" (module docs)."""
-    kinds = {w for w in node_whirl(shape) if w is not None}
-    return kinds.pop() if len(kinds) == 1 else "mixed"
 
 
 def _shapes(V: np.ndarray, T: np.ndarray, n_nodes: int) -> list[np.ndarray]:
@@ -495,10 +475,18 @@ def unbalance_response(rotor: FERotor, speeds, *, operating: tuple[float, float]
 # --- undamped critical speed map --------------------------------------------------------------------
 
 
+def supports(rotor: FERotor) -> list[Bearing]:
+    """The bearings the undamped critical speed map varies: flexible ones with a nonzero direct stiffness (kxx or kyy)
+    anywhere in their table (a pure damper, such as a seal without stiffness, is left out of the undamped rotor)."""
+    return [b for b in rotor.bearings if not b.rigid and any(v != 0 for k in ("kxx", "kyy") for v in b.coefficients.get(k, ()))]
+
+
 def undamped_critical_speeds(rotor: FERotor, stiffness: float) -> list[tuple[float, str]]:
-    """Synchronous critical speeds [rad/s] of the undamped rotor with every bearing an isotropic spring ``stiffness`` [N/m],
+    """Synchronous critical speeds [rad/s] of the undamped rotor with every bearing of :func:`supports` an isotropic spring
+    ``stiffness`` [N/m] (rigid ones kept, pure dampers left out),
     each with its whirl (module docs), sorted."""
-    springs = tuple(Bearing(b.n, {"kxx": (stiffness,), "kyy": (stiffness,)}, name=b.name) for b in rotor.bearings)
+    springs = tuple(b if b.rigid else Bearing(b.n, {"kxx": (stiffness,), "kyy": (stiffness,)}, name=b.name)
+                    for b in rotor.bearings if b.rigid or b in supports(rotor))
     und = FERotor(tuple(_undamped(e) for e in rotor.elements), rotor.disks, springs, (), rotor.source)
     M, _, G, K, T = reduced(und, 0.0)
     from scipy.linalg import eig
@@ -544,10 +532,10 @@ def ucs_map(rotor: FERotor, stiffness=None, *, n_modes: int = 4, speed_range: tu
     bearing stiffness (``stiffness`` [N/m]), with each bearing's own
     kxx and kyy over ``speed_range`` [rad/s] for the crossing plot. Default stiffnesses: 40 log-spaced from 1/100 of the
     softest bearing's direct stiffness to 100 times the stiffest one's."""
-    if not rotor.bearings or all(b.rigid for b in rotor.bearings):
+    if not supports(rotor):
         raise ParameterError(f"{rotor.source}: the undamped critical speed map needs flexible bearings (it varies their stiffness)")
     if stiffness is None:
-        ks = [abs(v) for b in rotor.bearings if not b.rigid for name in ("kxx", "kyy") for v in b.coefficients.get(name, ()) if v]
+        ks = [abs(v) for b in supports(rotor) for name in ("kxx", "kyy") for v in b.coefficients.get(name, ()) if v]
         lo, hi = (min(ks) / 100, max(ks) * 100) if ks else (1e5, 1e10)
         stiffness = np.logspace(math.log10(lo), math.log10(hi), 40)
     k = np.asarray(stiffness, dtype=float)
@@ -560,11 +548,17 @@ def ucs_map(rotor: FERotor, stiffness=None, *, n_modes: int = 4, speed_range: tu
     brg = []
     if speed_range is not None:
         sp = np.linspace(speed_range[0], speed_range[1], 50)
-        for b in rotor.bearings:
-            if not b.rigid:
-                vals = [b.at(w) for w in sp]
-                brg.append((sp, np.array([[v["kxx"], v["kyy"]] for v in vals])))
+        for b in supports(rotor):
+            vals = [b.at(w) for w in sp]
+            brg.append((sp, np.array([[v["kxx"], v["kyy"]] for v in vals])))
     return UCSMap(rotor, k, np.array(rows), brg)
+
+
+def plot_mode_shapes(rotor: FERotor, speed: float, n_modes: int = 6, path: str | os.PathLike | None = None) -> Figure:
+    """Figure of the first ``n_modes`` oscillating modes at ``speed`` [rad/s] (:func:`rotorrub.rotor.fe.plots.plot_mode_shapes`)."""
+    from .plots import plot_mode_shapes as draw
+
+    return draw(rotor, [m for m in modes(rotor, speed) if m.whirl is not None][:n_modes], speed, path)
 
 
 # --- coefficients table (for the CLI and tests) -------------------------------------------------------
@@ -577,4 +571,4 @@ def bearing_table(rotor: FERotor, speed: float) -> list[dict]:
 
 __all__ = ["COEFFICIENTS", "FECampbellResult", "FECriticalSpeed", "FEModalPoint", "FEMode", "FEResponsePoint", "FEResponseResult",
            "FEThreshold", "UCSMap", "bearing_table", "campbell", "describe", "modal_point", "mode_whirl", "modes", "node_whirl",
-           "phase_lag", "response_point", "semi_axis", "ucs_map", "unbalance_response", "undamped_critical_speeds"]
+           "phase_lag", "plot_mode_shapes", "response_point", "semi_axis", "ucs_map", "unbalance_response", "undamped_critical_speeds"]

@@ -4,7 +4,7 @@ undamped critical speed map. Written through :func:`rotorrub.files.outputs.save_
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -14,7 +14,6 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from .assembly import FERotor
-    from .linear import FECampbellResult, FEResponseResult, UCSMap
 
 _COLORS = {"forward": "tab:red", "backward": "tab:blue", "mixed": "0.5"}
 
@@ -37,8 +36,8 @@ def _done(fig, path):
     return fig
 
 
-def plot_campbell(result: FECampbellResult, path: str | os.PathLike | None = None) -> Figure:
-    """(a) damped natural frequencies [rad/s] against speed, by whirl, with 1X, the critical speeds and the threshold;
+def plot_campbell(result: Any, path: str | os.PathLike | None = None) -> Figure:
+    """``result``: a :class:`~rotorrub.rotor.fe.linear.FECampbellResult`. (a) damped natural frequencies [rad/s] against speed, by whirl, with 1X, the critical speeds and the threshold;
     (b) log decrements."""
     fig, (a, b) = _figure(1, 2, figsize=(12, 5))
     s = result.speeds
@@ -73,8 +72,8 @@ def plot_campbell(result: FECampbellResult, path: str | os.PathLike | None = Non
     return _done(fig, path)
 
 
-def plot_response(result: FEResponseResult, path: str | os.PathLike | None = None) -> Figure:
-    """Bode plot: major semi-axis [m] and phase lag [deg] of every node with a disk, bearing or unbalance (all nodes if few)."""
+def plot_response(result: Any, path: str | os.PathLike | None = None) -> Figure:
+    """``result``: a :class:`~rotorrub.rotor.fe.linear.FEResponseResult`. Bode plot: major semi-axis [m] and phase lag [deg] of every node with a disk, bearing or unbalance (all nodes if few)."""
     rotor = result.rotor
     nodes = sorted({d.n for d in rotor.disks} | {b.n for b in rotor.bearings if not b.rigid} | {u.node for u in rotor.unbalances})
     if rotor.n_nodes <= 8:
@@ -97,12 +96,11 @@ def plot_response(result: FEResponseResult, path: str | os.PathLike | None = Non
     return _done(fig, path)
 
 
-def plot_mode_shapes(rotor: FERotor, speed: float, n_modes: int = 6, path: str | os.PathLike | None = None) -> Figure:
-    """The first ``n_modes`` oscillating modes at ``speed`` [rad/s]: the deflected shaft line (major semi-axis of each node's
-    orbit, normalised) and each node's orbit drawn across it, forward (red) or backward (blue)."""
-    from .linear import modes, node_whirl
+def plot_mode_shapes(rotor: FERotor, ms: list, speed: float, path: str | os.PathLike | None = None) -> Figure:
+    """Modes ``ms`` (:class:`~rotorrub.rotor.fe.linear.FEMode`) at ``speed`` [rad/s]: the deflected shaft line (major
+    semi-axis of each node's orbit, normalised) and each node's orbit drawn across it, forward (red) or backward (blue)."""
+    from .whirl import node_whirl
 
-    ms = [m for m in modes(rotor, speed) if m.whirl is not None][:n_modes]
     cols = min(3, max(len(ms), 1))
     rows = max(1, -(-len(ms) // cols))
     fig, axes = _figure(rows, cols, figsize=(5 * cols, 3.2 * rows), squeeze=False)
@@ -132,8 +130,8 @@ def plot_mode_shapes(rotor: FERotor, speed: float, n_modes: int = 6, path: str |
     return _done(fig, path)
 
 
-def plot_ucs(ucs: UCSMap, path: str | os.PathLike | None = None) -> Figure:
-    """API 684's undamped critical speed map: forward synchronous critical speeds [rad/s] against bearing stiffness [N/m],
+def plot_ucs(ucs: Any, path: str | os.PathLike | None = None) -> Figure:
+    """``ucs``: a :class:`~rotorrub.rotor.fe.linear.UCSMap`. API 684's undamped critical speed map: forward synchronous critical speeds [rad/s] against bearing stiffness [N/m],
     with each bearing's kxx and kyy against speed where given."""
     fig, ax = _figure(figsize=(8, 6))
     for j in range(ucs.speeds.shape[1]):

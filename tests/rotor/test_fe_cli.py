@@ -1,0 +1,104 @@
+"""`campbell` and `response` on finite-element rotors (issue 24): presets, ROSS files, machine files; the JSON contract;
+mode shapes and the undamped critical speed map; bad input in one line, exit 2."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from commandline import own_lines, run
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "ross"
+
+
+@pytest.fixture
+def machine(tmp_path):
+    p = tmp_path / "machine.toml"
+    p.write_text(f'rotor = "{DATA / "tapered_overhung.toml"}"\n[[unbalance]]\nnode = 6\nmagnitude = 5e-4\nphase = 30.0\n')
+    return p
+
+
+@pytest.mark.parametrize("source", ["--preset=fe-two-disk", "--preset=fe-overhung", "--preset=fe-jeffcott", "machine", "ross"])
+def test_campbell_json_contract_and_figures(source, machine, tmp_path, capsys):
+    opt = {"machine": f"--params={machine}", "ross": f"--params={DATA / 'seal_midspan.toml'}"}.get(source, source)
+    out, modes_out = tmp_path / "c.png", tmp_path / "m.png"
+    code, stdout, err = run(capsys, "campbell", opt, "--speeds", "0:2000:50", "--out", str(out), "--modes-out", str(modes_out),
+                            "--modes-at", "500", "--json", "--quiet")
+    assert code == 0, err
+    d = json.loads(stdout)
+    assert len(d["points"]) == 41 and d["points"][0]["speed"] == 0.0
+    for p in d["points"]:
+        assert set(p) >= {"speed", "eigenvalues", "whirl", "log_decrement", "stable"}
+        assert len(p["eigenvalues"]) == len(p["whirl"]) == len(p["log_decrement"])
+        assert set(p["whirl"]) <= {"forward", "backward", "mixed", None}
+    assert "critical_speeds" in d and "threshold" in d
+    assert out.stat().st_size > 0 and modes_out.stat().st_size > 0
+    if source == "ross":  # a destabilising seal: unstable from rest, a result, not an error
+        assert "linearly unstable at" in err and not d["points"][0]["stable"]
+
+
+def test_ucs_map_and_table(tmp_path, capsys):
+    ucs = tmp_path / "u.png"
+    code, stdout, err = run(capsys, "campbell", "--preset", "fe-overhung", "--speeds", "100:2000:100", "--ucs-out", str(ucs), "--table", "--quiet")
+    assert code == 0, err
+    assert "undamped critical speeds at the softest / stiffest bearing" in stdout and "stability threshold 983" in stdout
+    assert "kxx" in stdout and ucs.stat().st_size > 0
+
+
+def test_response_json_is_keyed_by_node(machine, tmp_path, capsys):
+    code, stdout, err = run(capsys, "response", "--params", str(machine), "--speeds", "10:1500:10", "--operating", "800:1000",
+                            "--out", str(tmp_path / "r.png"), "--json", "--quiet")
+    assert code == 0, err
+    d = json.loads(stdout)
+    pt = d["points"][0]
+    assert set(pt["amplitude"]) == {str(i) for i in range(7)} and set(pt["phase_deg"]) == set(pt["amplitude"])
+    assert d["peaks"]["6"] and all(k["separation_margin"] is not None for k in d["peaks"]["6"])
+
+
+def test_response_set_reaches_the_machine_file(machine, capsys):
+    _, a, _ = run(capsys, "response", "--params", str(machine), "--speeds", "100:300:100", "--json", "--quiet")
+    _, b, _ = run(capsys, "response", "--params", str(machine), "--speeds", "100:300:100", "--json", "--quiet",
+                  "--set", "unbalance.0.magnitude=1e-3")
+    ra, rb = json.loads(a)["points"][1]["amplitude"]["6"], json.loads(b)["points"][1]["amplitude"]["6"]
+    assert rb == pytest.approx(2 * ra, rel=1e-12)
+
+
+def _bad(tmp_path, old, new, name="two_disk"):
+    text = (DATA / f"{name}.toml").read_text()
+    p = tmp_path / "bad.toml"
+    p.write_text(text.replace(old, new, 1))
+    return str(p)
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (lambda t: ["campbell", "--params", _bad(t, "n = 2\nm = ", "n = 9\nm = "), "--speeds", "0:100:10"], "node 9 does not exist"),
+    (lambda t: ["campbell", "--params", _bad(t, "odl = 0.05", "odl = -0.05"), "--speeds", "0:100:10"], "odl must be >= 0 m"),
+    (lambda t: ["campbell", "--params", _bad(t, '["DiskElement_Disk 0"]', '["GizmoElement_Disk 0"]'), "--speeds", "0:100:10"],
+     "unknown ROSS element 'GizmoElement'"),
+    (lambda t: ["campbell", "--params", _bad(t, "frequency = [ 0.0, 400.0, 800.0, 1200.0, 1600.0,]", "frequency = [ 0.0, 1600.0,]",
+                                             "tapered_overhung"), "--speeds", "0:100:10"], "kxx has 5 values but frequency has 2"),
+    (lambda t: ["campbell", "--params", _bad(t, "axial_force = 0", "axial_force = 10.0"), "--speeds", "0:100:10"], "axial_force = 10.0"),
+    (lambda t: ["response", "--params", str(DATA / "two_disk.toml"), "--speeds", "10:100:10"], "no unbalance to respond to"),
+    (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--hopf"], "--hopf: a finite-element rotor has no nonlinear"),
+    (lambda t: ["campbell", "--preset", "fe-jeffcott", "--speeds", "0:100:10", "--ucs-out", str(t / "u.png")], "--ucs-out: the undamped"),
+    (lambda t: ["campbell", "--speeds", "100:200:10", "--modes-out", str(t / "m.png")], "--modes-out: only for a finite-element rotor"),
+    (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--set", "disk.7.m=3"], "--set disk.7.m: the rotor has 2 disks"),
+    (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--modes-at", "-5"], "--modes-at: must be a finite number > 0"),
+    (lambda t: ["simulate", "--params", str(DATA / "two_disk.toml"), "--speed", "300"], "a ROSS rotor file, not a parameter file"),
+])
+def test_bad_input_is_one_line_exit_2(argv, needle, tmp_path, capsys):
+    code, _, err = run(capsys, *argv(tmp_path))
+    lines = own_lines(err)
+    assert code == 2, err
+    assert len(lines) == 1 and needle in lines[0], lines
+
+
+def test_the_jeffcott_path_is_unchanged(capsys):
+    code, stdout, err = run(capsys, "campbell", "--set", "bearing=rigid", "--speeds", "100:1500:100", "--json", "--quiet")
+    assert code == 0, err
+    d = json.loads(stdout)
+    assert set(d["points"][0]) == {"speed", "eccentricity", "attitude_deg", "sommerfeld", "coefficients", "eigenvalues", "whirl",
+                                   "log_decrement", "stable"}
+    assert d["critical_speeds"] == pytest.approx([883.2742155433668], rel=1e-6)
