@@ -107,17 +107,22 @@ def modes(rotor: FERotor, speed: float) -> list[FEMode]:
     keep.sort(key=lambda i: (lam[i].imag, lam[i].real))
     out: list[FEMode] = []
     used: set[int] = set()
-    for a in keep:
+    n = T.shape[1]
+    Q = T @ V[:n, keep]  # displacements of every node, one column per kept eigenvalue
+    column = {i: c for c, i in enumerate(keep)}
+    for pos, a in enumerate(keep):
         if a in used:
             continue
-        group = [b for b in keep if b not in used and abs(lam[b] - lam[a]) <= _DEGENERATE_TOL * scale]
+        group = [a] + [b for b in keep[pos + 1:] if b not in used and abs(lam[b] - lam[a]) <= _DEGENERATE_TOL * scale]
         used.update(group)
-        vecs = V[:, group]
         if len(group) > 1:
-            vecs = _rotate(vecs, T)
+            shapes = _shapes(_rotate(V[:, group], T), T, rotor.n_nodes)
+        else:
+            q = Q[:, column[a]]
+            shapes = [np.stack([q[0::4], q[1::4]], axis=1)]
         for j, i in enumerate(group):
             li = complex(lam[i])
-            shape = _shapes(vecs[:, [j]], T, rotor.n_nodes)[0]
+            shape = shapes[j]
             if abs(li.imag) <= _REAL_TOL * abs(li):
                 out.append(FEMode(complex(li.real, 0.0), None, None, shape))
             else:
