@@ -102,8 +102,7 @@ def modes(rotor: FERotor, speed: float) -> list[FEMode]:
     A, T = state_matrix(rotor, speed)
     lam, V = np.linalg.eig(A)
     scale = max(float(np.max(np.abs(lam))), 1e-300)
-    keep = [i for i in range(len(lam)) if lam[i].imag >= -_REAL_TOL * abs(lam[i])]
-    keep = [i for i in keep if lam[i].imag > _REAL_TOL * abs(lam[i]) or abs(lam[i].imag) <= _REAL_TOL * abs(lam[i])]
+    keep = [int(i) for i in np.flatnonzero(lam.imag >= -_REAL_TOL * np.abs(lam))]  # one of each pair, and the real ones
     keep.sort(key=lambda i: (lam[i].imag, lam[i].real))
     out: list[FEMode] = []
     used: set[int] = set()
@@ -113,7 +112,13 @@ def modes(rotor: FERotor, speed: float) -> list[FEMode]:
     for pos, a in enumerate(keep):
         if a in used:
             continue
-        group = [a] + [b for b in keep[pos + 1:] if b not in used and abs(lam[b] - lam[a]) <= _DEGENERATE_TOL * scale]
+        group = [a]
+        tol = _DEGENERATE_TOL * scale
+        for b in keep[pos + 1:]:  # sorted by imaginary part: a shared eigenvalue lies within tol above
+            if lam[b].imag - lam[a].imag > tol:
+                break
+            if b not in used and abs(lam[b] - lam[a]) <= tol:
+                group.append(b)
         used.update(group)
         if len(group) > 1:
             shapes = _shapes(_rotate(V[:, group], T), T, rotor.n_nodes)

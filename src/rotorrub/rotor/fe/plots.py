@@ -18,6 +18,14 @@ if TYPE_CHECKING:
 _COLORS = {"forward": "tab:red", "backward": "tab:blue", "mixed": "0.5"}
 
 
+def _name(rotor) -> str:
+    """The rotor's source as a title: a file's name, or the preset."""
+    import pathlib
+
+    src = str(rotor.source)
+    return pathlib.Path(src).name if "/" in src else src
+
+
 def _figure(*args, **kwargs):
     import matplotlib
 
@@ -67,7 +75,7 @@ def plot_campbell(result: Any, path: str | os.PathLike | None = None) -> Figure:
     if lds and max(lds) > 5:
         b.set_ylim(min(-0.2, 1.1 * min(lds)), 5)
     b.set(xlabel="shaft speed [rad/s]", ylabel="log decrement [-]", title="(b) log decrement (< 0: unstable)")
-    fig.suptitle(f"{result.rotor.source}: {result.rotor.n_nodes} nodes, {len(result.rotor.bearings)} bearings")
+    fig.suptitle(f"{_name(result.rotor)}: {result.rotor.n_nodes} nodes, {len(result.rotor.bearings)} bearings")
     fig.tight_layout()
     return _done(fig, path)
 
@@ -89,7 +97,7 @@ def plot_response(result: Any, path: str | os.PathLike | None = None) -> Figure:
             a.annotate(f"AF {k.amplification_factor:.1f}" if k.amplification_factor else "AF n/a", (k.speed, k.amplitude), fontsize=7)
     if result.operating:
         a.axvspan(*result.operating, color="0.9", zorder=0, label="operating range")
-    a.set(ylabel="major semi-axis [m]", title=f"{rotor.source}: unbalance response")
+    a.set(ylabel="major semi-axis [m]", title=f"{_name(rotor)}: unbalance response")
     a.legend(fontsize=7, ncol=2)
     b.set(xlabel="shaft speed [rad/s]", ylabel="phase lag [deg]", ylim=(0, 360))
     fig.tight_layout()
@@ -125,7 +133,7 @@ def plot_mode_shapes(rotor: FERotor, ms: list, speed: float, path: str | os.Path
         ax.set(title=f"{m.frequency:.1f} rad/s, {m.whirl}, log dec {m.log_decrement:.3f}", xlabel="axial position [m]", ylim=(-1.3, 1.3))
     for ax in axes.ravel()[len(ms):]:
         ax.set_axis_off()
-    fig.suptitle(f"{rotor.source}: mode shapes at {speed:g} rad/s (orbits: red forward, blue backward)")
+    fig.suptitle(f"{_name(rotor)}: mode shapes at {speed:g} rad/s (orbits: red forward, blue backward)")
     fig.tight_layout()
     return _done(fig, path)
 
@@ -139,7 +147,7 @@ def plot_ucs(ucs: Any, path: str | os.PathLike | None = None) -> Figure:
     for i, (sp, k) in enumerate(ucs.bearing_stiffness):
         ax.loglog(k[:, 0], sp, "--", label=f"bearing {i} kxx")
         ax.loglog(k[:, 1], sp, ":", label=f"bearing {i} kyy")
-    ax.set(xlabel="bearing stiffness [N/m]", ylabel="undamped critical speed [rad/s]", title=f"{ucs.rotor.source}: undamped critical speed map")
+    ax.set(xlabel="bearing stiffness [N/m]", ylabel="undamped critical speed [rad/s]", title=f"{_name(ucs.rotor)}: undamped critical speed map")
     ax.legend(fontsize=7)
     fig.tight_layout()
     return _done(fig, path)
