@@ -102,3 +102,27 @@ def test_the_jeffcott_path_is_unchanged(capsys):
     assert set(d["points"][0]) == {"speed", "eccentricity", "attitude_deg", "sommerfeld", "coefficients", "eigenvalues", "whirl",
                                    "log_decrement", "stable"}
     assert d["critical_speeds"] == pytest.approx([883.2742155433668], rel=1e-6)
+
+
+def test_show_preset_starts_a_rotor_file_of_your_own(tmp_path, capsys):
+    code, text, _ = run(capsys, "show-preset", "fe-overhung")
+    assert code == 0 and text.startswith("# fe-overhung:")
+    mine = tmp_path / "mine.toml"
+    mine.write_text(text)
+    code, stdout, err = run(capsys, "campbell", "--params", str(mine), "--speeds", "900:1100:50", "--quiet")
+    assert code == 0, err
+    assert "stability threshold 983.4" in stdout and "linearly unstable at 3 of 5 speeds" in err
+    code, stdout, err = run(capsys, "response", "--params", str(mine), "--speeds", "100:2000:20", "--operating", "1000:1200", "--quiet")
+    assert code == 0 and "node 6: peak" in stdout and "separation margin" in stdout, err
+
+
+def test_data_files_hold_the_numbers(tmp_path, capsys):
+    import xarray as xr
+
+    c, r = tmp_path / "c.nc", tmp_path / "r.nc"
+    assert run(capsys, "campbell", "--preset", "fe-two-disk", "--speeds", "0:500:100", "--data", str(c), "--quiet")[0] == 0
+    assert run(capsys, "response", "--preset", "fe-two-disk", "--speeds", "10:500:10", "--data", str(r), "--quiet")[0] == 0
+    with xr.open_dataset(c) as ds:
+        assert ds.sizes["speed"] == 6 and float(ds.eigenvalue_imag[0].min()) > 0
+    with xr.open_dataset(r) as ds:
+        assert ds.sizes["node"] == 7 and float(ds.amplitude.max()) > 0
