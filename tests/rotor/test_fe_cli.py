@@ -114,6 +114,7 @@ def test_show_preset_starts_a_rotor_file_of_your_own(tmp_path, capsys):
     assert "stability threshold 983.4" in stdout and "linearly unstable at 3 of 5 speeds" in err
     code, stdout, err = run(capsys, "response", "--params", str(mine), "--speeds", "100:2000:20", "--operating", "1000:1200", "--quiet")
     assert code == 0 and "node 6: peak" in stdout and "separation margin" in stdout, err
+    assert "linearly unstable at" in err and "never reached" in err  # above 983 rad/s: a result, exit 0, a note
 
 
 def test_data_files_hold_the_numbers(tmp_path, capsys):

@@ -239,6 +239,10 @@ def _fe_response(source, params_file, sets, speeds, operating, out, data, as_jso
 
     with one_line_errors():
         r = fel.unbalance_response(rotor, s, operating=op, progress=not quiet)
+        unstable = [float(w) for w in s if fel.max_real_part(rotor, float(w)) >= 0.0]
+    if unstable:
+        click.echo(f"rotorrub: linearly unstable at {len(unstable)} of {len(s)} speeds ({min(unstable):g}-{max(unstable):g} rad/s): "
+                   "the steady unbalance response there is never reached (a free vibration grows)", err=True)
 
     def lines():
         ub = ", ".join(f"node {u.node}: {u.magnitude:g} kg m at {u.phase * 57.29577951308232:g} deg" for u in rotor.unbalances)

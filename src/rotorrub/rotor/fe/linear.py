@@ -168,9 +168,13 @@ def modal_point(rotor: FERotor, speed: float) -> FEModalPoint:
     return FEModalPoint(float(speed), modes(rotor, speed))
 
 
-def _max_real(rotor: FERotor, speed: float) -> float:
+def max_real_part(rotor: FERotor, speed: float) -> float:
+    """Largest real part [1/s] of the eigenvalues at ``speed`` [rad/s] (>= 0: linearly unstable)."""
     A, _ = state_matrix(rotor, speed)
     return float(np.max(np.linalg.eigvals(A).real))
+
+
+_max_real = max_real_part
 
 
 def _oscillating(rotor: FERotor, speed: float) -> list[float]:
@@ -580,5 +584,5 @@ def bearing_table(rotor: FERotor, speed: float) -> list[dict]:
 
 
 __all__ = ["COEFFICIENTS", "FECampbellResult", "FECriticalSpeed", "FEModalPoint", "FEMode", "FEResponsePoint", "FEResponseResult",
-           "FEThreshold", "UCSMap", "bearing_table", "campbell", "describe", "modal_point", "mode_whirl", "modes", "node_whirl",
+           "FEThreshold", "UCSMap", "bearing_table", "campbell", "describe", "max_real_part", "modal_point", "mode_whirl", "modes", "node_whirl",
            "phase_lag", "plot_mode_shapes", "response_point", "semi_axis", "ucs_map", "unbalance_response", "undamped_critical_speeds"]
