@@ -21,6 +21,7 @@ every node). Rotors:
   coefficients are tabulated against speed and a cross-coupled one.
 - ``seal_midspan``: a hollow shaft on stiff bearings with a cross-coupled
   damped seal-like element at mid-span (destabilising: log decrements turn negative).
+- ``seal_element``: a ROSS ``SealElement`` (with its ``seal_leakage``) at mid-span.
 """
 
 import json
@@ -76,6 +77,14 @@ def seal_midspan() -> tuple:
     return rs.Rotor(shaft, disks, bearings), [(4, 3e-4, 0.0)]
 
 
+def seal_element() -> tuple:
+    steel = rs.Material(name="Steel", rho=7810, E=211e9, G_s=81.2e9)
+    shaft = [rs.ShaftElement(L=0.25, idl=0.0, odl=0.05, material=steel) for _ in range(4)]
+    bearings = [rs.BearingElement(n=0, kxx=1e6, cxx=100), rs.BearingElement(n=4, kxx=1e6, cxx=100),
+                rs.SealElement(n=2, kxx=1e5, kxy=2e5, kyx=-2e5, cxx=50, seal_leakage=0.1)]
+    return rs.Rotor(shaft, [rs.DiskElement(n=2, m=10, Id=0.05, Ip=0.1)], bearings), [(2, 1e-4, 0.0)]
+
+
 def record(name: str, rotor, unbalances) -> None:
     path = HERE / f"{name}.toml"
     if path.exists():
@@ -110,7 +119,8 @@ def record(name: str, rotor, unbalances) -> None:
 
 def main() -> None:
     HERE.mkdir(exist_ok=True)
-    for name, build in (("two_disk", two_disk), ("tapered_overhung", tapered_overhung), ("seal_midspan", seal_midspan)):
+    for name, build in (("two_disk", two_disk), ("tapered_overhung", tapered_overhung), ("seal_midspan", seal_midspan),
+                        ("seal_element", seal_element)):
         rotor, unbalances = build()
         record(name, rotor, unbalances)
 

@@ -3,7 +3,7 @@
 The rotors were built in ROSS 2.3.0 and saved with ``Rotor.save`` by
 tests/data/ross_reference.py, which recorded ROSS's results next to them.
 rotorrub reads the TOML files alone (no ROSS import) and must agree within
-1e-4 relative; it does to about 1e-11 (same element matrices: Nelson's
+1e-4 relative; it does to about 1e-11 (eigenvalues 4.3e-12, log decrements 8.1e-10, responses 2e-13; same element matrices: Nelson's
 Timoshenko element and Genta & Gugliotta's conical element).
 
 Whirl: ROSS calls a mode "mixed" as soon as one node's orbit turns the
@@ -26,7 +26,7 @@ from rotorrub.rotor.fe import load_rotor, modes
 from rotorrub.rotor.fe.assembly import FERotor, Unbalance, harmonic_response
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "ross"
-ROTORS = ("two_disk", "tapered_overhung", "seal_midspan")
+ROTORS = ("two_disk", "tapered_overhung", "seal_midspan", "seal_element")
 TOL = 1e-4
 
 

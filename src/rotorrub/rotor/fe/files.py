@@ -35,7 +35,8 @@ Three kinds of TOML document, told apart by their keys
   table is interpolated as ROSS does (``Bearing.interpolation = "ross"``).
   Cosmetic keys (``color``, ``tag``, ``scale_factor``, ``[parameters]``) are
   ignored, so are zero values of what rotorrub does not model (axial force,
-  torque, ``kzz``, ``czz``, bearing mass ``mxx``...); a nonzero one, an
+  torque, ``kzz``, ``czz``, bearing mass ``mxx``...) and a seal's
+  ``seal_leakage`` (information, not dynamics); a nonzero one, an
   element rotorrub does not know, or a key it does not know is refused by
   name, never dropped.
 - **A machine file**: ``rotor = "file.toml"`` (relative to the machine file;
@@ -362,7 +363,7 @@ def _ross(doc: dict, shown: str):
             _unknown(table, {"n", "m", "Id", "Ip"} | _COSMETIC, where)
             disks.append(Disk(_node(table, where, "n"), _number(table, "m", where, lo=0.0), _number(table, "Id", where, lo=0.0), _number(table, "Ip", where, lo=0.0)))
         else:
-            bearings.append(_ross_bearing(table, where, tag))
+            bearings.append(_ross_bearing(table, where, tag, seal=cls == "SealElement"))
     if not elements:
         raise ParameterError(f"{shown}: a ROSS file without ShaftElement tables")
     return elements, disks, bearings, []
@@ -396,8 +397,9 @@ def _ross_shaft(t: dict, where: str) -> ShaftElement:
                         material, _number(t, "alpha", where, 0.0), _number(t, "beta", where, 0.0), **flags)
 
 
-def _ross_bearing(t: dict, where: str, tag: str) -> Bearing:
-    known = {"n", "frequency", *COEFFICIENTS, *_UNMODELLED_ZERO, "n_link"} | _COSMETIC
+def _ross_bearing(t: dict, where: str, tag: str, seal: bool = False) -> Bearing:
+    # A seal's leakage [kg/s] is information, not dynamics: read past it.
+    known = {"n", "frequency", *COEFFICIENTS, *_UNMODELLED_ZERO, "n_link"} | _COSMETIC | ({"seal_leakage"} if seal else set())
     _unknown(t, known, where)
     if "n_link" in t:
         raise ParameterError(f"{where}: n_link = {t['n_link']!r}: bearings linked to a support node are not modelled; ground the bearing")
