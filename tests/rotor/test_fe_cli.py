@@ -87,6 +87,7 @@ def _bad(tmp_path, old, new, name="two_disk"):
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--set", "disk.7.m=3"], "--set disk.7.m: the rotor has 2 disks"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--modes-at", "-5"], "--modes-at: must be a finite number > 0"),
     (lambda t: ["simulate", "--params", str(DATA / "two_disk.toml"), "--speed", "300"], "a ROSS rotor file, not a parameter file"),
+    (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "-10:100:10"], "--speeds: -10 rad/s is negative; give speeds >= 0"),
 ])
 def test_bad_input_is_one_line_exit_2(argv, needle, tmp_path, capsys):
     code, _, err = run(capsys, *argv(tmp_path))

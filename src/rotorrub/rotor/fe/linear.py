@@ -333,6 +333,9 @@ def check_speeds(speeds) -> np.ndarray:
     from ..specs.linear import check_speed_grid
 
     items = list(np.atleast_1d(np.asarray(speeds, dtype=object)).ravel()) if not isinstance(speeds, (str, bytes)) else None
+    for v in items or ():
+        if not isinstance(v, (bool, np.bool_)) and isinstance(v, (int, float, np.integer, np.floating)) and v < 0:
+            raise ParameterError(f"speeds: {float(v):g} rad/s is negative; give speeds >= 0 rad/s (0: the rotor at rest)")
     if items and not isinstance(items[0], (bool, np.bool_)) and isinstance(items[0], (int, float, np.integer, np.floating)) and items[0] == 0:
         rest = np.array(check_speed_grid(items[1:])) if len(items) > 1 else np.array([])
         return np.concatenate([[0.0], rest])
