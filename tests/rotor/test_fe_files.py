@@ -177,3 +177,21 @@ def test_ucs_map_and_response_peaks():
     assert af
     d = res.to_dict()
     assert set(d["points"][0]["amplitude"]) == {str(i) for i in range(7)}
+
+
+def test_undamped_critical_speeds_are_the_campbell_crossings_of_the_undamped_rotor():
+    """The synchronous eigenproblem K v = W^2 (M - i G) v against the 1X crossings of the undamped rotor's Campbell diagram
+    (forward and backward, gyroscopic overhung disk): to 1e-8."""
+    from dataclasses import replace
+
+    from rotorrub.rotor.fe.assembly import Bearing, FERotor
+
+    r = load_rotor("fe-overhung")
+    k = 2e7
+    und = FERotor(tuple(replace(e, alpha=0.0, beta=0.0) for e in r.elements), r.disks,
+                  tuple(Bearing(b.n, {"kxx": (k,), "kyy": (k,)}) for b in r.bearings), (), "undamped")
+    ucs = undamped_critical_speeds(r, k)
+    crossings = campbell(und, np.arange(10.0, 3000.0, 10.0)).critical
+    assert len(crossings) == 5
+    for c, (w, whirl) in zip(crossings, ucs, strict=False):
+        assert c.speed == pytest.approx(w, rel=1e-8) and c.whirl == whirl
