@@ -31,6 +31,7 @@ towards +y with the shaft (as ROSS's ``run_unbalance_response``).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -289,12 +290,14 @@ def harmonic_response(rotor: FERotor, speed: float, F: np.ndarray) -> np.ndarray
     return q
 
 
-def build_rotor(elements, disks=(), bearings=(), unbalances=(), source: str = "rotor") -> FERotor:
+def build_rotor(elements: Iterable[ShaftElement], disks: Iterable[Disk] = (), bearings: Iterable[Bearing] = (),
+                unbalances: Iterable[Unbalance] = (), source: str = "rotor") -> FERotor:
     """A checked :class:`FERotor`: node numbers exist, the shaft is connected, sizes are positive.
 
     Raises :class:`~rotorrub.rotor.params.ParameterError` with one line naming the element and field.
     """
     elements = tuple(sorted(elements, key=lambda e: e.n))
+    disks, bearings, unbalances = tuple(disks), tuple(bearings), tuple(unbalances)
     if not elements:
         raise ParameterError(f"{source}: no shaft elements; a rotor needs at least one")
     last = max(e.n for e in elements)

@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -44,6 +45,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 from ..params.schema import ParameterError
 from .assembly import COEFFICIENTS, Bearing, FERotor, harmonic_response, reduced, state_matrix
+from .elements import ShaftElement as ShaftElementT
 from .whirl import mode_whirl, node_whirl
 
 if TYPE_CHECKING:
@@ -327,7 +329,7 @@ def describe(rotor: FERotor) -> dict:
             "nodes_pos": [float(v) for v in rotor.nodes_pos]}
 
 
-def check_speeds(speeds) -> np.ndarray:
+def check_speeds(speeds: Iterable[float]) -> np.ndarray:
     """Shaft speeds [rad/s] as a float array: at least one, strictly increasing, each 0 (the rotor at rest) or a speed by
     :func:`~rotorrub.rotor.params.schema.check_speed`; ParameterError naming ``speeds`` otherwise."""
     from ..specs.linear import check_speed_grid
@@ -345,7 +347,7 @@ def check_speeds(speeds) -> np.ndarray:
 _speeds = check_speeds
 
 
-def campbell(rotor: FERotor, speeds, *, progress: bool = False) -> FECampbellResult:
+def campbell(rotor: FERotor, speeds: Iterable[float], *, progress: bool = False) -> FECampbellResult:
     """Modes at each of ``speeds`` [rad/s] (increasing, > 0), with the stability threshold and the critical speeds."""
     s = _speeds(speeds)
     it = s
@@ -468,8 +470,8 @@ def _peaks(rotor: FERotor, points: list[FEResponsePoint], node: int, operating) 
     return out
 
 
-def unbalance_response(rotor: FERotor, speeds, *, operating: tuple[float, float] | None = None,
-                       nodes=None, progress: bool = False) -> FEResponseResult:
+def unbalance_response(rotor: FERotor, speeds: Iterable[float], *, operating: tuple[float, float] | None = None,
+                       nodes: Iterable[int] | None = None, progress: bool = False) -> FEResponseResult:
     """The synchronous response to the rotor's unbalances at ``speeds`` [rad/s], with the peaks of every node
     (or of ``nodes``), their amplification factors and separation margins from ``operating`` (A, B) [rad/s]."""
     from ..specs.linear import check_operating
@@ -519,7 +521,7 @@ def undamped_critical_speeds(rotor: FERotor, stiffness: float) -> list[tuple[flo
     return out
 
 
-def _undamped(e):
+def _undamped(e: ShaftElementT) -> ShaftElementT:
     from dataclasses import replace
 
     return replace(e, alpha=0.0, beta=0.0)
@@ -544,7 +546,7 @@ class UCSMap:
         return plot_ucs(self, path)
 
 
-def ucs_map(rotor: FERotor, stiffness=None, *, n_modes: int = 4, speed_range: tuple[float, float] | None = None) -> UCSMap:
+def ucs_map(rotor: FERotor, stiffness: Iterable[float] | None = None, *, n_modes: int = 4, speed_range: tuple[float, float] | None = None) -> UCSMap:
     """API 684's undamped critical speed map: the first ``n_modes`` forward synchronous critical speeds against the
     bearing stiffness (``stiffness`` [N/m]), with each bearing's own
     kxx and kyy over ``speed_range`` [rad/s] for the crossing plot. Default stiffnesses: 40 log-spaced from 1/100 of the
