@@ -11,6 +11,11 @@ forced), its :class:`StroboscopicMap` and :class:`SectionMap`, an
 >>> lorenz = lambda t, y, p: np.array([p[0] * (y[1] - y[0]), y[0] * (p[1] - y[2]) - y[1], y[0] * y[1] - p[2] * y[2]])
 >>> rd.max_lyapunov(rd.Flow(lorenz, [1.0, 1.0, 1.0], [10.0, 28.0, 8 / 3]), t_total=1000.0, t_transient=50.0).mle  # ~0.91
 
+A new estimator goes here: a function of a :class:`Flow` or a map (its
+keyword form through :func:`dynamical_system`), exported below and tested
+in ``tests/dynamics/`` on a system with a known answer; it never learns
+about the rotor. A new integration method goes into :mod:`.integrate`.
+
 The names load on first use (module ``__getattr__``): importing this
 package, or :mod:`rotorrub.errors` (which imports :mod:`.errors`), loads
 neither numba nor a compiled kernel.

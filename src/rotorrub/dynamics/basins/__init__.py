@@ -1,8 +1,7 @@
 """Coexisting attractors of a stroboscopic map: basins, their fractions, entropy and stability (any system).
 
 Generic layer: imports only numpy, :mod:`rotorrub.dynamics.integrate`,
-:mod:`rotorrub.dynamics` and :mod:`rotorrub.dynamics.system`. The rotor's wrapper
-is :mod:`rotorrub.rotor.basins`.
+:mod:`rotorrub.dynamics` and :mod:`rotorrub.dynamics.system`.
 
 * :mod:`.attractors`: attractors as samples of their Poincare sets; matching, merging, distances.
 * :mod:`.mapper`: following starts until they settle on an attractor (with the early stop).

@@ -8,6 +8,12 @@ its options first. The module itself is callable as :func:`integrate`
 so the top-level name ``rotorrub.dynamics.integrate`` is both the layer and
 its entry. :func:`integrate_in_chunks` is the same run in bounded calls
 that Ctrl-C can interrupt (:mod:`.chunks`).
+
+A new integration method goes here: its step and dense output in a module
+of its own, its row in the traits tables and its branch of ``attempt`` /
+``dense_at`` in :mod:`.steps` (the loop in :mod:`.driver` does not change),
+its solver object and method code in :mod:`.solvers` and :mod:`.layout`;
+proved against scipy in ``tests/dynamics/test_integrator.py``.
 """
 
 import sys

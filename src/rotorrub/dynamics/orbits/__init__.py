@@ -1,8 +1,7 @@
 """Periodic orbits, Floquet multipliers and bifurcation continuation of any forced flow or map.
 
 Generic layer: imports only numpy, :mod:`rotorrub.dynamics.integrate`,
-:mod:`rotorrub.dynamics` and :mod:`rotorrub.dynamics.system`. The rotor's wrappers
-are :func:`rotorrub.rotor_orbit` and :func:`rotorrub.rotor_branch`.
+:mod:`rotorrub.dynamics` and :mod:`rotorrub.dynamics.system`.
 
 * :func:`find_orbit`: shooting (damped Newton on the n-fold period map,
   monodromy from the tangent equations), see :mod:`.shooting`.

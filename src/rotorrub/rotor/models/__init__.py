@@ -2,6 +2,12 @@
 
 The compiled kernels load on first use of their names, so that reading a
 model's layout (:func:`rotor_model`) loads none.
+
+A new rotor model goes here: its compiled functions with the
+:class:`~rotorrub.dynamics.system.System` signatures, and one more
+:class:`RotorModel` instance (states, units, stations, pinned states,
+clearances, contact event, builder) returned by :func:`rotor_model` for its
+parameters. The jobs above read everything they need from the model.
 """
 
 from importlib import import_module
