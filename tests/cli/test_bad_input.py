@@ -237,6 +237,14 @@ MATRIX = [
     (["basins", "--speed", "800", "--grid", "x1=-1:1:3", "--grid", "y1=-1:1:3", "--grid", "dx1=-1:1:3"], "--grid: a basin image has one or two axes, got 3"),
     (["basins", "--speed", "800", "--samples", "10", "--out", "/proc/x.png"], f"--out: {PROC}"),
     (["basins", "--speeds", "700:800:50", "--samples", "10", "--set", "h=1e-320"], "--set h: 1e-320 is a subnormal"),
+    # ---- basins: starts drawn to a width (issue 27 item 3) -------------------------------------------------
+    (["basins", "--speed", "800", "--samples", "10", "--width", "1"], "--width: must be < 1 (the full width of a 95 % interval"),
+    (["basins", "--speed", "800", "--samples", "10", "--width", "0"], "--width: must be a finite number > 0"),
+    (["basins", "--speed", "800", "--samples", "10", "--batch", "0"], "--batch: must be an integer >= 1"),
+    (["basins", "--speed", "800", "--samples", "10", "--fixed", "--width", "0.1"], "--width: --fixed draws exactly --samples starts"),
+    (["basins", "--speed", "800", "--grid", "x1=-1:1:5", "--width", "0.1"], "--width: a --grid draws no random starts"),
+    (["basins", "--speed", "800", "--grid", "x1=-1:1:5", "--fixed"], "--fixed: a --grid draws no random starts"),
+    (["basins", "--speed", "800", "--grid", "x1=-1:1:5", "--batch", "10"], "--batch: a --grid draws no random starts"),
     # ---- campbell / response: speeds, outputs, parameters ----------------------------------------------------
     (["campbell", "--speeds", "1e300:1e301:1e300"], "--speeds: 1e+300 rad/s is beyond any rotor"),
     (["campbell", "--speeds", "100:200:50", "--out", "/proc/x.png"], f"--out: {PROC}"),

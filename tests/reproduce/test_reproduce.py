@@ -86,7 +86,7 @@ def test_rub_onset_interpolates_r_over_h_and_mismatch_counts_contradictions():
 TINY = dict(speed_step=600.0, stiff_step=450.0, assumed_step=1200.0, max_transient=40, periods=24,
             lyapunov_periods=30, response_transient=30, response_periods=20, mle_transient=10, mle_periods=30,
             design_speed_step=1200.0, design_ks=(1e7, 1e9), robust_per_range=1, robust_max=2,
-            robust_rtol=(1e-6, 1e-7), robust_rk4=(600, 1200))
+            robust_rtol=(1e-6, 1e-7), robust_rk4=(600, 1200), basin_samples=0)
 
 
 @pytest.fixture(scope="module")

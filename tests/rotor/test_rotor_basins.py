@@ -350,7 +350,7 @@ def test_a_store_written_before_tori_were_flagged_still_opens(tmp_path):
     with quiet_zarr():
         for index, data in enumerate((ds, ds.drop_vars("attractor_quasi_periodic"))):
             data.to_zarr(tmp_path / "f.zarr", group=f"speed_{index:04d}", mode="w", consolidated=False)
-    new, old = (_read_step(str(tmp_path / "f.zarr"), i, params, starts, r.settings, SOLVER, 0, None) for i in (0, 1))
+    new, old = (_read_step(str(tmp_path / "f.zarr"), i, params, r.settings, SOLVER, 0, None) for i in (0, 1))
     assert new.attractors[0].quasi_periodic and not old.attractors[0].quasi_periodic
     np.testing.assert_allclose(old.attractors[0].points, torus.points)
     assert old.summary()["attractors"][0]["regime"] == "quasi-periodic"  # the description is stored as it was

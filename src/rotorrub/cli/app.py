@@ -188,7 +188,7 @@ OPTION_NAMES = {
     # basins
     "grid": "--grid", "box": "--box", "samples": "--samples", "seed": "--seed", "initial": "--initial", "eps": "--eps",
     "speeds": "--speeds", "stability": "--stability", "stability_size": "--stability-size", "store": "--store",
-    "resume": "--resume",
+    "resume": "--resume", "width": "--width", "batch": "--batch",
     # linear (campbell, response)
     "operating": "--operating",
     # runup

@@ -9,7 +9,7 @@ from pathlib import Path
 import click
 
 from ..rotor.specs import check_count, check_positive, default_solver
-from ..rotor.specs.basins import MAX_EPS, MAX_START, BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
+from ..rotor.specs.basins import BASIN_BATCH, BASIN_WIDTH, MAX_EPS, MAX_START, BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
 from ..rotor.params import ParameterError
 from .app import announce_long, as_option, build_spec, check_budget, check_figure, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options, yes_option
 from .app import EXIT_OK, check_workers_option, finish, json_option
@@ -101,7 +101,10 @@ def _check_basins_budget(spec, n_speeds: int, n_states: int, workers: int | None
 @click.option("--speeds", metavar="START:STOP:STEP", help="Speed range [rad/s]: basin fractions over speed (random starts in --box).")
 @click.option("--grid", "grid", multiple=True, metavar="KEY=LO:HI:N", help="Grid axis over a state: N points from LO to HI, both included (lengths / h, derivatives d/dtau); give two for a basin image.")
 @click.option("--box", "box", multiple=True, metavar="KEY=LO:HI", help="Random starts uniform over LO..HI in this state, repeatable (default with --samples: x1, y1 in -1.5:1.5).")
-@click.option("--samples", type=int, help="Number of random starts in --box (per speed).")
+@click.option("--samples", type=int, help="Random starts in --box (per speed): the most drawn, or exactly this many with --fixed.")
+@click.option("--width", type=float, help=f"Draw starts until every fraction's 95 % interval is narrower than this (full width, a share; default {BASIN_WIDTH:g}); --samples is the cap.")
+@click.option("--fixed", is_flag=True, help="Draw exactly --samples starts, whatever the intervals' widths.")
+@click.option("--batch", type=int, help=f"Starts per batch; the widths are looked at after each (default {BASIN_BATCH}).")
 @click.option("--seed", type=int, default=FRACTIONS_SEED, show_default=True, help="Seed of the random starts.")
 @click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE", help="Value of a state not on the grid / in the box (default at rest, centred).")
 @click.option("--transient", type=int, default=BASIN_TRANSIENT, show_default=True, help="Revolutions at most before a start must have settled.")
@@ -126,7 +129,7 @@ def _check_basins_budget(spec, n_speeds: int, n_states: int, workers: int | None
               help="--speeds: also follow the period-1 orbit by continuation over the range, draw its stable part on the "
                    "fractions and check each of its stable orbits against the attractors found there.")
 @yes_option
-def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, initial, transient, periods, no_early_stop, eps,
+def basins(preset, params_file, sets, speed, speeds, grid, box, samples, width, fixed, batch, seed, initial, transient, periods, no_early_stop, eps,
            lyapunov_periods, stability_id, stability_size, stability_samples, method, rtol, atol, rk4_steps, workers,
            scheduler, dask_mode, out,
            store, resume, overwrite, as_json, quiet, with_branches,
@@ -135,8 +138,12 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
 
     One speed: `--speed W --grid x1=-2:2:101 --grid y1=-2:2:101` (basin
     image, entropy) or `--speed W --samples 500 --box x1=-2:2 --box y1=-2:2`
-    (fractions with their standard error). A range: `--speeds 700:1000:10
-    --samples 500 [--box ...]`, attractors matched from speed to speed.
+    (fractions with their 95 % Wilson intervals). A range: `--speeds
+    700:1000:10 --samples 500 [--box ...]`, attractors matched from speed to
+    speed. Random starts are drawn in batches (--batch) until every
+    fraction's interval is narrower than --width, at most --samples of them
+    (--fixed: exactly --samples); the summary's `sampling` says how many were
+    drawn and whether the width was reached.
     Every start stops as soon as it has settled on an attractor already
     found (at most --transient + --periods revolutions). The run is
     estimated from these before it starts: one over a minute is announced,
@@ -162,6 +169,12 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
             fail("--stability: needs one --speed")
     elif with_branches:
         fail("--branches: follows the period-1 orbit over a speed range; give --speeds START:STOP:STEP, not --speed")
+    if grid:
+        for given, option in ((width is not None, "--width"), (fixed, "--fixed"), (batch is not None, "--batch")):
+            if given:
+                fail(f"{option}: a --grid draws no random starts, so it would be ignored; use --samples N with --box")
+    if fixed and width is not None:
+        fail("--width: --fixed draws exactly --samples starts whatever the widths; give one of --width, --fixed")
     grid_spec = parse_grid(grid) if grid else None
     box_spec = parse_box(box) if box else None
     if not grid_spec:
@@ -193,29 +206,32 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
         except StoreError as exc:
             fail(str(exc))
     solver = solver_from_options(method, rtol, atol, rk4_steps)
+    drawn_width = None if fixed else (BASIN_WIDTH if width is None else width)
+    drawn_batch = BASIN_BATCH if batch is None else batch
     y0 = parse_initial_state(initial, names)
     init = {k.partition("=")[0].strip(): float(y0[names.index(k.partition("=")[0].strip())]) for k in initial}
     if speed_list is None:
         spec = build_spec(BasinsSpec, speed=speed, grid=grid_spec, box=box_spec,
                           samples=0 if samples is None else samples, seed=seed, initial=init, transient=transient,
                           periods=periods, early_stop=not no_early_stop, eps=eps, lyapunov_periods=lyapunov_periods,
-                          solver=solver)
+                          width=drawn_width, batch=drawn_batch, solver=solver)
     else:
         spec = build_spec(FractionsSpec, speeds=speed_list, box=box_spec, samples=samples, seed=seed, initial=init,
-                          transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, solver=solver)
+                          transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, width=drawn_width,
+                          batch=drawn_batch, solver=solver)
         try:  # --eps has no use over a speed range, but a bad one is refused as at one speed
             check_count("eps", eps, 1, high=MAX_EPS, hint=" pixels")
         except ParameterError as exc:
             fail(as_option(exc))
     n_speeds = 1 if speed_list is None else len(speed_list)
     estimate = _check_basins_budget(spec, n_speeds, len(names), workers, bool(scheduler or dask_mode), yes)
-    from ..rotor.basins import rotor_box, rotor_grid
+    from ..rotor.basins import rotor_grid, start_stream
 
     try:  # the starts (known states, inside the bearing wall) before the kernels load
         if speed_list is None and spec.grid:
             rotor_grid(p, spec.grid, spec.initial)
         else:
-            rotor_box(p, spec.box, spec.samples, spec.seed, spec.initial)
+            start_stream(p, spec.box, spec.seed, spec.initial, spec.batch)
     except ParameterError as exc:
         fail(as_option(exc))
     announce_long(estimate)
@@ -266,7 +282,12 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, seed, i
         from ..rotor.basins import category_label
 
         for s in summary.get("results", [summary]):
-            click.echo(f"speed {s['speed']:g} rad/s: {len(s['attractors'])} attractor(s) from {s['starts']} starts "
+            drawn = s.get("sampling")
+            how = ""
+            if drawn and drawn["width"] is not None:
+                how = (f", the widest interval {drawn['widest']:.3f}: width {drawn['width']:g} "
+                       + ("reached" if drawn["width_reached"] else f"not reached within the cap of {drawn['cap']}"))
+            click.echo(f"speed {s['speed']:g} rad/s: {len(s['attractors'])} attractor(s) from {s['starts']} starts{how} "
                        "(fraction [95 % Wilson interval] (starts))")
             for a in s["attractors"]:
                 click.echo(f"  #{a['id']} {category_label(a['regime'], a['period'])}, {a['rub']} rub, whirl {a['whirl']}, "

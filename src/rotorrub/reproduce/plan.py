@@ -79,9 +79,16 @@ class ReproducePlan:
     linear_step: float = 5.0  # the linear rotordynamics' speed grid (Campbell diagram, unbalance response)
     branch_range: tuple[float, float] = (100.0, 2500.0)  # the period-1 branch followed by continuation [rad/s]
     branch_switch: bool = True  # follow the period-doubled branches too
-    basin_samples: int = 100  # random starts per speed and model for the basins of the central claim (0: skipped)
+    basin_samples: int = 400  # the most random starts per speed and model for the basins' claim (0: skipped)
+    basin_width: float = 0.05  # starts drawn until every category's 95 % interval is narrower than this
+    basin_batch: int = 100  # starts per batch (the widths looked at after each)
     basin_step: float = 10.0  # the speed grid the basins' speed set is taken from [rad/s]
     basin_max_speeds: int = 24  # at most this many speeds per bearing
+    basin_transient: int = 500  # revolutions at most before a start must have settled
+    basin_periods: int = 100  # revolutions sampled for a new attractor
+    basin_lyapunov_periods: int = 300  # each non-periodic attractor's exponent
+    basin_slices: int = 4  # speeds (where the models differ most) with a basin slice of each model (0: none)
+    basin_slice_points: int = 25  # points per axis of a slice (disk x1-y1, at rest otherwise)
 
     @property
     def name(self) -> str:
@@ -127,7 +134,9 @@ def make_plan(quick: bool = False, rigid_preset: str | None = None, stator_prese
     ks_full = tuple(10.0 ** (6 + 0.5 * i) for i in range(9))  # 1e6 .. 1e10, two per decade
     if quick:
         return ReproducePlan(True, rigid, stator, linear_step=20.0, branch_range=(200.0, 400.0), branch_switch=False,
-                             basin_samples=0, speed_step=20.0, stiff_step=50.0, assumed_step=50.0,
+                             basin_samples=24, basin_batch=12, basin_max_speeds=2, basin_transient=150,
+                             basin_periods=50, basin_lyapunov_periods=100, basin_slices=2, basin_slice_points=7,
+                             speed_step=20.0, stiff_step=50.0, assumed_step=50.0,
                              max_transient=150, periods=50, lyapunov_periods=100, response_transient=150,
                              response_periods=60, mle_transient=100, mle_periods=200, design_speed_step=300.0,
                              design_ks=(1e6, 1e7, 1e8, 1e9, 1e10), robust_per_range=1, robust_max=2,

@@ -247,27 +247,82 @@ def _claim_cell(cell: dict[str, Any]) -> str:
     return f"{claim_cell(cell)} ({cell['attractors']})"
 
 
+def _starts_cell(cell: dict[str, Any]) -> str:
+    """How many starts a model's cell drew, and whether its intervals reached the stated width."""
+    drawn = cell.get("sampling")
+    if not drawn or drawn.get("width") is None:
+        return f"{cell['starts']} starts"
+    reached = "width reached" if drawn["width_reached"] else f"width not reached (widest {drawn['widest']:.2f})"
+    return f"{cell['starts']} starts, {reached}"
+
+
+def _difference(t: dict[str, Any]) -> str:
+    if t.get("difference") is None:
+        return "-"
+    lo, hi = t["interval"]
+    return f"{t['difference']:+.2f} [{lo:+.2f}, {hi:+.2f}], p = {t['p_holm']:.2g}"
+
+
 def _basin_blocks(bas: dict[str, Any]) -> list[Block]:
-    """The central claim on basins: chaotic basin fractions, rigid stator against stator dynamics."""
+    """The central claim on basins: the fractions of both models, their difference with a test, the verdict."""
     B = Block
     blocks = [B("h2", "The central claim on basins of attraction"),
               B("p", "At each speed where `classify` from rest finds chaos in either model (every 10 rad/s), or where "
-                     "a stable orbit coexists with it, random starts (seeded, the same for both models) are sorted into "
-                     "attractors (`rotorrub basins`); each cell gives the model's chaotic basin fraction and then "
+                     "a stable orbit coexists with it, random starts (disk position x1, y1 in [-1.5, 1.5] h, at rest "
+                     "otherwise; each model its own seeded stream, so the two samples are independent) are sorted "
+                     "into attractors (`rotorrub basins`). Starts are drawn in batches until every category's 95 % "
+                     "Wilson interval is narrower than the stated width, up to a cap; each cell says how many were "
+                     "drawn and whether the width was reached. A cell gives the model's chaotic fraction and then "
                      "every other category its starts fell in (period n, quasi-periodic, unresolved, failed with its "
                      "kind), each with its 95 % Wilson interval [low, high], and the number of attractors in "
-                     "parentheses. A speed where no start settled on an attractor says so: it is not a speed without "
-                     "chaos.")]
+                     "parentheses; a speed where no start settled on an attractor says so: it is not a speed "
+                     "without chaos. The differences are stator dynamics minus rigid stator, with their 95 % "
+                     "Newcombe interval and the p value of the two-sided Fisher exact test (exact at the small and "
+                     "zero counts found here, and conservative), Holm-adjusted over the speeds of the bearing; "
+                     "only differences significant at the family-wise level 0.05 count. Where the model with less "
+                     "chaos is, from rest, at a periodic orbit inside its own chaotic band (a run of non-chaotic "
+                     "labels at most 100 rad/s wide between chaotic ones), the speed is a periodic window of that "
+                     "model, not chaos removed or added. Non-periodic: starts on any attractor that is not a "
+                     "periodic orbit (chaotic or quasi-periodic).")]
     for label, res in bas.items():
         blocks.append(B("h3", f"{label} bearing"))
         if not res.get("speeds"):
             blocks.append(B("p", res["verdict"]))
             continue
         models = [k for k in res["rows"][0] if k != "speed"]
-        rows = [[f"{r['speed']:g}"] + [_claim_cell(r[k]) for k in models] for r in res["rows"]]
+        comp = next(iter(res.get("comparisons", {}).values()), None)
+        if comp is None:  # a findings file written before the test: its rows and verdict as they were
+            rows = [[f"{r['speed']:g}"] + [_claim_cell(r[k]) for k in models] for r in res["rows"]]
+            blocks += [B("table", (["speed [rad/s]"] + [f"{k}: fractions by category (attractors)" for k in models], rows)),
+                       B("p", f"**Verdict:** {res['verdict']}")]
+            continue
+        drawn = res["sampling"]
+        blocks.append(B("p", f"Starts per speed and model: batches of {drawn['batch']} until every 95 % interval is "
+                             f"narrower than {drawn['width']:g}, at most {drawn['cap']} (seed {drawn['seed']})."
+                        if drawn["width"] is not None else
+                        f"Starts per speed and model: exactly {drawn['cap']} (seed {drawn['seed']})."))
+        head = (["speed [rad/s]", "from rest"] + [f"{k}: fractions by category (attractors); starts" for k in models]
+                + ["chaotic: difference [95 %], Holm p", "non-periodic: difference [95 %], Holm p", "outcome"])
+        rows = []
+        for r, c in zip(res["rows"], comp["speeds"], strict=True):
+            rest = " / ".join(str(c["rest"].get(k) or "-") for k in models)
+            rows.append([f"{r['speed']:g}", rest] + [f"{_claim_cell(r[k])}; {_starts_cell(r[k])}" for k in models]
+                        + [_difference(c["chaotic"]), _difference(c["non_periodic"]), c["outcome"]])
         multi = "; ".join(f"{k}: {len(v)} speeds" for k, v in res.get("multi", {}).items())
-        blocks += [B("table", (["speed [rad/s]"] + [f"{k}: fractions by category (attractors)" for k in models], rows)),
-                   B("p", f"More than one attractor: {multi or 'none'}. **Verdict:** {res['verdict']}")]
+        blocks += [B("table", (head, rows)),
+                   B("p", f"**Status of the claim ({label} bearing):** {comp['sentence']}"),
+                   B("p", f"More than one attractor: {multi or 'none'}. Computed in {res.get('wall_s', 0):g} s.")]
+        if res.get("figure"):
+            blocks.append(B("figure", (res["figure"], f"Chaotic (solid) and non-periodic (dashed) basin fractions over "
+                                                      f"speed with their 95 % Wilson bands, both models, over the "
+                                                      f"classify-from-rest labels ({label} bearing); marks: - chaos "
+                                                      "removed, + chaos added, w periodic window (significant)")))
+        sl = res.get("slices") or {}
+        if sl.get("file"):
+            blocks.append(B("figure", (sl["file"], f"Basin slices, disk x1-y1 ({sl['points']} x {sl['points']} starts, "
+                                                   "at rest otherwise), rigid stator (left) beside stator dynamics "
+                                                   f"(right), at {', '.join(f'{w:g}' for w in sl['speeds'])} rad/s, the "
+                                                   f"speeds where the chaotic fractions differ most ({label} bearing)")))
     return blocks
 
 
@@ -320,6 +375,10 @@ def build_blocks(f: dict[str, Any], folder: Path) -> list[Block]:
                    + (f" (uncalibrated presets: {f['central_assumed']['rigid_chaotic']} against "
                       f"{f['central_assumed']['stator_chaotic']} of {f['central_assumed']['speeds']})"
                       if "central_assumed" in f else "") + ".")
+    for label, res in (f.get("basins") or {}).items():
+        comp = next(iter(res.get("comparisons", {}).values()), None)
+        if comp is not None:
+            summary.append(f"The central claim on basins ({label} bearing, section below): {comp['sentence']}")
     summary.append(f"Design answer (stator model, speed x ks map): {design['answer']}"
                    + (f" For the uncalibrated bearing: {f['design_assumed']['answer']}" if "design_assumed" in f else ""))
     verdicts = [p["verdict"] for p in robust["points"]]
@@ -440,7 +499,7 @@ def build_blocks(f: dict[str, Any], folder: Path) -> list[Block]:
         blocks += _branch_blocks(f["branches"])
     if "basins" in f:
         blocks += _basin_blocks(f["basins"])
-    elif f.get("plan", {}).get("quick"):
+    elif f.get("plan", {}).get("quick") and not f.get("plan", {}).get("basin_samples"):
         blocks += [B("h2", "The central claim on basins of attraction"),
                    B("p", "Left out of the quick run (it needs hundreds of trajectories per speed): the full "
                           "`rotorrub reproduce` sorts random starts into attractors at every speed where chaos or a "

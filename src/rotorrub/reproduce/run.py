@@ -123,7 +123,8 @@ class Reproduction:
         self.say(f"periodic orbits: the period-1 branch over {lo:g}-{hi:g} rad/s by continuation, with its bifurcations")
         self._branches()
         if self.plan.basin_samples > 0:
-            self.say(f"basins: {self.plan.basin_samples} random starts per speed where chaos or coexistence was found")
+            self.say(f"basins: random starts until every 95 % interval is narrower than {self.plan.basin_width:g}, at most "
+                     f"{self.plan.basin_samples} per speed and model, where chaos or coexistence was found")
             self._basins()
         self.findings["wall_s"] = round(time.perf_counter() - start, 1)
         self.findings = _json_clean(self.findings)
@@ -409,12 +410,19 @@ class Reproduction:
         return speeds
 
     def _basins(self) -> None:
-        """The central claim on basins: the chaotic basin fraction with a rigid stator against stator dynamics."""
+        """The central claim on basins: rigid stator against stator dynamics, speed by speed, with a test.
+
+        Per bearing: the fractions drawn to the plan's width (at most ``basin_samples`` starts per speed
+        and model), the verdict of :func:`rotorrub.reproduce.verdict.compare_models` with the sweeps'
+        classify-from-rest labels, the fractions over speed in one figure, and basin slices (disk
+        x1-y1, at rest otherwise) at the ``basin_slices`` speeds where the chaotic fractions differ most.
+        """
         from .basins_claim import central_claim_basins
         from ..sweeps import LocalPool
 
+        p = self.plan
         pairs = [("calibrated", "rigid", "stator", self.rigid, self.stator)]
-        if self.plan.assumed_step > 0:
+        if p.assumed_step > 0:
             pairs.append(("uncalibrated", "assumed-rigid", "assumed-stator", load_params("paper-rigid"),
                           load_params("paper-stator")))
         out = {}
@@ -426,13 +434,71 @@ class Reproduction:
                     out[label] = {"speeds": [], "verdict": "no speed with chaos or a coexisting orbit: nothing to compare"}
                     continue
                 t = time.perf_counter()
-                res = central_claim_basins({"rigid stator": rp, "stator dynamics": sp}, speeds,
-                                           samples=self.plan.basin_samples, seed=0, executor=pool)
+                models = {"rigid stator": rp, "stator dynamics": sp}
+                labels = {"rigid stator": self._records(rn), "stator dynamics": self._records(sn)}
+                res = central_claim_basins(models, speeds, samples=p.basin_samples, width=p.basin_width,
+                                           batch=p.basin_batch, seed=0, labels=labels, transient=p.basin_transient,
+                                           periods=p.basin_periods, lyapunov_periods=p.basin_lyapunov_periods,
+                                           executor=pool)
+                res["labels"] = {m: [{k: r[k] for k in ("speed", "regime", "period")} for r in recs]
+                                 for m, recs in labels.items()}
+                res["figure"] = self._basin_fractions_figure(label, res)
+                res["slices"] = self._basin_slices(label, models, res, pool)
                 res["wall_s"] = round(time.perf_counter() - t, 1)
                 out[label] = res
         finally:
             pool.close()
         self.findings["basins"] = out
+
+    def _basin_fractions_figure(self, label: str, res: dict[str, Any]) -> str:
+        """Both models' chaotic and non-periodic fractions over speed with their 95 % bands, over the labels."""
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from ..rotor.plots.basins import plot_fraction_comparison
+
+        name = f"basins-fractions-{label}.png"
+        fig = plot_fraction_comparison(res, f"Basin fractions, rigid stator against stator dynamics ({label} bearing)")
+        save_figure(fig, self.out / name, dpi=REPORT_DPI)
+        plt.close(fig)
+        return name
+
+    def _basin_slices(self, label: str, models: dict[str, Any], res: dict[str, Any], pool) -> dict[str, Any]:
+        """Basin slices (disk x1-y1 over the claim's box, at rest otherwise) of both models, side by side, at
+        the speeds where their chaotic fractions differ most (by the size of the difference)."""
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from ..rotor.basins import rotor_basins
+        from ..rotor.plots.basins import plot_basin_pairs
+        from ..rotor.specs.basins import DEFAULT_BOX
+
+        p = self.plan
+        comp = next(iter(res["comparisons"].values()))
+        ranked = sorted(comp["speeds"], key=lambda r: -abs(r["chaotic"]["difference"] or 0.0))
+        chosen = sorted(r["speed"] for r in ranked[: p.basin_slices])
+        if not chosen:
+            return {"speeds": [], "file": None}
+        n = p.basin_slice_points
+        grid = {k: (lo, hi, n) for k, (lo, hi) in DEFAULT_BOX.items()}
+        results = {m: [rotor_basins(params, w, grid=grid, transient=p.basin_transient, periods=p.basin_periods,
+                                    lyapunov_periods=p.basin_lyapunov_periods, executor=pool) for w in chosen]
+                   for m, params in models.items()}
+        name = f"basins-slices-{label}.png"
+        fig = plot_basin_pairs(results, f"Basin slices, disk x1-y1 at rest otherwise ({label} bearing)")
+        save_figure(fig, self.out / name, dpi=REPORT_DPI)
+        plt.close(fig)
+        def brief(r) -> dict[str, Any]:
+            s = r.summary()
+            return {"speed": r.speed, "unresolved": s["unresolved"]["fraction"], "failed": s["failed"]["fraction"],
+                    "attractors": [{k: a[k] for k in ("id", "regime", "period", "fraction")} for a in s["attractors"]]}
+
+        fractions = {m: [brief(r) for r in rs] for m, rs in results.items()}
+        return {"speeds": chosen, "points": n, "file": name, "fractions": fractions}
 
 
 def robustness_verdict(labels: list[str]) -> str:

@@ -34,19 +34,25 @@ from ..dynamics.basins import (
     Entropy,
     Fraction,
     MapperSettings,
+    Sampling,
     assign,
+    assign_in_batches,
+    attractor_counts,
     basin_entropy,
     basin_fractions,
-    box_starts,
+    batch_starts,
     continue_fractions,
     grid_starts,
     perturbed_starts,
     stability,
     status_counts,
+    stream_starts,
 )
 from ..dynamics.integrate import Solver
 from .specs import default_solver
 from .specs.basins import (
+    BASIN_BATCH,
+    BASIN_WIDTH,
     BASIN_EPS,
     BASIN_LYAPUNOV_PERIODS,
     BASIN_PERIODS,
@@ -149,20 +155,49 @@ def rotor_grid(params: Params, grid: Mapping[str, tuple[float, float, int]],
     return starts, tuple(names), values
 
 
-def rotor_box(params: Params, box: Mapping[str, tuple[float, float]], samples: int, seed: int | None,
-              initial: Mapping[str, float] | None = None) -> np.ndarray:
-    """``samples`` starts uniform in ``{state: (lo, hi)}`` (seeded), the others from ``initial`` / at rest."""
-    samples = check_samples(samples)
+@dataclass(frozen=True)
+class StartStream:
+    """Batch ``k`` of the random starts in a box: ``StartStream(...)(k)``, ``batch`` states uniform in the
+    ``spans`` ((state index, lo, hi), ...), the others from ``base``, pinned states held; a function of
+    ``seed`` and ``k`` only (:func:`rotorrub.dynamics.basins.batch_starts`)."""
+
+    params: Params
+    base: np.ndarray
+    spans: tuple[tuple[int, float, float], ...]
+    batch: int
+    seed: int
+
+    def __call__(self, k: int) -> np.ndarray:
+        starts = batch_starts(self.base, self.spans, self.batch, self.seed, k)
+        return rotor_model(self.params).hold_pinned(starts, self.params.bearing)
+
+
+def start_stream(params: Params, box: Mapping[str, tuple[float, float]], seed: int | None,
+                 initial: Mapping[str, float] | None = None, batch: int = BASIN_BATCH) -> StartStream:
+    """The stream of random starts uniform in ``{state: (lo, hi)}`` (the others from ``initial`` / at rest).
+
+    ``seed`` None draws fresh entropy once (the stream is then fixed for the run). Raises ParameterError
+    for an unknown or repeated state or a box reaching the bearing wall (naming ``box`` / ``initial``).
+    """
     box = check_box(box)
     initial = check_initial(initial, box)
-    spans = [(_index(params, name, "box"), lo, hi) for name, (lo, hi) in box.items()]
+    spans = tuple((_index(params, name, "box"), lo, hi) for name, (lo, hi) in box.items())
     base = base_state(params, initial)
     # The box's far corner decides whether any start can cross the wall (a random draw might miss it).
     corner = base.copy()
     for i, lo, hi in spans:
         corner[i] = max(abs(lo), abs(hi))
     check_starts(params, corner[None, :], "box")
-    return rotor_model(params).hold_pinned(box_starts(base, spans, samples, seed), params.bearing)
+    entropy = int(np.random.SeedSequence().entropy) if seed is None else int(seed)
+    return StartStream(params, base, spans, int(batch), entropy)
+
+
+def rotor_box(params: Params, box: Mapping[str, tuple[float, float]], samples: int, seed: int | None,
+              initial: Mapping[str, float] | None = None, batch: int = BASIN_BATCH) -> np.ndarray:
+    """The first ``samples`` starts of :func:`start_stream` (what a run of exactly ``samples`` starts draws)."""
+    samples = check_samples(samples)
+    stream = start_stream(params, box, seed, initial, batch)
+    return stream_starts(stream, Sampling(samples, None, int(batch)), samples)
 
 
 # ---- describing an attractor -----------------------------------------------------
@@ -213,6 +248,58 @@ def category_label(regime: str | None, period: int | None) -> str:
     return f"period-{period}" if regime == "period-n" and period else str(regime)
 
 
+def is_periodic(regime: str | None) -> bool:
+    """Whether an attractor's regime is a periodic orbit (``period-n``); every other settled one is non-periodic."""
+    return regime == "period-n"
+
+
+class Described:
+    """Each attractor of one speed described once (:func:`describe`), and the shares the drawing counts.
+
+    Keyed by the attractor object, whose id may change when it is matched over speed; the object is
+    held, so its key stays its own.
+    """
+
+    def __init__(self, params: Params, speed: float, solver: Solver, lyapunov_periods: int) -> None:
+        self.params, self.speed, self.solver, self.lyapunov_periods = params, float(speed), solver, lyapunov_periods
+        self._cache: dict[int, tuple[Attractor, dict[str, Any]]] = {}
+
+    def __call__(self, attractor: Attractor) -> dict[str, Any]:
+        """Its description, with its current id."""
+        key = id(attractor)
+        if key not in self._cache:
+            self._cache[key] = (attractor, describe(self.params, self.speed, attractor, solver=self.solver,
+                                                    lyapunov_periods=self.lyapunov_periods))
+        return {**self._cache[key][1], "id": attractor.id}
+
+    def counts(self, labels: np.ndarray, attractors: Sequence[Attractor]) -> list[int]:
+        """The shares whose intervals the drawing narrows: each attractor's, unresolved, failed
+        (:func:`rotorrub.dynamics.basins.attractor_counts`), then each category's (:func:`category_counts`),
+        the non-periodic attractors' together among them. Only attractors some start reached are described."""
+        labels = np.asarray(labels).ravel()
+        reached = [a for a in attractors if np.any(labels == a.id)]
+        groups = category_counts(labels, reached, [self(a) for a in reached])
+        return attractor_counts(labels, attractors) + list(groups.values())
+
+
+def category_counts(labels: np.ndarray, attractors: Sequence[Attractor],
+                    descriptions: Sequence[Mapping[str, Any]]) -> dict[str, int]:
+    """Starts per category of attractor (:func:`category_label`: ``period-3``, ``chaotic``, ...) and
+    ``non-periodic``: those on any attractor that is not a periodic orbit (chaotic, quasi-periodic or an
+    undecided cloud). Unresolved and failed starts are in none of them."""
+    labels = np.asarray(labels).ravel()
+    out: dict[str, int] = {}
+    non_periodic = 0
+    for a, d in zip(attractors, descriptions, strict=True):
+        c = int(np.sum(labels == a.id))
+        key = category_label(d["regime"], d["period"])
+        out[key] = out.get(key, 0) + c
+        if not is_periodic(d["regime"]) and d["regime"] != "failed":
+            non_periodic += c
+    out["non-periodic"] = non_periodic
+    return out
+
+
 # ---- one speed -----------------------------------------------------------------------
 
 
@@ -245,6 +332,12 @@ class BasinsResult:
         return self.assignment.labels
 
     @property
+    def sampled(self) -> Any:
+        """How the random starts were drawn (:class:`rotorrub.dynamics.basins.Sampled`: starts, batches,
+        the widest interval, whether the width was reached); None on a grid."""
+        return self.assignment.sampled
+
+    @property
     def image(self) -> np.ndarray | None:
         """Labels on the grid, shape of the grid axes (None for random starts)."""
         if not self.grid_axes:
@@ -268,7 +361,11 @@ class BasinsResult:
         ``failed``; these two are objects like an attractor's share
         (:func:`share_json`), ``failed`` with the integrator ``status`` and
         the ``kind`` (:func:`rotorrub.rotor.simulation.failure_kind`) counted.
-        All the fractions sum to 1.
+        All the fractions sum to 1. ``sampling`` (random starts; None on a
+        grid): ``starts``, ``batches``, ``cap``, ``width`` (None: a fixed
+        number), ``widest`` (the widest 95 % interval of the shares counted:
+        each attractor, each category, unresolved, failed) and
+        ``width_reached`` (None when fixed).
         """
         from .simulation import failure_kind
 
@@ -306,6 +403,7 @@ class BasinsResult:
             "unresolved": share_json(fr[UNRESOLVED]),
             "failed": failed,
             "entropy": ent,
+            "sampling": None if self.sampled is None else self.sampled.summary(),
         }
 
     def to_dataset(self) -> xr.Dataset:
@@ -350,6 +448,7 @@ class BasinsResult:
                 "summary_json": json.dumps(self.summary()),
                 "descriptions_json": json.dumps(self.descriptions),
                 "mapper_json": json.dumps(self.settings.__dict__),
+                "sampling_json": json.dumps(None if self.sampled is None else self.sampled.summary()),
                 "seed": -1 if self.seed is None else int(self.seed),
                 **provenance_attrs(self.params, self.solver),
             },
@@ -392,12 +491,16 @@ def rotor_basins(
     eps: int = BASIN_EPS,
     solver: Solver | None = None,
     lyapunov_periods: int = BASIN_LYAPUNOV_PERIODS,
+    width: float | None = BASIN_WIDTH,
+    batch: int = BASIN_BATCH,
     executor: Any | None = None,
     progress: Progress = None,
     known: list[Attractor] | None = None,
 ) -> BasinsResult:
     """Basins of the rotor at ``speed`` [rad/s]: on a ``grid`` ({state: (lo, hi, n)}) or
-    ``samples`` random starts in a ``box`` ({state: (lo, hi)}, ``seed``).
+    random starts in a ``box`` ({state: (lo, hi)}, ``seed``), drawn in batches of ``batch`` until every
+    fraction's 95 % interval (each attractor, each category, unresolved, failed) is narrower than
+    ``width``, at most ``samples`` (``width`` None: exactly ``samples``; :mod:`rotorrub.dynamics.basins.sampling`).
 
     Every start is followed until it settles on an attractor (early stop,
     :mod:`rotorrub.dynamics.basins.mapper`) or for at most ``transient + periods``
@@ -409,7 +512,8 @@ def rotor_basins(
     """
     params = check_params(params, "rotor_basins")
     spec = BasinsSpec(speed=speed, grid=grid, box=box, samples=samples, seed=seed, initial=initial, transient=transient,
-                      periods=periods, early_stop=early_stop, eps=eps, lyapunov_periods=lyapunov_periods, solver=solver)
+                      periods=periods, early_stop=early_stop, eps=eps, lyapunov_periods=lyapunov_periods, width=width,
+                      batch=batch, solver=solver)
     return run_basins(params, spec, executor=executor, progress=progress, known=known)
 
 
@@ -425,19 +529,25 @@ def run_basins(params: Params, spec: BasinsSpec, *, executor: Any | None = None,
     settings = _settings(spec.transient, spec.periods, spec.early_stop)
     names: tuple[str, ...] = ()
     axes: list[np.ndarray] = []
+    described = Described(params, spec.speed, spec.solver, spec.lyapunov_periods)
     if spec.grid is not None:
         starts, names, axes = rotor_grid(params, spec.grid, spec.initial)
+        with Reporter(progress, len(starts), "basins", "start") as report:
+            res = assign(RotorMap(params, spec.speed), spec.solver, starts, settings, known=known, executor=executor,
+                         progress=report.advance)
     else:
-        starts = rotor_box(params, spec.box or {}, spec.samples, spec.seed, spec.initial)
-    with Reporter(progress, len(starts), "basins", "start") as report:
-        res = assign(RotorMap(params, spec.speed), spec.solver, starts, settings, known=known, executor=executor,
-                     progress=report.advance)
+        stream = start_stream(params, spec.box or {}, spec.seed, spec.initial, spec.batch)
+        with Reporter(progress, spec.samples, "basins", "start") as report:
+            res = assign_in_batches(RotorMap(params, spec.speed), spec.solver, stream,
+                                    Sampling(spec.samples, spec.width, spec.batch), settings, known=known,
+                                    executor=executor, progress=report.advance, counts=described.counts)
+        starts = res.starts
     return _finish(params, spec.speed, starts, res, settings, spec.solver, names, axes, spec.eps, spec.seed, spec.box,
-                   spec.lyapunov_periods)
+                   described)
 
 
-def _finish(params, speed, starts, res, settings, solver, names, axes, eps, seed, box, lyapunov_periods) -> BasinsResult:
-    descriptions = [describe(params, speed, a, solver=solver, lyapunov_periods=lyapunov_periods) for a in res.attractors]
+def _finish(params, speed, starts, res, settings, solver, names, axes, eps, seed, box, described: Described) -> BasinsResult:
+    descriptions = [described(a) for a in res.attractors]
     entropy = None
     if len(axes) == 2 and min(v.size for v in axes) >= eps:
         entropy = basin_entropy(res.labels.reshape(axes[0].size, axes[1].size), eps)
@@ -525,13 +635,19 @@ def rotor_fractions(
     solver: Solver | None = None,
     lyapunov_periods: int = BASIN_LYAPUNOV_PERIODS,
     threshold: float = FRACTION_THRESHOLD,
+    width: float | None = BASIN_WIDTH,
+    batch: int = BASIN_BATCH,
     executor: Any | None = None,
     progress: Progress = None,
     store: str | os.PathLike | None = None,
     resume: bool = False,
     overwrite: bool = False,
 ) -> FractionsResult:
-    """Basin fractions at each of ``speeds`` [rad/s], the same random starts at every speed.
+    """Basin fractions at each of ``speeds`` [rad/s], random starts from one stream at every speed.
+
+    Each speed draws batches of ``batch`` starts (the same states at every speed, batch ``k`` a function
+    of ``seed`` and ``k``) until every fraction's 95 % interval is narrower than ``width``, at most
+    ``samples`` (``width`` None: exactly ``samples``), so one speed may have more starts than another.
 
     Attractors are seeded from the previous speed's and matched to them by
     the distance of their Poincare sets (:func:`rotorrub.dynamics.basins.continue_fractions`),
@@ -548,7 +664,7 @@ def rotor_fractions(
     params = check_params(params, "rotor_fractions")
     spec = FractionsSpec(speeds=tuple(np.ravel(speeds)), box=box, samples=samples, seed=seed, initial=initial,
                          transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, threshold=threshold,
-                         solver=solver)
+                         width=width, batch=batch, solver=solver)
     return run_fractions(params, spec, executor=executor, progress=progress, store=store, resume=resume,
                          overwrite=overwrite)
 
@@ -576,27 +692,35 @@ def _run_fractions(params: Params, spec: FractionsSpec, executor, progress, stor
     speeds = np.array(spec.speeds)
     box, samples, seed, initial, solver = spec.box, spec.samples, spec.seed, spec.initial, spec.solver
     settings = _settings(spec.transient, spec.periods, True)
-    starts = rotor_box(params, box, samples, seed, initial)
+    stream = start_stream(params, box, seed, initial, spec.batch)
+    sampling = Sampling(samples, spec.width, spec.batch)
     fingerprint = {"speeds": [float(v) for v in speeds], "box": {k: list(v) for k, v in box.items()},
-                   "samples": int(samples), "seed": seed, "initial": dict(initial or {}), "mapper": settings.__dict__,
+                   "samples": int(samples), "width": spec.width, "batch": int(spec.batch), "seed": seed, "initial": dict(initial or {}), "mapper": settings.__dict__,
                    "lyapunov_periods": int(spec.lyapunov_periods), "threshold": float(spec.threshold),
                    "parameters": params.to_dict(), "solver": _describe_solver(solver)}
     results: list[BasinsResult] = []
     if store is not None:
-        results = _open_fractions(store, fingerprint, resume, overwrite, say, params, starts, settings, solver, seed, box)
+        results = _open_fractions(store, fingerprint, resume, overwrite, say, params, settings, solver, seed, box)
     done = len(results)
+    described: dict[float, Described] = {}
+
+    def counts(value: float):
+        described[float(value)] = Described(params, float(value), solver, spec.lyapunov_periods)
+        return described[float(value)].counts
 
     def finish(step) -> None:
-        r = _finish(params, step.value, starts, step.assignment, settings, solver, (), [], BASIN_EPS, seed, box,
-                    spec.lyapunov_periods)
+        r = _finish(params, step.value, step.assignment.starts, step.assignment, settings, solver, (), [], BASIN_EPS,
+                    seed, box, described.pop(float(step.value)))
         results.append(r)
+        report.update(samples * len(results))  # a speed that reached its width early counts as done
         if store is not None:
             _write_step(store, len(results) - 1, r)
 
     previous = [Attractor(a.points.copy(), a.period, a.tol, a.scale, a.id) for a in results[-1].attractors] if results else None
     next_id = 1 + max((a.id for r in results for a in r.attractors), default=0)
-    with Reporter(progress, len(starts) * len(speeds), "basins", "start", initial=len(starts) * done) as report:
-        continue_fractions(None, speeds[done:], solver, starts, settings, executor=executor, progress=report.advance,
+    with Reporter(progress, samples * len(speeds), "basins", "start", initial=samples * done) as report:
+        continue_fractions(None, speeds[done:], solver, stream, settings, sampling=sampling, counts=counts,
+                           executor=executor, progress=report.advance,
                            system_factory=lambda v: RotorMap(params, float(v)), threshold=spec.threshold,
                            previous=previous, next_id=next_id, on_step=finish)
     return FractionsResult(params=params, speeds=speeds, results=results)
@@ -612,7 +736,7 @@ def _step_group(index: int) -> str:
     return f"speed_{index:04d}"
 
 
-def _open_fractions(store, fingerprint: dict, resume: bool, overwrite: bool, say, params, starts, settings, solver, seed,
+def _open_fractions(store, fingerprint: dict, resume: bool, overwrite: bool, say, params, settings, solver, seed,
                     box) -> list[BasinsResult]:
     """Create the store (:class:`rotorrub.files.stores.Store`, one group per speed) or read its finished, verified speeds."""
     from .datasets import provenance_attrs
@@ -634,7 +758,7 @@ def _open_fractions(store, fingerprint: dict, resume: bool, overwrite: bool, say
 
     # Each speed continues from the one before, so a damaged speed is computed again with every speed after it.
     finished = target.finished_groups(root, _step_group, damaged)
-    return [_read_step(path, i, params, starts, settings, solver, seed, box) for i in range(finished)]
+    return [_read_step(path, i, params, settings, solver, seed, box) for i in range(finished)]
 
 
 def _write_step(store, index: int, r: BasinsResult) -> None:
@@ -643,9 +767,11 @@ def _write_step(store, index: int, r: BasinsResult) -> None:
     Store(Path(store), "fractions").append_group(_step_group(index), index, r.to_dataset())
 
 
-def _read_step(path: str, index: int, params, starts, settings, solver, seed, box) -> BasinsResult:
+def _read_step(path: str, index: int, params, settings, solver, seed, box) -> BasinsResult:
+    """One stored speed: its starts, labels, attractors and descriptions as written, and how its starts were drawn."""
     import xarray as xr
 
+    from ..dynamics.basins import Sampled
     from ..dynamics.system import STATUS_NAMES
 
     ds = xr.open_zarr(path, group=_step_group(index), consolidated=False).load()
@@ -658,8 +784,15 @@ def _read_step(path: str, index: int, params, starts, settings, solver, seed, bo
         atts.append(Attractor(pts, int(ds["attractor_period"].values[k]), settings.tol, settings.scale, int(aid),
                               bool(torus[k])))
     status = np.array([STATUS_NAMES.get(int(c), "not-computed") for c in ds["status"].values.ravel()], dtype=object)
+    starts = ds["start_state"].values.reshape(-1, ds.sizes["state"])
+    # A store written before the starts were drawn to a width has no record of it: a fixed number.
+    drawn = json.loads(ds.attrs.get("sampling_json", "null"))
+    sampled = None if drawn is None else Sampled(drawn["starts"], drawn["batches"], drawn["width"],
+                                                 math.nan if drawn["widest"] is None else drawn["widest"],
+                                                 drawn["width_reached"], drawn["cap"])
     res = Assignment(labels=ds["label"].values.ravel().astype(np.int64), status=status,
-                     periods=ds["revolutions"].values.ravel().astype(np.int64), attractors=atts)
+                     periods=ds["revolutions"].values.ravel().astype(np.int64), attractors=atts, starts=starts,
+                     sampled=sampled)
     return BasinsResult(params=params, speed=float(ds.attrs["speed"]), starts=starts, assignment=res,
                        descriptions=json.loads(ds.attrs["descriptions_json"]), settings=settings, solver=solver,
                        seed=seed, box=dict(box) if box else None)

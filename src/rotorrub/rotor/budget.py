@@ -177,7 +177,8 @@ ORBIT_START_TRANSIENT = 500  # revolutions from rest before shooting, at most (r
 def basins_estimate(starts: int, speeds: int, transient: int, periods: int, lyapunov_periods: int, n_states: int,
                     cores: int) -> Estimate:
     """Basins: every start of every speed may run its ``transient + periods`` revolutions (the early stop
-    only shortens that), and :data:`BASIN_ATTRACTORS` attractors per speed are described (a simulation and
+    only shortens that; ``starts`` is the cap where starts are drawn until a stated width, which may stop
+    the drawing sooner, never later), and :data:`BASIN_ATTRACTORS` attractors per speed are described (a simulation and
     an exponent over ``lyapunov_periods``). Memory: the starts, their labels, status and revolution counts
     of every speed kept, and one start's ``transient + periods`` samples per core, twice over."""
     per_start = float(transient) + float(periods)

@@ -7,6 +7,7 @@ is :mod:`rotorrub.rotor.basins`.
 * :mod:`.attractors`: attractors as samples of their Poincare sets; matching, merging, distances.
 * :mod:`.mapper`: following starts until they settle on an attractor (with the early stop).
 * :mod:`.measures`: grids and boxes of starts, fractions, basin entropy, basin stability.
+* :mod:`.sampling`: random starts in batches until every fraction is known to a stated width.
 * :mod:`.continuation`: fractions along a parameter, attractors matched from one value to the next.
 """
 
@@ -25,8 +26,21 @@ from .measures import (
     status_counts,
     wilson_interval,
 )
+from .sampling import (
+    DEFAULT_BATCH,
+    DEFAULT_WIDTH,
+    Sampled,
+    Sampling,
+    assign_in_batches,
+    attractor_counts,
+    batch_starts,
+    stream_starts,
+    widest_interval,
+)
 
 __all__ = [
+    "DEFAULT_BATCH", "DEFAULT_WIDTH", "Sampled", "Sampling", "assign_in_batches", "attractor_counts", "batch_starts",
+    "stream_starts", "widest_interval",
     "FAILED", "UNRESOLVED", "Assignment", "Attractor", "Entropy", "Fraction", "MapperSettings", "ParameterStep",
     "SampledFlow", "assign", "basin_entropy", "basin_fractions", "box_starts", "continue_fractions", "follow", "grid_starts",
     "match_attractors", "perturbed_starts", "sampled_system", "set_distance", "stability", "status_counts", "wilson_interval",

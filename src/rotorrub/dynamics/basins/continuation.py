@@ -15,7 +15,7 @@ new id (it appears here); a previous id without a partner has disappeared.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -26,6 +26,7 @@ from .attractors import Attractor, match_attractors, set_distance
 if TYPE_CHECKING:
     from ..system import System  # typing only: the system module compiles its defaults on import
 from .mapper import Assignment, MapperSettings, assign
+from .sampling import Counts, Sampling, assign_in_batches
 
 SEEDS_PER_ATTRACTOR = 3
 
@@ -42,9 +43,11 @@ def continue_fractions(
     make_system: Callable[[float], System],
     values: Sequence[float],
     solver: Solver,
-    starts: np.ndarray,
+    starts: np.ndarray | Callable[[int], np.ndarray],
     settings: MapperSettings | None = None,
     *,
+    sampling: Sampling | None = None,
+    counts: Callable[[float], Counts] | None = None,
     threshold: float = 0.25,
     seeded: bool = True,
     executor: Any | None = None,
@@ -62,6 +65,13 @@ def continue_fractions(
     stored values, pass the last stored value's attractors as ``previous``
     and one more than the largest id used so far as ``next_id``.
     ``on_step`` is called with each finished value (e.g. to store it).
+
+    With ``sampling`` (:class:`.sampling.Sampling`), ``starts`` is the
+    stream ``draw(k)`` of batches and each value draws from its start
+    until its fractions are known to the stated width
+    (:func:`.sampling.assign_in_batches`; ``counts(value)`` the shares
+    counted there), so the number of starts may differ from one value to
+    the next; each step's ``assignment.starts`` holds those it drew.
     """
     settings = settings or MapperSettings()
     steps: list[ParameterStep] = []
@@ -75,7 +85,11 @@ def continue_fractions(
             reps = [a.representative(SEEDS_PER_ATTRACTOR) for a in previous]
             seeds = np.concatenate(reps)
             owners = np.concatenate([np.full(r.shape[0], i) for i, r in enumerate(reps)])
-        res = assign(factory, solver, starts, settings, seeds=seeds, executor=executor, progress=progress)
+        if sampling is None:
+            res = assign(factory, solver, starts, settings, seeds=seeds, executor=executor, progress=progress)
+        else:
+            res = assign_in_batches(factory, solver, starts, sampling, settings, seeds=seeds, executor=executor,
+                                    progress=progress, counts=None if counts is None else counts(value))
         # Attractors found only by seeds that no start reached are dropped: not an attractor of this ensemble.
         reached = [a for a in res.attractors if np.any(res.labels == a.id)]
         pairs = _pair(previous, reached, owners, res.seed_labels, threshold)
@@ -90,7 +104,8 @@ def continue_fractions(
         labels = np.array([relabel.get(int(v), int(v)) if v > 0 else int(v) for v in res.labels], dtype=np.int64)
         for att in reached:
             att.id = relabel[att.id]
-        res = Assignment(labels=labels, status=res.status, periods=res.periods, attractors=sorted(reached, key=lambda a: a.id))
+        res = replace(res, labels=labels, attractors=sorted(reached, key=lambda a: a.id),
+                      seed_labels=np.zeros(0, dtype=np.int64))
         steps.append(ParameterStep(float(value), res))
         if on_step is not None:
             on_step(steps[-1])

@@ -281,7 +281,10 @@ class Assignment:
     ``labels[i]``: the id (1, 2, ...) of the attractor start ``i`` reached,
     :data:`UNRESOLVED` or :data:`FAILED`; ``status[i]`` the integrator's
     status; ``periods[i]`` the sampling periods integrated for it.
-    ``attractors`` by id order.
+    ``attractors`` by id order. Filled in by
+    :func:`.sampling.assign_in_batches` (None otherwise): ``starts`` the
+    states drawn, ``sampled`` how many and whether the width was reached
+    (a :class:`.sampling.Sampled`).
     """
 
     labels: np.ndarray
@@ -289,6 +292,8 @@ class Assignment:
     periods: np.ndarray
     attractors: list[Attractor] = field(default_factory=list)
     seed_labels: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    starts: np.ndarray | None = None
+    sampled: Any = None
 
     @property
     def ids(self) -> list[int]:

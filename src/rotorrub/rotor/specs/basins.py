@@ -28,6 +28,8 @@ BASIN_EPS = 5  # box size [pixels] of the basin entropy (2-D grid)
 MAX_EPS = 100_000  # no basin image is wider than this many pixels
 FRACTION_THRESHOLD = 0.25  # match distance of attractors from one speed to the next (rotorrub.dynamics.basins.continue_fractions)
 FRACTIONS_SEED = 0  # seed of the random starts over speed
+BASIN_WIDTH = 0.05  # random starts drawn until every 95 % interval is narrower than this (rotorrub.dynamics.basins.sampling)
+BASIN_BATCH = 100  # random starts per batch: the widths are looked at after each
 DEFAULT_BOX = {"x1": (-1.5, 1.5), "y1": (-1.5, 1.5)}  # random starts' box when none is given (disk position / h)
 
 
@@ -36,6 +38,7 @@ DEFAULT_BOX = {"x1": (-1.5, 1.5), "y1": (-1.5, 1.5)}  # random starts' box when 
 MAX_START = 1e3
 # Seeds are stored as 64-bit integers (a store's attributes, the JSON).
 MAX_SEED = 2**63 - 1
+MAX_BATCH = 10_000_000  # starts in one batch: as many as a run may have (the budget refuses more long before)
 
 
 def _span(field_name: str, key: str, lo: Any, hi: Any) -> tuple[float, float]:
@@ -88,6 +91,21 @@ def check_samples(samples: object) -> int:
     return int(samples)
 
 
+def check_width(width: object) -> float | None:
+    """The stated width of the 95 % intervals: None (a fixed number of starts) or a share in (0, 1)."""
+    if width is None:
+        return None
+    w = check_positive("width", width)
+    if not w < 1.0:
+        raise ParameterError(f"width: must be < 1 (the full width of a 95 % interval of a share), got {width!r}")
+    return w
+
+
+def check_batch(batch: object) -> int:
+    """Starts per batch of the drawing: an integer >= 1."""
+    return check_count("batch", batch, 1, high=MAX_BATCH, hint=" start(s)")
+
+
 def check_initial(initial: Mapping[str, float] | None, axes: Mapping[str, Any]) -> dict[str, float]:
     """The states not varied: finite values, none also an axis of the grid or box."""
     out = {}
@@ -117,6 +135,8 @@ def _check_run(spec: BasinsSpec | FractionsSpec) -> None:
     set_(spec, "periods", check_count("periods", spec.periods, 2))
     set_(spec, "lyapunov_periods", check_lyapunov_periods(spec.lyapunov_periods, allow_off=True))
     set_(spec, "seed", check_seed(spec.seed))
+    set_(spec, "width", check_width(spec.width))
+    set_(spec, "batch", check_batch(spec.batch))
     if spec.solver is None:
         set_(spec, "solver", default_solver())
 
@@ -126,8 +146,10 @@ class BasinsSpec:
     """Basins of the attractors at one ``speed`` [rad/s].
 
     Starts on a ``grid`` (``{state: (lo, hi, n)}``, n points from lo to hi)
-    or ``samples`` random starts uniform in a ``box`` (``{state: (lo, hi)}``,
-    drawn with ``seed``); ``initial`` sets the states not varied (default at
+    or random starts uniform in a ``box`` (``{state: (lo, hi)}``, drawn with
+    ``seed`` in batches of ``batch``) until every fraction's 95 % interval is
+    narrower than ``width``, at most ``samples`` starts (``width`` None:
+    exactly ``samples``; :mod:`rotorrub.dynamics.basins.sampling`); ``initial`` sets the states not varied (default at
     rest, centred). Every start runs until it settles on an attractor
     (``early_stop``) or for at most ``transient + periods`` revolutions;
     each non-periodic attractor gets an exponent over ``lyapunov_periods``
@@ -146,6 +168,8 @@ class BasinsSpec:
     early_stop: bool = True
     eps: int = BASIN_EPS
     lyapunov_periods: int = BASIN_LYAPUNOV_PERIODS
+    width: float | None = BASIN_WIDTH
+    batch: int = BASIN_BATCH
     solver: Solver | None = None
 
     def __post_init__(self) -> None:
@@ -168,7 +192,12 @@ class BasinsSpec:
 
 @dataclass(frozen=True, kw_only=True)
 class FractionsSpec:
-    """Basin fractions at each of ``speeds`` [rad/s], the same ``samples`` random starts in ``box`` at every speed.
+    """Basin fractions at each of ``speeds`` [rad/s], random starts in ``box`` from one stream at every speed.
+
+    Each speed draws the stream's batches (``seed``, ``batch``) until its
+    fractions' 95 % intervals are narrower than ``width``, at most
+    ``samples`` starts (``width`` None: exactly ``samples``), so every speed
+    starts from the same states and may go further than another.
 
     Attractors are matched from one speed to the next when their Poincare
     sets lie within ``threshold`` (:func:`rotorrub.dynamics.basins.continue_fractions`).
@@ -184,6 +213,8 @@ class FractionsSpec:
     periods: int = BASIN_PERIODS
     lyapunov_periods: int = BASIN_LYAPUNOV_PERIODS
     threshold: float = FRACTION_THRESHOLD
+    width: float | None = BASIN_WIDTH
+    batch: int = BASIN_BATCH
     solver: Solver | None = None
 
     def __post_init__(self) -> None:
