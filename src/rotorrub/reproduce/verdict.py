@@ -196,7 +196,8 @@ def compare_models(rows: Sequence[Mapping[str, Any]], base: str, other: str, *,
     verb = {"holds": "holds", "holds only in part": "holds only in part", "contradicted": "is contradicted",
             "not shown": "is not shown"}[status]
     speeds_word = "speed" if n == 1 else "speeds"
-    sentence = (f"{other} against {base}: the claim {verb} on these {n} {speeds_word}; chaos removed at {named(removed)}"
+    where = "this speed" if n == 1 else f"these {n} speeds"
+    sentence = (f"{other} against {base}: the claim {verb} on {where}; chaos removed at {named(removed)}"
                 + (f", of which {len(into_periodic)} also lose non-periodic motion" if removed else "")
                 + f"; chaos added at {named(added)}; a periodic window of one model at "
                 + (", ".join(f"{named(v)} of the {m}" for m, v in windows.items() if v) or "0")
