@@ -9,6 +9,7 @@ from pathlib import Path
 import numba as nb
 import numpy as np
 import pytest
+from shared_checks import same_assignment
 
 from rotorrub.dynamics.basins import (
     FAILED,
@@ -21,7 +22,6 @@ from rotorrub.dynamics.basins import (
     continue_fractions,
     grid_starts,
     perturbed_starts,
-    set_distance,
     stability,
     status_counts,
 )
@@ -242,7 +242,7 @@ def test_two_tori_are_two_quasi_periodic_attractors_with_and_without_the_early_s
         assert np.array_equal([side[int(v)] for v in res.labels], np.sign(starts[:, 2]))  # each start to its own torus
         fr = basin_fractions(res.labels, res.ids)
         assert fr[UNRESOLVED].count == 0 and fr[FAILED].count == 0
-    assert _same_assignment(early, full)
+    assert same_assignment(early, full)
     assert early.periods.mean() < full.periods.mean() / 3  # later starts stop early on the known torus
 
 
@@ -266,16 +266,6 @@ def test_the_torus_test_tells_an_invariant_circle_from_a_thin_strange_attractor(
 
 
 
-def _same_assignment(a, b) -> bool:
-    """Labels equal once attractor ids are paired by the distance of their Poincare sets."""
-    pair = {}
-    for x in a.attractors:
-        d = {y.id: set_distance(x, y) for y in b.attractors}
-        best = min(d, key=d.get)
-        assert d[best] < 1e-3
-        pair[x.id] = best
-    mapped = np.array([pair.get(int(v), int(v)) for v in a.labels])
-    return bool(np.array_equal(mapped, b.labels))
 
 
 
@@ -287,7 +277,7 @@ def test_early_stop_never_changes_the_assignment(system, span, n):
     full = assign(system, SOLVER, starts, MapperSettings(early_stop=False))
     assert np.all(full.periods == 600)
     assert len(early.attractors) == len(full.attractors)
-    assert _same_assignment(early, full)
+    assert same_assignment(early, full)
     assert early.periods.sum() < full.periods.sum() / 3
 
 

@@ -8,6 +8,7 @@ import math
 import numba as nb
 import numpy as np
 import pytest
+from shared_checks import capped
 from scipy.integrate import solve_ivp
 
 from rotorrub.dynamics.integrate import RK4, Auto, Dop853, Dopri5, Output, Rodas, integrate
@@ -23,19 +24,6 @@ def observed_order(errors, steps):
 
 
 
-def capped(cls, locate):
-    """An adaptive method forced to (nearly) uniform steps: tolerance never binds, hmax does.
-
-    The tolerance 1e3 is beyond what the solver objects accept from a user (rtol <= 1e-2: it
-    controls nothing); an order study wants exactly that, so it is set past the validation.
-    """
-    def make(N):
-        solver = cls(hmax_per_period=1.0 / N, locate_events=locate)
-        object.__setattr__(solver, "rtol", 1e3)
-        object.__setattr__(solver, "atol", 1e3)
-        return solver
-
-    return make
 
 
 

@@ -10,6 +10,7 @@ import sys
 import numba as nb
 import numpy as np
 import pytest
+from shared_checks import same_assignment
 from commandline import CHECK_BEFORE_COMPILING
 
 from rotorrub.dynamics.basins import (
@@ -18,7 +19,6 @@ from rotorrub.dynamics.basins import (
     MapperSettings,
     assign,
     grid_starts,
-    set_distance,
 )
 from rotorrub.dynamics.integrate import Dopri5
 from rotorrub.dynamics.system import RHS_SIG, System
@@ -42,16 +42,6 @@ def double_well(delta: float = 0.25) -> System:
 
 
 
-def _same_assignment(a, b) -> bool:
-    """Labels equal once attractor ids are paired by the distance of their Poincare sets."""
-    pair = {}
-    for x in a.attractors:
-        d = {y.id: set_distance(x, y) for y in b.attractors}
-        best = min(d, key=d.get)
-        assert d[best] < 1e-3
-        pair[x.id] = best
-    mapped = np.array([pair.get(int(v), int(v)) for v in a.labels])
-    return bool(np.array_equal(mapped, b.labels))
 
 
 
@@ -67,7 +57,7 @@ def test_parallel_blocks_find_the_same_attractors():
         par = assign(double_well, SOLVER, starts, executor=pool, block_size=6)
     finally:
         pool.close()
-    assert _same_assignment(serial, par)
+    assert same_assignment(serial, par)
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:

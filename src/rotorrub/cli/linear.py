@@ -75,6 +75,17 @@ def _output(result, out, data, as_json, text_lines, extra=None):
     finish({**result.to_dict(), **(extra or {})}, EXIT_OK, text=text)
 
 
+def _threshold_lines(r):
+    """The stability threshold and the critical speeds of a Campbell result, as text lines."""
+    th = r.threshold
+    if th is None:
+        state = "unstable already at the lowest speed" if not r.points[0].stable else "stable over the whole range"
+        yield f"  stability threshold: none in the range ({state})"
+    else:
+        yield f"  stability threshold {th.speed:.2f} rad/s, whirl {th.whirl_frequency:.2f} rad/s ({th.frequency_ratio:.3f}X, {th.whirl})"
+    yield "  critical speeds: " + ((", ".join(f"{c.speed:.2f} ({c.whirl})" for c in r.critical) + " rad/s") if r.critical else "none in the range")
+
+
 def _coefficient_table(r):
     """Rows of speed [rad/s], e/c, attitude [deg], Sommerfeld, the eight coefficients [N/m, N s/m], largest real part [1/s]."""
     from ..rotor.linear.coefficients import NAMES
@@ -187,13 +198,7 @@ def _fe_campbell(source, params_file, sets, speeds, out, data, as_json, quiet, t
     def lines():
         d = fel.describe(rotor)
         yield f"{rotor.source}: {d['nodes']} nodes, {d['dof']} degrees of freedom, {d['mass']:.4g} kg; {len(s)} speeds {s[0]:g}-{s[-1]:g} rad/s"
-        th = r.threshold
-        if th is None:
-            state = "unstable already at the lowest speed" if not r.points[0].stable else "stable over the whole range"
-            yield f"  stability threshold: none in the range ({state})"
-        else:
-            yield f"  stability threshold {th.speed:.2f} rad/s, whirl {th.whirl_frequency:.2f} rad/s ({th.frequency_ratio:.3f}X, {th.whirl})"
-        yield "  critical speeds: " + ((", ".join(f"{c.speed:.2f} ({c.whirl})" for c in r.critical) + " rad/s") if r.critical else "none in the range")
+        yield from _threshold_lines(r)
         first = r.points[0]
         osc = [m for m in first.modes if m.whirl is not None][:6]
         yield f"  at {first.speed:g} rad/s: " + ", ".join(f"{m.frequency:.2f} rad/s {m.whirl} (log dec {m.log_decrement:.3g})" for m in osc)
@@ -308,14 +313,8 @@ def campbell(preset, params_file, sets, speeds, out, data, as_json, quiet, table
                    f"({min(r.touching):g}-{max(r.touching):g} rad/s); the linear model leaves the rub out there", err=True)
 
     def lines():
-        th = r.threshold
         yield f"{p.stator} stator, {p.bearing} bearing, {len(s)} speeds {s[0]:g}-{s[-1]:g} rad/s"
-        if th is None:
-            state = "unstable already at the lowest speed" if not r.points[0].stable else "stable over the whole range"
-            yield f"  stability threshold: none in the range ({state})"
-        else:
-            yield f"  stability threshold {th.speed:.2f} rad/s, whirl {th.whirl_frequency:.2f} rad/s ({th.frequency_ratio:.3f}X, {th.whirl})"
-        yield "  critical speeds: " + ((", ".join(f"{c.speed:.2f} ({c.whirl})" for c in r.critical) + " rad/s") if r.critical else "none in the range")
+        yield from _threshold_lines(r)
         first = r.points[0]
         eq = first.equilibrium
         yield f"  at {first.speed:g} rad/s: eccentricity {fmt_num(eq.eccentricity)}, attitude {fmt_num(eq.attitude_deg, 'deg')}, Sommerfeld {fmt_num(eq.sommerfeld)}"

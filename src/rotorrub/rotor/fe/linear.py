@@ -41,7 +41,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
+from scipy.optimize import brentq
 
 from ..params.schema import ParameterError
 from .assembly import COEFFICIENTS, Bearing, FERotor, harmonic_response, reduced, state_matrix
@@ -443,31 +443,10 @@ class FEResponseResult:
 
 
 def _peaks(rotor: FERotor, points: list[FEResponsePoint], node: int, operating) -> list:
-    from ..linear.response import Peak, _half_power_side, separation_margin
+    from ..linear.response import peaks_of
 
-    s = np.array([p.speed for p in points])
-    a = np.array([p.amplitude(node) for p in points])
-
-    def amp(w: float) -> float:
-        return response_point(rotor, w).amplitude(node)
-
-    n = len(points)
-    maxima = [i for i in range(1, n - 1) if a[i] > a[i - 1] and a[i] >= a[i + 1]]
-    out = []
-    for j, i in enumerate(maxima):
-        r = minimize_scalar(lambda w: -amp(w), bounds=(s[i - 1], s[i + 1]), method="bounded", options={"xatol": 1e-6 * s[i]})
-        nc, peak = float(r.x), float(-r.fun)
-        target = peak / math.sqrt(2.0)
-        lo_i = int(np.argmin(a[maxima[j - 1]:i + 1])) + maxima[j - 1] if j > 0 else 0
-        hi_i = int(np.argmin(a[i:maxima[j + 1] + 1])) + i if j + 1 < len(maxima) else n - 1
-        left = s[lo_i:i + 1][s[lo_i:i + 1] < nc]
-        right = s[i:hi_i + 1][s[i:hi_i + 1] > nc]
-        lo = _half_power_side(amp, nc, target, left, -1, extend=j == 0)
-        hi = _half_power_side(amp, nc, target, right, +1, extend=j + 1 == len(maxima))
-        hp = (lo, hi) if lo is not None and hi is not None else None
-        af = nc / (hi - lo) if hp is not None else None
-        out.append(Peak(nc, peak, hp, af, separation_margin(nc, operating)))
-    return out
+    return peaks_of(np.array([p.speed for p in points]), np.array([p.amplitude(node) for p in points]),
+                    lambda w: response_point(rotor, w).amplitude(node), operating)
 
 
 def unbalance_response(rotor: FERotor, speeds: Iterable[float], *, operating: tuple[float, float] | None = None,

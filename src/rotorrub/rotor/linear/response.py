@@ -27,6 +27,8 @@ above it, and inside it the smaller of the two, negative.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import math
 import os
 from dataclasses import dataclass
@@ -202,13 +204,21 @@ def find_peaks(params: Params, points: list[ResponsePoint], operating: tuple[flo
     A half-power point is looked for only between the peak and the valley
     next to it (AF None where the amplitude does not fall that far there).
     """
-    s = np.array([p.speed for p in points])
-    a = np.array([p.semi_axis("disk") for p in points])
+    return peaks_of(np.array([p.speed for p in points]), np.array([p.semi_axis("disk") for p in points]),
+                    lambda w: response_point(params, w).semi_axis("disk"), operating)
 
-    def amp(w: float) -> float:
-        return response_point(params, w).semi_axis("disk")
 
-    n = len(points)
+def peaks_of(speeds: np.ndarray, amplitudes: np.ndarray, amplitude_at: Callable[[float], float],
+             operating: tuple[float, float] | None = None) -> list[Peak]:
+    """The peaks of a response curve: ``amplitudes`` [m] on the grid ``speeds`` [rad/s], ``amplitude_at(w)`` off it.
+
+    Each interior maximum of the grid is refined to 1e-6 relative by a bounded
+    scalar search, its half-power points by Brent's method between the peak and
+    the valley next to it; the amplification factor (API 684) is None where the
+    amplitude does not fall to 1/sqrt(2) of the peak there.
+    """
+    s, a, amp = speeds, amplitudes, amplitude_at
+    n = len(s)
     maxima = [i for i in range(1, n - 1) if a[i] > a[i - 1] and a[i] >= a[i + 1]]
     out = []
     for j, i in enumerate(maxima):
