@@ -67,7 +67,11 @@ from .shooting import newton, residual_of, spectrum
 
 DM = 1e-5  # forward-difference step of the scaled parameter
 MAX_CORRECTOR = 8
-LOCATE_RTOL = 1e-7
+LOCATE_RTOL = 1e-12  # the parameter bracket of a located bifurcation, relative
+LOCATE_SOLVER_RTOL, LOCATE_SOLVER_ATOL = 1e-12, 1e-14  # the integration of a location's trial points (or tighter)
+LOCATE_TOL = 1e-13  # the trial points' Newton tolerance (reached, or the residual stalls below the branch's tol)
+BP_STRAIGHT = math.cos(math.radians(2.0))  # the tangent's largest turn across a branch point crossed
+BP_NEAR_ONE = 1e-3  # a turn of the parameter without a crossing of +1 is a branch point when a multiplier is this near
 
 
 @dataclass
@@ -197,6 +201,8 @@ class _Continuer:
         self.max_period_n = max_period_n  # the largest period n switched to
         self.progress = progress
         self.rejoined: list[tuple[int, float]] = []  # (period n, value) where a switched branch came back down
+        self.branch_points: list[tuple[int, float, np.ndarray]] = []  # (n, value, state) of those switched at
+        self._fine: dict[int, ShootingMap] = {}
 
     # ---- parameter --------------------------------------------------------
     def value(self, m: float) -> float:
@@ -215,7 +221,12 @@ class _Continuer:
                               f"the model refuses the parameter value {self.value(m):.10g}")
         return pmap(y, p, monodromy)
 
-    def dF_dm(self, pmap: ShootingMap, y: np.ndarray, m: float, at: Evaluation) -> np.ndarray | None:
+    def dF_dm(self, pmap: ShootingMap, y: np.ndarray, m: float, at: Evaluation, central: bool = False) -> np.ndarray | None:
+        if central:  # a location's trial point: second order (near a branch point an inexact column stalls Newton)
+            hi = self.evaluate(pmap, y, m + DM, monodromy=False)
+            lo = self.evaluate(pmap, y, m - DM, monodromy=False)
+            if hi.ok and lo.ok:
+                return (hi.value - lo.value) / (2.0 * DM)
         h = DM if m + DM <= 1.0 + 1e-12 else -DM  # stay inside the interval where the model may end
         ev = self.evaluate(pmap, y, m + h, monodromy=False)
         if not ev.ok:
@@ -229,25 +240,36 @@ class _Continuer:
     def converged(self, ev: Evaluation, y: np.ndarray) -> bool:
         return ev.ok and residual_of(ev, y) <= self.tol * max(1.0, float(np.max(np.abs(y))))
 
-    def correct(self, pmap: ShootingMap, z_pred: np.ndarray, t: np.ndarray, Fm: np.ndarray):
-        """Newton on (F, t.(z - z_pred)) = 0 from z_pred; (z, evaluation, steps) or (None, failed evaluation, steps)."""
+    def correct(self, pmap: ShootingMap, z_pred: np.ndarray, t: np.ndarray, Fm: np.ndarray, tight: bool = False):
+        """Newton on (F, t.(z - z_pred)) = 0 from z_pred; (z, evaluation, steps) or (None, failed evaluation, steps).
+
+        ``tight`` (a location's trial point): go on to LOCATE_TOL, and accept a residual that stalls
+        below the branch's tolerance (the map's own reproducibility) instead of failing.
+        """
         z = z_pred.copy()
         size = z.size - 1
         last = math.inf
         ev = None
-        for it in range(MAX_CORRECTOR + 1):
+        for it in range(MAX_CORRECTOR + (4 if tight else 0) + 1):
             ev = self.evaluate(pmap, z[:size], z[size])
             if not ev.ok:
                 return None, ev, it
             res = residual_of(ev, z[:size])
-            if self.converged(ev, z[:size]):
+            scale = max(1.0, float(np.max(np.abs(z[:size]))))
+            if tight:
+                if res <= LOCATE_TOL * scale:
+                    return z, ev, it
+                if res <= self.tol * scale and (res > 0.3 * last or it >= MAX_CORRECTOR):
+                    return (z, ev, it) if res <= last else (z_last, ev_last, it)
+                z_last, ev_last = z, ev
+            elif self.converged(ev, z[:size]):
                 return z, ev, it
-            if it == MAX_CORRECTOR or res > 2.0 * last:
+            if it >= MAX_CORRECTOR + (4 if tight else 0) or res > 2.0 * last:
                 return None, ev, it
             last = res
-            if it > 0 or Fm is None:
+            if it > 0 or Fm is None or tight:
                 # Newton's own column: at a branch point the derivative taken at the start point vanishes.
-                Fm = self.dF_dm(pmap, z[:size], z[size], ev)
+                Fm = self.dF_dm(pmap, z[:size], z[size], ev, central=True)
                 if Fm is None:
                     return None, ev, it
             A = np.zeros((size + 1, size + 1))
@@ -303,6 +325,14 @@ class _Continuer:
             z_new, ev_new, iters = self.correct(pmap, z + ds * t, t, Fm)
             Fm_new = None if z_new is None else self.dF_dm(pmap, z_new[:size], z_new[size], ev_new)
             t_new = None if Fm_new is None else self.tangent(ev_new.monodromy, Fm_new, t)
+            if t_new is not None and t_new @ t < BP_STRAIGHT and t_new[size] * t[size] > 0 and ds * 0.5 >= self.min_step:
+                # A multiplier through +1 without a turn: a branch point between the two points, where the
+                # corrector may land on the other branch (a pitchfork's arm can be nearly tangent to the branch
+                # in the scaled unknowns). The branch itself goes straight through it: a shorter step.
+                g_old = fold_test(branch.points[-1].multipliers)
+                g_new = fold_test(spectrum(ev_new.monodromy)[0])
+                if g_old * g_new < 0:
+                    t_new = None
             if t_new is None or t_new @ t < 0.9:
                 if ds * 0.5 < self.min_step:
                     at = f"the branch stops at {self.value(z[size]):.10g}"
@@ -341,11 +371,14 @@ class _Continuer:
                 t_new = t
             pt_new = self.point(pmap, z_new, ev_new)
             tv_new = self.test_values(pt_new, branch)
-            rejoins = self.detect(pmap, branch, z, t, Fm, tv, z_new, t_new, tv_new)
+            rejoins, ends = self.detect(pmap, branch, z, t, Fm, tv, z_new, t_new, tv_new)
             branch.points.append(pt_new)
             if self.progress is not None:
                 self.progress(branch.n, pt_new.value)
             if leaving:
+                break
+            if ends:
+                branch.message = ends
                 break
             if rejoins:
                 branch.message = f"rejoins the period-{pmap.n // 2} branch at {rejoins:.10g} (where that one doubles)"
@@ -360,10 +393,13 @@ class _Continuer:
         return branch
 
     # ---- bifurcations -----------------------------------------------------
-    def detect(self, pmap, branch, z_a, t_a, Fm_a, tv_a, z_b, t_b, tv_b) -> float | None:
-        """Locate and record the bifurcations between two points; the value where a switched branch rejoins, if it does."""
+    def detect(self, pmap, branch, z_a, t_a, Fm_a, tv_a, z_b, t_b, tv_b) -> tuple[float | None, str | None]:
+        """Locate and record the bifurcations between two points.
+
+        Returns (the value where a switched branch rejoins, if it does; why the branch ends here, if it does).
+        """
         size = z_a.size - 1
-        rejoins = None
+        rejoins, ends = None, None
         for name in {**self.tests, **branch.own_tests}:
             ga, gb = tv_a[name], tv_b[name]
             if not (math.isfinite(ga) and math.isfinite(gb)) or ga * gb >= 0:
@@ -379,6 +415,12 @@ class _Continuer:
             if name == "fold":
                 if t_a[size] * t_b[size] > 0:
                     kind, detail = "branch-point", "a multiplier crosses +1 without a turn of the branch"
+                    h = 1e-3 * abs(float(np.linalg.norm(z_b - z_a)) * t_a[size])
+                    near = self.branch_point_from_afar(pmap, zs, t_a, h)
+                    if near is not None:
+                        pt = near
+                        mult = pt.multipliers
+                        zs = np.concatenate([pt.state[pmap.free], [(pt.value - self.v0) / self.span]])
             elif name == "rejoin":
                 # A switched branch back on the period-n orbit (a bubble between two doublings): going on would
                 # retrace its mirror half. Stop, and do not switch again at the doubling there. Near the pitchfork
@@ -402,6 +444,8 @@ class _Continuer:
             bif = Bifurcation(kind=kind, value=pt.value, n=pmap.n, state=pt.state, multipliers=mult, frequency=freq,
                               detail=detail, located=located)
             branch.bifurcations.append(bif)
+            if name == "fold" and kind == "branch-point":
+                self.switch_at_branch_point(pmap, zs, t_a, bif, branch)
             if name == "period-doubling" and self.switch and 2 * pmap.n <= self.max_period_n:
                 if any(m == pmap.n and abs(v - pt.value) <= 1e-5 * max(abs(pt.value), 1e-300) for m, v in self.rejoined):
                     bif.detail = f"its period-{2 * pmap.n} branch is the one followed from the other end"
@@ -409,7 +453,202 @@ class _Continuer:
                 child = self.switch_branch(pmap, zs, pt)
                 if child is not None:
                     branch.children.append(child)
-        return rejoins
+        fold_a, fold_b = tv_a.get("fold", math.nan), tv_b.get("fold", math.nan)
+        if rejoins is None and t_a[size] * t_b[size] < 0 and fold_a * fold_b > 0:
+            ends = self.branch_point_from_an_arm(pmap, branch, z_a, t_a, Fm_a, z_b, t_b)
+        return rejoins, ends
+
+    def fixed_parameter_orbit(self, pmap: ShootingMap, y: np.ndarray, m: float) -> tuple[np.ndarray, Evaluation] | None:
+        """Newton at the fixed scaled parameter ``m`` from ``y`` to LOCATE_TOL (or the best residual below tol)."""
+        p = self.p(m)
+        if p is None:
+            return None
+        best, best_res, last = None, math.inf, math.inf
+        for _ in range(MAX_CORRECTOR + 4):
+            ev = pmap(y, p)
+            if not ev.ok:
+                break
+            res = residual_of(ev, y)
+            if res < best_res:
+                best, best_res = (y.copy(), ev), res
+            scale = max(1.0, float(np.max(np.abs(y))))
+            if res <= LOCATE_TOL * scale or (res <= self.tol * scale and res > 0.3 * last) or res > 2.0 * last:
+                break
+            last = res
+            try:
+                y = y + np.linalg.solve(ev.monodromy - np.eye(y.size), -(ev.value - y))
+            except np.linalg.LinAlgError:
+                break
+        if best is None or best_res > self.tol * max(1.0, float(np.max(np.abs(best[0])))):
+            return None
+        return best
+
+    def branch_point_from_afar(self, pmap, zs, t_a, h) -> BranchPoint | None:
+        """A branch point crossed by the branch (the parameter monotone through it), from orbits a little away.
+
+        At the branch point itself the two branches cross and every corrector's matrix loses rank; a pitchfork's
+        arm can moreover be nearly tangent to the branch in the scaled unknowns, so that an arclength corrector
+        lands on it near the crossing. Here the parameter is fixed instead (the arm is then at a distance of
+        the order of the square root of the offset): the fold test is evaluated on the branch's orbits at the
+        four parameter offsets +-h, +-2h (``h`` in the scaled parameter, at least 1e-9 relative) around ``zs``
+        (``t_a``: the branch's tangent there), and the zero, the state and the multipliers there come from the cubic through
+        them (interpolation error of order h^4). None if one of them fails.
+        """
+        size = zs.size - 1
+        fine = self.fine(pmap)
+        tm = t_a[size] if abs(t_a[size]) > 1e-12 else 1e-12
+        h = max(h, 1e-9 * max(abs(self.value(zs[size])), 1e-300) / max(abs(self.span), 1e-300))
+        offsets = np.array([-2.0, -1.0, 1.0, 2.0])
+        ys, gs = [], []
+        for o in offsets:
+            m = zs[size] + o * h
+            y_guess = zs[:size] + (o * h / tm) * t_a[:size]
+            r = self.fixed_parameter_orbit(fine, y_guess, m)
+            if r is None:
+                return None
+            ys.append(r[0])
+            gs.append(fold_test(spectrum(r[1].monodromy)[0]))
+        ys, gs = np.array(ys), np.array(gs)
+        roots = [r.real for r in np.roots(np.polyfit(offsets, gs, 3)) if abs(r.imag) < 1e-9 and -2.0 <= r.real <= 2.0]
+        if len(roots) != 1:
+            return None
+        x = roots[0]
+        w = np.array([np.prod([(x - oj) / (oi - oj) for oj in offsets if oj != oi]) for oi in offsets])
+        m = zs[size] + x * h
+        y = w @ ys
+        ev = fine(y, self.p(m))
+        if not ev.ok:
+            return None
+        return self.point(fine, np.concatenate([y, [m]]), ev)
+
+    def branch_point_from_an_arm(self, pmap, branch, z_a, t_a, Fm_a, z_b, t_b) -> str | None:
+        """The parameter turns between two points without a multiplier crossing +1: a branch point met on an arm?
+
+        On an arm of a pitchfork (the asymmetric orbit of a symmetric system) the branch reaches the branch
+        point with the parameter at an extreme and a multiplier touching +1 (without crossing it), and goes on
+        along the other arm (the mirror orbit). The turn is located as a fold is (the zero of the tangent's
+        parameter component); it is a branch point when a multiplier is within BP_NEAR_ONE of +1 there.
+        Returns why the branch ends (it is not followed onto the other arm), or None.
+        """
+        size = z_a.size - 1
+        # Near a branch point the corrector is ill-conditioned (the extended Jacobian loses rank there), so
+        # this turn is located at the branch's own tolerance only; the branch point itself is located tightly
+        # on the other branch (the symmetric orbit), where a multiplier crosses +1.
+        best, located = self.locate(pmap, "turn", z_a, t_a, Fm_a, float(t_a[size]), z_b, float(t_b[size]), branch,
+                                    g_of=lambda z, ev, pt: self.parameter_slope(pmap, z, ev, t_a), tight=False)
+        if best is None:
+            return None
+        zs, _, pt = best
+        if not -1e-12 <= zs[size] <= 1.0 + 1e-12:
+            return None
+        mult = pt.multipliers
+        if np.min(np.abs(mult - 1.0)) > BP_NEAR_ONE:
+            return None  # not at +1: nothing this test knows (two folds in one step would change no sign either)
+        bif = Bifurcation(kind="branch-point", value=pt.value, n=pmap.n, state=pt.state, multipliers=mult,
+                          detail="met on an arm: the parameter turns with a multiplier touching +1 "
+                                 "(a pitchfork's other arm, the mirror orbit in a symmetric system, goes on from here)",
+                          located=located)
+        branch.bifurcations.append(bif)
+        self.switch_at_branch_point(pmap, zs, t_a, bif, branch, refine=True)  # located again on the other branch
+        return (f"meets the branch point at {bif.value:.10g} on an arm of it; its other arm (the mirror orbit in a "
+                f"symmetric system) is not followed")
+
+    def null_directions(self, pmap: ShootingMap, zs: np.ndarray, t_arrive: np.ndarray):
+        """At a branch point: (evaluation, dF/dm, the null vector v of M - I, the unit null direction of
+        [M - I | dF/dm] orthogonal to ``t_arrive``), or None."""
+        size = zs.size - 1
+        ev0 = self.evaluate(pmap, zs[:size], zs[size])
+        if not ev0.ok:
+            return None
+        Fm = self.dF_dm(pmap, zs[:size], zs[size], ev0, central=True)
+        if Fm is None:
+            return None
+        M_I = ev0.monodromy - np.eye(size)
+        _, _, vt = np.linalg.svd(np.hstack([M_I, Fm[:, None]]))
+        N = vt[-2:].T
+        c = N.T @ t_arrive
+        ortho = N @ np.array([-c[1], c[0]])
+        return ev0, Fm, np.linalg.svd(M_I)[2][-1], ortho / np.linalg.norm(ortho)
+
+    def switch_at_branch_point(self, pmap: ShootingMap, zs: np.ndarray, t_arrive: np.ndarray, bif: Bifurcation,
+                               branch: Branch, refine: bool = False) -> None:
+        """Follow the other branch through a located branch point, both ways (see the module docstring)."""
+        size = zs.size - 1
+        if not self.switch:
+            return
+        v = bif.value
+        if any(m == pmap.n and abs(w - v) <= 1e-7 * max(abs(v), 1e-300) for m, w in self.branch_points):
+            bif.detail = (bif.detail or "") + "; its other branch is the one followed from there"
+            return
+        self.branch_points.append((pmap.n, v))
+        dirs = self.null_directions(pmap, zs, t_arrive)
+        if dirs is None:
+            return
+        ev0, _, v, ortho = dirs
+        # The null space of [M - I | dF/dm] is two-dimensional at a branch point, and holds both branches'
+        # tangents (Kuznetsov, ch. 10; Doedel's AUTO notes). Tried in turn: (v, 0), v the null vector of M - I
+        # (a pitchfork's arm leaves along it exactly: the parameter moves only to second order), and the null
+        # direction orthogonal to the arriving tangent (AUTO's choice; the symmetric branch from an arm).
+        candidates = [np.concatenate([v, [0.0]]), ortho]
+        t1 = t_arrive / np.linalg.norm(t_arrive)
+        first = self.point(pmap, zs, ev0)
+        started: list[tuple[float, np.ndarray]] = []
+        starts: list[tuple[np.ndarray, Evaluation, np.ndarray]] = []
+        steps = list(self.step * 0.25 ** np.arange(5))
+        for sign in (1.0, -1.0):
+            found = None
+            for cand in candidates:
+                d = sign * cand
+                for ds0 in steps:
+                    z, ev, _ = self.correct(pmap, zs + ds0 * d, d, None)
+                    if z is None or not -1e-12 <= z[size] <= 1.0 + 1e-12:
+                        continue
+                    # On the arriving branch? Its own point at the same arclength along t1 is then z itself.
+                    dz = z - zs
+                    z_old, _, _ = self.correct(pmap, zs + (t1 @ dz) * t1, t1, None)
+                    if z_old is not None and np.linalg.norm(z - z_old) <= 1e-2 * np.linalg.norm(dz):
+                        break  # the corrector went back to the arriving branch: the next candidate
+                    found = (z, ev, d)
+                    steps.remove(ds0)
+                    steps.insert(0, ds0)  # the other side first at the same distance: a mirror image is then exact
+                    break
+                if found is not None:
+                    break
+            if found is None:
+                continue
+            z, ev, d = found
+            mult = spectrum(ev.monodromy)[0]
+            dv = self.value(z[size]) - bif.value
+            rate = (mult - first.multipliers) / dv if dv != 0.0 else mult * math.inf
+            if any(dv * w > 0 and np.max(np.abs(rate - r)) <= 0.1 * np.max(np.abs(r)) for w, r in started):
+                # A pitchfork: both sides move the parameter the same way, their multipliers leave the branch
+                # point's at the same rate: the mirror images of one another (a symmetric system's asymmetric
+                # pair). One is followed.
+                continue
+            started.append((dv, rate))
+            starts.append((z, ev, d))
+        if refine and starts:
+            # The branch point was met on an arm, where it is known to the branch's tolerance only: located
+            # again on the other branch, where it is crossed (twice, the second time with offsets 1e-3 of the
+            # first, which is the distance to the first point found on it).
+            z, ev, d = starts[0]
+            Fm = self.dF_dm(pmap, z[:size], z[size], ev, central=True)
+            if Fm is not None:
+                t = self.tangent(ev.monodromy, Fm, d)
+                centre, h = z, abs(z[size] - zs[size]) * 1.5
+                for _ in range(2):
+                    near = self.branch_point_from_afar(pmap, centre, t, h)
+                    if near is None:
+                        break
+                    centre = np.concatenate([near.state[pmap.free], [(near.value - self.v0) / self.span]])
+                    bif.value, bif.state, bif.multipliers, bif.located = near.value, near.state, near.multipliers, True
+                    first = near
+                    h *= 1e-3
+                self.branch_points.append((pmap.n, bif.value))
+        for z, ev, d in starts:
+            child = Branch(n=pmap.n)
+            child.points.append(first)
+            branch.children.append(self.run(pmap, z, ev, d, child))
 
     def half_doubling(self, half: ShootingMap, z_a: np.ndarray, z_b: np.ndarray) -> BranchPoint | None:
         """The period doubling of the period-n orbit near two points of a period-2n branch (secant on mu + 1)."""
@@ -436,7 +675,7 @@ class _Continuer:
             if g1 == g0:
                 return None
             m2 = m1 - g1 * (m1 - m0) / (g1 - g0)
-            if abs(m2 - m1) <= LOCATE_RTOL * 1e-2 * max(abs(self.value(m2)), 1e-300) / max(abs(self.span), 1e-300):
+            if abs(m2 - m1) <= 1e-11 * max(abs(self.value(m2)), 1e-300) / max(abs(self.span), 1e-300):
                 r2 = at(m2, r1[0])
                 return None if r2 is None else self.point(half, np.concatenate([r2[0], [m2]]), r2[1])
             m0, r0, m1, r1 = m1, r1, m2, at(m2, r1[0])
@@ -451,32 +690,62 @@ class _Continuer:
         ev = pmap(z[:size], p, monodromy=False)
         return ev.ok and residual_of(ev, z[:size]) <= 1e3 * self.tol * max(1.0, float(np.max(np.abs(z[:size]))))
 
-    def locate(self, pmap, name, z_a, t_a, Fm_a, ga, z_b, gb, branch):
-        """Illinois on the arclength between two points; ((z, evaluation, point) closest to the zero, located?)."""
+    def fine(self, pmap: ShootingMap) -> ShootingMap:
+        """``pmap`` integrated at the location's tolerance (cached per period n)."""
+        key = pmap.n
+        if key not in self._fine:
+            self._fine[key] = pmap.refined(LOCATE_SOLVER_RTOL, LOCATE_SOLVER_ATOL)
+        return self._fine[key]
+
+    def parameter_slope(self, pmap: ShootingMap, z: np.ndarray, ev: Evaluation, t_ref: np.ndarray) -> float:
+        """The parameter component of the branch's unit tangent at ``z`` (oriented like ``t_ref``)."""
+        size = z.size - 1
+        Fm = self.dF_dm(pmap, z[:size], z[size], ev)
+        return math.nan if Fm is None else float(self.tangent(ev.monodromy, Fm, t_ref)[size])
+
+    def locate(self, pmap, name, z_a, t_a, Fm_a, ga, z_b, gb, branch, g_of=None, tight=True):
+        """Illinois on the arclength between two points; ((z, evaluation, point) closest to the zero, located?).
+
+        Every trial point is corrected onto the branch with the map integrated at the location's
+        tolerance (:meth:`fine`) and Newton to LOCATE_TOL; ``g_of(z, ev, pt)`` is the test (default: the
+        test function ``name`` of the point). Converged when the parameter is bracketed to LOCATE_RTOL
+        relative (and the arclength to 1e-4 of the step, so that a fold's extreme parameter is not confused
+        with its two sides), or the arclength to 1e-12 of the step.
+        """
         size = z_a.size - 1
+        fine = self.fine(pmap) if tight else pmap
+        rtol = LOCATE_RTOL if tight else 1e-9
+        runs = (fine.tangent_runs, fine.state_runs)
+        if g_of is None:
+            def g_of(z, ev, pt):
+                return self.test_values(pt, branch)[name]
         s_lo, s_hi = 0.0, float(t_a @ (z_b - z_a))
         g_lo, g_hi = ga, gb
         v_lo, v_hi = self.value(z_a[size]), self.value(z_b[size])
         width = abs(s_hi)
         best, best_g = None, math.inf
         side = 0
-        for _ in range(60):
+        located = False
+        for _ in range(80):
             s = s_hi - g_hi * (s_hi - s_lo) / (g_hi - g_lo)
             if not (min(s_lo, s_hi) < s < max(s_lo, s_hi)):
                 s = 0.5 * (s_lo + s_hi)
-            z, ev, _ = self.correct(pmap, z_a + s * t_a, t_a, Fm_a)
+            z, ev, _ = self.correct(fine, z_a + s * t_a, t_a, Fm_a, tight=tight)
             if z is None:
                 s = 0.5 * (s_lo + s_hi)
-                z, ev, _ = self.correct(pmap, z_a + s * t_a, t_a, Fm_a)
+                z, ev, _ = self.correct(fine, z_a + s * t_a, t_a, Fm_a, tight=tight)
                 if z is None:
-                    return best, False
-            pt = self.point(pmap, z, ev)
-            g = self.test_values(pt, branch)[name]
+                    break
+            pt = self.point(fine, z, ev)
+            g = g_of(z, ev, pt)
+            if not math.isfinite(g):
+                break
             if abs(g) < best_g:
                 best, best_g = (z, ev, pt), abs(g)
             v = pt.value
             if g == 0.0:
-                return best, True
+                located = True
+                break
             if g * g_hi < 0:
                 s_lo, g_lo, v_lo = s_hi, g_hi, v_hi
                 s_hi, g_hi, v_hi = s, g, v
@@ -489,9 +758,12 @@ class _Continuer:
             dv = abs(v_hi - v_lo)
             ds = abs(s_hi - s_lo)
             scale = max(abs(v), 1e-300)
-            if (dv <= LOCATE_RTOL * scale and ds <= 1e-3 * width) or ds <= 1e-6 * width:
-                return best, True
-        return best, False
+            if (dv <= rtol * scale and ds <= 1e-4 * width) or ds <= 1e-12 * width:
+                located = True
+                break
+        branch.tangent_runs += fine.tangent_runs - runs[0] if fine is not pmap else 0
+        branch.state_runs += fine.state_runs - runs[1] if fine is not pmap else 0
+        return best, located
 
     def switch_branch(self, pmap: ShootingMap, zs: np.ndarray, pt: BranchPoint) -> Branch | None:
         """The period-2n branch born at a located period doubling (see the module docstring)."""

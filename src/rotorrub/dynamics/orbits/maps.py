@@ -132,6 +132,29 @@ class ShootingMap:
         other.tangent_runs = 0
         return other
 
+    def refined(self, rtol: float, atol: float) -> ShootingMap:
+        """The same map integrated at ``rtol``/``atol`` or tighter (the solver's own when tighter; a map: itself).
+
+        Used to locate bifurcations: the located value is as accurate as the
+        period map and its monodromy, so the trial points of a location are
+        integrated tighter than the branch.
+        """
+        if self._period is None or not dataclasses.is_dataclass(self.solver):
+            return self
+        fields = {f.name for f in dataclasses.fields(self.solver)}
+        if not {"rtol", "atol"} <= fields:
+            return self
+        solver = replace(self.solver, rtol=min(float(self.solver.rtol), rtol), atol=min(float(self.solver.atol), atol))
+        if solver == self.solver:
+            return self
+        other = object.__new__(ShootingMap)
+        other.__dict__.update(self.__dict__)
+        other.solver = solver
+        other._period = StroboscopicMap(self.flow, solver=solver, _tangent=self._period._tangent)
+        other.state_runs = 0
+        other.tangent_runs = 0
+        return other
+
     def full(self, y: np.ndarray) -> np.ndarray:
         out = self.y_full.copy()
         out[self.free] = y

@@ -1,0 +1,151 @@
+"""Branch switching at branch points, and every bifurcation located to 1e-10 relative without ``jac=``.
+
+Systems: the Duffing oscillator x'' + 0.2x' + x + x^3 = cos(w t) continued in w (its two folds), and the
+Ueda oscillator x'' + 0.1x' + x^3 = B cos t continued in B: its symmetric orbit (x(t + pi) = -x(t)), the
+symmetry-breaking pitchfork, the symmetric branch's two folds, and the asymmetric branch reached by switching
+there, with its period-doubling cascade 1 -> 2 -> 4 -> 8.
+
+Reference (independent of rotorrub's shooting): each bifurcation's defining system solved directly with
+scipy (``fsolve``, xtol 1e-14) on ``solve_ivp`` (DOP853, rtol 1e-13, atol 1e-14) with the variational
+equations from the analytic Jacobian:
+  * fold:              P(y) - y = 0,            det(M - I) = 0      (P: the period map, M = dP/dy)
+  * period doubling:   P^n(y) - y = 0,          det(M_n + I) = 0
+  * symmetric fold:    G(y) - y = 0,            det(DG - I) = 0     (G(y) = -phi_pi(y): the half-period map
+  * symmetry breaking: G(y) - y = 0,            det(DG + I) = 0      composed with the symmetry; P = G o G)
+The unknowns (y, parameter) start at rotorrub's located point; the defining systems are regular there.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import fsolve
+
+from rotorrub.dynamics.orbits import continue_branch, find_orbit
+
+TWO_PI = 2.0 * math.pi
+RTOL = 1e-10
+
+
+def ueda(t, y, p):
+    return np.array([y[1], -0.1 * y[1] - y[0] ** 3 + p[0] * np.cos(t)])
+
+
+def duffing_tau(t, y, p):  # in tau = w t (period 2 pi), y = (x, dx/dtau)
+    w = p[0]
+    return np.array([y[1], (-0.2 * w * y[1] - y[0] - y[0] ** 3 + np.cos(t)) / (w * w)])
+
+
+# ---- the independent reference ------------------------------------------------------------------
+def _ueda_var(t, u, b):
+    x, v = u[0], u[1]
+    V = u[2:].reshape(2, 2)
+    J = np.array([[0.0, 1.0], [-3.0 * x * x, -0.1]])
+    return np.concatenate([[v, -0.1 * v - x ** 3 + b * math.cos(t)], (J @ V).ravel()])
+
+
+def _duffing_var(t, u, w):
+    x, v = u[0], u[1]
+    V = u[2:].reshape(2, 2)
+    J = np.array([[0.0, 1.0], [-1.0 - 3.0 * x * x, -0.2]])
+    return np.concatenate([[v, -0.2 * v - x - x ** 3 + math.cos(w * t)], (J @ V).ravel()])
+
+
+def _flow(rhs, y, q, t_end):
+    s = solve_ivp(rhs, (0.0, t_end), np.concatenate([y, np.eye(2).ravel()]), method="DOP853", rtol=1e-13,
+                  atol=1e-14, args=(q,))
+    return s.y[:2, -1], s.y[2:, -1].reshape(2, 2)
+
+
+def _solve(eqs, guess):
+    x, info, ier, msg = fsolve(eqs, guess, xtol=1e-14, full_output=True)
+    assert np.max(np.abs(eqs(x))) < 1e-10, msg
+    return x
+
+
+def reference_ueda(kind, y, b, n=1):
+    """The Ueda bifurcation of ``kind`` near the orbit ``y`` at B = ``b`` (period n): (B, y)."""
+    def eqs(u):
+        yy, bb = u[:2], u[2]
+        if kind in ("symmetric-fold", "branch-point"):
+            e, V = _flow(_ueda_var, yy, bb, math.pi)
+            e, V = -e, -V
+            sign = -1.0 if kind == "symmetric-fold" else 1.0
+        else:
+            e, V = _flow(_ueda_var, yy, bb, TWO_PI * n)
+            sign = -1.0 if kind == "fold" else 1.0
+        return np.concatenate([e - yy, [np.linalg.det(V + sign * np.eye(2))]])
+
+    u = _solve(eqs, np.concatenate([y, [b]]))
+    return u[2], u[:2]
+
+
+def reference_duffing_fold(x0, v0, w):
+    """The Duffing fold near (x, dx/dt) = (x0, v0) at w (original time t, period 2 pi / w)."""
+    def eqs(u):
+        e, V = _flow(_duffing_var, u[:2], u[2], TWO_PI / u[2])
+        return np.concatenate([e - u[:2], [np.linalg.det(V - np.eye(2))]])
+
+    return _solve(eqs, np.array([x0, v0, w]))[2]
+
+
+# ---- the tests ----------------------------------------------------------------------------------
+def test_duffing_folds_to_1e_10_without_jac():
+    br = continue_branch(duffing_tau, [0.3, 0.0], [0.5], param=0, to=2.5, period=TWO_PI, step=0.05)
+    assert br.status == "ok", br.message
+    folds = [b for b in br.bifurcations if b.kind == "fold"]
+    assert len(folds) == 2
+    for f in folds:
+        assert f.located
+        w = f.value
+        ref = reference_duffing_fold(f.state[0], f.state[1] * w, w)  # dx/dt = w dx/dtau
+        assert abs(w - ref) <= RTOL * abs(ref), (w, ref, abs(w - ref) / ref)
+
+
+@pytest.fixture(scope="module")
+def symmetric_start():
+    o = find_orbit(ueda, [2.717, 0.438], [6.5], period=TWO_PI)
+    assert o.ok
+    half = solve_ivp(_ueda_var, (0.0, math.pi), np.concatenate([o.state, np.eye(2).ravel()]), method="DOP853",
+                     rtol=1e-12, atol=1e-13, args=(6.5,)).y[:2, -1]
+    assert np.max(np.abs(half + o.state)) < 1e-8  # x(t + pi) = -x(t): the symmetric orbit
+    return o.state
+
+
+def test_ueda_symmetric_branch_point_and_folds_to_1e_10(symmetric_start):
+    br = continue_branch(ueda, symmetric_start, [6.5], param=0, to=20.0, period=TWO_PI, max_points=300, switch=False)
+    assert br.status == "ok", br.message
+    kinds = [(b.kind, b.value) for b in br.bifurcations]
+    assert [k for k, _ in kinds] == ["branch-point", "fold", "fold"], kinds
+    for b in br.bifurcations:
+        assert b.located
+        ref, _ = reference_ueda("branch-point" if b.kind == "branch-point" else "symmetric-fold", b.state, b.value)
+        assert abs(b.value - ref) <= RTOL * abs(ref), (b.kind, b.value, ref, abs(b.value - ref) / ref)
+
+
+def test_ueda_asymmetric_branch_and_its_cascade_by_switching_at_the_branch_point(symmetric_start):
+    br = continue_branch(ueda, symmetric_start, [6.5], param=0, to=17.0, period=TWO_PI, max_points=60, max_period=8)
+    bp = br.bifurcations[0]
+    assert bp.kind == "branch-point"
+    assert len(br.children) == 1  # the asymmetric pair: one of the two mirror images is followed
+    asym = br.children[0]
+    assert asym.n == 1 and asym.points[0].value == bp.value
+    pds = {b.n: b for b in br.all_bifurcations() if b.kind == "period-doubling"}
+    assert sorted(pds) == [1, 2, 4, 8]
+    for n, b in pds.items():
+        assert b.located
+        ref, _ = reference_ueda("period-doubling", b.state, b.value, n=n)
+        assert abs(b.value - ref) <= RTOL * abs(ref), (n, b.value, ref, abs(b.value - ref) / ref)
+
+
+def test_a_pitchfork_met_from_the_asymmetric_side_is_reported_and_switched():
+    a = find_orbit(ueda, [4.0, 0.29], [16.0], period=TWO_PI)  # the asymmetric orbit
+    br = continue_branch(ueda, a.state, [16.0], param=0, to=17.0, period=TWO_PI, step=0.005, max_period=1)
+    bps = [b for b in br.bifurcations if b.kind == "branch-point"]
+    assert len(bps) == 1 and "on an arm" in br.message
+    ref, _ = reference_ueda("branch-point", bps[0].state, bps[0].value)
+    assert abs(bps[0].value - ref) <= RTOL * ref, (bps[0].value, ref, abs(bps[0].value - ref) / ref)
+    assert br.children and max(br.children[0].values) == 17.0  # the symmetric branch, followed on to the end
