@@ -149,3 +149,19 @@ def test_a_pitchfork_met_from_the_asymmetric_side_is_reported_and_switched():
     ref, _ = reference_ueda("branch-point", bps[0].state, bps[0].value)
     assert abs(bps[0].value - ref) <= RTOL * ref, (bps[0].value, ref, abs(bps[0].value - ref) / ref)
     assert br.children and max(br.children[0].values) == 17.0  # the symmetric branch, followed on to the end
+
+
+def test_ueda_lower_branch_point_and_the_asymmetric_folds_by_switching(symmetric_start):
+    """Down from B = 6.5: the symmetric orbit breaks symmetry at B = 2.2864; the asymmetric pair born there
+    folds twice (3.566 and 3.085: a hysteresis loop) and doubles at 4.876 before it leaves the interval."""
+    br = continue_branch(ueda, symmetric_start, [6.5], param=0, to=1.0, period=TWO_PI, max_period=1)
+    assert br.status == "ok" and br.values[-1] == 1.0, br.message
+    assert [b.kind for b in br.bifurcations] == ["branch-point"]
+    assert len(br.children) == 1
+    asym = br.children[0]
+    assert [b.kind for b in asym.bifurcations] == ["fold", "fold", "period-doubling"]
+    for b in br.bifurcations + asym.bifurcations:
+        assert b.located
+        kind = "branch-point" if b.kind == "branch-point" else b.kind
+        ref, _ = reference_ueda(kind, b.state, b.value)
+        assert abs(b.value - ref) <= RTOL * abs(ref), (b.kind, b.value, ref, abs(b.value - ref) / ref)

@@ -70,7 +70,7 @@ MAX_CORRECTOR = 8
 LOCATE_RTOL = 1e-12  # the parameter bracket of a located bifurcation, relative
 LOCATE_SOLVER_RTOL, LOCATE_SOLVER_ATOL = 1e-12, 1e-14  # the integration of a location's trial points (or tighter)
 LOCATE_TOL = 1e-13  # the trial points' Newton tolerance (reached, or the residual stalls below the branch's tol)
-BP_STRAIGHT = math.cos(math.radians(2.0))  # the tangent's largest turn across a branch point crossed
+BESIDE = 1e-2  # a point whose fold test is below this share of the previous point's, next to +1, is too close
 BP_NEAR_ONE = 1e-3  # a turn of the parameter without a crossing of +1 is a branch point when a multiplier is this near
 
 
@@ -203,6 +203,7 @@ class _Continuer:
         self.rejoined: list[tuple[int, float]] = []  # (period n, value) where a switched branch came back down
         self.branch_points: list[tuple[int, float, np.ndarray]] = []  # (n, value, state) of those switched at
         self._fine: dict[int, ShootingMap] = {}
+        self._crossed: np.ndarray | None = None  # a branch point crossed in the step being detected
 
     # ---- parameter --------------------------------------------------------
     def value(self, m: float) -> float:
@@ -250,6 +251,7 @@ class _Continuer:
         size = z.size - 1
         last = math.inf
         ev = None
+        z_last, ev_last = z, None  # the previous iterate (tight: a stalled residual keeps the better of two)
         for it in range(MAX_CORRECTOR + (4 if tight else 0) + 1):
             ev = self.evaluate(pmap, z[:size], z[size])
             if not ev.ok:
@@ -325,14 +327,15 @@ class _Continuer:
             z_new, ev_new, iters = self.correct(pmap, z + ds * t, t, Fm)
             Fm_new = None if z_new is None else self.dF_dm(pmap, z_new[:size], z_new[size], ev_new)
             t_new = None if Fm_new is None else self.tangent(ev_new.monodromy, Fm_new, t)
-            if t_new is not None and t_new @ t < BP_STRAIGHT and t_new[size] * t[size] > 0 and ds * 0.5 >= self.min_step:
-                # A multiplier through +1 without a turn: a branch point between the two points, where the
-                # corrector may land on the other branch (a pitchfork's arm can be nearly tangent to the branch
-                # in the scaled unknowns). The branch itself goes straight through it: a shorter step.
-                g_old = fold_test(branch.points[-1].multipliers)
-                g_new = fold_test(spectrum(ev_new.monodromy)[0])
-                if g_old * g_new < 0:
-                    t_new = None
+            if t_new is not None and ds * 0.6 >= self.min_step:
+                # Not right beside a multiplier +1: at a branch point the null space of [M - I | dF/dm] is two-
+                # dimensional and the tangent computed at a point next to it ill-conditioned (it may point along
+                # the other branch). A point there is taken a shorter step away instead.
+                mu_new = spectrum(ev_new.monodromy)[0]
+                g_old, g_new = fold_test(branch.points[-1].multipliers), fold_test(mu_new)
+                if abs(g_new) < BESIDE * abs(g_old) and np.min(np.abs(mu_new - 1.0)) < BP_NEAR_ONE:
+                    ds *= 0.6
+                    continue
             if t_new is None or t_new @ t < 0.9:
                 if ds * 0.5 < self.min_step:
                     at = f"the branch stops at {self.value(z[size]):.10g}"
@@ -371,7 +374,19 @@ class _Continuer:
                 t_new = t
             pt_new = self.point(pmap, z_new, ev_new)
             tv_new = self.test_values(pt_new, branch)
+            self._crossed = None
             rejoins, ends = self.detect(pmap, branch, z, t, Fm, tv, z_new, t_new, tv_new)
+            if self._crossed is not None and not leaving:
+                # A branch point crossed: near it the arclength corrector may have landed on the other branch
+                # (a pitchfork's arm can be nearly tangent to the branch in the scaled unknowns). The point is
+                # found again at its parameter value, which the branch crosses monotonically there, from the
+                # branch point along the arriving tangent: the arms are then much farther (as the square root
+                # of the parameter's distance) than the branch.
+                seat = self.reseat(pmap, self._crossed, t, z_new)
+                if seat is not None:
+                    z_new, ev_new, Fm_new, t_new = seat
+                    pt_new = self.point(pmap, z_new, ev_new)
+                    tv_new = self.test_values(pt_new, branch)
             branch.points.append(pt_new)
             if self.progress is not None:
                 self.progress(branch.n, pt_new.value)
@@ -421,6 +436,7 @@ class _Continuer:
                         pt = near
                         mult = pt.multipliers
                         zs = np.concatenate([pt.state[pmap.free], [(pt.value - self.v0) / self.span]])
+                    self._crossed = zs
             elif name == "rejoin":
                 # A switched branch back on the period-n orbit (a bubble between two doublings): going on would
                 # retrace its mirror half. Stop, and do not switch again at the doubling there. Near the pitchfork
@@ -457,6 +473,25 @@ class _Continuer:
         if rejoins is None and t_a[size] * t_b[size] < 0 and fold_a * fold_b > 0:
             ends = self.branch_point_from_an_arm(pmap, branch, z_a, t_a, Fm_a, z_b, t_b)
         return rejoins, ends
+
+    def reseat(self, pmap: ShootingMap, zs: np.ndarray, t: np.ndarray, z_new: np.ndarray):
+        """The branch's point at ``z_new``'s parameter, found from the branch point ``zs`` along ``t``:
+        (z, evaluation, dF/dm, tangent), or None when ``z_new`` already is that point (or it fails)."""
+        size = zs.size - 1
+        if abs(t[size]) < 1e-9:
+            return None
+        m = z_new[size]
+        r = self.fixed_parameter_orbit(pmap, zs[:size] + (m - zs[size]) / t[size] * t[:size], m)
+        if r is None:
+            return None
+        y, ev = r
+        if np.max(np.abs(y - z_new[:size])) <= 1e3 * self.tol * max(1.0, float(np.max(np.abs(y)))):
+            return None
+        z = np.concatenate([y, [m]])
+        Fm = self.dF_dm(pmap, y, m, ev)
+        if Fm is None:
+            return None
+        return z, ev, Fm, self.tangent(ev.monodromy, Fm, t)
 
     def fixed_parameter_orbit(self, pmap: ShootingMap, y: np.ndarray, m: float) -> tuple[np.ndarray, Evaluation] | None:
         """Newton at the fixed scaled parameter ``m`` from ``y`` to LOCATE_TOL (or the best residual below tol)."""
