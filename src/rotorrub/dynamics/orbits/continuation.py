@@ -12,10 +12,11 @@ Numerical contract of :func:`continue_branch`:
   ``t . (z - z_pred) = 0``, at most 8 steps, converged when
   ``max|F| <= tol max(1, max|y|)``. The monodromy ``M`` comes from the
   tangent equations (:mod:`.maps`); the parameter derivative ``dF/dm`` is a
-  forward difference of one extra trajectory (``dm = 1e-5``) at every
-  Newton iterate, so a Newton step costs one run with tangent vectors and
-  one state-only run (and each point one more state-only run for its
-  tangent).
+  central difference of two extra trajectories (``dm = 1e-5``) at every
+  Newton iterate after the first (a forward difference stalls Newton on
+  sensitive period-2n orbits), so a Newton step costs one run with tangent
+  vectors and two state-only runs (and each point one more state-only run
+  for its tangent, a forward difference).
 * **Adaptive step**: ``ds`` grows by 1.5 after a corrector that took at
   most 2 steps, shrinks by 0.6 after 5 or more, is halved after a failure
   (or a turn of the tangent by more than ~25 degrees); never above
@@ -36,10 +37,43 @@ Numerical contract of :func:`continue_branch`:
   only when the critical pair is complex: a real pair with product 1 is a
   neutral saddle, not a bifurcation); plus any user test function. Each is
   located on the arclength between the two points by the Illinois
-  (regula falsi) method, every trial point corrected onto the branch, until
-  the parameter is known to 1e-7 relative (and the arclength to 1e-3 of the
-  step, so that a fold's extreme parameter is not confused with its two
-  sides) or the arclength to 1e-6 of the step.
+  (regula falsi) method, every trial point corrected onto the branch with
+  the map integrated at rtol 1e-12, atol 1e-14 (or the solver's own, when
+  tighter) and Newton to a residual of 1e-13 (or where it stalls below
+  ``tol``), until the parameter is bracketed to 1e-12 relative (and the
+  arclength to 1e-4 of the step, so that a fold's extreme parameter is not
+  confused with its two sides) or the arclength to 1e-12 of the step. What
+  limits the located value is the integration of the trial points: the
+  test function is as accurate as the monodromy at rtol 1e-12 (measured:
+  1e-15 to 3e-12 relative on the Duffing and Ueda folds, doublings and
+  branch points against an independent scipy solve of their defining
+  systems). A map (``discrete``) has no integration error; its Jacobian
+  without ``jac`` is a central difference (relative error ~1e-10).
+* **Branch points** (a multiplier through +1 with the parameter monotone:
+  a symmetry-breaking pitchfork or a transcritical point). The arclength
+  corrector's matrix loses rank there, so the point is located from four
+  orbits at fixed parameter offsets +-h, +-2h away from it (h at least 1e-5
+  relative; the arms of a pitchfork are then far) as the zero of the cubic
+  through their fold tests. A point that lands right beside the multiplier
+  +1 (its tangent ill-conditioned: the null space of ``[M - I | dF/dm]`` is
+  two-dimensional there) is taken a shorter step away, and after a crossing
+  the next point is found again at its parameter from the branch point
+  along the arriving tangent, so the branch goes straight through. **Met
+  on an arm**: where the parameter turns without a multiplier crossing +1
+  but with one within 1e-3 of it (the asymmetric orbit of a symmetric
+  system reaching its pitchfork, where the continuation would turn onto the
+  mirror orbit), a ``branch-point`` is recorded and the branch ends there
+  (message ``meets the branch point ... on an arm``); the point is located
+  again on the other branch, where it is crossed. **Switching** (with
+  ``switch``): the other branch leaves along ``(v, 0)`` (v: the null vector
+  of ``M - I``; a pitchfork's arm, where the parameter moves to second
+  order) or along the null direction of ``[M - I | dF/dm]`` orthogonal to
+  the arriving tangent (Doedel's AUTO notes; Kuznetsov, Elements of Applied
+  Bifurcation Theory, ch. 10), whichever lands off the arriving branch;
+  both ways are followed, except a pitchfork's two arms (both on the same
+  side of the parameter, multipliers leaving at the same rate: mirror
+  images), of which one is. A branch point already switched at is not
+  switched again from the other branch.
 * **Branch switching** at a period doubling: the period-2n orbit is found
   from the located point along the critical eigenvector (the 2n-fold map
   has a pitchfork there; its new branch leaves along ``(v, 0)``), checked
@@ -70,6 +104,7 @@ MAX_CORRECTOR = 8
 LOCATE_RTOL = 1e-12  # the parameter bracket of a located bifurcation, relative
 LOCATE_SOLVER_RTOL, LOCATE_SOLVER_ATOL = 1e-12, 1e-14  # the integration of a location's trial points (or tighter)
 LOCATE_TOL = 1e-13  # the trial points' Newton tolerance (reached, or the residual stalls below the branch's tol)
+BP_OFFSET = 1e-5  # the smallest parameter offset (relative) of the orbits a branch point is located from
 BESIDE = 1e-2  # a point whose fold test is below this share of the previous point's, next to +1, is too close
 BP_NEAR_ONE = 1e-3  # a turn of the parameter without a crossing of +1 is a branch point when a multiplier is this near
 
@@ -525,36 +560,43 @@ class _Continuer:
         arm can moreover be nearly tangent to the branch in the scaled unknowns, so that an arclength corrector
         lands on it near the crossing. Here the parameter is fixed instead (the arm is then at a distance of
         the order of the square root of the offset): the fold test is evaluated on the branch's orbits at the
-        four parameter offsets +-h, +-2h (``h`` in the scaled parameter, at least 1e-9 relative) around ``zs``
+        four parameter offsets +-h, +-2h (``h`` in the scaled parameter, at least BP_OFFSET relative: nearer, the
+        orbits themselves lose accuracy as M - I becomes singular) around ``zs``
         (``t_a``: the branch's tangent there), and the zero, the state and the multipliers there come from the cubic through
         them (interpolation error of order h^4). None if one of them fails.
         """
         size = zs.size - 1
         fine = self.fine(pmap)
         tm = t_a[size] if abs(t_a[size]) > 1e-12 else 1e-12
-        h = max(h, 1e-9 * max(abs(self.value(zs[size])), 1e-300) / max(abs(self.span), 1e-300))
+        h = max(h, BP_OFFSET * max(abs(self.value(zs[size])), 1e-300) / max(abs(self.span), 1e-300))
         offsets = np.array([-2.0, -1.0, 1.0, 2.0])
-        ys, gs = [], []
-        for o in offsets:
-            m = zs[size] + o * h
-            y_guess = zs[:size] + (o * h / tm) * t_a[:size]
-            r = self.fixed_parameter_orbit(fine, y_guess, m)
-            if r is None:
+        centre = zs
+        for _ in range(4):  # the zero outside +-2h: the cubic's nearest real zero is the next centre, h x 4
+            ys, gs = [], []
+            for o in offsets:
+                m = centre[size] + o * h
+                r = self.fixed_parameter_orbit(fine, centre[:size] + (o * h / tm) * t_a[:size], m)
+                if r is None:
+                    return None
+                ys.append(r[0])
+                gs.append(fold_test(spectrum(r[1].monodromy)[0]))
+            ys, gs = np.array(ys), np.array(gs)
+            real = [r.real for r in np.roots(np.polyfit(offsets, gs, 3)) if abs(r.imag) < 1e-9]
+            inside = [x for x in real if -2.0 <= x <= 2.0]
+            if len(inside) == 1:
+                x = inside[0]
+                w = np.array([np.prod([(x - oj) / (oi - oj) for oj in offsets if oj != oi]) for oi in offsets])
+                m = centre[size] + x * h
+                y = w @ ys
+                ev = fine(y, self.p(m))
+                return self.point(fine, np.concatenate([y, [m]]), ev) if ev.ok else None
+            if not real or inside:
                 return None
-            ys.append(r[0])
-            gs.append(fold_test(spectrum(r[1].monodromy)[0]))
-        ys, gs = np.array(ys), np.array(gs)
-        roots = [r.real for r in np.roots(np.polyfit(offsets, gs, 3)) if abs(r.imag) < 1e-9 and -2.0 <= r.real <= 2.0]
-        if len(roots) != 1:
-            return None
-        x = roots[0]
-        w = np.array([np.prod([(x - oj) / (oi - oj) for oj in offsets if oj != oi]) for oi in offsets])
-        m = zs[size] + x * h
-        y = w @ ys
-        ev = fine(y, self.p(m))
-        if not ev.ok:
-            return None
-        return self.point(fine, np.concatenate([y, [m]]), ev)
+            x = min(real, key=abs)
+            k = int(np.argmin(np.abs(offsets - x)))
+            centre = np.concatenate([ys[k] + ((x - offsets[k]) * h / tm) * t_a[:size], [centre[size] + x * h]])
+            h *= 4.0
+        return None
 
     def branch_point_from_an_arm(self, pmap, branch, z_a, t_a, Fm_a, z_b, t_b) -> str | None:
         """The parameter turns between two points without a multiplier crossing +1: a branch point met on an arm?
@@ -655,7 +697,7 @@ class _Continuer:
             mult = spectrum(ev.monodromy)[0]
             dv = self.value(z[size]) - bif.value
             rate = (mult - first.multipliers) / dv if dv != 0.0 else mult * math.inf
-            if any(dv * w > 0 and np.max(np.abs(rate - r)) <= 0.1 * np.max(np.abs(r)) for w, r in started):
+            if any(dv * w > 0 and np.max(np.abs(rate - r)) <= 0.3 * np.max(np.abs(r)) for w, r in started):
                 # A pitchfork: both sides move the parameter the same way, their multipliers leave the branch
                 # point's at the same rate: the mirror images of one another (a symmetric system's asymmetric
                 # pair). One is followed.
