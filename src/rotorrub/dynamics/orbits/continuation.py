@@ -12,10 +12,11 @@ Numerical contract of :func:`continue_branch`:
   ``t . (z - z_pred) = 0``, at most 8 steps, converged when
   ``max|F| <= tol max(1, max|y|)``. The monodromy ``M`` comes from the
   tangent equations (:mod:`.maps`); the parameter derivative ``dF/dm`` is a
-  forward difference of one extra trajectory (``dm = 1e-5``) at every
-  Newton iterate, so a Newton step costs one run with tangent vectors and
-  one state-only run (and each point one more state-only run for its
-  tangent).
+  central difference of two extra trajectories (``dm = 1e-5``) at every
+  Newton iterate after the first (a forward difference stalls Newton on
+  sensitive period-2n orbits), so a Newton step costs one run with tangent
+  vectors and two state-only runs (and each point one more state-only run
+  for its tangent, a forward difference).
 * **Adaptive step**: ``ds`` grows by 1.5 after a corrector that took at
   most 2 steps, shrinks by 0.6 after 5 or more, is halved after a failure
   (or a turn of the tangent by more than ~25 degrees); never above
@@ -36,10 +37,43 @@ Numerical contract of :func:`continue_branch`:
   only when the critical pair is complex: a real pair with product 1 is a
   neutral saddle, not a bifurcation); plus any user test function. Each is
   located on the arclength between the two points by the Illinois
-  (regula falsi) method, every trial point corrected onto the branch, until
-  the parameter is known to 1e-7 relative (and the arclength to 1e-3 of the
-  step, so that a fold's extreme parameter is not confused with its two
-  sides) or the arclength to 1e-6 of the step.
+  (regula falsi) method, every trial point corrected onto the branch with
+  the map integrated at rtol 1e-12, atol 1e-14 (or the solver's own, when
+  tighter) and Newton to a residual of 1e-13 (or where it stalls below
+  ``tol``), until the parameter is bracketed to 1e-12 relative (and the
+  arclength to 1e-4 of the step, so that a fold's extreme parameter is not
+  confused with its two sides) or the arclength to 1e-12 of the step. What
+  limits the located value is the integration of the trial points: the
+  test function is as accurate as the monodromy at rtol 1e-12 (measured:
+  1e-15 to 3e-12 relative on the Duffing and Ueda folds, doublings and
+  branch points against an independent scipy solve of their defining
+  systems). A map (``discrete``) has no integration error; its Jacobian
+  without ``jac`` is a central difference (relative error ~1e-10).
+* **Branch points** (a multiplier through +1 with the parameter monotone:
+  a symmetry-breaking pitchfork or a transcritical point). The arclength
+  corrector's matrix loses rank there, so the point is located from four
+  orbits at fixed parameter offsets +-h, +-2h away from it (h at least 1e-5
+  relative; the arms of a pitchfork are then far) as the zero of the cubic
+  through their fold tests. A point that lands right beside the multiplier
+  +1 (its tangent ill-conditioned: the null space of ``[M - I | dF/dm]`` is
+  two-dimensional there) is taken a shorter step away, and after a crossing
+  the next point is found again at its parameter from the branch point
+  along the arriving tangent, so the branch goes straight through. **Met
+  on an arm**: where the parameter turns without a multiplier crossing +1
+  but with one within 1e-3 of it (the asymmetric orbit of a symmetric
+  system reaching its pitchfork, where the continuation would turn onto the
+  mirror orbit), a ``branch-point`` is recorded and the branch ends there
+  (message ``meets the branch point ... on an arm``); the point is located
+  again on the other branch, where it is crossed. **Switching** (with
+  ``switch``): the other branch leaves along ``(v, 0)`` (v: the null vector
+  of ``M - I``; a pitchfork's arm, where the parameter moves to second
+  order) or along the null direction of ``[M - I | dF/dm]`` orthogonal to
+  the arriving tangent (Doedel's AUTO notes; Kuznetsov, Elements of Applied
+  Bifurcation Theory, ch. 10), whichever lands off the arriving branch;
+  both ways are followed, except a pitchfork's two arms (both on the same
+  side of the parameter, multipliers leaving at the same rate: mirror
+  images), of which one is. A branch point already switched at is not
+  switched again from the other branch.
 * **Branch switching** at a period doubling: the period-2n orbit is found
   from the located point along the critical eigenvector (the 2n-fold map
   has a pitchfork there; its new branch leaves along ``(v, 0)``), checked
@@ -67,7 +101,12 @@ from .shooting import newton, residual_of, spectrum
 
 DM = 1e-5  # forward-difference step of the scaled parameter
 MAX_CORRECTOR = 8
-LOCATE_RTOL = 1e-7
+LOCATE_RTOL = 1e-12  # the parameter bracket of a located bifurcation, relative
+LOCATE_SOLVER_RTOL, LOCATE_SOLVER_ATOL = 1e-12, 1e-14  # the integration of a location's trial points (or tighter)
+LOCATE_TOL = 1e-13  # the trial points' Newton tolerance (reached, or the residual stalls below the branch's tol)
+BP_OFFSET = 1e-5  # the smallest parameter offset (relative) of the orbits a branch point is located from
+BESIDE = 1e-2  # a point whose fold test is below this share of the previous point's, next to +1, is too close
+BP_NEAR_ONE = 1e-3  # a turn of the parameter without a crossing of +1 is a branch point when a multiplier is this near
 
 
 @dataclass
@@ -197,6 +236,9 @@ class _Continuer:
         self.max_period_n = max_period_n  # the largest period n switched to
         self.progress = progress
         self.rejoined: list[tuple[int, float]] = []  # (period n, value) where a switched branch came back down
+        self.branch_points: list[tuple[int, float, np.ndarray]] = []  # (n, value, state) of those switched at
+        self._fine: dict[int, ShootingMap] = {}
+        self._crossed: np.ndarray | None = None  # a branch point crossed in the step being detected
 
     # ---- parameter --------------------------------------------------------
     def value(self, m: float) -> float:
@@ -215,7 +257,12 @@ class _Continuer:
                               f"the model refuses the parameter value {self.value(m):.10g}")
         return pmap(y, p, monodromy)
 
-    def dF_dm(self, pmap: ShootingMap, y: np.ndarray, m: float, at: Evaluation) -> np.ndarray | None:
+    def dF_dm(self, pmap: ShootingMap, y: np.ndarray, m: float, at: Evaluation, central: bool = False) -> np.ndarray | None:
+        if central:  # a location's trial point: second order (near a branch point an inexact column stalls Newton)
+            hi = self.evaluate(pmap, y, m + DM, monodromy=False)
+            lo = self.evaluate(pmap, y, m - DM, monodromy=False)
+            if hi.ok and lo.ok:
+                return (hi.value - lo.value) / (2.0 * DM)
         h = DM if m + DM <= 1.0 + 1e-12 else -DM  # stay inside the interval where the model may end
         ev = self.evaluate(pmap, y, m + h, monodromy=False)
         if not ev.ok:
@@ -229,25 +276,37 @@ class _Continuer:
     def converged(self, ev: Evaluation, y: np.ndarray) -> bool:
         return ev.ok and residual_of(ev, y) <= self.tol * max(1.0, float(np.max(np.abs(y))))
 
-    def correct(self, pmap: ShootingMap, z_pred: np.ndarray, t: np.ndarray, Fm: np.ndarray):
-        """Newton on (F, t.(z - z_pred)) = 0 from z_pred; (z, evaluation, steps) or (None, failed evaluation, steps)."""
+    def correct(self, pmap: ShootingMap, z_pred: np.ndarray, t: np.ndarray, Fm: np.ndarray, tight: bool = False):
+        """Newton on (F, t.(z - z_pred)) = 0 from z_pred; (z, evaluation, steps) or (None, failed evaluation, steps).
+
+        ``tight`` (a location's trial point): go on to LOCATE_TOL, and accept a residual that stalls
+        below the branch's tolerance (the map's own reproducibility) instead of failing.
+        """
         z = z_pred.copy()
         size = z.size - 1
         last = math.inf
         ev = None
-        for it in range(MAX_CORRECTOR + 1):
+        z_last, ev_last = z, None  # the previous iterate (tight: a stalled residual keeps the better of two)
+        for it in range(MAX_CORRECTOR + (4 if tight else 0) + 1):
             ev = self.evaluate(pmap, z[:size], z[size])
             if not ev.ok:
                 return None, ev, it
             res = residual_of(ev, z[:size])
-            if self.converged(ev, z[:size]):
+            scale = max(1.0, float(np.max(np.abs(z[:size]))))
+            if tight:
+                if res <= LOCATE_TOL * scale:
+                    return z, ev, it
+                if res <= self.tol * scale and (res > 0.3 * last or it >= MAX_CORRECTOR):
+                    return (z, ev, it) if res <= last else (z_last, ev_last, it)
+                z_last, ev_last = z, ev
+            elif self.converged(ev, z[:size]):
                 return z, ev, it
-            if it == MAX_CORRECTOR or res > 2.0 * last:
+            if it >= MAX_CORRECTOR + (4 if tight else 0) or res > 2.0 * last:
                 return None, ev, it
             last = res
-            if it > 0 or Fm is None:
+            if it > 0 or Fm is None or tight:
                 # Newton's own column: at a branch point the derivative taken at the start point vanishes.
-                Fm = self.dF_dm(pmap, z[:size], z[size], ev)
+                Fm = self.dF_dm(pmap, z[:size], z[size], ev, central=True)
                 if Fm is None:
                     return None, ev, it
             A = np.zeros((size + 1, size + 1))
@@ -303,6 +362,15 @@ class _Continuer:
             z_new, ev_new, iters = self.correct(pmap, z + ds * t, t, Fm)
             Fm_new = None if z_new is None else self.dF_dm(pmap, z_new[:size], z_new[size], ev_new)
             t_new = None if Fm_new is None else self.tangent(ev_new.monodromy, Fm_new, t)
+            if t_new is not None and ds * 0.6 >= self.min_step:
+                # Not right beside a multiplier +1: at a branch point the null space of [M - I | dF/dm] is two-
+                # dimensional and the tangent computed at a point next to it ill-conditioned (it may point along
+                # the other branch). A point there is taken a shorter step away instead.
+                mu_new = spectrum(ev_new.monodromy)[0]
+                g_old, g_new = fold_test(branch.points[-1].multipliers), fold_test(mu_new)
+                if abs(g_new) < BESIDE * abs(g_old) and np.min(np.abs(mu_new - 1.0)) < BP_NEAR_ONE:
+                    ds *= 0.6
+                    continue
             if t_new is None or t_new @ t < 0.9:
                 if ds * 0.5 < self.min_step:
                     at = f"the branch stops at {self.value(z[size]):.10g}"
@@ -341,11 +409,26 @@ class _Continuer:
                 t_new = t
             pt_new = self.point(pmap, z_new, ev_new)
             tv_new = self.test_values(pt_new, branch)
-            rejoins = self.detect(pmap, branch, z, t, Fm, tv, z_new, t_new, tv_new)
+            self._crossed = None
+            rejoins, ends = self.detect(pmap, branch, z, t, Fm, tv, z_new, t_new, tv_new)
+            if self._crossed is not None and not leaving:
+                # A branch point crossed: near it the arclength corrector may have landed on the other branch
+                # (a pitchfork's arm can be nearly tangent to the branch in the scaled unknowns). The point is
+                # found again at its parameter value, which the branch crosses monotonically there, from the
+                # branch point along the arriving tangent: the arms are then much farther (as the square root
+                # of the parameter's distance) than the branch.
+                seat = self.reseat(pmap, self._crossed, t, z_new)
+                if seat is not None:
+                    z_new, ev_new, Fm_new, t_new = seat
+                    pt_new = self.point(pmap, z_new, ev_new)
+                    tv_new = self.test_values(pt_new, branch)
             branch.points.append(pt_new)
             if self.progress is not None:
                 self.progress(branch.n, pt_new.value)
             if leaving:
+                break
+            if ends:
+                branch.message = ends
                 break
             if rejoins:
                 branch.message = f"rejoins the period-{pmap.n // 2} branch at {rejoins:.10g} (where that one doubles)"
@@ -360,10 +443,13 @@ class _Continuer:
         return branch
 
     # ---- bifurcations -----------------------------------------------------
-    def detect(self, pmap, branch, z_a, t_a, Fm_a, tv_a, z_b, t_b, tv_b) -> float | None:
-        """Locate and record the bifurcations between two points; the value where a switched branch rejoins, if it does."""
+    def detect(self, pmap, branch, z_a, t_a, Fm_a, tv_a, z_b, t_b, tv_b) -> tuple[float | None, str | None]:
+        """Locate and record the bifurcations between two points.
+
+        Returns (the value where a switched branch rejoins, if it does; why the branch ends here, if it does).
+        """
         size = z_a.size - 1
-        rejoins = None
+        rejoins, ends = None, None
         for name in {**self.tests, **branch.own_tests}:
             ga, gb = tv_a[name], tv_b[name]
             if not (math.isfinite(ga) and math.isfinite(gb)) or ga * gb >= 0:
@@ -379,6 +465,13 @@ class _Continuer:
             if name == "fold":
                 if t_a[size] * t_b[size] > 0:
                     kind, detail = "branch-point", "a multiplier crosses +1 without a turn of the branch"
+                    h = 1e-3 * abs(float(np.linalg.norm(z_b - z_a)) * t_a[size])
+                    near = self.branch_point_from_afar(pmap, zs, t_a, h)
+                    if near is not None:
+                        pt = near
+                        mult = pt.multipliers
+                        zs = np.concatenate([pt.state[pmap.free], [(pt.value - self.v0) / self.span]])
+                    self._crossed = zs
             elif name == "rejoin":
                 # A switched branch back on the period-n orbit (a bubble between two doublings): going on would
                 # retrace its mirror half. Stop, and do not switch again at the doubling there. Near the pitchfork
@@ -402,6 +495,8 @@ class _Continuer:
             bif = Bifurcation(kind=kind, value=pt.value, n=pmap.n, state=pt.state, multipliers=mult, frequency=freq,
                               detail=detail, located=located)
             branch.bifurcations.append(bif)
+            if name == "fold" and kind == "branch-point":
+                self.switch_at_branch_point(pmap, zs, t_a, bif, branch)
             if name == "period-doubling" and self.switch and 2 * pmap.n <= self.max_period_n:
                 if any(m == pmap.n and abs(v - pt.value) <= 1e-5 * max(abs(pt.value), 1e-300) for m, v in self.rejoined):
                     bif.detail = f"its period-{2 * pmap.n} branch is the one followed from the other end"
@@ -409,7 +504,228 @@ class _Continuer:
                 child = self.switch_branch(pmap, zs, pt)
                 if child is not None:
                     branch.children.append(child)
-        return rejoins
+        fold_a, fold_b = tv_a.get("fold", math.nan), tv_b.get("fold", math.nan)
+        if rejoins is None and t_a[size] * t_b[size] < 0 and fold_a * fold_b > 0:
+            ends = self.branch_point_from_an_arm(pmap, branch, z_a, t_a, Fm_a, z_b, t_b)
+        return rejoins, ends
+
+    def reseat(self, pmap: ShootingMap, zs: np.ndarray, t: np.ndarray, z_new: np.ndarray):
+        """The branch's point at ``z_new``'s parameter, found from the branch point ``zs`` along ``t``:
+        (z, evaluation, dF/dm, tangent), or None when ``z_new`` already is that point (or it fails)."""
+        size = zs.size - 1
+        if abs(t[size]) < 1e-9:
+            return None
+        m = z_new[size]
+        r = self.fixed_parameter_orbit(pmap, zs[:size] + (m - zs[size]) / t[size] * t[:size], m)
+        if r is None:
+            return None
+        y, ev = r
+        if np.max(np.abs(y - z_new[:size])) <= 1e3 * self.tol * max(1.0, float(np.max(np.abs(y)))):
+            return None
+        z = np.concatenate([y, [m]])
+        Fm = self.dF_dm(pmap, y, m, ev)
+        if Fm is None:
+            return None
+        return z, ev, Fm, self.tangent(ev.monodromy, Fm, t)
+
+    def fixed_parameter_orbit(self, pmap: ShootingMap, y: np.ndarray, m: float) -> tuple[np.ndarray, Evaluation] | None:
+        """Newton at the fixed scaled parameter ``m`` from ``y`` to LOCATE_TOL (or the best residual below tol)."""
+        p = self.p(m)
+        if p is None:
+            return None
+        best, best_res, last = None, math.inf, math.inf
+        for _ in range(MAX_CORRECTOR + 4):
+            ev = pmap(y, p)
+            if not ev.ok:
+                break
+            res = residual_of(ev, y)
+            if res < best_res:
+                best, best_res = (y.copy(), ev), res
+            scale = max(1.0, float(np.max(np.abs(y))))
+            if res <= LOCATE_TOL * scale or (res <= self.tol * scale and res > 0.3 * last) or res > 2.0 * last:
+                break
+            last = res
+            try:
+                y = y + np.linalg.solve(ev.monodromy - np.eye(y.size), -(ev.value - y))
+            except np.linalg.LinAlgError:
+                break
+        if best is None or best_res > self.tol * max(1.0, float(np.max(np.abs(best[0])))):
+            return None
+        return best
+
+    def branch_point_from_afar(self, pmap, zs, t_a, h) -> BranchPoint | None:
+        """A branch point crossed by the branch (the parameter monotone through it), from orbits a little away.
+
+        At the branch point itself the two branches cross and every corrector's matrix loses rank; a pitchfork's
+        arm can moreover be nearly tangent to the branch in the scaled unknowns, so that an arclength corrector
+        lands on it near the crossing. Here the parameter is fixed instead (the arm is then at a distance of
+        the order of the square root of the offset): the fold test is evaluated on the branch's orbits at the
+        four parameter offsets +-h, +-2h (``h`` in the scaled parameter, at least BP_OFFSET relative: nearer, the
+        orbits themselves lose accuracy as M - I becomes singular) around ``zs``
+        (``t_a``: the branch's tangent there), and the zero, the state and the multipliers there come from the cubic through
+        them (interpolation error of order h^4). None if one of them fails.
+        """
+        size = zs.size - 1
+        fine = self.fine(pmap)
+        tm = t_a[size] if abs(t_a[size]) > 1e-12 else 1e-12
+        h = max(h, BP_OFFSET * max(abs(self.value(zs[size])), 1e-300) / max(abs(self.span), 1e-300))
+        offsets = np.array([-2.0, -1.0, 1.0, 2.0])
+        centre = zs
+        for _ in range(4):  # the zero outside +-2h: the cubic's nearest real zero is the next centre, h x 4
+            ys, gs = [], []
+            for o in offsets:
+                m = centre[size] + o * h
+                r = self.fixed_parameter_orbit(fine, centre[:size] + (o * h / tm) * t_a[:size], m)
+                if r is None:
+                    return None
+                ys.append(r[0])
+                gs.append(fold_test(spectrum(r[1].monodromy)[0]))
+            ys, gs = np.array(ys), np.array(gs)
+            real = [r.real for r in np.roots(np.polyfit(offsets, gs, 3)) if abs(r.imag) < 1e-9]
+            inside = [x for x in real if -2.0 <= x <= 2.0]
+            if len(inside) == 1:
+                x = inside[0]
+                w = np.array([np.prod([(x - oj) / (oi - oj) for oj in offsets if oj != oi]) for oi in offsets])
+                m = centre[size] + x * h
+                y = w @ ys
+                ev = fine(y, self.p(m))
+                return self.point(fine, np.concatenate([y, [m]]), ev) if ev.ok else None
+            if not real or inside:
+                return None
+            x = min(real, key=abs)
+            k = int(np.argmin(np.abs(offsets - x)))
+            centre = np.concatenate([ys[k] + ((x - offsets[k]) * h / tm) * t_a[:size], [centre[size] + x * h]])
+            h *= 4.0
+        return None
+
+    def branch_point_from_an_arm(self, pmap, branch, z_a, t_a, Fm_a, z_b, t_b) -> str | None:
+        """The parameter turns between two points without a multiplier crossing +1: a branch point met on an arm?
+
+        On an arm of a pitchfork (the asymmetric orbit of a symmetric system) the branch reaches the branch
+        point with the parameter at an extreme and a multiplier touching +1 (without crossing it), and goes on
+        along the other arm (the mirror orbit). The turn is located as a fold is (the zero of the tangent's
+        parameter component); it is a branch point when a multiplier is within BP_NEAR_ONE of +1 there.
+        Returns why the branch ends (it is not followed onto the other arm), or None.
+        """
+        size = z_a.size - 1
+        # Near a branch point the corrector is ill-conditioned (the extended Jacobian loses rank there), so
+        # this turn is located at the branch's own tolerance only; the branch point itself is located tightly
+        # on the other branch (the symmetric orbit), where a multiplier crosses +1.
+        best, located = self.locate(pmap, "turn", z_a, t_a, Fm_a, float(t_a[size]), z_b, float(t_b[size]), branch,
+                                    g_of=lambda z, ev, pt: self.parameter_slope(pmap, z, ev, t_a), tight=False)
+        if best is None:
+            return None
+        zs, _, pt = best
+        if not -1e-12 <= zs[size] <= 1.0 + 1e-12:
+            return None
+        mult = pt.multipliers
+        if np.min(np.abs(mult - 1.0)) > BP_NEAR_ONE:
+            return None  # not at +1: nothing this test knows (two folds in one step would change no sign either)
+        bif = Bifurcation(kind="branch-point", value=pt.value, n=pmap.n, state=pt.state, multipliers=mult,
+                          detail="met on an arm: the parameter turns with a multiplier touching +1 "
+                                 "(a pitchfork's other arm, the mirror orbit in a symmetric system, goes on from here)",
+                          located=located)
+        branch.bifurcations.append(bif)
+        self.switch_at_branch_point(pmap, zs, t_a, bif, branch, refine=True)  # located again on the other branch
+        return (f"meets the branch point at {bif.value:.10g} on an arm of it; its other arm (the mirror orbit in a "
+                f"symmetric system) is not followed")
+
+    def null_directions(self, pmap: ShootingMap, zs: np.ndarray, t_arrive: np.ndarray):
+        """At a branch point: (evaluation, dF/dm, the null vector v of M - I, the unit null direction of
+        [M - I | dF/dm] orthogonal to ``t_arrive``), or None."""
+        size = zs.size - 1
+        ev0 = self.evaluate(pmap, zs[:size], zs[size])
+        if not ev0.ok:
+            return None
+        Fm = self.dF_dm(pmap, zs[:size], zs[size], ev0, central=True)
+        if Fm is None:
+            return None
+        M_I = ev0.monodromy - np.eye(size)
+        _, _, vt = np.linalg.svd(np.hstack([M_I, Fm[:, None]]))
+        N = vt[-2:].T
+        c = N.T @ t_arrive
+        ortho = N @ np.array([-c[1], c[0]])
+        return ev0, Fm, np.linalg.svd(M_I)[2][-1], ortho / np.linalg.norm(ortho)
+
+    def switch_at_branch_point(self, pmap: ShootingMap, zs: np.ndarray, t_arrive: np.ndarray, bif: Bifurcation,
+                               branch: Branch, refine: bool = False) -> None:
+        """Follow the other branch through a located branch point, both ways (see the module docstring)."""
+        size = zs.size - 1
+        if not self.switch:
+            return
+        v = bif.value
+        if any(m == pmap.n and abs(w - v) <= 1e-7 * max(abs(v), 1e-300) for m, w in self.branch_points):
+            bif.detail = (bif.detail or "") + "; its other branch is the one followed from there"
+            return
+        self.branch_points.append((pmap.n, v))
+        dirs = self.null_directions(pmap, zs, t_arrive)
+        if dirs is None:
+            return
+        ev0, _, v, ortho = dirs
+        # The null space of [M - I | dF/dm] is two-dimensional at a branch point, and holds both branches'
+        # tangents (Kuznetsov, ch. 10; Doedel's AUTO notes). Tried in turn: (v, 0), v the null vector of M - I
+        # (a pitchfork's arm leaves along it exactly: the parameter moves only to second order), and the null
+        # direction orthogonal to the arriving tangent (AUTO's choice; the symmetric branch from an arm).
+        candidates = [np.concatenate([v, [0.0]]), ortho]
+        t1 = t_arrive / np.linalg.norm(t_arrive)
+        first = self.point(pmap, zs, ev0)
+        started: list[tuple[float, np.ndarray]] = []
+        starts: list[tuple[np.ndarray, Evaluation, np.ndarray]] = []
+        steps = list(self.step * 0.25 ** np.arange(5))
+        for sign in (1.0, -1.0):
+            found = None
+            for cand in candidates:
+                d = sign * cand
+                for ds0 in steps:
+                    z, ev, _ = self.correct(pmap, zs + ds0 * d, d, None)
+                    if z is None or not -1e-12 <= z[size] <= 1.0 + 1e-12:
+                        continue
+                    # On the arriving branch? Its own point at the same arclength along t1 is then z itself.
+                    dz = z - zs
+                    z_old, _, _ = self.correct(pmap, zs + (t1 @ dz) * t1, t1, None)
+                    if z_old is not None and np.linalg.norm(z - z_old) <= 1e-2 * np.linalg.norm(dz):
+                        break  # the corrector went back to the arriving branch: the next candidate
+                    found = (z, ev, d)
+                    steps.remove(ds0)
+                    steps.insert(0, ds0)  # the other side first at the same distance: a mirror image is then exact
+                    break
+                if found is not None:
+                    break
+            if found is None:
+                continue
+            z, ev, d = found
+            mult = spectrum(ev.monodromy)[0]
+            dv = self.value(z[size]) - bif.value
+            rate = (mult - first.multipliers) / dv if dv != 0.0 else mult * math.inf
+            if any(dv * w > 0 and np.max(np.abs(rate - r)) <= 0.3 * np.max(np.abs(r)) for w, r in started):
+                # A pitchfork: both sides move the parameter the same way, their multipliers leave the branch
+                # point's at the same rate: the mirror images of one another (a symmetric system's asymmetric
+                # pair). One is followed.
+                continue
+            started.append((dv, rate))
+            starts.append((z, ev, d))
+        if refine and starts:
+            # The branch point was met on an arm, where it is known to the branch's tolerance only: located
+            # again on the other branch, where it is crossed (twice, the second time with offsets 1e-3 of the
+            # first, which is the distance to the first point found on it).
+            z, ev, d = starts[0]
+            Fm = self.dF_dm(pmap, z[:size], z[size], ev, central=True)
+            if Fm is not None:
+                t = self.tangent(ev.monodromy, Fm, d)
+                centre, h = z, abs(z[size] - zs[size]) * 1.5
+                for _ in range(2):
+                    near = self.branch_point_from_afar(pmap, centre, t, h)
+                    if near is None:
+                        break
+                    centre = np.concatenate([near.state[pmap.free], [(near.value - self.v0) / self.span]])
+                    bif.value, bif.state, bif.multipliers, bif.located = near.value, near.state, near.multipliers, True
+                    first = near
+                    h *= 1e-3
+                self.branch_points.append((pmap.n, bif.value))
+        for z, ev, d in starts:
+            child = Branch(n=pmap.n)
+            child.points.append(first)
+            branch.children.append(self.run(pmap, z, ev, d, child))
 
     def half_doubling(self, half: ShootingMap, z_a: np.ndarray, z_b: np.ndarray) -> BranchPoint | None:
         """The period doubling of the period-n orbit near two points of a period-2n branch (secant on mu + 1)."""
@@ -436,7 +752,7 @@ class _Continuer:
             if g1 == g0:
                 return None
             m2 = m1 - g1 * (m1 - m0) / (g1 - g0)
-            if abs(m2 - m1) <= LOCATE_RTOL * 1e-2 * max(abs(self.value(m2)), 1e-300) / max(abs(self.span), 1e-300):
+            if abs(m2 - m1) <= 1e-11 * max(abs(self.value(m2)), 1e-300) / max(abs(self.span), 1e-300):
                 r2 = at(m2, r1[0])
                 return None if r2 is None else self.point(half, np.concatenate([r2[0], [m2]]), r2[1])
             m0, r0, m1, r1 = m1, r1, m2, at(m2, r1[0])
@@ -451,32 +767,62 @@ class _Continuer:
         ev = pmap(z[:size], p, monodromy=False)
         return ev.ok and residual_of(ev, z[:size]) <= 1e3 * self.tol * max(1.0, float(np.max(np.abs(z[:size]))))
 
-    def locate(self, pmap, name, z_a, t_a, Fm_a, ga, z_b, gb, branch):
-        """Illinois on the arclength between two points; ((z, evaluation, point) closest to the zero, located?)."""
+    def fine(self, pmap: ShootingMap) -> ShootingMap:
+        """``pmap`` integrated at the location's tolerance (cached per period n)."""
+        key = pmap.n
+        if key not in self._fine:
+            self._fine[key] = pmap.refined(LOCATE_SOLVER_RTOL, LOCATE_SOLVER_ATOL)
+        return self._fine[key]
+
+    def parameter_slope(self, pmap: ShootingMap, z: np.ndarray, ev: Evaluation, t_ref: np.ndarray) -> float:
+        """The parameter component of the branch's unit tangent at ``z`` (oriented like ``t_ref``)."""
+        size = z.size - 1
+        Fm = self.dF_dm(pmap, z[:size], z[size], ev)
+        return math.nan if Fm is None else float(self.tangent(ev.monodromy, Fm, t_ref)[size])
+
+    def locate(self, pmap, name, z_a, t_a, Fm_a, ga, z_b, gb, branch, g_of=None, tight=True):
+        """Illinois on the arclength between two points; ((z, evaluation, point) closest to the zero, located?).
+
+        Every trial point is corrected onto the branch with the map integrated at the location's
+        tolerance (:meth:`fine`) and Newton to LOCATE_TOL; ``g_of(z, ev, pt)`` is the test (default: the
+        test function ``name`` of the point). Converged when the parameter is bracketed to LOCATE_RTOL
+        relative (and the arclength to 1e-4 of the step, so that a fold's extreme parameter is not confused
+        with its two sides), or the arclength to 1e-12 of the step.
+        """
         size = z_a.size - 1
+        fine = self.fine(pmap) if tight else pmap
+        rtol = LOCATE_RTOL if tight else 1e-9
+        runs = (fine.tangent_runs, fine.state_runs)
+        if g_of is None:
+            def g_of(z, ev, pt):
+                return self.test_values(pt, branch)[name]
         s_lo, s_hi = 0.0, float(t_a @ (z_b - z_a))
         g_lo, g_hi = ga, gb
         v_lo, v_hi = self.value(z_a[size]), self.value(z_b[size])
         width = abs(s_hi)
         best, best_g = None, math.inf
         side = 0
-        for _ in range(60):
+        located = False
+        for _ in range(80):
             s = s_hi - g_hi * (s_hi - s_lo) / (g_hi - g_lo)
             if not (min(s_lo, s_hi) < s < max(s_lo, s_hi)):
                 s = 0.5 * (s_lo + s_hi)
-            z, ev, _ = self.correct(pmap, z_a + s * t_a, t_a, Fm_a)
+            z, ev, _ = self.correct(fine, z_a + s * t_a, t_a, Fm_a, tight=tight)
             if z is None:
                 s = 0.5 * (s_lo + s_hi)
-                z, ev, _ = self.correct(pmap, z_a + s * t_a, t_a, Fm_a)
+                z, ev, _ = self.correct(fine, z_a + s * t_a, t_a, Fm_a, tight=tight)
                 if z is None:
-                    return best, False
-            pt = self.point(pmap, z, ev)
-            g = self.test_values(pt, branch)[name]
+                    break
+            pt = self.point(fine, z, ev)
+            g = g_of(z, ev, pt)
+            if not math.isfinite(g):
+                break
             if abs(g) < best_g:
                 best, best_g = (z, ev, pt), abs(g)
             v = pt.value
             if g == 0.0:
-                return best, True
+                located = True
+                break
             if g * g_hi < 0:
                 s_lo, g_lo, v_lo = s_hi, g_hi, v_hi
                 s_hi, g_hi, v_hi = s, g, v
@@ -489,9 +835,12 @@ class _Continuer:
             dv = abs(v_hi - v_lo)
             ds = abs(s_hi - s_lo)
             scale = max(abs(v), 1e-300)
-            if (dv <= LOCATE_RTOL * scale and ds <= 1e-3 * width) or ds <= 1e-6 * width:
-                return best, True
-        return best, False
+            if (dv <= rtol * scale and ds <= 1e-4 * width) or ds <= 1e-12 * width:
+                located = True
+                break
+        branch.tangent_runs += fine.tangent_runs - runs[0] if fine is not pmap else 0
+        branch.state_runs += fine.state_runs - runs[1] if fine is not pmap else 0
+        return best, located
 
     def switch_branch(self, pmap: ShootingMap, zs: np.ndarray, pt: BranchPoint) -> Branch | None:
         """The period-2n branch born at a located period doubling (see the module docstring)."""
