@@ -741,7 +741,8 @@ def test_ctrl_c_and_sigterm_stop_a_long_run_up(signum, code):
     def read() -> None:
         while chunk := proc.stderr.read1(4096):
             err.extend(chunk)
-            if re.search(rb"\| *[1-9][0-9]*/[0-9]+ \[", err):  # the progress bar has counted revolutions: it integrates
+            # The bar has counted a few hundred revolutions: several compiled calls have returned, the run integrates.
+            if any(int(done) >= 200 for done in re.findall(rb"\| *([0-9]+)/[0-9]+ \[", err)):
                 started.set()
 
     reader = threading.Thread(target=read, daemon=True)
