@@ -42,3 +42,16 @@ except SystemExit as exc:
 compiled = sorted(m for m in sys.modules if m in ("rotorrub.dynamics.integrate.driver", "rotorrub.rotor.models.rotor", "rotorrub.rotor.simulation"))
 print(code, compiled)
 """
+
+
+def ctrl_c_delivered() -> None:
+    """``preexec_fn`` of a child that a test interrupts: SIGINT and SIGTERM act in it.
+
+    A shell starts background jobs with SIGINT ignored, and a child inherits that disposition;
+    a child also inherits the blocked-signal mask of the thread that starts it (a library may leave
+    SIGINT blocked in the test process). Either way Python in the child would never see the signal.
+    """
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})

@@ -20,7 +20,7 @@ matplotlib.use("Agg")
 import numpy as np
 import pytest
 import xarray as xr
-from commandline import own_lines
+from commandline import own_lines, ctrl_c_delivered
 
 from rotorrub.dynamics.classify import window_settled
 from rotorrub.dynamics.integrate import RK4, Auto, Dop853, Dopri5, Rodas
@@ -222,12 +222,6 @@ def test_failed_run_figure_keeps_its_panels():
 # ---- item 18: Ctrl-C ---------------------------------------------------------------
 
 
-def _ctrl_c_delivered() -> None:
-    """In the child: Ctrl-C acts, even when the suite itself runs in the background (a shell starts
-    background jobs with SIGINT ignored, and a child inherits that; Python then never sees it)."""
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
-
-
 # ``rotorrub simulate`` with a line on stderr once its second compiled call returns: the run is under way.
 SAY_WHEN_UNDER_WAY = """
 import sys
@@ -256,7 +250,7 @@ def test_ctrl_c_in_simulate_stops_the_run_under_way():
     known point of the run, so nothing depends on the machine's speed."""
     proc = subprocess.Popen([sys.executable, "-c", SAY_WHEN_UNDER_WAY, "simulate", "--speed", "100", "--transient", "20000",
                              "--periods", "10", "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=_ctrl_c_delivered)
+                            preexec_fn=ctrl_c_delivered)
     try:
         seen = [proc.stderr.readline()]  # blocks until the run is under way (a first run also compiles the kernels)
         while seen[-1] and seen[-1].strip() != "UNDER WAY":

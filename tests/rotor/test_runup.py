@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import json
 import math
-import signal
 import subprocess
 import sys
 
 import numpy as np
 import pytest
+from commandline import ctrl_c_delivered
 from scipy.integrate import solve_ivp
 
 import rotorrub
@@ -731,8 +731,7 @@ def test_ctrl_c_and_sigterm_stop_a_long_run_up(signum, code):
     proc = subprocess.Popen([sys.executable, "-m", "rotorrub", "runup", "--preset", "paper-rigid-calibrated", "--from", "300",
                              "--to", "400", "--rate", "0.05", "--samples-per-rev", "8"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            # SIGINT acts even when the suite runs as a background job (started with it ignored)
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+                            preexec_fn=ctrl_c_delivered)
     err = bytearray()
     started = threading.Event()
 
@@ -758,7 +757,7 @@ def test_ctrl_c_and_sigterm_stop_a_long_run_up(signum, code):
             proc.wait()
     reader.join(5)
     text = bytes(err).decode()
-    assert proc.returncode == code, text
+    assert proc.returncode == code, (text[-2000:], "signals blocked in the test process:", signal.pthread_sigmask(signal.SIG_BLOCK, []))
     assert "Traceback" not in text and ("interrupted" if code == 130 else "terminated") in text
 
 
