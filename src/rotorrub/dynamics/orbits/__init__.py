@@ -12,12 +12,22 @@ Generic layer: imports only numpy, :mod:`rotorrub.dynamics.integrate`,
   user-test (grazing) point in a plane of two parameters, see :mod:`.curves`.
 * :func:`find_limit_cycle`: limit cycles of autonomous flows (unknown
   period, phase condition), see :mod:`.cycles`.
+* :func:`continue_cycle`: their pseudo-arclength continuation (period an
+  unknown, Poincare phase condition, folds, period doublings, Neimark-Sacker
+  and branch points from the non-trivial multipliers), see :mod:`.cycle_branch`.
+* :func:`locate_hopf`, :func:`continue_from_hopf`: a Hopf point of an
+  equilibrium, its first Lyapunov coefficient, and the cycle branch born
+  there, see :mod:`.hopf`.
 """
 
 from .continuation import Bifurcation, Branch, BranchPoint, continue_branch
 from .curves import Curve, continue_curve
+from .cycle_branch import CycleBranch, CyclePoint, continue_cycle
 from .cycles import LimitCycle, find_limit_cycle
+from .hopf import HopfPoint, continue_from_hopf, locate_hopf
 from .maps import ShootingMap, make_map
 from .shooting import Orbit, find_orbit
 
-__all__ = ["Bifurcation", "Branch", "BranchPoint", "Curve", "LimitCycle", "Orbit", "ShootingMap", "continue_branch", "continue_curve", "find_limit_cycle", "find_orbit", "make_map"]
+__all__ = ["Bifurcation", "Branch", "BranchPoint", "Curve", "CycleBranch", "CyclePoint", "HopfPoint", "LimitCycle", "Orbit",
+           "ShootingMap", "continue_branch", "continue_cycle", "continue_curve", "continue_from_hopf", "find_limit_cycle",
+           "find_orbit", "locate_hopf", "make_map"]

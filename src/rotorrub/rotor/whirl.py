@@ -1,0 +1,99 @@
+"""The oil-whirl cycle of the autonomous rotor, followed from the Hopf point where the equilibrium loses stability.
+
+With the unbalance and the bow removed (``em = r0 = 0``: the only forcing
+terms, docs/model.md section 2) the rotor is autonomous: its equilibrium
+under gravity loses stability at the linear threshold
+(:func:`rotorrub.rotor.linear.campbell`) by a Hopf bifurcation, the oil
+whirl. Here the threshold is refined as a Hopf point of the model's own
+right-hand side (:func:`rotorrub.dynamics.orbits.locate_hopf`: the
+equilibrium by Newton, the critical pair's real part through zero, the first
+Lyapunov coefficient ``l1``), and the whirl cycle born there is continued
+in the speed (:func:`rotorrub.dynamics.orbits.continue_from_hopf`), with the
+rotor's grazing test (the cycle's largest ``|disk - stator| / h`` through 1)
+added to the fold, period-doubling, Neimark-Sacker and branch-point tests.
+Time is the model's ``tau = speed * t``: the cycle's ``period`` is in tau,
+its frequency ``2 pi / period`` in multiples of the running speed.
+
+``character`` is read twice: from ``l1`` (``hopf.kind``) and from the side
+the branch leaves to (``branch.character``: the stable side of the
+equilibrium is subcritical); both are compared with the simulation of
+:func:`rotorrub.rotor.linear.hopf_character` in the tests.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..dynamics.integrate import Solver
+from ..dynamics.maps import Flow
+from ..dynamics.orbits import CycleBranch, HopfPoint, continue_from_hopf, locate_hopf
+from .models import rotor_system
+from .orbits import _grazing_tests
+from .params import Params
+from .params.nondim import coefficients
+from .simulation import check_speed
+from . import linear
+
+
+@dataclass
+class WhirlResult:
+    """The Hopf point (``hopf``; None when it was not found), the cycle ``branch``, the linear ``threshold`` [rad/s]."""
+
+    threshold: float
+    hopf: HopfPoint | None
+    branch: CycleBranch | None
+
+    @property
+    def folds(self) -> list[float]:
+        """Speeds [rad/s] of the branch's folds of cycles."""
+        return [] if self.branch is None else [b.value for b in self.branch.bifurcations if b.kind == "fold"]
+
+    def summary(self) -> dict:
+        br = self.branch
+        return {
+            "threshold": float(self.threshold),
+            "hopf": None if self.hopf is None else self.hopf.summary(),
+            "character": None if br is None else br.character,
+            "status": None if br is None else br.status,
+            "message": None if br is None else br.message,
+            "points": 0 if br is None else len(br.points),
+            "bifurcations": [] if br is None else [b.summary() for b in br.bifurcations],
+        }
+
+
+def whirl_cycles(params: Params, *, threshold: float | None = None, bounds: tuple[float, float] | None = None,
+                 speeds=None, step: float = 0.05, max_points: int = 150, solver: Solver | None = None,
+                 progress: Callable[[int, float], None] | None = None) -> WhirlResult:
+    """Locate the oil-whirl Hopf point of ``params`` (``em = r0 = 0`` imposed) and follow its cycle (module docstring).
+
+    ``threshold`` [rad/s]: the linear threshold (default: from
+    :func:`~rotorrub.rotor.linear.campbell` over ``speeds``, default 100 to
+    3000 rad/s by 50). ``bounds`` [rad/s]: the speed interval the cycle is
+    followed in (default 0.2 to 1.5 times the threshold). Raises ValueError
+    for a pinned bearing (no oil whirl) or no threshold in ``speeds``.
+    """
+    if params.bearing == "rigid":
+        raise ValueError("whirl_cycles: a pinned bearing has no oil-film instability")
+    p = params.replace(em=0.0, r0=0.0)  # the unbalance and the bow are the only forcing: without them, autonomous
+    if threshold is None:
+        grid = np.arange(100.0, 3001.0, 50.0) if speeds is None else np.asarray(speeds, dtype=float)
+        th = linear.campbell(p, grid).threshold
+        if th is None:
+            raise ValueError("whirl_cycles: no stability threshold in the speeds analysed")
+        threshold = float(th.speed)
+    lo, hi = bounds if bounds is not None else (0.2 * threshold, 1.5 * threshold)
+
+    def p_of(speed: float) -> np.ndarray:
+        return coefficients(p, check_speed(speed))
+
+    flow = Flow(rotor_system(p, threshold))  # autonomous: no period (the rotor's tau, one revolution = 2 pi)
+    y0 = linear.equilibrium(p, threshold).state
+    hopf = locate_hopf(flow, y0, p_of, start=threshold)
+    if hopf is None:
+        return WhirlResult(float(threshold), None, None)
+    branch = continue_from_hopf(flow, hopf, p_of, (lo, hi), step=step, max_points=max_points, solver=solver,
+                                tests=_grazing_tests(p), progress=progress)
+    return WhirlResult(float(threshold), hopf, branch)
