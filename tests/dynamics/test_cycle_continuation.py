@@ -32,7 +32,7 @@ def transverse(t, y, p):
     w' = R S R^T w + psi J w + (k omega / 2) J w, R = R(k theta / 2), S = diag(nu, d): multipliers (-1)^k e^{nu T}, (-1)^k e^{d T}
     (psi = 0), or e^{(nu +- i psi) T} (k = 0, d = nu). p = (nu, omega, k, psi, d)."""
     nu, om, k, psi, d = p[0], p[1], p[2], p[3], p[4]
-    r = math.sqrt(y[0] ** 2 + y[1] ** 2)
+    r = np.sqrt(y[0] ** 2 + y[1] ** 2)  # np, not math: analytic, so the tangents are exact by the complex step
     u, z = r - 1.0, y[2]
     c = (1.0 - k) + k * y[0] / r  # cos(k theta), k in {0, 1}
     s = k * y[1] / r

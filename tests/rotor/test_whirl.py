@@ -1,5 +1,7 @@
 """The oil-whirl cycle of the autonomous rotor, followed from its Hopf point: character and fold."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -40,3 +42,6 @@ def test_whirl_cycle_from_the_hopf_point_is_subcritical_as_simulated_and_folds()
     below = (1 - simulated.below) * threshold.speed
     assert any(pt.stable and abs(pt.value - below) < 200 for pt in after) and simulated.amplitude_below > 0.1
     assert br.status == "ok" and br.values[-1] == pytest.approx(2500.0)
+    summary = json.loads(json.dumps(r.summary()))
+    assert summary["character"] == "subcritical" and summary["hopf"]["kind"] == "subcritical"
+    assert [b["kind"] for b in summary["bifurcations"]] == kinds

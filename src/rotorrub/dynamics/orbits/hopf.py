@@ -330,7 +330,6 @@ def continue_from_hopf(
     c = continuer(cmap, p_of, vH, span, ((lo - vH) / span, (hi - vH) / span), T0, step=step, min_step=min_step,
                   max_step=max_step, max_points=max_points, tol=tol, max_period_ratio=max_period_ratio,
                   progress=progress, tests=tests)
-    n = cmap.n
     x0 = hopf.state
     r = float(radius) if radius is not None else 1e-3 * max(1.0, float(np.max(np.abs(x0))))
     # How the equilibrium moves with the parameter (its predictor): -A^-1 df/dlambda.
