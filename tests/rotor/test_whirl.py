@@ -45,3 +45,13 @@ def test_whirl_cycle_from_the_hopf_point_is_subcritical_as_simulated_and_folds()
     summary = json.loads(json.dumps(r.summary()))
     assert summary["character"] == "subcritical" and summary["hopf"]["kind"] == "subcritical"
     assert [b["kind"] for b in summary["bifurcations"]] == kinds
+
+
+def test_film_alone_whirl_is_subcritical_too():
+    # h = 1 cm keeps the disk off the stator: the film alone decides, and tests/rotor/test_linear.py's simulation
+    # finds it subcritical as well. Here l1 needs its steps below the bearing clearance (0.005 h): the adaptive step.
+    p = rotorrub.load_params(CAL).replace(h=1e-2)
+    r = whirl_cycles(p, threshold=1719.525, bounds=(1500.0, 1800.0), max_points=4)
+    assert abs(r.hopf.value - 1719.525) < 0.01 and r.hopf.l1 > 0
+    assert r.hopf.kind == "subcritical" and r.branch.character == "subcritical"
+    assert all(pt.value < r.hopf.value and not pt.stable for pt in r.branch.points)

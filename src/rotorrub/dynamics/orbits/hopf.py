@@ -18,8 +18,11 @@ Numerical contract:
   + <p, B(qbar, (2 i omega - A)^-1 B(q,q))>] / (2 omega)`` with ``A q = i omega
   q``, ``A^T p = -i omega p``, ``<q, q> = <p, q> = 1``. The multilinear forms
   ``B`` and ``C`` are second and third central differences of ``f`` along
-  real directions (step ``1e-3 max(1, max|y|)``, relative error about 1e-6),
-  combined by polarisation. ``l1 < 0``: supercritical (a stable cycle on the
+  real directions, combined by polarisation; the step starts at
+  ``1e-3 max(1, max|y|)`` and is divided by 4 until two successive values
+  agree to 1e-4 relative (at most 10 steps; nan when none do, ``kind``
+  ``degenerate``), so a nonlinearity on a small length scale (the rotor's
+  film, 0.005 of a large rub clearance) is resolved. ``l1 < 0``: supercritical (a stable cycle on the
   side where the equilibrium is unstable), ``l1 > 0``: subcritical (an
   unstable cycle beside the stable equilibrium). In this normalisation the
   Cartesian normal form ``z' = (mu + i omega) z + a z |z|^2`` gives
@@ -52,7 +55,9 @@ from .cycle_branch import CycleBranch, continuer, parameter_function
 from .cycle_map import CycleMap
 
 LOCATE_RTOL = 1e-12
-FD_STEP = 1e-3  # the step of the second and third differences of the Lyapunov coefficient (relative)
+FD_STEP = 1e-3  # the first step of the second and third differences of the Lyapunov coefficient (relative)
+FD_TRIES = 10  # steps tried, each a quarter of the last
+FD_AGREE = 1e-4  # two successive steps' l1 agree to this (relative): converged
 
 
 @dataclass
@@ -129,18 +134,31 @@ def _multilinear(cmap: CycleMap, x0: np.ndarray, p: np.ndarray, h: float):
                 - cmap.rhs(x0 - 2 * h * u, p)) / (2.0 * h ** 3)
 
     def b_real(u, v):
-        return (d2(u + v) - d2(u - v)) / 4.0
+        # Unit directions (multilinearity puts the norms back): the step is then h along each, whatever |u|, |v|.
+        nu, nv = float(np.linalg.norm(u)), float(np.linalg.norm(v))
+        if nu == 0.0 or nv == 0.0:
+            return np.zeros_like(f0)
+        u, v = u / nu, v / nv
+        return nu * nv * (d2(u + v) - d2(u - v)) / 4.0
 
     def B(u, v):
         a1, b1, a2, b2 = u.real, u.imag, v.real, v.imag
         return b_real(a1, a2) - b_real(b1, b2) + 1j * (b_real(a1, b2) + b_real(b1, a2))
 
+    def c3(u):  # C(u, u, u) along the unit direction
+        nu = float(np.linalg.norm(u))
+        return nu ** 3 * d3(u / nu) if nu > 0.0 else np.zeros_like(f0)
+
     def c_uuv(u, v):  # C(u, u, v) for real u, v, by polarisation
-        return (d3(u + v) - d3(u - v) - 2.0 * d3(v)) / 6.0
+        nu, nv = float(np.linalg.norm(u)), float(np.linalg.norm(v))
+        if nu == 0.0 or nv == 0.0:
+            return np.zeros_like(f0)
+        u, v = u / nu, v / nv
+        return nu * nu * nv * (c3(u + v) - c3(u - v) - 2.0 * c3(v)) / 6.0
 
     def C_qqqbar(q):
         a, b = q.real, q.imag
-        return d3(a) + c_uuv(b, a) + 1j * (c_uuv(a, b) + d3(b))
+        return c3(a) + c_uuv(b, a) + 1j * (c_uuv(a, b) + c3(b))
 
     return B, C_qqqbar
 
@@ -149,13 +167,29 @@ def first_lyapunov_coefficient(cmap: CycleMap, x0: np.ndarray, p: np.ndarray, om
                                p_adj: np.ndarray) -> float:
     """Kuznetsov's invariant formula for l1 at the Hopf point (module docstring); ``<q, q> = <p_adj, q> = 1``."""
     A = cmap.jacobian(x0, p)
-    B, C = _multilinear(cmap, x0, p, FD_STEP * max(1.0, float(np.max(np.abs(x0)))))
     n = x0.size
     qb = np.conj(q)
-    r = np.linalg.solve(A, B(q, qb).real.astype(complex))
-    s = np.linalg.solve(2j * omega * np.eye(n) - A, B(q, q))
-    value = np.vdot(p_adj, C(q)) - 2.0 * np.vdot(p_adj, B(q, r)) + np.vdot(p_adj, B(qb, s))
-    return float(value.real / (2.0 * omega))
+
+    def at(h: float) -> float:
+        B, C = _multilinear(cmap, x0, p, h)
+        with np.errstate(all="ignore"):
+            r = np.linalg.solve(A, B(q, qb).real.astype(complex))
+            s = np.linalg.solve(2j * omega * np.eye(n) - A, B(q, q))
+            value = np.vdot(p_adj, C(q)) - 2.0 * np.vdot(p_adj, B(q, r)) + np.vdot(p_adj, B(qb, s))
+        return float(value.real / (2.0 * omega))
+
+    # The step must be small against the length over which f is nonlinear (the rotor's bearing clearance in
+    # units of a large rub clearance is 0.005): from FD_STEP max(1, max|x0|) down by 4 until two steps agree
+    # to FD_AGREE (truncation error falls 16x per step, so agreement means converged), the later one returned.
+    h = FD_STEP * max(1.0, float(np.max(np.abs(x0))))
+    last = math.nan
+    for _ in range(FD_TRIES):
+        value = at(h)
+        if math.isfinite(value) and math.isfinite(last) and abs(value - last) <= FD_AGREE * max(abs(value), 1e-300):
+            return value
+        last = value
+        h *= 0.25
+    return math.nan
 
 
 def _eigenvectors(A: np.ndarray, omega: float) -> tuple[np.ndarray, np.ndarray]:
