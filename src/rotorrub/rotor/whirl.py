@@ -22,7 +22,6 @@ equilibrium is subcritical); both are compared with the simulation of
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,9 +30,11 @@ from ..dynamics.integrate import Solver
 from ..dynamics.maps import Flow
 from ..dynamics.orbits import CycleBranch, HopfPoint, continue_from_hopf, locate_hopf
 from .models import rotor_system
+from .models.rotor import ACC_MAX_RADIUS
 from .orbits import _grazing_tests
 from .params import Params
 from .params.nondim import coefficients
+from .progress import Progress, Reporter
 from .simulation import check_speed
 from . import linear
 
@@ -52,28 +53,47 @@ class WhirlResult:
         return [] if self.branch is None else [b.value for b in self.branch.bifurcations if b.kind == "fold"]
 
     def summary(self) -> dict:
+        """The JSON view: the threshold, the Hopf point, the character, the branch's status, points and bifurcations.
+
+        Each point: ``speed`` [rad/s], ``period`` (tau), ``frequency`` (multiples of the running speed),
+        ``amplitude`` (largest distance of the state from its mean over the cycle, state units: / h),
+        ``max_abs_multiplier`` (the largest non-trivial), ``stable``, ``max_relative_radius``.
+        """
         br = self.branch
+        points = [] if br is None else [
+            {"speed": float(pt.value), "period": float(pt.period), "frequency": float(2 * np.pi / pt.period),
+             "amplitude": float(pt.amplitude), "max_abs_multiplier": float(pt.max_abs), "stable": bool(pt.stable),
+             "max_relative_radius": None if pt.acc is None else float(pt.acc[ACC_MAX_RADIUS])}
+            for pt in br.points]
         return {
             "threshold": float(self.threshold),
             "hopf": None if self.hopf is None else self.hopf.summary(),
             "character": None if br is None else br.character,
-            "status": None if br is None else br.status,
-            "message": None if br is None else br.message,
-            "points": 0 if br is None else len(br.points),
+            "status": "no-hopf-point" if br is None else br.status,
+            "message": "no Hopf point found near the threshold" if br is None else br.message,
+            "points": points,
             "bifurcations": [] if br is None else [b.summary() for b in br.bifurcations],
         }
+
+    def plot(self, path=None):
+        """The cycle's amplitude against speed, stable solid, unstable dashed, bifurcations marked (:mod:`.plots.whirl`)."""
+        from .plots.whirl import plot_whirl
+
+        return plot_whirl(self, path)
 
 
 def whirl_cycles(params: Params, *, threshold: float | None = None, bounds: tuple[float, float] | None = None,
                  speeds=None, step: float = 0.05, max_points: int = 150, solver: Solver | None = None,
-                 progress: Callable[[int, float], None] | None = None) -> WhirlResult:
+                 progress: Progress = None) -> WhirlResult:
     """Locate the oil-whirl Hopf point of ``params`` (``em = r0 = 0`` imposed) and follow its cycle (module docstring).
 
     ``threshold`` [rad/s]: the linear threshold (default: from
     :func:`~rotorrub.rotor.linear.campbell` over ``speeds``, default 100 to
     3000 rad/s by 50). ``bounds`` [rad/s]: the speed interval the cycle is
-    followed in (default 0.2 to 1.5 times the threshold). Raises ValueError
-    for a pinned bearing (no oil whirl) or no threshold in ``speeds``.
+    followed in (default 0.2 to 1.5 times the threshold). ``progress`` by
+    point (:mod:`rotorrub.rotor.progress`, total ``max_points``). Raises
+    ValueError for a pinned bearing (no oil whirl), no threshold in
+    ``speeds`` or one outside ``bounds``.
     """
     if params.bearing == "rigid":
         raise ValueError("whirl_cycles: a pinned bearing has no oil-film instability")
@@ -84,7 +104,9 @@ def whirl_cycles(params: Params, *, threshold: float | None = None, bounds: tupl
         if th is None:
             raise ValueError("whirl_cycles: no stability threshold in the speeds analysed")
         threshold = float(th.speed)
-    lo, hi = bounds if bounds is not None else (0.2 * threshold, 1.5 * threshold)
+    lo, hi = sorted(bounds) if bounds is not None else (0.2 * threshold, 1.5 * threshold)
+    if not lo < threshold < hi:
+        raise ValueError(f"bounds: the threshold {threshold:.6g} rad/s lies outside {lo:.6g} .. {hi:.6g} rad/s")
 
     def p_of(speed: float) -> np.ndarray:
         return coefficients(p, check_speed(speed))
@@ -94,6 +116,8 @@ def whirl_cycles(params: Params, *, threshold: float | None = None, bounds: tupl
     hopf = locate_hopf(flow, y0, p_of, start=threshold)
     if hopf is None:
         return WhirlResult(float(threshold), None, None)
-    branch = continue_from_hopf(flow, hopf, p_of, (lo, hi), step=step, max_points=max_points, solver=solver,
-                                tests=_grazing_tests(p), progress=progress)
+    with Reporter(progress, max_points, "whirl", "pt") as report:
+        branch = continue_from_hopf(flow, hopf, p_of, (lo, hi), step=step, max_points=max_points, solver=solver,
+                                    tests=_grazing_tests(p),
+                                    progress=lambda _n, value: report.advance(1, f"speed = {value:.6g}"))
     return WhirlResult(float(threshold), hopf, branch)

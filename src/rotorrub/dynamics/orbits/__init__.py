@@ -22,12 +22,12 @@ Generic layer: imports only numpy, :mod:`rotorrub.dynamics.integrate`,
 
 from .continuation import Bifurcation, Branch, BranchPoint, continue_branch
 from .curves import Curve, continue_curve
-from .cycle_branch import CycleBranch, CyclePoint, continue_cycle
+from .cycle_branch import CycleBifurcation, CycleBranch, CyclePoint, continue_cycle
 from .cycles import LimitCycle, find_limit_cycle
 from .hopf import HopfPoint, continue_from_hopf, locate_hopf
 from .maps import ShootingMap, make_map
 from .shooting import Orbit, find_orbit
 
-__all__ = ["Bifurcation", "Branch", "BranchPoint", "Curve", "CycleBranch", "CyclePoint", "HopfPoint", "LimitCycle", "Orbit",
+__all__ = ["Bifurcation", "Branch", "BranchPoint", "Curve", "CycleBifurcation", "CycleBranch", "CyclePoint", "HopfPoint", "LimitCycle", "Orbit",
            "ShootingMap", "continue_branch", "continue_cycle", "continue_curve", "continue_from_hopf", "find_limit_cycle",
            "find_orbit", "locate_hopf", "make_map"]

@@ -81,6 +81,17 @@ class CyclePoint(BranchPoint):
 
 
 @dataclass
+class CycleBifurcation(Bifurcation):
+    """A located bifurcation of a cycle branch, with the cycle's ``period`` and ``amplitude`` there."""
+
+    period: float = math.nan
+    amplitude: float = math.nan
+
+    def summary(self) -> dict:
+        return {**super().summary(), "period": float(self.period), "amplitude": float(self.amplitude)}
+
+
+@dataclass
 class CycleBranch(Branch):
     """A branch of limit cycles (``n`` = 1); ``periods`` and ``amplitudes`` along it; ``hopf`` where it started from one."""
 
@@ -328,8 +339,9 @@ class _CycleContinuer:
                 detail = "the period-doubled cycle is not followed"
             elif name not in CYCLE_TESTS:
                 detail = getattr(self.user_tests[name], "detail", None)
-            branch.bifurcations.append(Bifurcation(kind=kind, value=pt.value, n=1, state=pt.state, multipliers=mult,
-                                                   frequency=freq, detail=detail, located=located))
+            branch.bifurcations.append(CycleBifurcation(kind=kind, value=pt.value, n=1, state=pt.state, multipliers=mult,
+                                                        frequency=freq, detail=detail, located=located, period=pt.period,
+                                                        amplitude=pt.amplitude))
 
     def locate(self, name, z_a, t_a, ga, z_b, gb):
         """Illinois on the arclength along ``t_a`` from ``z_a``: ((z, point) nearest the zero, located?)."""
