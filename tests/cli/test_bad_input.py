@@ -226,6 +226,17 @@ MATRIX = [
     (["continue", "--from", "300", "--to", "400", "--data", "/proc/b.nc"], f"--data: {PROC}"),
     (["continue", "--from", "300", "--to", "400", "--out", "/proc/b.png"], f"--out: {PROC}"),
     (["continue", "--from", "300", "--to", "400", "--speed", "300", "--param", "c", "--set", "c=1e-320"], "--set c: 1e-320 is a subnormal"),
+    # ---- whirl: the speed interval, the bearing, budget, outputs -------------------------------------------------
+    (["whirl", "--from", "2500", "--to", "300"], "--to: must be above --from (got --from 2500 --to 300)"),
+    (["whirl", "--from", "300", "--to", "300"], "--to: must differ from the start value"),
+    (["whirl", "--from", "0", "--to", "300"], "--from: must be a finite number > 0 rad/s"),
+    (["whirl", "--to", "300"], "Missing option '--from'"),
+    (["whirl", "--from", "300", "--to", "2500", "--set", "bearing=rigid"], "bearing: a pinned journal (bearing = rigid) has no oil-film instability"),
+    (["whirl", "--from", "300", "--to", "2500", "--max-points", "1"], "--max-points: must be an integer >= 2"),
+    (["whirl", "--from", "300", "--to", "2500", "--max-points", "1000000000"], "--max-points: this run needs"),
+    (["whirl", "--from", "300", "--to", "2500", "--out", "/proc/w.png"], f"--out: {PROC}"),
+    (["whirl", "--from", "300", "--to", "2500", "--out", "w"], "--out: 'w' has no suffix"),
+    (["whirl", "--from", "300", "--to", "2500", "--n", "2"], "No such option '--n'"),
     # ---- basins: budget, outputs, options that would be ignored --------------------------------------------
     (["basins", "--speed", "800", "--grid", "x1=-2:2:3000", "--grid", "y1=-2:2:3000"], "--grid/--samples/--speeds/--transient/--periods/--lyapunov-periods: this run needs 9000000 points"),
     (["basins", "--speeds", "100:2500:0.001", "--samples", "100"], "pass --yes to run it anyway"),
@@ -476,6 +487,7 @@ BASES = {
     "design": ["design", "--preset", "paper-stator", "--speeds", "300:320:10", "--values", "1e6:1e8", "--num", "2"],
     "floquet": ["floquet", "--speed", "300"],
     "continue": ["continue", "--from", "300", "--to", "400"],
+    "whirl": ["whirl", "--from", "300", "--to", "2500"],
     "basins": ["basins", "--speed", "300", "--samples", "10"],
     "campbell": ["campbell", "--speeds", "100:200:10"],
     "response": ["response", "--speeds", "100:200:10"],
@@ -563,7 +575,7 @@ def no_computing(monkeypatch):
     def boom(*args, **kwargs):
         raise ReachedComputing
 
-    for module in ("app", "simulate", "sweeps", "orbits", "basins", "linear", "runup", "reproduce", "store"):
+    for module in ("app", "simulate", "sweeps", "orbits", "basins", "linear", "runup", "reproduce", "store", "whirl"):
         mod = importlib.import_module(f"rotorrub.cli.{module}")
         for attr in ("load_kernels", "_load_runup_kernels"):
             if hasattr(mod, attr):

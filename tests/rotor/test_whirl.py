@@ -55,3 +55,51 @@ def test_film_alone_whirl_is_subcritical_too():
     assert abs(r.hopf.value - 1719.525) < 0.01 and r.hopf.l1 > 0
     assert r.hopf.kind == "subcritical" and r.branch.character == "subcritical"
     assert all(pt.value < r.hopf.value and not pt.stable for pt in r.branch.points)
+
+
+def test_whirl_command_json_text_and_figure(tmp_path, capsys):
+    from commandline import run
+
+    from rotorrub.files.outputs import written_by_rotorrub
+
+    fig = tmp_path / "w.png"
+    code, out, err = run(capsys, "whirl", "--preset", CAL, "--from", "1500", "--to", "1800", "--max-points", "5",
+                         "--out", str(fig), "--json", "--quiet")
+    assert code == 0, err
+    s = json.loads(out)
+    assert s["hopf"]["kind"] == "subcritical" and s["character"] == "subcritical" and s["hopf"]["l1"] > 0
+    assert abs(s["hopf"]["value"] - s["threshold"]) < 0.01 and abs(s["hopf"]["omega"] - 0.270) < 5e-4
+    pts = s["points"]
+    assert len(pts) == 5 and all(pt["speed"] < s["hopf"]["value"] and not pt["stable"] for pt in pts)
+    # tau is speed * t: the cycle's frequency 2 pi / period is a multiple of the running speed, the Hopf omega at its start
+    assert abs(pts[0]["frequency"] - s["hopf"]["omega"]) < 1e-3 and "em = r0 = 0" in err
+    assert fig.stat().st_size > 0 and written_by_rotorrub(fig)
+    # The same run as text: the Hopf point and the branch, the figure replaced (rotorrub wrote it).
+    code, out, err = run(capsys, "whirl", "--preset", CAL, "--from", "1500", "--to", "1800", "--max-points", "3",
+                         "--out", str(fig), "--quiet")
+    assert code == 0, err
+    assert "Hopf point at 1719.5" in out and "(subcritical)" in out and "it bends subcritical" in out, out
+
+
+def test_whirl_command_keeps_a_user_file_and_answers_ctrl_c(tmp_path, capsys, monkeypatch):
+    from commandline import run
+
+    mine = tmp_path / "mine.png"
+    mine.write_bytes(b"my own figure")
+    code, out, err = run(capsys, "whirl", "--preset", CAL, "--from", "1500", "--to", "1800", "--out", str(mine))
+    assert code == 2 and "--out: will not replace" in err and len(err.strip().splitlines()) == 1, err
+    assert mine.read_bytes() == b"my own figure"
+    # An interval below the threshold (the equilibrium stable throughout): one line naming the interval.
+    code, out, err = run(capsys, "whirl", "--preset", CAL, "--from", "300", "--to", "1000", "--quiet")
+    assert code == 2 and "--from/--to: no stability threshold in the speeds analysed (300 .. 1000 rad/s)" in err, err
+
+    import rotorrub.rotor.whirl as whirl_module
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(whirl_module, "whirl_cycles", interrupted)
+    code, out, err = run(capsys, "whirl", "--preset", CAL, "--from", "1500", "--to", "1800", "--json", "--quiet")
+    assert code == 130 and "rotorrub: interrupted" in err
+    doc = json.loads(out)
+    assert doc["status"] == "interrupted" and doc["command"] == "whirl" and (doc["from"], doc["to"]) == (1500.0, 1800.0)

@@ -8,7 +8,7 @@ import threading
 
 import click
 
-from . import basins, linear, orbits, presets, reproduce, runup, simulate, store, sweeps  # noqa: F401  (each registers its commands on the group)
+from . import basins, linear, orbits, presets, reproduce, runup, simulate, store, sweeps, whirl  # noqa: F401  (each registers its commands on the group)
 from ..files.outputs import OutputError
 from .app import INVOCATION, Terminated, cli, report_interrupt
 
