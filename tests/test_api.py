@@ -40,7 +40,7 @@ def test_progress_is_one_type_everywhere():
     import importlib
     import inspect
 
-    modules = ["rotorrub.rotor.simulation", "rotorrub.rotor.exponents", "rotorrub.rotor.orbits", "rotorrub.rotor.basins",
+    modules = ["rotorrub.rotor.simulation", "rotorrub.rotor.exponents", "rotorrub.rotor.orbits", "rotorrub.rotor.whirl", "rotorrub.rotor.basins",
                "rotorrub.rotor.runup.run", "rotorrub.rotor.linear.campbell", "rotorrub.rotor.linear.response",
                "rotorrub.sweeps.run", "rotorrub.reproduce", "rotorrub.reproduce.run"]
     found = []
