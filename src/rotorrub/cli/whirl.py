@@ -14,14 +14,17 @@ import click
 from ..rotor.models.model import rotor_model
 from ..rotor.specs import SHOOTING_RTOL, shooting_solver
 from ..rotor.specs.orbits import BranchSpec
-from .app import (EXIT_CODES_HELP, EXIT_OK, INVOCATION, build_spec, check_budget, check_figure, cli, fail, finish,
+from .app import (EXIT_OK, INVOCATION, build_spec, check_budget, check_figure, cli, fail, finish,
                   json_option, load_kernels, one_line_errors, param_options, params_from_options, yes_option)
 
 WHIRL_STEP = 0.05  # the first arclength step: the defaults of rotorrub.rotor.whirl.whirl_cycles
 WHIRL_MAX_POINTS = 150
 WHIRL_PERIOD_REVOLUTIONS = 4  # the whirl cycle lasts about 1 / 0.27 revolutions: the budget counts it as 4
 THRESHOLD_GRID = 25.0  # rad/s between the linear analysis' speeds that bracket the threshold
-WHIRL_EXIT_HELP = EXIT_CODES_HELP.replace("5 ok but not settled (simulate only); ", "")
+WHIRL_EXIT_HELP = ("Exit codes: 0 the run completed, whatever the branch's status (it is a result: `status` / "
+                   "`message` in the output, e.g. a branch stopped by bearing-failure, or no Hopf point found); "
+                   "2 bad input (nothing run), or no threshold in --from .. --to; 130 interrupted (143 terminated). "
+                   "With --json the summary is printed whatever the code.")
 
 
 @cli.command(epilog=WHIRL_EXIT_HELP)
