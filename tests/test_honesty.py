@@ -261,9 +261,45 @@ def test_ctrl_c_in_simulate_stops_the_run_under_way():
     finally:
         if proc.poll() is None:
             proc.kill()
-    assert proc.returncode == 130, err
+    assert proc.returncode == 130, (err, out[-500:])
     assert "interrupted" in err and "Traceback" not in err
     assert json.loads(out)["status"] == "interrupted"  # --json: its one object, also when interrupted
+
+
+SWALLOW_WHEN_UNDER_WAY = """
+import os, signal, sys
+import rotorrub.dynamics.integrate.chunks as chunks
+from rotorrub.cli.main import main
+
+real, calls = chunks.integrate, []
+
+def integrate(*args, **kwargs):
+    result = real(*args, **kwargs)
+    calls.append(1)
+    if len(calls) == 2:
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            signal.pthread_sigmask(signal.SIG_BLOCK, [])  # a C call: the handler has run before it returns
+        except KeyboardInterrupt:
+            print("SWALLOWED", file=sys.stderr, flush=True)  # as C code that clears errors would
+    return result
+
+chunks.integrate = integrate
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.skipif(os.name != "posix", reason="SIGINT")
+def test_ctrl_c_that_a_library_swallowed_still_stops_the_run():
+    """The KeyboardInterrupt of a Ctrl-C lost inside Python code that C called (numpy/numpy#20596's PyErr_Clear):
+    the command line's handler recorded it, and the next compiled call raises it (was: the run went on to its end)."""
+    proc = subprocess.run([sys.executable, "-c", SWALLOW_WHEN_UNDER_WAY, "simulate", "--speed", "100", "--transient",
+                           "20000", "--periods", "10", "--json"], capture_output=True, text=True, timeout=600,
+                          preexec_fn=ctrl_c_delivered)
+    assert "SWALLOWED" in proc.stderr, proc.stderr
+    assert proc.returncode == 130, proc.stderr
+    assert "interrupted" in proc.stderr and "Traceback" not in proc.stderr
+    assert json.loads(proc.stdout)["status"] == "interrupted"
 
 
 def test_chunked_run_agrees_with_one_compiled_call(monkeypatch):

@@ -9,12 +9,9 @@ import threading
 import click
 
 from . import basins, linear, orbits, presets, reproduce, runup, simulate, store, sweeps  # noqa: F401  (each registers its commands on the group)
+from ..dynamics import interrupts
 from ..files.outputs import OutputError
 from .app import INVOCATION, Terminated, cli, report_interrupt
-
-
-def _terminate(signum, frame) -> None:
-    raise Terminated
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -24,9 +21,14 @@ def main(argv: list[str] | None = None) -> int:
     with exit code 143 (128 + 15) instead of 130.
     """
     INVOCATION.reset()
-    previous = None
+    interrupts.reset()
+    previous = {}
     if threading.current_thread() is threading.main_thread():
-        previous = signal.signal(signal.SIGTERM, _terminate)
+        # Ctrl-C recorded as well as raised, so that one a library swallows still stops the run at the next
+        # compiled call (rotorrub.dynamics.interrupts); a SIGINT ignored by the parent (nohup) stays ignored.
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            previous[signal.SIGINT] = signal.signal(signal.SIGINT, interrupts.handler(KeyboardInterrupt))
+        previous[signal.SIGTERM] = signal.signal(signal.SIGTERM, interrupts.handler(Terminated))
     try:
         rc = cli.main(args=argv, prog_name="rotorrub", standalone_mode=False)
     except click.exceptions.NoArgsIsHelpError as exc:
@@ -51,8 +53,8 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # a handler's own exit (an interrupt: 130, 143): the code is returned like any other
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     return rc if isinstance(rc, int) else 0  # a command's ctx.exit(code) comes back as its return value
 
 

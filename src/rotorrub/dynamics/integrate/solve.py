@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import interrupts
 from ..system import System, no_jacobian
 from . import layout
 from .driver import run
@@ -130,6 +131,7 @@ def integrate(
         acc = np.zeros(1)
     stats = np.zeros(layout.N_STATS)
     y_final = np.empty(n)
+    interrupts.check()  # a Ctrl-C that a library swallowed since the last call
     code = run(
         system.rhs, no_jacobian if system.jac is None else system.jac, system.events, system.monitor, y0,
         np.ascontiguousarray(system.p, dtype=np.float64), cfg, planes, table, samples, dense, acc, stats, y_final, records, extremes,
