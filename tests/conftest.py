@@ -51,3 +51,11 @@ def store(pristine, tmp_path):
     copy = tmp_path / "s.zarr"
     shutil.copytree(pristine[0], copy)
     return copy
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    """Close the figures a test drew (pyplot keeps every open one alive and warns past 20)."""
+    yield
+    if "matplotlib.pyplot" in sys.modules:
+        sys.modules["matplotlib.pyplot"].close("all")
