@@ -15,6 +15,7 @@ from ..params import Params
 from ..params.schema import check_params
 from ..progress import Progress, Reporter
 from .coefficients import NAMES
+from ..modal_results import CriticalSpeeds, SpeedGrid
 from .modes import BODIES, CriticalSpeed, ModalPoint, Threshold, find_critical_speeds, find_threshold, modal_point
 
 if TYPE_CHECKING:
@@ -33,26 +34,14 @@ def provenance(params: Params) -> dict:
 
 
 @dataclass(frozen=True)
-class CampbellResult:
-    """Linear analysis over ``speeds`` [rad/s]: one :class:`ModalPoint` each, the threshold and the critical speeds."""
+class CampbellResult(SpeedGrid, CriticalSpeeds):
+    """Linear analysis over ``speeds`` [rad/s]: one :class:`ModalPoint` each, the threshold and the critical speeds
+    (``critical_speeds`` [rad/s]: :class:`~rotorrub.rotor.modal_results.CriticalSpeeds`)."""
 
     params: Params
     points: list[ModalPoint]
     threshold: Threshold | None
     critical: list[CriticalSpeed]
-
-    @property
-    def speeds(self) -> np.ndarray:
-        return np.array([p.speed for p in self.points])
-
-    @property
-    def critical_speeds(self) -> list[float]:
-        """Distinct crossing speeds [rad/s] (forward and backward crossings at one speed counted once)."""
-        out: list[float] = []
-        for c in self.critical:
-            if not out or abs(c.speed - out[-1]) > 1e-6 * c.speed:
-                out.append(c.speed)
-        return out
 
     @property
     def touching(self) -> list[float]:

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from ..modal_results import ModeValues, Stability, circular_parts, degenerate_groups, is_real, log_decrement, select, shared_rotation
 from ..models.rotor import rotor_jac
 from ..params import Params
 from .coefficients import BearingCoefficients, bearing_coefficients
@@ -37,8 +38,6 @@ from .equilibrium import Equilibrium, equilibrium, static_coefficients
 from ..models.model import POSITION_UNIT, Station, rotor_model
 
 BODIES = ("disk", "journal", "stator")
-_REAL_TOL = 1e-9  # |Im| below this share of |lambda| is a real (non-oscillating) eigenvalue
-_DEGENERATE_TOL = 1e-7  # eigenvalues this close (relative) share an eigenspace
 
 
 def bodies(params: Params) -> list[Station]:
@@ -63,7 +62,7 @@ def state_matrix(eq: Equilibrium) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class Mode:
+class Mode(ModeValues):
     """One eigenvalue ``lam`` [1/s] (the one with Im >= 0 of a conjugate pair).
 
     ``frequency`` = Im(lam) [rad/s] (damped natural frequency); ``whirl``
@@ -77,96 +76,47 @@ class Mode:
     log_decrement: float | None
     participation: dict[str, float]
 
-    @property
-    def frequency(self) -> float:
-        return float(self.lam.imag)
-
-    @property
-    def damping_ratio(self) -> float:
-        """``-Re/|lam|`` [-]."""
-        return float(-self.lam.real / abs(self.lam)) if self.lam != 0 else 0.0
-
-
-def _whirl_forms(vecs: np.ndarray, bodies: list[Station]) -> tuple[np.ndarray, np.ndarray]:
-    """Hermitian forms (forward minus backward, total motion) over the positional parts of ``vecs`` (columns)."""
-    rows = []
-    for b in bodies:
-        X = vecs[b.x]
-        Y = vecs[b.y]
-        rows.append((X, Y))
-    m = vecs.shape[1]
-    Hw = np.zeros((m, m), complex)
-    G = np.zeros((m, m), complex)
-    for X, Y in rows:
-        fwd = X + 1j * Y
-        bwd = X - 1j * Y
-        Hw += np.outer(fwd.conj(), fwd) - np.outer(bwd.conj(), bwd)
-        G += np.outer(X.conj(), X) + np.outer(Y.conj(), Y)
-    return Hw, G
-
 
 def modes_of(A: np.ndarray, bodies: list[Station]) -> list[Mode]:
-    """Modes of the state matrix ``A`` [1/s]: one per conjugate pair (Im > 0) and each real eigenvalue, sorted by frequency."""
+    """Modes of the state matrix ``A`` [1/s]: one per conjugate pair (Im > 0) and each real eigenvalue, sorted by frequency.
+
+    The selection, the shared eigenspaces' rotation and the log decrement are
+    :mod:`rotorrub.rotor.modal_results`' (the finite-element rotor's too); the
+    whirl here sums the forward and backward parts over the bodies (module docs).
+    """
     lam, V = np.linalg.eig(A)
-    scale = max(float(np.max(np.abs(lam))), 1e-300)
-    keep = [i for i in range(len(lam)) if lam[i].imag > _REAL_TOL * abs(lam[i]) or abs(lam[i].imag) <= _REAL_TOL * abs(lam[i])]
-    keep.sort(key=lambda i: (lam[i].imag, lam[i].real))
+    idx = select(lam)
+    lam, V = lam[idx], V[:, idx]
+    xs, ys = [b.x for b in bodies], [b.y for b in bodies]
     out: list[Mode] = []
-    used = set()
-    for a in keep:
-        if a in used:
-            continue
-        group = [b for b in keep if b not in used and abs(lam[b] - lam[a]) <= _DEGENERATE_TOL * scale]
-        used.update(group)
+    for group in degenerate_groups(lam):
         vecs = V[:, group]
         if len(group) > 1:
-            # Rotate the shared eigenspace to its forward and backward combinations.
-            Hw, G = _whirl_forms(vecs, bodies)
-            from scipy.linalg import LinAlgError, eigh
-
-            try:
-                _, w = eigh(Hw, G)
-                vecs = vecs @ w
-            except LinAlgError:  # a defective eigenvalue (one eigenvector twice): keep the solver's basis
-                pass
+            vecs = vecs @ shared_rotation(vecs[xs], vecs[ys])
         for j, i in enumerate(group):
             v = vecs[:, j]
             li = complex(lam[i])
-            real = abs(li.imag) <= _REAL_TOL * abs(li)
             energy = {b.name: float(abs(v[b.x]) ** 2 + abs(v[b.y]) ** 2) for b in bodies}
             tot = sum(energy.values()) or 1.0
             part = {k: e / tot for k, e in energy.items()}
-            if real:
-                whirl = None
-                logdec = None
-                li = complex(li.real, 0.0)
-            else:
-                fwd = sum(abs(v[b.x] + 1j * v[b.y]) ** 2 for b in bodies)
-                bwd = sum(abs(v[b.x] - 1j * v[b.y]) ** 2 for b in bodies)
-                whirl = "forward" if fwd >= bwd else "backward"
-                logdec = -2.0 * math.pi * li.real / abs(li.imag)
-            out.append(Mode(li, whirl, logdec, part))
+            if is_real(li):
+                out.append(Mode(complex(li.real, 0.0), None, None, part))
+                continue
+            fwd, bwd = circular_parts(v[xs], v[ys])
+            whirl = "forward" if np.sum(np.abs(fwd) ** 2) >= np.sum(np.abs(bwd) ** 2) else "backward"
+            out.append(Mode(li, whirl, log_decrement(li), part))
     out.sort(key=lambda m: (m.lam.imag, m.lam.real))
     return out
 
 
 @dataclass(frozen=True)
-class ModalPoint:
-    """Equilibrium, bearing coefficients and modes at one speed [rad/s]."""
+class ModalPoint(Stability):
+    """Equilibrium, bearing coefficients and modes at one speed [rad/s]; ``max_real`` [1/s] and ``stable`` (:class:`~rotorrub.rotor.modal_results.Stability`)."""
 
     speed: float
     equilibrium: Equilibrium
     coefficients: BearingCoefficients | None
     modes: list[Mode]
-
-    @property
-    def max_real(self) -> float:
-        """Largest real part [1/s] (< 0: the equilibrium is linearly stable)."""
-        return max(m.lam.real for m in self.modes)
-
-    @property
-    def stable(self) -> bool:
-        return self.max_real < 0.0
 
     def to_dict(self) -> dict:
         """The JSON point (SI; bearing fields None for a pinned bearing)."""
@@ -218,14 +168,16 @@ class CriticalSpeed:
 
 
 def find_threshold(params: Params, points: list[ModalPoint], xtol: float = 0.01) -> Threshold | None:
-    """The lowest grid interval where the largest real part turns from < 0 to >= 0, refined by Brent's method to ``xtol`` [rad/s].
+    """The lowest grid interval where the modes turn from stable to growing (their
+    :func:`~rotorrub.rotor.modal_results.growth` from < 0 to >= 0, as the finite-element rotor's), refined by Brent's
+    method to ``xtol`` [rad/s].
 
     None where every grid point is stable or the first one is already
     unstable (the threshold then lies below the range).
     """
     for a, b in zip(points, points[1:], strict=False):
-        if a.max_real < 0.0 <= b.max_real:
-            s = brentq(lambda w: max_real_part(params, w), a.speed, b.speed, xtol=xtol, rtol=1e-12)
+        if a.growth < 0.0 <= b.growth:
+            s = brentq(lambda w: modal_point(params, w).growth, a.speed, b.speed, xtol=xtol, rtol=1e-12)
             mp = modal_point(params, s)
             m = max(mp.modes, key=lambda m: m.lam.real)
             wf = abs(m.frequency)

@@ -44,6 +44,7 @@ from ..progress import Progress, Reporter
 from .campbell import provenance
 from .equilibrium import Equilibrium, equilibrium
 from .modes import bodies, state_matrix
+from ..modal_results import SpeedGrid
 from ..models.model import DISK
 
 if TYPE_CHECKING:
@@ -252,18 +253,14 @@ def clearance_speed(params: Params, points: list[ResponsePoint]) -> float | None
 
 
 @dataclass(frozen=True)
-class ResponseResult:
-    """The unbalance response over a speed grid [rad/s], its peaks and the clearance speed."""
+class ResponseResult(SpeedGrid):
+    """The unbalance response over a speed grid (``speeds`` [rad/s]), its peaks and the clearance speed."""
 
     params: Params
     points: list[ResponsePoint]
     peaks: list[Peak]
     clearance_speed: float | None
     operating: tuple[float, float] | None
-
-    @property
-    def speeds(self) -> np.ndarray:
-        return np.array([p.speed for p in self.points])
 
     @property
     def beyond_bearing_wall(self) -> list[float]:
