@@ -39,6 +39,38 @@ def test_campbell_json_contract_and_figures(source, machine, tmp_path, capsys):
         assert "linearly unstable at" in err and not d["points"][0]["stable"]
 
 
+def test_n_modes_and_full(capsys):
+    """The default: the lowest 12 by the checked reduction; --n-modes N; --full: every mode by the dense solver."""
+    base = ["campbell", "--params", str(DATA / "tapered_overhung.toml"), "--speeds", "0:2000:100", "--json", "--quiet"]
+    outs = {}
+    for key, extra in (("default", []), ("four", ["--n-modes", "4"]), ("full", ["--full"]), ("full4", ["--full", "--n-modes", "4"])):
+        code, stdout, err = run(capsys, *base, *extra)
+        assert code == 0, err
+        outs[key] = json.loads(stdout)
+    assert outs["default"]["solver"]["method"] == "reduced" and outs["default"]["solver"]["n_modes"] == 12
+    assert outs["full"]["solver"] == {"method": "full", "n_modes": None}
+    assert all(sum(w is not None for w in p["whirl"]) == 4 for p in outs["four"]["points"])
+    assert len(outs["full"]["points"][5]["eigenvalues"]) == 28  # every mode of the 28-DOF rotor
+    for a, b in zip(outs["four"]["points"], outs["full4"]["points"], strict=True):
+        assert sum(a["eigenvalues"], []) == pytest.approx(sum(b["eigenvalues"], []), rel=1e-6, abs=1e-6) and a["whirl"] == b["whirl"]
+    assert outs["default"]["critical_speeds"] == pytest.approx(outs["full"]["critical_speeds"], rel=1e-9)
+    code, stdout, err = run(capsys, "campbell", "--preset", "fe-two-disk", "--speeds", "0:20000:1000", "--quiet")
+    assert code == 0 and "by modal reduction" in stdout and "give --n-modes N for more" in err
+
+
+@pytest.mark.parametrize("source", ["--preset=fe-two-disk", "--preset=fe-overhung", "--preset=fe-jeffcott", "ross"])
+def test_ucs_map_on_every_preset_and_a_ross_file(source, tmp_path, capsys):
+    """fe-jeffcott stands on rigid bearings only: its map varies those (approaching the pinned critical speed, 883 rad/s)."""
+    opt = f"--params={DATA / 'two_disk.toml'}" if source == "ross" else source
+    ucs = tmp_path / "u.png"
+    code, stdout, err = run(capsys, "campbell", opt, "--speeds", "0:2000:100", "--ucs-out", str(ucs), "--json", "--quiet")
+    assert code == 0, err
+    rows = json.loads(stdout)["ucs"]["critical_speeds"]
+    assert ucs.stat().st_size > 0 and rows[0][0] < rows[-1][0]  # stiffer bearings, higher first critical speed
+    if source == "--preset=fe-jeffcott":
+        assert rows[-1][0] == pytest.approx(883.27, rel=1e-2)
+
+
 def test_ucs_map_and_table(tmp_path, capsys):
     ucs = tmp_path / "u.png"
     code, stdout, err = run(capsys, "campbell", "--preset", "fe-overhung", "--speeds", "100:2000:100", "--ucs-out", str(ucs), "--table", "--quiet")
@@ -82,12 +114,13 @@ def _bad(tmp_path, old, new, name="two_disk"):
     (lambda t: ["campbell", "--params", _bad(t, "axial_force = 0", "axial_force = 10.0"), "--speeds", "0:100:10"], "axial_force = 10.0"),
     (lambda t: ["response", "--params", str(DATA / "two_disk.toml"), "--speeds", "10:100:10"], "no unbalance to respond to"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--hopf"], "--hopf: a finite-element rotor has no nonlinear"),
-    (lambda t: ["campbell", "--preset", "fe-jeffcott", "--speeds", "0:100:10", "--ucs-out", str(t / "u.png")], "--ucs-out: the undamped"),
     (lambda t: ["campbell", "--speeds", "100:200:10", "--modes-out", str(t / "m.png")], "--modes-out: only for a finite-element rotor"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--set", "disk.7.m=3"], "--set disk.7.m: the rotor has 2 disks"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--modes-at", "-5"], "--modes-at: must be a finite number > 0"),
     (lambda t: ["simulate", "--params", str(DATA / "two_disk.toml"), "--speed", "300"], "a ROSS rotor file, not a parameter file"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "-10:100:10"], "--speeds: -10 rad/s is negative; give speeds >= 0"),
+    (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--n-modes", "0"], "--n-modes: must be an integer >= 1"),
+    (lambda t: ["campbell", "--speeds", "100:200:10", "--full"], "--full: only for a finite-element rotor"),
 ])
 def test_bad_input_is_one_line_exit_2(argv, needle, tmp_path, capsys):
     code, _, err = run(capsys, *argv(tmp_path))

@@ -106,6 +106,11 @@ _MODES_OUT = click.option("--modes-out", type=click.Path(dir_okay=False),
                           help="Finite-element rotor: figure of the mode shapes (shaft line and each node's orbit) at --modes-at.")
 _MODES_AT = click.option("--modes-at", type=float, metavar="SPEED",
                          help="Finite-element rotor: the speed [rad/s] of --modes-out (default: the first of --speeds).")
+_N_MODES = click.option("--n-modes", type=int, metavar="N",
+                        help="Finite-element rotor: the lowest N oscillating modes per speed (default 12), by a modal reduction checked "
+                             "against the dense solve (1e-6 relative); more than the rotor has: every one.")
+_FULL = click.option("--full", is_flag=True,
+                     help="Finite-element rotor: the dense eigenproblem of the whole rotor at every speed (every mode, or --n-modes of them).")
 _UCS_OUT = click.option("--ucs-out", type=click.Path(dir_okay=False),
                         help="Finite-element rotor: figure of the undamped critical speed map (API 684) against bearing stiffness.")
 
@@ -173,18 +178,45 @@ def _fe_common(source, params_file, sets, speeds, figures, data):
     return _fe_rotor(source, params_file, sets), s
 
 
-def _fe_campbell(source, params_file, sets, speeds, out, data, as_json, quiet, table, hopf, modes_out, modes_at, ucs_out):
+def _check_n_modes(n_modes: int | None) -> None:
+    if n_modes is not None and n_modes < 1:
+        fail(f"--n-modes: must be an integer >= 1 (the oscillating modes reported per speed), got {n_modes}")
+
+
+def _solver_line(r) -> str:
+    """How the modes were computed, as a text line."""
+    sv = r.solver or {}
+    if sv.get("method") == "reduced":
+        return (f"  modes: the lowest {sv['n_modes']} per speed by modal reduction ({sv['basis_size']} basis vectors; "
+                f"against the dense solve at the ends of the range: {sv['checked_error']:.1e} relative)")
+    return "  modes: " + ("every one" if sv.get("n_modes") is None else f"the lowest {sv['n_modes']}") + " per speed, dense solver"
+
+
+def _reach_note(r, n_modes_given: bool) -> None:
+    """Say on stderr when the reported modes stop below the top speed (1X crossings of higher modes are not looked for)."""
+    last = [m.frequency for m in r.points[-1].modes if m.whirl is not None]
+    top, n = float(r.points[-1].speed), (r.solver or {}).get("n_modes")
+    if n is not None and len(last) >= n and max(last) < top:  # fewer than asked: the rotor has no more
+        more = "" if n_modes_given else " (the default 12)"
+        click.echo(f"rotorrub: the {len(last)} modes reported{more} reach {max(last):.1f} rad/s at {top:g} rad/s: critical speeds "
+                   "of higher modes are not looked for; give --n-modes N for more", err=True)
+
+
+def _fe_campbell(source, params_file, sets, speeds, out, data, as_json, quiet, table, hopf, modes_out, modes_at, ucs_out, n_modes, full):
     if hopf:
         fail("--hopf: a finite-element rotor has no nonlinear model yet (part 2 of issue 24); drop --hopf")
+    _check_n_modes(n_modes)
     rotor, s = _fe_common(source, params_file, sets, speeds, (("--out", out), ("--modes-out", modes_out), ("--ucs-out", ucs_out)), data)
     from ..rotor.fe.linear import supports
 
     if ucs_out and not supports(rotor):
-        fail("--ucs-out: the undamped critical speed map varies the bearings' stiffness; this rotor has no flexible bearing")
+        fail("--ucs-out: the undamped critical speed map varies the bearings' stiffness; this rotor has no bearing")
     from ..rotor.fe import linear as fel
 
     with one_line_errors():
-        r = fel.campbell(rotor, s, progress=not quiet)
+        count = None if full and n_modes is None else (fel.DEFAULT_MODES if n_modes is None else n_modes)
+        r = fel.campbell(rotor, s, n_modes=count, method="full" if full else "reduced", progress=not quiet)
+    _reach_note(r, n_modes is not None)
     if r.unstable:
         click.echo(f"rotorrub: linearly unstable at {len(r.unstable)} of {len(s)} speeds ({min(r.unstable):g}-{max(r.unstable):g} rad/s): "
                    "a log decrement is negative there", err=True)
@@ -198,6 +230,7 @@ def _fe_campbell(source, params_file, sets, speeds, out, data, as_json, quiet, t
     def lines():
         d = fel.describe(rotor)
         yield f"{rotor.source}: {d['nodes']} nodes, {d['dof']} degrees of freedom, {d['mass']:.4g} kg; {len(s)} speeds {s[0]:g}-{s[-1]:g} rad/s"
+        yield _solver_line(r)
         yield from _threshold_lines(r)
         first = r.points[0]
         osc = [m for m in first.modes if m.whirl is not None][:6]
@@ -244,7 +277,7 @@ def _fe_response(source, params_file, sets, speeds, operating, out, data, as_jso
 
     with one_line_errors():
         r = fel.unbalance_response(rotor, s, operating=op, progress=not quiet)
-        unstable = [float(w) for w in s if fel.max_real_part(rotor, float(w)) >= 0.0]
+        unstable = [float(w) for w in s if fel.growth_rate(rotor, float(w)) >= 0.0]
     if unstable:
         click.echo(f"rotorrub: linearly unstable at {len(unstable)} of {len(s)} speeds ({min(unstable):g}-{max(unstable):g} rad/s): "
                    "the steady unbalance response there is never reached (a free vibration grows)", err=True)
@@ -275,22 +308,26 @@ def _fe_response(source, params_file, sets, speeds, operating, out, data, as_jso
 @_MODES_OUT
 @_MODES_AT
 @_UCS_OUT
-def campbell(preset, params_file, sets, speeds, out, data, as_json, quiet, table, hopf, modes_out, modes_at, ucs_out):
+@_N_MODES
+@_FULL
+def campbell(preset, params_file, sets, speeds, out, data, as_json, quiet, table, hopf, modes_out, modes_at, ucs_out, n_modes, full):
     """Static equilibrium, film coefficients, eigenvalues (Campbell diagram, whirl, log decrement), stability threshold, critical speeds.
 
     The rotor linearised about its static equilibrium under gravity (em = r0 = 0,
     rub left out: said when the disk touches the stator at rest). A
     finite-element rotor (`--preset fe-...`, or `--params` with a rotor file,
-    a ROSS file or a machine file) gets its damped modes about the
-    undeformed shaft, and optionally its mode shapes (`--modes-out`) and
-    undamped critical speed map (`--ucs-out`).
+    a ROSS file or a machine file) gets its lowest damped modes about the
+    undeformed shaft (12 per speed by a checked modal reduction: `--n-modes`,
+    `--full`), and optionally its mode shapes (`--modes-out`) and undamped
+    critical speed map (`--ucs-out`).
     """
     if modes_at is not None:
         _check_speed_option(modes_at, "--modes-at")
     fe = _fe_source(preset, params_file)
     if fe is not None:
-        return _fe_campbell(fe, params_file, sets, speeds, out, data, as_json, quiet, table, hopf, modes_out, modes_at, ucs_out)
-    for option, value in (("--modes-out", modes_out), ("--modes-at", modes_at), ("--ucs-out", ucs_out)):
+        return _fe_campbell(fe, params_file, sets, speeds, out, data, as_json, quiet, table, hopf, modes_out, modes_at, ucs_out, n_modes, full)
+    for option, value in (("--modes-out", modes_out), ("--modes-at", modes_at), ("--ucs-out", ucs_out), ("--n-modes", n_modes),
+                          ("--full", full or None)):
         if value is not None:
             fail(f"{option}: only for a finite-element rotor (--preset fe-..., or --params with a rotor, ROSS or machine file)")
     p = _common(preset, params_file, sets, out, data)
