@@ -13,6 +13,12 @@ Eigen-analysis, on the eigenvalues ``lam`` [1/s] of a real state matrix and thei
   from them: the Jeffcott rotor's summed over its bodies, the finite-element rotor's node by node, as ROSS).
 - :func:`log_decrement`: ``-2 pi Re(lam)/Im(lam)`` [-], None for a real eigenvalue.
 
+Over a speed grid (each rotor wraps the results in its own dataclasses):
+
+- :func:`threshold_crossing`: the first grid interval where the modes turn from stable to growing, refined by
+  Brent's method.
+- :func:`one_x_crossings`: where the k-th damped natural frequency meets 1X, refined by Brent's method.
+
 Mixins for frozen dataclasses:
 
 - :class:`ModeValues`: on a mode with ``lam`` [1/s]: ``frequency`` [rad/s], ``damping_ratio`` [-].
@@ -24,8 +30,10 @@ Mixins for frozen dataclasses:
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 
 import numpy as np
+from scipy.optimize import brentq
 
 MARGINAL = 1e-10  # relative: a real part within this share of |lambda| of 0 is rounding (an undamped mode), not growth
 _SAME_SPEED = 1e-6  # relative: crossings closer than this (a forward and a backward mode at one speed) are one speed
@@ -128,6 +136,59 @@ def growth(lam: np.ndarray) -> float:
     return float(np.max(lam.real - MARGINAL * np.abs(lam)))
 
 
+CROSSING_GAP = 1e-3  # rad/s: |f_k - W| where Brent's method (to 1e-6 rad/s) ends; more is a jump of f_k, not a crossing
+
+
+def oscillating_frequencies(lam: np.ndarray) -> list[float]:
+    """The damped natural frequencies Im(lam) [rad/s] of the oscillating eigenvalues among ``lam`` [1/s] with Im > 0,
+    ascending."""
+    return sorted(float(v.imag) for v in np.asarray(lam) if v.imag > REAL_TOL * abs(v))
+
+
+def threshold_crossing(points: Sequence, growth_at: Callable[[float], float], modes_at: Callable[[float], list],
+                       xtol: float = 0.01) -> tuple[float, object] | None:
+    """``(speed [rad/s], mode)``: the first interval of ``points`` (each with ``speed`` and ``growth``,
+    :class:`Stability`) where ``growth`` turns from < 0 to >= 0, refined to ``xtol`` [rad/s] by Brent's method on
+    ``growth_at(speed)`` [1/s], with the mode of ``modes_at(speed)`` of the largest real part there; None where every
+    point is stable or the first is already growing (the threshold then lies below the range)."""
+    for a, b in zip(points, points[1:], strict=False):
+        if a.growth < 0.0 <= b.growth:
+            s = float(brentq(growth_at, a.speed, b.speed, xtol=xtol, rtol=1e-12))
+            return s, max(modes_at(s), key=lambda m: m.lam.real)
+    return None
+
+
+def one_x_crossings(points: Sequence, frequencies_at: Callable[[float], list[float]],
+                    modes_at: Callable[[float], list]) -> list[tuple[float, object, int]]:
+    """``(speed [rad/s], mode, k)`` where the k-th smallest damped natural frequency of ``points`` (each with ``speed``
+    and ``modes``; a mode with ``whirl`` None is not oscillating) crosses the 1X line between grid points, refined by
+    Brent's method to 1e-6 rad/s on ``frequencies_at(speed)`` (ascending [rad/s]); the mode is the k-th oscillating one
+    of ``modes_at`` there. A sign change that is a jump of the k-th frequency (more than ``CROSSING_GAP`` = 1e-3 rad/s
+    off 1X where Brent's method ends: a real pair turning oscillating inside the interval) is no crossing. Sorted by
+    speed."""
+    out: list[tuple[float, object, int]] = []
+    for a, b in zip(points, points[1:], strict=False):
+        fa = sorted(m.frequency for m in a.modes if m.whirl is not None)
+        fb = sorted(m.frequency for m in b.modes if m.whirl is not None)
+        if len(fa) != len(fb):
+            continue
+        for k in range(len(fa)):
+            ga, gb = fa[k] - a.speed, fb[k] - b.speed
+            if ga > 0 and gb > 0:
+                break  # higher frequencies lie above 1X too
+            if ga == 0.0 or ga * gb < 0.0:
+                def g(w: float, k: int = k) -> float:
+                    f = frequencies_at(w)
+                    return (f[k] if k < len(f) else math.inf) - w
+                s = a.speed if ga == 0.0 else float(brentq(g, a.speed, b.speed, xtol=1e-6, rtol=1e-12))
+                if abs(g(s)) > CROSSING_GAP:
+                    continue
+                osc = sorted((m for m in modes_at(s) if m.whirl is not None), key=lambda m: m.frequency)
+                out.append((float(s), osc[min(k, len(osc) - 1)], k))
+    out.sort(key=lambda c: c[0])
+    return out
+
+
 class Stability:
     """``max_real``, ``growth`` and ``stable`` of a point's ``modes``."""
 
@@ -176,5 +237,6 @@ class CriticalSpeeds:
         return out
 
 
-__all__ = ["DEGENERATE_TOL", "MARGINAL", "REAL_TOL", "CriticalSpeeds", "ModeValues", "SpeedGrid", "Stability", "circular_parts",
-           "degenerate_groups", "growth", "is_real", "log_decrement", "select", "shared_rotation"]
+__all__ = ["CROSSING_GAP", "DEGENERATE_TOL", "MARGINAL", "REAL_TOL", "CriticalSpeeds", "ModeValues", "SpeedGrid", "Stability", "circular_parts",
+           "degenerate_groups", "growth", "is_real", "log_decrement", "one_x_crossings", "oscillating_frequencies", "select",
+           "shared_rotation", "threshold_crossing"]

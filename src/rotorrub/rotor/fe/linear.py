@@ -65,10 +65,10 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.optimize import brentq
 
-from ..modal_results import (REAL_TOL, CriticalSpeeds, ModeValues, SpeedGrid, Stability, degenerate_groups, growth, is_real,
-                             log_decrement, select, shared_rotation)
+from ..modal_results import (CriticalSpeeds, ModeValues, SpeedGrid, Stability, degenerate_groups, growth, is_real,
+                             log_decrement, one_x_crossings, oscillating_frequencies, select, shared_rotation,
+                             threshold_crossing)
 from ..params.schema import ParameterError
 from .assembly import COEFFICIENTS, Bearing, FERotor, harmonic_response, reduced, state_matrix
 from .elements import ShaftElement as ShaftElementT
@@ -118,7 +118,6 @@ def modes_of(lam: np.ndarray, Q: np.ndarray) -> list[FEMode]:
 # --- eigensolvers: the dense one and the modal reduction ---------------------------------------------------------
 
 DEFAULT_MODES = 12  # oscillating modes a Campbell diagram reports by default (ROSS's run_campbell: 6 frequencies)
-_CROSSING_GAP = 1e-3  # rad/s: |f_k - W| where Brent's method (to 1e-6 rad/s) ends; more is a jump of f_k, not a crossing
 REDUCED_TOL = 1e-6  # the reduced eigenvalues' largest relative error against the dense solve, checked (module docs)
 
 
@@ -301,8 +300,7 @@ def growth_rate(rotor: FERotor, speed: float) -> float:
 
 def _frequencies(solver, speed: float) -> list[float]:
     """The reported damped natural frequencies [rad/s] at ``speed``, ascending (eigenvalues only)."""
-    lam = solver.eigenvalues(speed)
-    return sorted(float(v.imag) for v in lam if v.imag > REAL_TOL * abs(v))
+    return oscillating_frequencies(solver.eigenvalues(speed))
 
 
 @dataclass(frozen=True)
@@ -333,42 +331,21 @@ class FECriticalSpeed:
 def find_threshold(solver, points: list[FEModalPoint], xtol: float = 0.01) -> FEThreshold | None:
     """The first grid interval where the reported modes turn from stable to growing (their
     :func:`~rotorrub.rotor.modal_results.growth` from < 0 to >= 0: a real part beyond rounding), refined to ``xtol``
-    [rad/s] by Brent's method on ``solver``'s eigenvalues; None if none."""
-    for a, b in zip(points, points[1:], strict=False):
-        if a.growth < 0.0 <= b.growth:
-            s = brentq(lambda w: growth(solver.eigenvalues(w)), a.speed, b.speed, xtol=xtol, rtol=1e-12)
-            m = max(solver.modes(s), key=lambda m: m.lam.real)
-            wf = abs(m.frequency)
-            return FEThreshold(float(s), wf, wf / s, m.whirl)
-    return None
+    [rad/s] by Brent's method on ``solver``'s eigenvalues (:func:`~rotorrub.rotor.modal_results.threshold_crossing`);
+    None if none."""
+    found = threshold_crossing(points, lambda w: growth(solver.eigenvalues(w)), solver.modes, xtol)
+    if found is None:
+        return None
+    s, m = found
+    wf = abs(m.frequency)
+    return FEThreshold(s, wf, wf / s, m.whirl)
 
 
 def find_critical_speeds(solver, points: list[FEModalPoint]) -> list[FECriticalSpeed]:
     """Speeds [rad/s] where the k-th smallest reported damped natural frequency crosses 1X on the grid, refined by Brent's
-    method to 1e-6 rad/s on ``solver``'s eigenvalues; a sign change that is a jump of the k-th frequency (more than
-    1e-3 rad/s off 1X where Brent ends) is not a crossing."""
-    out: list[FECriticalSpeed] = []
-    for a, b in zip(points, points[1:], strict=False):
-        fa = sorted(m.frequency for m in a.modes if m.whirl is not None)
-        fb = sorted(m.frequency for m in b.modes if m.whirl is not None)
-        if len(fa) != len(fb):
-            continue
-        for k in range(len(fa)):
-            ga, gb = fa[k] - a.speed, fb[k] - b.speed
-            if ga > 0 and gb > 0:
-                break  # higher frequencies lie above 1X too
-            if ga == 0.0 or ga * gb < 0.0:
-                def g(w, k=k):
-                    f = _frequencies(solver, w)
-                    return (f[k] if k < len(f) else math.inf) - w
-                s = a.speed if ga == 0.0 else brentq(g, a.speed, b.speed, xtol=1e-6, rtol=1e-12)
-                if abs(g(s)) > _CROSSING_GAP:
-                    continue  # the k-th frequency jumped (a real pair turned oscillating inside the interval): no crossing
-                osc = sorted((m for m in solver.modes(s) if m.whirl is not None), key=lambda m: m.frequency)
-                m = osc[min(k, len(osc) - 1)]
-                out.append(FECriticalSpeed(float(s), m.whirl, k))
-    out.sort(key=lambda c: c.speed)
-    return out
+    method to 1e-6 rad/s on ``solver``'s eigenvalues (:func:`~rotorrub.rotor.modal_results.one_x_crossings`: a jump of
+    the k-th frequency is no crossing)."""
+    return [FECriticalSpeed(s, m.whirl, k) for s, m, k in one_x_crossings(points, lambda w: _frequencies(solver, w), solver.modes)]
 
 
 @dataclass(frozen=True)

@@ -24,13 +24,12 @@ combinations first. Participation: each body's share of ``sum |X_b|^2 + |Y_b|^2`
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
-from ..modal_results import ModeValues, Stability, circular_parts, degenerate_groups, is_real, log_decrement, select, shared_rotation
+from ..modal_results import (ModeValues, Stability, circular_parts, degenerate_groups, is_real, log_decrement, one_x_crossings, select,
+                             shared_rotation, threshold_crossing)
 from ..models.rotor import rotor_jac
 from ..params import Params
 from .coefficients import BearingCoefficients, bearing_coefficients
@@ -169,20 +168,18 @@ class CriticalSpeed:
 
 def find_threshold(params: Params, points: list[ModalPoint], xtol: float = 0.01) -> Threshold | None:
     """The lowest grid interval where the modes turn from stable to growing (their
-    :func:`~rotorrub.rotor.modal_results.growth` from < 0 to >= 0, as the finite-element rotor's), refined by Brent's
-    method to ``xtol`` [rad/s].
+    :func:`~rotorrub.rotor.modal_results.growth` from < 0 to >= 0), refined by Brent's method to ``xtol`` [rad/s]
+    (:func:`~rotorrub.rotor.modal_results.threshold_crossing`, the finite-element rotor's too).
 
     None where every grid point is stable or the first one is already
     unstable (the threshold then lies below the range).
     """
-    for a, b in zip(points, points[1:], strict=False):
-        if a.growth < 0.0 <= b.growth:
-            s = brentq(lambda w: modal_point(params, w).growth, a.speed, b.speed, xtol=xtol, rtol=1e-12)
-            mp = modal_point(params, s)
-            m = max(mp.modes, key=lambda m: m.lam.real)
-            wf = abs(m.frequency)
-            return Threshold(float(s), wf, wf / s, m.whirl)
-    return None
+    found = threshold_crossing(points, lambda w: modal_point(params, w).growth, lambda w: modal_point(params, w).modes, xtol)
+    if found is None:
+        return None
+    s, m = found
+    wf = abs(m.frequency)
+    return Threshold(s, wf, wf / s, m.whirl)
 
 
 def _frequencies(mp: ModalPoint) -> list[float]:
@@ -190,26 +187,14 @@ def _frequencies(mp: ModalPoint) -> list[float]:
 
 
 def find_critical_speeds(params: Params, points: list[ModalPoint]) -> list[CriticalSpeed]:
-    """Speeds [rad/s] where a damped natural frequency (sorted, k-th smallest) crosses the 1X line, refined by Brent's method.
+    """Speeds [rad/s] where a damped natural frequency (sorted, k-th smallest) crosses the 1X line, refined by Brent's method
+    (:func:`~rotorrub.rotor.modal_results.one_x_crossings`, the finite-element rotor's too).
 
     Coinciding crossings (a forward and a backward mode of an isotropic rotor)
     are listed once per whirl direction.
     """
     out: list[CriticalSpeed] = []
-    for a, b in zip(points, points[1:], strict=False):
-        fa, fb = _frequencies(a), _frequencies(b)
-        if len(fa) != len(fb):
-            continue
-        for k in range(len(fa)):
-            ga, gb = fa[k] - a.speed, fb[k] - b.speed
-            if ga == 0.0 or ga * gb < 0.0:
-                def g(w, k=k):
-                    f = _frequencies(modal_point(params, w))
-                    return (f[k] if k < len(f) else math.inf) - w
-                s = a.speed if ga == 0.0 else brentq(g, a.speed, b.speed, xtol=1e-6, rtol=1e-12)
-                osc = sorted((m for m in modal_point(params, s).modes if m.whirl is not None), key=lambda m: m.frequency)
-                m = osc[min(k, len(osc) - 1)]
-                if not any(abs(c.speed - s) <= 1e-6 * s and c.whirl == m.whirl for c in out):
-                    out.append(CriticalSpeed(float(s), m.whirl))
-    out.sort(key=lambda c: c.speed)
+    for s, m, _ in one_x_crossings(points, lambda w: _frequencies(modal_point(params, w)), lambda w: modal_point(params, w).modes):
+        if not any(abs(c.speed - s) <= 1e-6 * s and c.whirl == m.whirl for c in out):
+            out.append(CriticalSpeed(s, m.whirl))
     return out
