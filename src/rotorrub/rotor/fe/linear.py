@@ -22,11 +22,13 @@ pair (Im > 0) plus each real one, by one of two solvers:
   grid's first and last speeds against the dense solve: where a reported
   eigenvalue is off by more than :data:`REDUCED_TOL` = 1e-6 relative, the
   basis modes double (up to the whole space, then exact). Measured at every
-  speed 0-2000 rad/s: 7.6e-8 (50 elements, constant bearings), 2.9e-7 (one
-  bearing tabulated against speed), 4e-7 (seal_midspan, 4 modes), 3e-12 or
-  better on the shipped presets and the other ROSS rotors (their 28 DOF fit
-  the basis whole); log decrements within 4e-7, whirl and critical speeds
-  the same (tests/rotor/test_fe_campbell.py). The threshold and the
+  speed 0-2000 rad/s: 7.6e-8 (50 elements, constant bearings, 12 modes;
+  3.4e-7 with 6), 3.1e-7 (one bearing tabulated against speed), 4e-7
+  (seal_midspan, 4 modes), 3e-12 or better on the shipped presets and the
+  other ROSS rotors (their 28 DOF fit the basis whole); log decrements
+  within 2.2e-6 absolute (about 2 pi times the relative eigenvalue error;
+  tested to 1e-5), whirl and critical speeds the same
+  (tests/rotor/test_fe_campbell.py). The threshold and the
   critical speeds are those of the reported modes.
 
 - **Whirl** of a mode: each node's orbit ``x + i y = X+ e^{i w t} + X- e^{-i w t}``
