@@ -44,7 +44,8 @@ from .models.rotor import (
 from ..dynamics.numbers import finite_or_none
 from .params import Params
 from .params.schema import check_params
-from .models.model import initial_state, rotor_model, rotor_system
+from .models.machine_model import MachineModel
+from .models.model import check_model_params, initial_state, rotor_model, rotor_system
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -169,14 +170,24 @@ class SimulationResult:
 
     @property
     def max_contact_force(self) -> float:
-        """Largest rub force magnitude [N]: ks1 h (r/h - 1) sqrt(1 + f^2) at the deepest contact."""
+        """Largest rub force magnitude [N]: ks1 h (r/h - 1) sqrt(1 + f^2) at the deepest contact (a machine: over its
+        rub stations, each with its own clearance, stiffness and friction)."""
         p = self.params
+        if isinstance(rotor_model(p), MachineModel):
+            forces = [st["max_contact_force"] for st in self.rub_stations()]
+            return max((f for f in forces if f is not None), default=math.nan)
         r = self.max_relative_radius
         return p.ks1 * p.h * max(r - 1.0, 0.0) * math.sqrt(1.0 + p.f * p.f) if math.isfinite(r) else math.nan
 
     @property
     def min_film_thickness(self) -> float:
-        """Smallest oil-film thickness c (1 - e_max) [m]; NaN with a pinned bearing."""
+        """Smallest oil-film thickness c (1 - e_max) [m]; NaN with a pinned bearing (a machine: over its journals)."""
+        model = rotor_model(self.params)
+        if isinstance(model, MachineModel):
+            acc = self.trajectory.acc
+            if not model.journals or acc[ACC_TIME] <= 0:
+                return math.nan
+            return min(f.c * (1.0 - float(acc[j.acc])) for f, j in zip(self.params.films, model.journals))
         if rotor_model(self.params).pinned(self.params.bearing) or self.trajectory.acc[ACC_TIME] <= 0:
             return math.nan
         return self.params.c * (1.0 - float(self.trajectory.acc[ACC_MAX_ECC]))
@@ -184,12 +195,7 @@ class SimulationResult:
     @property
     def rub_type(self) -> str | None:
         """``none`` (no contact), ``full`` (in contact >= 99.9 % of the time: annular rub), or ``partial``."""
-        frac = self.rub_fraction
-        if not math.isfinite(frac):
-            return None
-        if frac == 0.0:
-            return "none"
-        return "full" if frac >= FULL_RUB_FRACTION else "partial"
+        return _rub_type(self.rub_fraction)
 
     @property
     def whirl(self) -> str | None:
@@ -208,7 +214,10 @@ class SimulationResult:
         model = rotor_model(self.params)
         if ts.shape[0] < 4 or not np.all(np.isfinite(ts[:, model.disk.positions])):
             return math.nan
-        dx, dy = model.rub_offset(ts)
+        return self._winding(*model.rub_offset(ts))
+
+    def _winding(self, dx: np.ndarray, dy: np.ndarray) -> float:
+        ts = self.time_series
         angle = np.unwrap(np.arctan2(dy, dx))
         return float((angle[-1] - angle[0]) / (2 * math.pi) / ((ts.shape[0] - 1) / self.samples_per_period))
 
@@ -237,8 +246,36 @@ class SimulationResult:
         scale = max(excursion, float(np.nanmax(np.abs(pts))), 1e-12)
         return distinct_points(pts, rtol * scale)
 
+    def rub_stations(self) -> list[dict[str, Any]]:
+        """Per rub station of a machine (empty for the Jeffcott rotor): ``node``, ``max_relative_radius`` (largest
+        |node - stator| / its clearance over the kept window), ``rub_fraction``, ``rub`` (none, partial, full),
+        ``whirl`` (forward, backward, None) about its stator, ``max_contact_force`` [N]."""
+        model = rotor_model(self.params)
+        if not isinstance(model, MachineModel):
+            return []
+        acc = self.trajectory.acc
+        ts = self.time_series
+        out = []
+        for k, (st, rub) in enumerate(zip(model.rub_stations, self.params.rubs)):
+            recorded = acc[ACC_TIME] > 0
+            radius = float(acc[st.acc]) if recorded else math.nan
+            frac = float(acc[st.acc + 1] / acc[ACC_TIME]) if recorded else math.nan
+            w = math.nan
+            if ts.shape[0] >= 4 and np.all(np.isfinite(ts)):
+                w = self._winding(*(v / st.clearance for v in model.relative(ts, k)))
+            force = rub.stiffness * rub.clearance * max(radius - 1.0, 0.0) * math.sqrt(1.0 + rub.friction**2)
+            out.append({
+                "node": st.node,
+                "max_relative_radius": finite_or_none(radius),
+                "rub_fraction": finite_or_none(frac),
+                "rub": _rub_type(frac),
+                "whirl": None if not math.isfinite(w) or abs(w) < 0.1 else ("forward" if w > 0 else "backward"),
+                "max_contact_force": finite_or_none(force if math.isfinite(radius) else math.nan),
+            })
+        return out
+
     def summary(self) -> dict[str, Any]:
-        """Plain-JSON summary (what ``rotorrub simulate --json`` prints)."""
+        """Plain-JSON summary (what ``rotorrub simulate --json`` prints; a machine adds ``machine`` and ``rub_stations``)."""
         out: dict[str, Any] = {
             "speed": self.speed,
             "stator": self.params.stator,
@@ -267,6 +304,10 @@ class SimulationResult:
                 "events_located": self.trajectory.n_events,
             },
         }
+        if isinstance(rotor_model(self.params), MachineModel):
+            out["machine"] = self.params.source
+            out["reduction"] = self.params.reduction
+            out["rub_stations"] = self.rub_stations()
         if self.status != "ok":
             out["failed_at"] = finite_or_none(self.trajectory.t_fail)
             out["message"] = self.message
@@ -290,6 +331,14 @@ class SimulationResult:
         from .plots import plot_simulation
 
         return plot_simulation(self, path=path, coordinate=coordinate)
+
+
+def _rub_type(frac: float) -> str | None:
+    if not math.isfinite(frac):
+        return None
+    if frac == 0.0:
+        return "none"
+    return "full" if frac >= FULL_RUB_FRACTION else "partial"
 
 
 def failure_message(status: str, solver: Solver, params: Params, where: str) -> str:
@@ -363,7 +412,7 @@ def simulate(
 
 def run_simulation(params: Params, spec: SimulationSpec) -> SimulationResult:
     """Run a validated :class:`~rotorrub.rotor.specs.SimulationSpec` (what :func:`simulate` does after building one)."""
-    check_params(params, "simulate")
+    check_model_params(params, "simulate")
     speed, transient, periods, samples_per_period = spec.speed, spec.transient, spec.periods, spec.samples_per_period
     solver, settle, y0 = spec.solver, spec.settle, spec.y0
     system = rotor_system(params, speed)
@@ -375,6 +424,7 @@ def run_simulation(params: Params, spec: SimulationSpec) -> SimulationResult:
         periods=int(periods),
         samples_per_period=int(samples_per_period),
         settle=settle,
+        merge=getattr(rotor_model(params), "merge_accumulators", None),  # a machine's accumulators (models/fe_kernels.py)
     )
     return SimulationResult(
         params=params,
@@ -394,16 +444,17 @@ def run_simulation(params: Params, spec: SimulationSpec) -> SimulationResult:
 
 def integrate_in_chunks(
     system, y0: np.ndarray, solver: Solver, *, transient: int, periods: int, samples_per_period: int,
-    settle: Settle | None = None,
+    settle: Settle | None = None, merge=None,
 ) -> Trajectory:
     """:func:`rotorrub.dynamics.integrate.integrate_in_chunks` of the rotor, in calls Ctrl-C can interrupt between.
 
     ``transient`` and ``periods`` are counts of revolutions; calls of about
     :data:`CHUNK_RHS` right-hand-side evaluations; the monitor's
-    accumulators folded by :func:`~rotorrub.rotor.models.rotor.merge_accumulators`.
+    accumulators folded by :func:`~rotorrub.rotor.models.rotor.merge_accumulators` (or ``merge``: a machine's).
     Results agree with a single call to the tolerance (measured: 1e-8 at
     100 rad/s, 1e-12 at 361 rad/s, rtol 1e-7), not bit for bit.
     """
+    merge = merge or merge_accumulators
     return integrate_interruptibly(system, y0, solver, transient=transient, periods=periods,
                                    samples_per_period=samples_per_period, settle=settle,
-                                   merge_accumulators=merge_accumulators, chunk_rhs=CHUNK_RHS)
+                                   merge_accumulators=merge, chunk_rhs=CHUNK_RHS)

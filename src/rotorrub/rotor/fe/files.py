@@ -64,6 +64,7 @@ from ..params.loader import fe_document_kind, is_preset_name
 from ..params.schema import ParameterError
 from .assembly import COEFFICIENTS, Bearing, FERotor, Unbalance, build_rotor
 from .elements import Disk, Material, ShaftElement
+from .machine import NONLINEAR_KEYS, Machine, apply_machine_overrides, is_machine_key, read_machine
 
 _PRESETS = "rotorrub.rotor.fe.presets"
 
@@ -136,6 +137,27 @@ def load_rotor(source: str | Path, overrides: dict[str, str] | None = None) -> F
     return rotor
 
 
+def load_machine(source: str | Path, overrides: dict[str, str] | None = None) -> Machine:
+    """A checked :class:`~rotorrub.rotor.fe.machine.Machine` from a machine file (or a preset name, or a rotor file: a machine
+    without nonlinear elements), with ``overrides`` (``--set``: the rotor's keys of the module docs and the machine's,
+    :data:`~rotorrub.rotor.fe.machine.MACHINE_SET_HELP`). ParameterError (one line, naming the field) for bad input."""
+    overrides = dict(overrides or {})
+    machine_sets = {k: v for k, v in overrides.items() if is_machine_key(k)}
+    rotor = load_rotor(source, {k: v for k, v in overrides.items() if k not in machine_sets})
+    if is_preset_name(source):
+        doc, shown = tomllib.loads(preset_text(str(source))), f"preset {source}"
+    else:
+        shown = str(source)
+        doc = _read_toml(Path(source).expanduser(), shown)
+    if fe_document_kind(doc) == "machine":
+        machine = read_machine(doc, shown, rotor, _tables(doc, "bearing", shown))
+    else:
+        machine = read_machine({}, shown, rotor, [])
+    if machine_sets:
+        machine = apply_machine_overrides(machine, machine_sets, rotor)
+    return machine
+
+
 def _document(doc: dict, shown: str, folder: Path | None, depth: int):
     kind = fe_document_kind(doc)
     if kind == "ross":
@@ -151,10 +173,14 @@ def _document(doc: dict, shown: str, folder: Path | None, depth: int):
 def _machine(doc: dict, shown: str, folder: Path | None, depth: int):
     if depth >= 1:
         raise ParameterError(f"{shown}: rotor = ... names another machine file; name a rotor file (rotorrub's or ROSS's)")
-    unknown = set(doc) - {"rotor", "unbalance"}
+    known = {"rotor", "unbalance", "bearing", "title"} | NONLINEAR_KEYS
+    unknown = set(doc) - known
     if unknown:
-        raise ParameterError(f"{shown}: unknown key {sorted(unknown)[0]!r} in a machine file; known: rotor, [[unbalance]] "
-                             "(rub and nonlinear bearings come with part 2)")
+        raise ParameterError(f"{shown}: unknown key {sorted(unknown)[0]!r} in a machine file; known: {', '.join(sorted(known))}")
+    for i, t in enumerate(_tables(doc, "bearing", shown)):
+        if t.get("model") != "oil-film":
+            raise ParameterError(f"{shown}: bearing {i}: a machine file's [[bearing]] needs model = \"oil-film\" (linear bearings "
+                                 "belong in the rotor file), got model = {t.get('model')!r}")
     ref = doc["rotor"]
     if not isinstance(ref, str) or not ref.strip():
         raise ParameterError(f"{shown}: rotor must be a file path or a finite-element preset name, got {ref!r}")

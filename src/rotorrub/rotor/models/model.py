@@ -222,6 +222,10 @@ class RotorModel:
             return x, y
         return x - states[..., s.x], y - states[..., s.y]
 
+    def default_state(self) -> np.ndarray:
+        """The initial state when none is given: everything at rest at its centre (zeros), a new array."""
+        return np.zeros(self.n_states)
+
     # ---- the compiled system ------------------------------------------------------------
 
     def system(self, params: Params, speed: float) -> System:
@@ -248,25 +252,39 @@ RIGID_STATOR = _jeffcott("jeffcott, rigid stator", {DISK: "1", BEARING: "2"})
 STATOR_DYNAMICS = _jeffcott("jeffcott, stator dynamics", {DISK: "1", BEARING: "2", STATOR: "s"})
 
 
-def rotor_model(params: Params) -> RotorModel:
-    """The model ``params`` describes: :data:`STATOR_DYNAMICS` for ``stator = "dynamic"``, else :data:`RIGID_STATOR`."""
+def rotor_model(params: Any) -> RotorModel:
+    """The model ``params`` describes: :data:`STATOR_DYNAMICS` for ``stator = "dynamic"``, else :data:`RIGID_STATOR`;
+    a machine description (:class:`rotorrub.rotor.fe.machine.Machine`, anything that is not a :class:`Params`) carries
+    its own model as ``params.rotor_model``."""
+    if not isinstance(params, Params):
+        return params.rotor_model
     return STATOR_DYNAMICS if params.stator == "dynamic" else RIGID_STATOR
+
+
+def check_model_params(params: Any, where: str) -> Any:
+    """``params`` itself if it describes a model: a :class:`Params` or a machine (it carries ``rotor_model``);
+    else :func:`~rotorrub.rotor.params.schema.check_params`'s TypeError naming the fix."""
+    if not isinstance(params, Params) and hasattr(params, "rotor_model"):
+        return params
+    from ..params.schema import check_params
+
+    return check_params(params, where)
 
 
 def initial_state(params: Params, y0: Any | None = None) -> np.ndarray:
     """The checked dimensionless initial state of ``params``' model (lengths / h, derivatives d/dtau; order
     :attr:`RotorModel.states`), a new array.
 
-    Default: everything at rest at its centre (zeros). The pinned states
+    Default: :meth:`RotorModel.default_state` (everything at rest at its centre; a machine file's ``[initial]``). The pinned states
     (:meth:`RotorModel.pinned`) are held at zero. Raises ParameterError for a
     wrong length, a non-finite value, or an oil-film journal starting at or
     beyond the failure eccentricity (:meth:`RotorModel.check_journal_start`).
     """
     model = rotor_model(params)
     n = model.n_states
-    y = np.zeros(n) if y0 is None else np.array(y0, dtype=float)
+    y = model.default_state() if y0 is None else np.array(y0, dtype=float)
     if y.shape != (n,):
-        raise ParameterError(f"initial state: expected {n} values for the {params.stator} stator, got {y.size}")
+        raise ParameterError(f"initial state: expected {n} values for the {model.name}, got {y.size}")
     if not np.all(np.isfinite(y)):
         raise ParameterError("initial state: all values must be finite numbers")
     model.check_journal_start(params, y)

@@ -1,0 +1,379 @@
+"""A machine: a finite-element rotor with its nonlinear elements (issue 25), read from a machine file.
+
+A machine file names a rotor file (``rotor = "file.toml"``, part 1) and adds,
+all optional (SI units):
+
+```toml
+gravity = 9.81              # m/s^2 along -y; 0 leaves it out (default 9.81)
+reduction = "craig-bampton" # or "none": integrate every degree of freedom
+cutoff = 10000.0            # rad/s  fixed-interface modes kept below this frequency (default DEFAULT_CUTOFF)
+keep = [3]                  # nodes kept physical beside the nonlinear ones (their orbits become states)
+
+[[rub]]                     # the paper's contact law (docs/model.md section 3) at a node; several allowed
+node = 1
+clearance = 0.11e-3         # m     radial clearance h_k, > 0
+stiffness = 7.5e6           # N/m   contact stiffness ks1
+friction = 0.1              # -     Coulomb coefficient f (default 0)
+offset_x = 0.0              # m     stator centre (default 0, 0)
+offset_y = 0.0
+stator = "rigid"            # or a table {mass = 10.0, stiffness = 7.5e6, damping = 2100.0} [kg, N/m, N s/m]:
+                            # the stator dynamics of the paper's eqs 8-11 (it carries its own weight)
+
+[[bearing]]                 # the paper's Capone short-bearing film (docs/model.md section 4) at a node
+node = 0                    # replaces the rotor file's bearing there (one must exist)
+model = "oil-film"
+R = 25e-3                   # m     radius
+L = 12e-3                   # m     length
+c = 0.11e-3                 # m     radial clearance
+mu = 0.018                  # Pa s  viscosity
+mass = 4.0                  # kg    journal mass added at the node (default 0: the rotor file's mass there)
+damping = 1050.0            # N s/m linear damper to ground beside the film (default 0)
+max_eccentricity = 0.999    # -     |journal|/c counted as bearing failure
+
+[[bow]]                     # an initial bow: the force k_n r0 turning with the shaft, on the node alone
+node = 1                    # (k_n: the shaft's direct stiffness there, the other nodes held; the paper's
+magnitude = 0.02e-3         #  assumption that the bow has no reaction, docs/model.md section 2)   [m]
+phase = -45.0               # deg, the unbalance's convention (the paper's beta = 45 deg behind: -45)
+
+[initial]                   # initial state by name (lengths / h, d/dtau); default: at rest, undeflected
+x1 = 0.5
+```
+
+The length unit ``h`` of the states is the smallest rub clearance (the
+first film's clearance without rub). The journal's stations are the nodes
+themselves: states ``x0, dx0, y0, dy0`` for node 0.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from ..params.schema import ParameterError
+from .assembly import Bearing, FERotor, build_rotor
+from .elements import Disk
+
+DEFAULT_GRAVITY = 9.81  # m/s^2
+DEFAULT_CUTOFF = 10000.0  # rad/s: fixed-interface modes kept below it (convergence: docs/guide/own-rotor.md)
+REDUCTIONS = ("craig-bampton", "none")
+NONLINEAR_KEYS = {"rub", "bow", "gravity", "reduction", "cutoff", "keep", "initial"}
+
+
+@dataclass(frozen=True)
+class Stator:
+    """A stator with dynamics at a rub station: ``mass`` [kg], ``stiffness`` [N/m], ``damping`` [N s/m]."""
+
+    mass: float
+    stiffness: float
+    damping: float
+
+
+@dataclass(frozen=True)
+class Rub:
+    """A rub station: ``node``, ``clearance`` [m], ``stiffness`` [N/m], ``friction`` [-], stator offset [m], stator
+    (None: rigid)."""
+
+    node: int
+    clearance: float
+    stiffness: float
+    friction: float = 0.0
+    offset_x: float = 0.0
+    offset_y: float = 0.0
+    stator: Stator | None = None
+
+
+@dataclass(frozen=True)
+class Film:
+    """An oil-film journal bearing at ``node``: R, L, c [m], mu [Pa s], journal ``mass`` [kg], ``damping`` [N s/m]."""
+
+    node: int
+    R: float
+    L: float
+    c: float
+    mu: float
+    mass: float = 0.0
+    damping: float = 0.0
+    max_eccentricity: float = 0.999
+
+    @property
+    def scale(self) -> float:
+        """``mu R L (R/c)^2 (L/(2R))^2`` [N s]: the film force [N] is this times Omega times (fx, fy) (docs/model.md section 4)."""
+        return self.mu * self.R * self.L * (self.R / self.c) ** 2 * (self.L / (2.0 * self.R)) ** 2
+
+
+@dataclass(frozen=True)
+class Bow:
+    """An initial bow at ``node``: ``magnitude`` [m], ``phase`` [rad]."""
+
+    node: int
+    magnitude: float
+    phase: float
+
+
+@dataclass(frozen=True)
+class Machine:
+    """A finite-element rotor with rub stations, oil films, bows and gravity (module docs).
+
+    ``rotor`` is the rotor file's rotor with the machine's unbalances, as the
+    linear commands see it (its linear bearings where the films go).
+    :attr:`rotor_model` is its :class:`~rotorrub.rotor.models.model.RotorModel`
+    (states named by node), what every job reads.
+    """
+
+    rotor: FERotor
+    rubs: tuple[Rub, ...] = ()
+    films: tuple[Film, ...] = ()
+    bows: tuple[Bow, ...] = ()
+    gravity: float = DEFAULT_GRAVITY
+    reduction: str = "craig-bampton"
+    cutoff: float = DEFAULT_CUTOFF
+    keep: tuple[int, ...] = ()
+    initial: tuple[tuple[str, float], ...] = ()
+    source: str = "machine"
+    _cache: dict = field(default_factory=dict, compare=False, repr=False)
+
+    # What the jobs print and store beside a Jeffcott rotor's parameters.
+    stator = "rigid"
+
+    @property
+    def bearing(self) -> str:
+        return "oil-film" if self.films else "linear"
+
+    @property
+    def h(self) -> float:
+        """The length unit of the states [m]: the smallest rub clearance, else the first film's clearance, else 1e-4 m."""
+        if self.rubs:
+            return min(r.clearance for r in self.rubs)
+        if self.films:
+            return self.films[0].c
+        return 1e-4
+
+    @property
+    def nonlinear_rotor(self) -> FERotor:
+        """The rotor the films act on: each film's linear bearing removed, its journal mass and damper added."""
+        r = self._cache.get("nonlinear_rotor")
+        if r is None:
+            at = {f.node for f in self.films}
+            bearings = [b for b in self.rotor.bearings if b.n not in at]
+            disks = list(self.rotor.disks)
+            for f in self.films:
+                if f.mass > 0:
+                    disks.append(Disk(f.node, f.mass, 0.0, 0.0))
+                if f.damping > 0:
+                    bearings.append(Bearing(f.node, {"cxx": (f.damping,), "cyy": (f.damping,)}, name=f"film damper {f.node}"))
+            r = build_rotor(self.rotor.elements, disks, bearings, self.rotor.unbalances, source=self.source)
+            self._cache["nonlinear_rotor"] = r
+        return r
+
+    @property
+    def rotor_model(self):
+        """The machine's :class:`~rotorrub.rotor.models.model.RotorModel` (built once; needs no speed)."""
+        m = self._cache.get("model")
+        if m is None:
+            from .machine_system import machine_model
+
+            m = machine_model(self)
+            self._cache["model"] = m
+        return m
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain values for stored results' provenance."""
+        return {
+            "machine": self.source, "gravity": self.gravity, "reduction": self.reduction, "cutoff": self.cutoff,
+            "rub_nodes": ",".join(str(r.node) for r in self.rubs), "film_nodes": ",".join(str(f.node) for f in self.films),
+        }
+
+
+# ---- reading -------------------------------------------------------------------------------------------------
+
+
+def _num(t: dict, key: str, where: str, default: float | None = None, *, positive: bool = False, nonneg: bool = False) -> float:
+    if key not in t:
+        if default is None:
+            raise ParameterError(f"{where}: {key} is missing")
+        return default
+    v = t[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise ParameterError(f"{where}: {key} must be a finite number, got {v!r}")
+    v = float(v)
+    if positive and not v > 0:
+        raise ParameterError(f"{where}: {key} must be > 0, got {v:g}")
+    if nonneg and v < 0:
+        raise ParameterError(f"{where}: {key} must be >= 0, got {v:g}")
+    return v
+
+
+def _list(doc: dict, key: str, shown: str) -> list[dict]:
+    v = doc.get(key, [])
+    if isinstance(v, dict):
+        v = [v]
+    if not isinstance(v, list) or not all(isinstance(t, dict) for t in v):
+        raise ParameterError(f"{shown}: {key} must be [[{key}]] tables")
+    return v
+
+
+def _known(t: dict, known: set[str], where: str) -> None:
+    extra = sorted(set(t) - known)
+    if extra:
+        raise ParameterError(f"{where}: unknown key {extra[0]!r}; known keys: {', '.join(sorted(known))}")
+
+
+def _node(t: dict, where: str, rotor: FERotor) -> int:
+    v = t.get("node")
+    if v is None:
+        raise ParameterError(f"{where}: node is missing")
+    if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v < rotor.n_nodes:
+        raise ParameterError(f"{where}: node {v!r} does not exist (the rotor has nodes 0..{rotor.n_nodes - 1})")
+    return v
+
+
+def _stator(v: Any, where: str) -> Stator | None:
+    if v == "rigid":
+        return None
+    if not isinstance(v, dict):
+        raise ParameterError(f"{where}: stator must be \"rigid\" or a table {{mass, stiffness, damping}}, got {v!r}")
+    _known(v, {"mass", "stiffness", "damping"}, f"{where}: stator")
+    return Stator(_num(v, "mass", f"{where}: stator", positive=True), _num(v, "stiffness", f"{where}: stator", positive=True),
+                  _num(v, "damping", f"{where}: stator", 0.0, nonneg=True))
+
+
+def read_rub(t: dict, where: str, rotor: FERotor) -> Rub:
+    _known(t, {"node", "clearance", "stiffness", "friction", "offset_x", "offset_y", "stator"}, where)
+    return Rub(_node(t, where, rotor), _num(t, "clearance", where, positive=True), _num(t, "stiffness", where, positive=True),
+               _num(t, "friction", where, 0.0, nonneg=True), _num(t, "offset_x", where, 0.0), _num(t, "offset_y", where, 0.0),
+               _stator(t.get("stator", "rigid"), where))
+
+
+def read_film(t: dict, where: str, rotor: FERotor) -> Film:
+    _known(t, {"node", "model", "R", "L", "c", "mu", "mass", "damping", "max_eccentricity"}, where)
+    node = _node(t, where, rotor)
+    if not any(b.n == node for b in rotor.bearings):
+        raise ParameterError(f"{where}: node {node} has no bearing in the rotor file ({rotor.source}); an oil film replaces a "
+                             "bearing: add a [[bearing]] at that node to the rotor file or move the film")
+    emax = _num(t, "max_eccentricity", where, 0.999)
+    if not 0 < emax < 1:
+        raise ParameterError(f"{where}: max_eccentricity must lie in (0, 1), got {emax:g}")
+    return Film(node, _num(t, "R", where, positive=True), _num(t, "L", where, positive=True), _num(t, "c", where, positive=True),
+                _num(t, "mu", where, positive=True), _num(t, "mass", where, 0.0, nonneg=True),
+                _num(t, "damping", where, 0.0, nonneg=True), emax)
+
+
+def read_machine(doc: dict, shown: str, rotor: FERotor, film_tables: list[dict]) -> Machine:
+    """The :class:`Machine` of machine file ``doc`` on ``rotor`` (its unbalances included); ``film_tables``: the
+    ``[[bearing]]`` tables of the machine file. ParameterError (one line, naming the field) for bad input."""
+    rubs = tuple(read_rub(t, f"{shown}: rub {i}", rotor) for i, t in enumerate(_list(doc, "rub", shown)))
+    films = tuple(read_film(t, f"{shown}: bearing {i}", rotor) for i, t in enumerate(film_tables))
+    bows = []
+    for i, t in enumerate(_list(doc, "bow", shown)):
+        where = f"{shown}: bow {i}"
+        _known(t, {"node", "magnitude", "phase"}, where)
+        bows.append(Bow(_node(t, where, rotor), _num(t, "magnitude", where, nonneg=True), math.radians(_num(t, "phase", where, 0.0))))
+    gravity = _num(doc, "gravity", shown, DEFAULT_GRAVITY, nonneg=True)
+    reduction = doc.get("reduction", "craig-bampton")
+    cutoff = _num(doc, "cutoff", shown, DEFAULT_CUTOFF, positive=True)
+    keep = doc.get("keep", [])
+    if not isinstance(keep, list) or not all(isinstance(k, int) and not isinstance(k, bool) for k in keep):
+        raise ParameterError(f"{shown}: keep must be a list of node numbers, got {keep!r}")
+    for k in keep:
+        _node({"node": k}, f"{shown}: keep", rotor)
+    initial = doc.get("initial", {})
+    if not isinstance(initial, dict):
+        raise ParameterError(f"{shown}: initial must be a table of state = value (lengths / h), got {initial!r}")
+    init = tuple((str(k), _num(initial, k, f"{shown}: initial")) for k in initial)
+    m = Machine(rotor, rubs, films, tuple(bows), gravity, str(reduction), cutoff, tuple(keep), init, shown)
+    check_machine(m)
+    return m
+
+
+def check_machine(m: Machine) -> Machine:
+    """Refuse what cannot run (one line naming the field): a bad reduction, two elements of a kind at one node,
+    a rub or film at a node without mass or pinned, an initial state the machine does not have."""
+    where = m.source
+    if m.reduction not in REDUCTIONS:
+        raise ParameterError(f"{where}: reduction must be one of {', '.join(REDUCTIONS)}, got {m.reduction!r}")
+    for what, nodes in (("rub", [r.node for r in m.rubs]), ("oil-film bearing", [f.node for f in m.films])):
+        dup = sorted({n for n in nodes if nodes.count(n) > 1})
+        if dup:
+            raise ParameterError(f"{where}: two {what}s at node {dup[0]}; give one per node")
+    red = m.nonlinear_rotor.reduction()
+    kept = set(int(i) for i in red.kept)
+    for what, nodes in (("rub", [r.node for r in m.rubs]), ("bearing (oil film)", [f.node for f in m.films]),
+                        ("keep", list(m.keep))):
+        for n in nodes:
+            if 4 * n in set(int(i) for i in red.pinned):
+                raise ParameterError(f"{where}: {what} at node {n}: the node is pinned by a rigid bearing in the rotor file; "
+                                     "move it or drop rigid")
+            if 4 * n not in kept or 4 * n + 1 not in kept:
+                fix = "give the film a journal mass (mass = ...)" if what.startswith("bearing") else "put a disk there or give the shaft a density"
+                raise ParameterError(f"{where}: {what} at node {n}: the node has no mass, so no force can act on it alone; {fix}")
+    if m.initial:
+        names = m.rotor_model.states
+        for k, _ in m.initial:
+            if k not in names:
+                raise ParameterError(f"{where}: initial: unknown state {k!r}; states are {', '.join(names)}")
+    return m
+
+
+# ---- --set on a machine --------------------------------------------------------------------------------------
+
+_RUB_FIELDS = ("clearance", "stiffness", "friction", "offset_x", "offset_y")
+_STATOR_FIELDS = ("mass", "stiffness", "damping")
+_FILM_FIELDS = ("R", "L", "c", "mu", "mass", "damping", "max_eccentricity")
+MACHINE_SET_HELP = ("gravity, reduction (craig-bampton|none), cutoff [rad/s], rub.I." + "|".join(_RUB_FIELDS)
+                    + ", rub.I.stator." + "|".join(_STATOR_FIELDS) + ", film.I." + "|".join(_FILM_FIELDS)
+                    + ", bow.I.magnitude|phase")
+
+
+def is_machine_key(key: str) -> bool:
+    """Whether ``--set key`` addresses the machine's nonlinear part (else the rotor's, :func:`.files.apply_overrides`)."""
+    return key in ("gravity", "reduction", "cutoff") or key.split(".", 1)[0] in ("rub", "film", "bow")
+
+
+def apply_machine_overrides(m: Machine, overrides: dict[str, str], rotor: FERotor) -> Machine:
+    """``m`` with the machine's ``--set`` values (:data:`MACHINE_SET_HELP`) on ``rotor`` (the rotor with its own overrides)."""
+    rubs, films, bows = list(m.rubs), list(m.films), list(m.bows)
+    top: dict[str, Any] = {}
+    for key, raw in overrides.items():
+        if key == "reduction":
+            top["reduction"] = raw
+            continue
+        try:
+            value = float(raw)
+        except ValueError:
+            raise ParameterError(f"{key}: {raw!r} is not a number") from None
+        if not math.isfinite(value):
+            raise ParameterError(f"{key}: must be finite, got {raw!r}")
+        if key in ("gravity", "cutoff"):
+            if value < 0 or (key == "cutoff" and value == 0):
+                raise ParameterError(f"{key}: must be {'> 0 rad/s' if key == 'cutoff' else '>= 0 m/s^2'}, got {raw}")
+            top[key] = value
+            continue
+        table, _, rest = key.partition(".")
+        index, _, fld = rest.partition(".")
+        items = {"rub": rubs, "film": films, "bow": bows}[table]
+        fields = {"rub": _RUB_FIELDS + tuple(f"stator.{s}" for s in _STATOR_FIELDS), "film": _FILM_FIELDS,
+                  "bow": ("magnitude", "phase")}[table]
+        if not index.isdigit() or fld not in fields:
+            raise ParameterError(f"{key}: unknown key for a machine; give {MACHINE_SET_HELP}")
+        i = int(index)
+        if i >= len(items):
+            raise ParameterError(f"{key}: the machine has {len(items)} {table} entr{'y' if len(items) == 1 else 'ies'}")
+        obj = items[i]
+        if fld.startswith("stator."):
+            if obj.stator is None:
+                raise ParameterError(f"{key}: rub {i} has a rigid stator; give it a stator table in the machine file")
+            if not value > 0 and fld != "stator.damping" or value < 0:
+                raise ParameterError(f"{key}: must be {'>= 0' if fld == 'stator.damping' else '> 0'}, got {raw}")
+            items[i] = replace(obj, stator=replace(obj.stator, **{fld.split('.')[1]: value}))
+            continue
+        if fld in ("clearance", "stiffness", "R", "L", "c", "mu") and not value > 0:
+            raise ParameterError(f"{key}: must be > 0, got {raw}")
+        if fld in ("friction", "mass", "damping", "magnitude") and value < 0:
+            raise ParameterError(f"{key}: must be >= 0, got {raw}")
+        if fld == "max_eccentricity" and not 0 < value < 1:
+            raise ParameterError(f"{key}: must lie in (0, 1), got {raw}")
+        items[i] = replace(obj, **{fld: math.radians(value) if fld == "phase" else value})
+    out = Machine(rotor, tuple(rubs), tuple(films), tuple(bows), top.get("gravity", m.gravity), top.get("reduction", m.reduction),
+                  top.get("cutoff", m.cutoff), m.keep, m.initial, m.source)
+    return check_machine(out)
