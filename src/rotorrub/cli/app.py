@@ -263,6 +263,43 @@ def params_from_options(preset: str | None, params_file: str | None, sets: tuple
         fail(msg)
 
 
+def fe_source(preset: str | None, params_file: str | None):
+    """The finite-element machine or rotor named by --preset / --params (a preset name or a Path), or None (the Jeffcott rotor)."""
+    if preset and params_file:
+        return None  # params_from_options says "give either"
+    from ..rotor.fe.files import is_fe_source, preset_names as fe_preset_names
+
+    if preset is not None and preset in fe_preset_names():
+        return preset
+    if params_file is not None and params_file.strip() and Path(params_file).expanduser().is_file() and is_fe_source(Path(params_file)):
+        return Path(params_file)
+    return None
+
+
+def model_from_options(preset: str | None, params_file: str | None, sets: tuple[str, ...]):
+    """What a nonlinear command that takes finite-element machines runs on: a
+    :class:`~rotorrub.rotor.fe.machine.Machine` for a machine, rotor or ROSS file (or an ``fe-`` preset), else
+    :func:`params_from_options`' Parameters (exit 2 on bad input, one line naming the field)."""
+    source = fe_source(preset, params_file)
+    if source is None:
+        return params_from_options(preset, params_file, sets)
+    from ..rotor.fe.files import load_machine
+
+    try:
+        overrides = parse_assignments(sets, example="rub.0.friction=0.2")
+    except ParameterError as exc:
+        fail(str(exc))
+    try:
+        return load_machine(source, overrides)
+    except ParameterError as exc:
+        msg = str(exc)
+        if msg.partition(":")[0] in overrides:
+            fail(f"--set {msg}")
+        if params_file is not None and params_file not in msg:
+            fail(f"--params {params_file}: {msg}")
+        fail(msg)
+
+
 def param_options(f):
     f = click.option("--set", "sets", multiple=True, metavar="KEY=VALUE", help="Override a parameter (SI units), repeatable: --set ks=7.5e10")(f)
     f = click.option("--params", "params_file", metavar="FILE.toml", help="A TOML parameter file instead of a preset.")(f)
@@ -295,6 +332,14 @@ def check_scaling(params, speed: float) -> None:
     """--speed: the dimensionless equations (divided by m speed^2 h) must exist in floating point (before the kernels load)."""
     from ..rotor.params.nondim import coefficients
 
+    if not isinstance(params, Params):  # a machine: its matrices scale as 1/speed^2, only the speed's own rule applies
+        from ..rotor.params.schema import check_speed
+
+        try:
+            check_speed(speed)
+        except ParameterError as exc:
+            fail(as_option(exc))
+        return
     try:
         coefficients(params, speed)
     except ParameterError as exc:
@@ -380,7 +425,7 @@ def parse_initial_state(items: tuple[str, ...], names: tuple[str, ...], params: 
     outside the clearance (``hypot(x2, y2) >= max_eccentricity c / h``).
     Checked here, before the kernels load.
     """
-    y0 = np.zeros(len(names))
+    y0 = np.zeros(len(names)) if params is None else rotor_model(params).default_state()
     try:
         values = parse_assignments(items, option="--initial", example="x1=0.5")
     except ParameterError as exc:
@@ -396,7 +441,7 @@ def parse_initial_state(items: tuple[str, ...], names: tuple[str, ...], params: 
             fail(f"--initial {key}: must be finite")
     if params is not None:
         model = rotor_model(params)
-        held = {model.states[i] for i in model.pinned(params.bearing)}
+        held = {model.states[i] for i in model.pinned(getattr(params, "bearing", ""))}
         pinned = [k for k in values if k in held and y0[names.index(k)] != 0.0]
         if pinned:
             fail(f"--initial {pinned[0]}: the journal is pinned at the bearing centre with bearing = rigid, so it "

@@ -8,7 +8,7 @@ from ..rotor import specs as specs
 from ..rotor.specs import LyapunovSpec, SimulationSpec
 from ..rotor.params import ParameterError
 from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, check_scaling, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
-from .app import INVOCATION, finish, json_option
+from .app import INVOCATION, finish, json_option, model_from_options
 from ..rotor.models.model import rotor_model
 
 
@@ -20,7 +20,7 @@ from ..rotor.models.model import rotor_model
 @click.option("--samples-per-period", type=int, default=specs.DEFAULT_SAMPLES_PER_PERIOD, show_default=True, help="Dense samples per revolution.")
 @solver_options(rtol=specs.default_solver().rtol, atol=specs.default_solver().atol)
 @click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE", help="Initial state entry (default all zero: at rest, centred), repeatable: --initial x1=0.5 --initial dy1=-0.2 (lengths / h, derivatives d/dtau).")
-@click.option("--coord", default="x1", show_default=True, help="State plotted in the figure (x1, y1, x2, ...).")
+@click.option("--coord", default="x1", show_default=True, help="State plotted in the figure (x1, y1, x2, ...; a machine: x3 for node 3, default its first rub node).")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure file (.png, .pdf, .svg).")
 @click.option("--data", type=click.Path(dir_okay=False), help="NetCDF file for the full result.")
 @json_option()
@@ -35,12 +35,15 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
     """
     from ..rotor.budget import simulate_estimate
 
-    p = params_from_options(preset, params_file, sets)
+    p = model_from_options(preset, params_file, sets)  # a finite-element machine too
     if samples_per_period < 4:
         fail(f"--samples-per-period: must be >= 4 for the figure and spectrum, got {samples_per_period}")
     check_figure("--out", out)
     check_folder("--data", data)
-    if coord not in (names := rotor_model(p).states):
+    names = rotor_model(p).states
+    if coord == "x1" and coord not in names:  # the default: a machine's first rub station (its "disk")
+        coord = names[rotor_model(p).disk.x]
+    if coord not in names:
         fail(f"--coord: unknown state {coord!r}; states are {', '.join(names)}")
     spec = build_spec(SimulationSpec, speed=speed, transient=transient, periods=periods, samples_per_period=samples_per_period,
                       solver=solver_from_options(method, rtol, atol, rk4_steps), y0=parse_initial_state(initial, names, p))
@@ -63,9 +66,13 @@ def simulate(preset, params_file, sets, speed, transient, periods, samples_per_p
     s = result.summary()
 
     def text() -> None:
-        click.echo(f"speed {speed:g} rad/s, {p.stator} stator: status {s['status']}" + (f" ({s['message']})" if result.message else ""))
+        what = f"machine {p.source}" if "machine" in s else f"{p.stator} stator"
+        click.echo(f"speed {speed:g} rad/s, {what}: status {s['status']}" + (f" ({s['message']})" if result.message else ""))
         click.echo(f"  distinct Poincare points {result.distinct_poincare_points()}, rub fraction {fmt_num(s['rub_fraction'])}, max |r|/h {fmt_num(s['max_relative_radius'])}")
         click.echo(f"  max contact force {fmt_num(s['max_contact_force'], 'N')}, min film thickness {fmt_num(s['min_film_thickness'], 'm')}")
+        for st in s.get("rub_stations", []):
+            click.echo(f"  rub station node {st['node']}: max |r|/h {fmt_num(st['max_relative_radius'])}, rub fraction "
+                       f"{fmt_num(st['rub_fraction'])}, rub {st['rub']}, whirl {st['whirl']}")
         for label, path in (("figure", out), ("data", data)):
             if path:
                 click.echo(f"  {label}: {path}")

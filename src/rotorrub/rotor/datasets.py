@@ -34,15 +34,19 @@ def simulation_dataset(result: Any) -> xr.Dataset:
     ``tau`` of each sample and dense point, ``time`` in seconds, ``order``
     (frequency / running speed) and ``frequency`` [Hz].
     """
+    from .models.model import rotor_model
+
     states = list(result.state_names)
-    sp_x = result.spectrum("x1")
-    sp_y = result.spectrum("y1")
+    disk = rotor_model(result.params).disk  # x1, y1 of the Jeffcott rotor; a machine's first rub node
+    x_name, y_name = states[disk.x], states[disk.y]
+    sp_x = result.spectrum(x_name)
+    sp_y = result.spectrum(y_name)
     ds = xr.Dataset(
         data_vars={
             "poincare": (("sample", "state"), result.poincare, {"long_name": "state at tau = 2 pi n", "units": "1"}),
             "time_series": (("time", "state"), result.time_series, {"long_name": "state on a uniform grid", "units": "1"}),
-            "spectrum_x1": (("order",), sp_x.amplitude, {"long_name": "amplitude spectrum of x1 (Hann)", "units": "1"}),
-            "spectrum_y1": (("order",), sp_y.amplitude, {"long_name": "amplitude spectrum of y1 (Hann)", "units": "1"}),
+            "spectrum_x1": (("order",), sp_x.amplitude, {"long_name": f"amplitude spectrum of {x_name} (Hann)", "units": "1"}),
+            "spectrum_y1": (("order",), sp_y.amplitude, {"long_name": f"amplitude spectrum of {y_name} (Hann)", "units": "1"}),
             "rub_fraction": ((), result.rub_fraction, {"units": "1"}),
             "max_relative_radius": ((), result.max_relative_radius, {"units": "1", "long_name": "max |disk-stator|/h"}),
             "max_contact_force": ((), result.max_contact_force, {"units": "N"}),

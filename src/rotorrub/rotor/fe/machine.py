@@ -141,6 +141,11 @@ class Machine:
         return "oil-film" if self.films else "linear"
 
     @property
+    def max_eccentricity(self) -> float:
+        """The smallest of the films' failure eccentricities (what a failed run's message quotes)."""
+        return min((f.max_eccentricity for f in self.films), default=0.999)
+
+    @property
     def h(self) -> float:
         """The length unit of the states [m]: the smallest rub clearance, else the first film's clearance, else 1e-4 m."""
         if self.rubs:

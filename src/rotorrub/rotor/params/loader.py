@@ -71,8 +71,8 @@ def _parse(text: str, source: str) -> dict[str, Any]:
     kind = fe_document_kind(doc)
     if kind is not None:
         what = {"ross": "a ROSS rotor file", "machine": "a machine file", "rotorrub": "a finite-element rotor file"}[kind]
-        raise ParameterError(f"{source}: {what}, not a parameter file of the Jeffcott rotor; so far only `campbell` and "
-                             "`response` take finite-element rotors (the nonlinear commands follow in part 2)")
+        raise ParameterError(f"{source}: {what}, not a parameter file of the Jeffcott rotor; so far `simulate`, "
+                             "`campbell` and `response` take finite-element rotors and machines (this command not yet)")
     return _flatten(doc, source)
 
 

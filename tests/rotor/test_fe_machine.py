@@ -1,0 +1,261 @@
+"""The nonlinear finite-element machine (issue 25): rub stations, oil-film journals, reduction, `simulate`.
+
+References, each independent of the code under test:
+(a) the paper's Jeffcott rotor (today's compiled `paper-rigid` model) against the same rotor written as a
+    finite-element machine (preset fe-paper-rigid), rubbing and not;
+(b) part 1's linear harmonic response (assembly.harmonic_response) against the machine's steady orbit below
+    the clearance;
+(c) the Craig-Bampton reduction against `reduction = none`;
+(d) scipy's solve_ivp (DOP853, rtol 1e-10) of the global matrices M, C, G, K plus the rub force, written here;
+(e) bad input refused in one line, exit 2.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rotorrub
+from rotorrub.dynamics.integrate import make_solver
+from rotorrub.rotor.fe.assembly import harmonic_response
+from rotorrub.rotor.fe.files import load_machine
+from rotorrub.rotor.models.model import rotor_model
+from rotorrub.rotor.params import ParameterError
+from rotorrub.rotor.simulation import simulate
+
+from commandline import run
+
+DENSE = Path(__file__).resolve().parents[1] / "data" / "fe_dense" / "machine.toml"
+TIGHT = dict(rtol=1e-10, atol=1e-12)
+
+
+def _columns(result, names):
+    return result.poincare[:, [result.state_names.index(n) for n in names]]
+
+
+# ---- (a) the paper's Jeffcott rotor as a machine ----------------------------------------------------------------
+
+CALIBRATED = {f"film.{i}.{k}": v for i in (0, 1) for k, v in (("c", "0.07e-3"), ("mu", "0.013"))}
+
+
+@pytest.mark.parametrize("speed, calibrated, rubs", [(150.0, False, True), (361.0, False, True), (200.0, True, False)])
+def test_paper_machine_gives_the_jeffcott_poincare_samples(speed, calibrated, rubs):
+    p = rotorrub.load_params("paper-rigid-calibrated" if calibrated else "paper-rigid")
+    m = load_machine("fe-paper-rigid", CALIBRATED if calibrated else None)
+    solver = make_solver("auto", **TIGHT)
+    jeff = simulate(p, speed, transient=100, periods=10, solver=solver)
+    fe = simulate(m, speed, transient=100, periods=10, solver=solver)
+    assert jeff.status == fe.status == "ok"
+    # The disk is node 1, the journal of the Jeffcott rotor is node 0 (and node 2, by symmetry).
+    a = _columns(fe, ["x1", "dx1", "y1", "dy1", "x0", "dx0", "y0", "dy0"])
+    b = _columns(jeff, ["x1", "dx1", "y1", "dy1", "x2", "dx2", "y2", "dy2"])
+    assert np.max(np.abs(a - b)) < 1e-7
+    assert np.max(np.abs(_columns(fe, ["x0", "y0"]) - _columns(fe, ["x2", "y2"]))) < 1e-9
+    assert fe.max_relative_radius == pytest.approx(jeff.max_relative_radius, abs=1e-7)
+    assert (fe.rub_fraction > 0) == rubs and fe.rub_fraction == pytest.approx(jeff.rub_fraction, abs=1e-5)
+    st = fe.summary()["rub_stations"]
+    assert [s["node"] for s in st] == [1] and st[0]["max_relative_radius"] == fe.max_relative_radius
+    assert st[0]["rub"] == jeff.rub_type and st[0]["whirl"] == jeff.whirl
+
+
+# ---- (b) below the clearance: part 1's linear response ----------------------------------------------------------
+
+
+def _free_machine(tmp_path, reduction="craig-bampton"):
+    f = tmp_path / "free.toml"
+    f.write_text('rotor = "fe-two-disk"\ngravity = 0.0\nreduction = "%s"\n[[rub]]\nnode = 3\nclearance = 1.0\nstiffness = 1e7\n'
+                 % reduction)
+    return f
+
+
+def test_steady_orbit_below_the_clearance_is_the_linear_response(tmp_path):
+    """Started on part 1's harmonic solution, the full model stays on it; the reduced one reaches it from rest."""
+    speed = 200.0
+    m = load_machine(_free_machine(tmp_path, "none"))
+    rotor = m.nonlinear_rotor
+    q = harmonic_response(rotor, speed, rotor.unbalance_force(speed)) / m.h  # complex amplitudes [h]
+    model = rotor_model(m)
+    y0 = np.zeros(model.n_states)
+    short = {"x": 0, "y": 1, "a": 2, "b": 3}
+    for i, name in enumerate(model.states):
+        d = name.startswith("d")
+        dof = 4 * int(name.lstrip("d")[1:]) + short[name.lstrip("d")[0]]
+        y0[i] = (1j * q[dof]).real if d else q[dof].real  # q(tau) = Re(q e^{i tau}), d/dtau = Re(i q e^{i tau})
+    r = simulate(m, speed, transient=0, periods=20, y0=y0, solver=make_solver("auto", **TIGHT))
+    for node in (2, 3, 4):
+        got = _columns(r, [f"x{node}", f"y{node}"])
+        want = np.array([q[4 * node].real, q[4 * node + 1].real])
+        assert np.max(np.abs(got - want)) < 1e-7 * np.abs(q[4 * node]).max() + 1e-12
+    # The reduced model (default cut-off) from rest, with the bearings' damping raised so the transient dies.
+    sets = {f"bearing.{i}.{c}": "2e4" for i in (0, 1) for c in ("cxx", "cyy")}
+    m2 = load_machine(_free_machine(tmp_path), sets)
+    rotor2 = m2.nonlinear_rotor
+    q2 = harmonic_response(rotor2, speed, rotor2.unbalance_force(speed)) / m2.h
+    r2 = simulate(m2, speed, transient=300, periods=5, solver=make_solver("auto", **TIGHT))
+    got = _columns(r2, ["x3", "y3"])[-1]
+    assert np.max(np.abs(got - [q2[12].real, q2[13].real])) < 1e-6 * np.abs(q2[12:14]).max()
+
+
+# ---- (c) reduction convergence ----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("source, speed", [("fe-two-disk-rub", 95.0), ("fe-two-disk-rub", 105.0), ("fe-paper-rigid", 361.0),
+                                           (str(DENSE), 95.0)])
+def test_default_cutoff_within_5e4_of_the_full_model(source, speed):
+    full = simulate(load_machine(source, {"reduction": "none"}), speed, transient=300, periods=10)
+    red = simulate(load_machine(source), speed, transient=300, periods=10)
+    assert full.status == red.status == "ok"
+    assert full.rub_fraction > 0.5  # rubbing
+    assert abs(red.max_relative_radius - full.max_relative_radius) < 5e-4
+    assert len(red.state_names) < len(full.state_names) or source == "fe-paper-rigid"
+
+
+def test_cutoff_above_every_mode_is_the_full_model():
+    m = load_machine("fe-two-disk-rub", {"cutoff": "1e9"})
+    full = load_machine("fe-two-disk-rub", {"reduction": "none"})
+    a = simulate(m, 95.0, transient=20, periods=5, solver=make_solver("auto", **TIGHT))
+    b = simulate(full, 95.0, transient=20, periods=5, solver=make_solver("auto", **TIGHT))
+    assert a.max_relative_radius == pytest.approx(b.max_relative_radius, abs=1e-8)
+    assert np.max(np.abs(_columns(a, ["x3", "y3"]) - _columns(b, ["x3", "y3"]))) < 1e-8
+
+
+# ---- (d) scipy on the global matrices plus the rub force ---------------------------------------------------------
+
+
+def test_rubbing_run_agrees_with_scipy_on_the_global_matrices():
+    from scipy.integrate import solve_ivp
+
+    speed, revs = 95.0, 40
+    m = load_machine("fe-two-disk-rub")
+    rub = m.rubs[0]
+    rotor = m.nonlinear_rotor
+    M, C, G, K = rotor.matrices(speed)
+    n = rotor.n_dof
+    assert len(rotor.reduction().kept) == n  # every degree of freedom has mass: nothing to condense
+    Minv = np.linalg.inv(M)
+    D = C + speed * G
+    F = rotor.unbalance_force(speed)
+    ix, iy = 4 * rub.node, 4 * rub.node + 1
+
+    def rub_force(x, y):
+        r = math.hypot(x, y)
+        if r <= rub.clearance:
+            return 0.0, 0.0
+        pen = 1.0 - rub.clearance / r
+        return -rub.stiffness * pen * (x - rub.friction * y), -rub.stiffness * pen * (rub.friction * x + y)
+
+    def f(t, u):
+        q, v = u[:n], u[n:]
+        load = (F * np.exp(1j * speed * t)).real
+        fx, fy = rub_force(q[ix], q[iy])
+        load[ix] += fx
+        load[iy] += fy
+        return np.concatenate([v, Minv @ (load - D @ v - K @ q)])
+
+    period = 2 * math.pi / speed
+    ref = solve_ivp(f, (0.0, revs * period), np.zeros(2 * n), method="DOP853", rtol=1e-10, atol=1e-10 * rub.clearance,
+                    dense_output=True, t_eval=period * np.arange(1, revs + 1))
+    assert ref.success
+    ours = simulate(load_machine("fe-two-disk-rub", {"reduction": "none"}), speed, transient=0, periods=revs,
+                    samples_per_period=64, solver=make_solver("auto", **TIGHT))
+    h = m.h
+    want = ref.y[[ix, iy]].T / h
+    got = _columns(ours, ["x3", "y3"])
+    assert np.max(np.abs(got - want)) < 1e-6
+    tt = np.linspace(20 * period, revs * period, 40000)
+    qq = ref.sol(tt)
+    r_ref = np.max(np.hypot(qq[ix], qq[iy])) / rub.clearance
+    # the kept window here is the whole run; the largest radius is reached late (the orbit grows into the rub)
+    assert ours.max_relative_radius == pytest.approx(max(r_ref, np.max(np.hypot(*ref.sol(np.linspace(0, 20 * period, 20000))[[ix, iy]])) / rub.clearance), abs=2e-5)
+    assert ours.rub_fraction > 0
+    reduced = simulate(load_machine("fe-two-disk-rub"), speed, transient=0, periods=revs, solver=make_solver("auto", **TIGHT))
+    assert abs(reduced.max_relative_radius - ours.max_relative_radius) < 5e-4
+
+
+# ---- the interface -----------------------------------------------------------------------------------------------
+
+
+def test_states_are_named_by_node_and_stations_by_role():
+    m = load_machine("fe-paper-rigid")
+    model = rotor_model(m)
+    assert model.states == ("x1", "dx1", "y1", "dy1", "x0", "dx0", "y0", "dy0", "x2", "dx2", "y2", "dy2")
+    assert model.disk.name == "1" and model.station("journal").name == "0" and model.stator is None
+    assert model.pinned("oil-film") == () and model.bearings == ("0", "2")
+    full = rotor_model(load_machine("fe-two-disk-rub", {"reduction": "none"}))
+    assert full.states[:8] == ("x0", "dx0", "y0", "dy0", "a0", "da0", "b0", "db0")
+    red = rotor_model(load_machine("fe-two-disk-rub"))
+    assert red.states[0] == "q0" and red.states[-4:] == ("x3", "dx3", "y3", "dy3")
+
+
+def test_dynamic_stator_and_two_rub_stations(tmp_path):
+    f = tmp_path / "m.toml"
+    f.write_text('rotor = "fe-two-disk"\ngravity = 0.0\n'
+                 '[[rub]]\nnode = 3\nclearance = 1e-5\nstiffness = 1e7\nfriction = 0.1\n'
+                 '[rub.stator]\nmass = 10.0\nstiffness = 7.5e6\ndamping = 2100.0\n'
+                 '[[rub]]\nnode = 2\nclearance = 2e-5\nstiffness = 1e7\noffset_x = 1e-6\n')
+    m = load_machine(f)
+    model = rotor_model(m)
+    assert model.states[-4:] == ("xs3", "dxs3", "ys3", "dys3") and model.stator.name == "s3"
+    r = simulate(m, 95.0, transient=100, periods=10)
+    assert r.status == "ok"
+    st = r.summary()["rub_stations"]
+    assert [s["node"] for s in st] == [3, 2]
+    assert r.max_relative_radius == max(s["max_relative_radius"] for s in st)
+    # the stator of the machine obeys the paper's stator law: it moves only while in contact
+    assert np.max(np.abs(_columns(r, ["xs3", "ys3"]))) > 0
+
+
+# ---- the command line and bad input --------------------------------------------------------------------------------
+
+
+def test_simulate_command_on_a_machine(tmp_path, capsys):
+    out, data = tmp_path / "s.png", tmp_path / "s.nc"
+    code, stdout, err = run(capsys, "simulate", "--preset", "fe-paper-rigid", "--speed", "361", "--transient", "50",
+                            "--periods", "8", "--coord", "x0", "--out", str(out), "--data", str(data), "--json")
+    assert code in (0, 5), err
+    d = json.loads(stdout)
+    assert d["periods"] == 8 and d["transient"] == 50 and len(d["poincare"]) == 8
+    assert d["rub_stations"][0]["node"] == 1 and d["max_relative_radius"] == d["rub_stations"][0]["max_relative_radius"]
+    assert set(d["rub_stations"][0]) >= {"node", "max_relative_radius", "rub_fraction", "rub", "whirl"}
+    assert out.stat().st_size > 0 and data.stat().st_size > 0
+
+
+@pytest.mark.parametrize("body, message", [
+    ('[[rub]]\nnode = 9\nclearance = 1e-5\nstiffness = 1e7\n', "rub 0: node 9 does not exist"),
+    ('[[rub]]\nnode = 3\nclearance = 0.0\nstiffness = 1e7\n', "rub 0: clearance must be > 0"),
+    ('[[rub]]\nnode = 3\nclearance = -1e-5\nstiffness = 1e7\n', "rub 0: clearance must be > 0"),
+    ('[[rub]]\nnode = 3\nclearance = 1e-5\nstiffness = 1e7\nstator = "soft"\n', "stator must be \"rigid\" or a table"),
+    ('[[bearing]]\nnode = 3\nmodel = "oil-film"\nR = 0.025\nL = 0.012\nc = 1e-4\nmu = 0.018\n', "node 3 has no bearing in the rotor file"),
+    ('[[bearing]]\nnode = 0\nR = 0.025\nL = 0.012\nc = 1e-4\nmu = 0.018\n', "needs model = \"oil-film\""),
+    ('reduction = "modal"\n', "reduction must be one of craig-bampton, none"),
+    ('[[rub]]\nnode = 3\nclearance = 1e-5\nstiffness = 1e7\nfrction = 0.1\n', "unknown key 'frction'"),
+])
+def test_bad_machine_refused_in_one_line(tmp_path, capsys, body, message):
+    f = tmp_path / "m.toml"
+    f.write_text('rotor = "fe-two-disk"\n' + body)
+    with pytest.raises(ParameterError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        load_machine(f)
+    code, stdout, err = run(capsys, "simulate", "--params", str(f), "--speed", "100")
+    assert code == 2 and len(err.strip().splitlines()) == 1 and message in err
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--initial", "x0=2"], "starts outside its film"),
+    (["--initial", "x7=0.1"], "unknown state 'x7'"),
+    (["--set", "rub.0.clearance=0"], "rub.0.clearance: must be > 0"),
+    (["--set", "rub.3.friction=0.1"], "the machine has 1 rub entry"),
+    (["--set", "film.0.mu=-1"], "film.0.mu: must be > 0"),
+    (["--coord", "x7"], "unknown state 'x7'"),
+])
+def test_bad_command_line_on_a_machine(capsys, args, message):
+    code, stdout, err = run(capsys, "simulate", "--preset", "fe-paper-rigid", "--speed", "100", *args)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and message in err, err
+
+
+def test_commands_without_machines_refuse_them_in_one_line(capsys):
+    code, stdout, err = run(capsys, "lyapunov", "--params", str(DENSE), "--speed", "100")
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "a machine file" in err
