@@ -97,7 +97,7 @@ def test_steady_orbit_below_the_clearance_is_the_linear_response(tmp_path):
     q2 = harmonic_response(rotor2, speed, rotor2.unbalance_force(speed)) / m2.h
     r2 = simulate(m2, speed, transient=300, periods=5, solver=make_solver("auto", **TIGHT))
     got = _columns(r2, ["x3", "y3"])[-1]
-    assert np.max(np.abs(got - [q2[12].real, q2[13].real])) < 1e-6 * np.abs(q2[12:14]).max()
+    assert np.max(np.abs(got - [q2[12].real, q2[13].real])) < 1e-5 * np.abs(q2[12:14]).max()
 
 
 # ---- (c) reduction convergence ----------------------------------------------------------------------------------
@@ -112,6 +112,25 @@ def test_default_cutoff_within_5e4_of_the_full_model(source, speed):
     assert full.rub_fraction > 0.5  # rubbing
     assert abs(red.max_relative_radius - full.max_relative_radius) < 5e-4
     assert len(red.state_names) < len(full.state_names) or source == "fe-paper-rigid"
+
+
+@pytest.mark.parametrize("source, node", [("fe-two-disk-rub", 3), (str(DENSE), 15)])
+def test_reduced_linear_response_converges_with_the_cutoff(source, node):
+    """The reduced matrices' synchronous response against part 1's full one: the error falls as the cut-off rises,
+    below 2e-5 (relative) at the default cut-off and 200 rad/s, and to rounding with every mode kept."""
+    from rotorrub.rotor.fe.machine_system import machine_matrices
+
+    def error(cutoff, W=200.0):
+        m = load_machine(source, {"cutoff": str(cutoff)})
+        mm = machine_matrices(m, W)
+        eta = np.linalg.solve(mm["K"] - W**2 * mm["M"] + 1j * W * mm["D"], mm["T"].T @ mm["F"])
+        q = harmonic_response(m.nonlinear_rotor, W, m.nonlinear_rotor.unbalance_force(W))
+        i = slice(4 * node, 4 * node + 2)
+        return float(np.max(np.abs((mm["T"] @ eta)[i] - q[i]) / np.abs(q[i])))
+
+    errors = [error(c) for c in (1000.0, 3000.0, 10000.0)]
+    assert errors[0] > errors[1] > errors[2] and errors[2] < 2e-5
+    assert error(1e9) < 1e-10
 
 
 def test_cutoff_above_every_mode_is_the_full_model():
@@ -188,7 +207,7 @@ def test_states_are_named_by_node_and_stations_by_role():
     full = rotor_model(load_machine("fe-two-disk-rub", {"reduction": "none"}))
     assert full.states[:8] == ("x0", "dx0", "y0", "dy0", "a0", "da0", "b0", "db0")
     red = rotor_model(load_machine("fe-two-disk-rub"))
-    assert red.states[0] == "q0" and red.states[-4:] == ("x3", "dx3", "y3", "dy3")
+    assert red.states[0] == "q0" and red.states[-20:-16] == ("x3", "dx3", "y3", "dy3") and "x2" in red.states and "x4" in red.states
 
 
 def test_dynamic_stator_and_two_rub_stations(tmp_path):

@@ -43,9 +43,15 @@ def _dof_name(dof: int) -> str:
 
 
 def boundary_nodes(m: Machine) -> list[int]:
-    """The nodes kept physical: rub nodes, journals, then ``keep``, each once, in that order."""
+    """The nodes kept physical: rub nodes, journals, ``keep``, then the unbalances' and bows' nodes and the linear
+    bearings' (so that the static part of the response to their forces, the bearings' damping included, is exact:
+    the constraint modes), each once, in that order. Pinned and massless nodes are left out (no coordinates)."""
     out: list[int] = []
-    for n in [r.node for r in m.rubs] + [f.node for f in m.films] + list(m.keep):
+    kept = {int(i) for i in m.nonlinear_rotor.reduction().kept}
+    forced = [u.node for u in m.rotor.unbalances] + [b.node for b in m.bows]
+    forced += [b.n for b in m.nonlinear_rotor.bearings if not b.rigid]
+    forced = [n for n in forced if 4 * n in kept and 4 * n + 1 in kept]
+    for n in [r.node for r in m.rubs] + [f.node for f in m.films] + list(m.keep) + forced:
         if n not in out:
             out.append(n)
     return out
@@ -62,9 +68,15 @@ def basis(m: Machine) -> tuple[Basis, list[str]]:
         B = identity(len(kept))
         names = [_dof_name(d) for d in kept]
     else:
-        M0, _, _, K0, _ = reduced(rotor, 0.0)
+        M0, _, _, K0, T0 = reduced(rotor, 0.0)
         bnd = [kept.index(4 * n + k) for n in boundary_nodes(m) for k in (0, 1)]
-        B = craig_bampton(M0, K0, bnd, m.cutoff)
+        loads = None
+        if m.gravity > 0:  # the weight acts on every node: its static deflection joins the basis (reduce.py)
+            Mfull, _, _, _ = rotor.matrices(0.0)
+            ey = np.zeros(rotor.n_dof)
+            ey[1::4] = 1.0
+            loads = T0.T @ (Mfull @ ey)
+        B = craig_bampton(M0, K0, bnd, m.cutoff, loads)
         modes = int(np.sum(B.physical < 0))
         names = [f"q{k}" for k in range(modes)] + [_dof_name(kept[i]) for i in B.physical[modes:]]
     m._cache["basis"] = (B, names)

@@ -49,11 +49,16 @@ def identity(n: int) -> Basis:
     return Basis(np.eye(n), np.arange(n), np.zeros(0), np.zeros(0))
 
 
-def craig_bampton(M: np.ndarray, K: np.ndarray, boundary: list[int], cutoff: float) -> Basis:
+def craig_bampton(M: np.ndarray, K: np.ndarray, boundary: list[int], cutoff: float,
+                  loads: np.ndarray | None = None) -> Basis:
     """The Craig-Bampton basis (module docs) of ``M``, ``K`` (n x n on the kept degrees of freedom) with the
     ``boundary`` indices kept physical and fixed-interface modes below ``cutoff`` [rad/s].
 
-    Generalised coordinates: the kept modes first (by frequency), then the boundary ones in the order given.
+    ``loads`` (n x k): load patterns acting on interior degrees of freedom (gravity, distributed weight): for each,
+    its static response with the boundary held, M-orthogonalised against the kept modes, is added to the basis
+    (a residual attachment vector), so the static response to it is exact however low the cut-off.
+    Generalised coordinates: the kept modes first (by frequency), then the attachment vectors, then the boundary
+    ones in the order given.
     """
     n = M.shape[0]
     b = list(boundary)
@@ -70,10 +75,24 @@ def craig_bampton(M: np.ndarray, K: np.ndarray, boundary: list[int], cutoff: flo
                              f"stiffness is singular: {exc}); give it a bearing or use --set reduction=none") from None
     w = np.sqrt(np.clip(w2, 0.0, None))
     keep = w < cutoff
-    T = np.zeros((n, int(keep.sum()) + len(b)))
-    m = int(keep.sum())
-    T[np.ix_(i, range(m))] = Phi[:, keep]
+    modes = Phi[:, keep]
+    Mii = M[np.ix_(i, i)]
+    extra = []
+    for f in ([] if loads is None else np.asarray(loads, float).reshape(n, -1).T):
+        v = np.linalg.solve(Kii, f[i])
+        for u in [*modes.T, *extra]:  # M-orthogonal to what is kept (Gram-Schmidt, twice for rounding)
+            v = v - (u @ Mii @ v) / (u @ Mii @ u) * u
+        for u in [*modes.T, *extra]:
+            v = v - (u @ Mii @ v) / (u @ Mii @ u) * u
+        norm = np.sqrt(v @ Mii @ v)
+        if norm > 1e-8 * np.sqrt(np.linalg.solve(Kii, f[i]) @ Mii @ np.linalg.solve(Kii, f[i])) and norm > 0:
+            extra.append(v / norm)
+    if extra:
+        modes = np.column_stack([modes, *extra])
+    m = modes.shape[1]
+    T = np.zeros((n, m + len(b)))
+    T[np.ix_(i, range(m))] = modes
     T[np.ix_(i, range(m, m + len(b)))] = Psi
     T[b, range(m, m + len(b))] = 1.0
     physical = np.array([-1] * m + b, dtype=int)
-    return Basis(T, physical, w[keep], w[~keep])
+    return Basis(T, physical, np.concatenate([w[keep], np.full(len(extra), np.nan)]), w[~keep])
