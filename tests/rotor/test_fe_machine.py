@@ -27,7 +27,7 @@ from rotorrub.rotor.models.model import rotor_model
 from rotorrub.rotor.params import ParameterError
 from rotorrub.rotor.simulation import simulate
 
-from commandline import run
+from commandline import own_lines, run
 
 DENSE = Path(__file__).resolve().parents[1] / "data" / "fe_dense" / "machine.toml"
 TIGHT = dict(rtol=1e-10, atol=1e-12)
@@ -275,6 +275,96 @@ def test_bad_command_line_on_a_machine(capsys, args, message):
     assert code == 2 and len(err.strip().splitlines()) == 1 and message in err, err
 
 
-def test_commands_without_machines_refuse_them_in_one_line(capsys):
-    code, stdout, err = run(capsys, "lyapunov", "--params", str(DENSE), "--speed", "100")
-    assert code == 2 and len(err.strip().splitlines()) == 1 and "a machine file" in err
+@pytest.mark.parametrize("args", [
+    ["bifurcation", "--speeds", "300:400:3"],
+    ["classify", "--speeds", "300:400:3"],
+    ["design", "--speeds", "300:400:3", "--param", "ks", "--values", "1e7,2e7"],
+    ["continue", "--param", "speed", "--from", "300", "--to", "400"],
+    ["basins", "--speed", "361", "--grid", "x1=-1:1:3", "--grid", "y1=-1:1:3"],
+    ["runup", "--from", "100", "--to", "400", "--rate", "100"],
+])
+@pytest.mark.parametrize("source", [["--params", str(DENSE)], ["--preset", "fe-paper-rigid"]])
+def test_commands_without_machines_refuse_them_in_one_line(capsys, args, source):
+    code, stdout, err = run(capsys, *args, *source)
+    lines = own_lines(err)
+    assert code == 2 and len(lines) == 1 and "finite-element rotor or machine" in lines[0] and args[0] in lines[0], err
+
+
+# ---- lyapunov and floquet on a machine -------------------------------------------------------------------------
+
+
+def test_lyapunov_command_on_a_machine(capsys):
+    """The paper's rotor as a machine at 361 rad/s (a stable rubbing orbit, the paper's Fig 13): the same exponent as
+    the Jeffcott rotor's, within the two estimates' batch-means errors (3 sigma of their difference)."""
+    common = ["--speed", "361", "--transient", "100", "--periods", "60", "--json"]
+    code, stdout, err = run(capsys, "lyapunov", "--preset", "fe-paper-rigid", *common)
+    assert code == 0, err
+    fe = json.loads(stdout)
+    code, stdout, err = run(capsys, "lyapunov", "--preset", "paper-rigid", *common)
+    jeff = json.loads(stdout)
+    assert fe["status"] == jeff["status"] == "ok" and fe["mle"] < 0
+    assert abs(fe["mle"] - jeff["mle"]) < 3 * math.hypot(fe["uncertainty"], jeff["uncertainty"])
+
+
+def test_floquet_on_the_paper_machine_gives_the_jeffcott_multipliers(capsys):
+    """Shooting on the machine finds the Jeffcott rotor's orbit at 361 rad/s; its multipliers are the Jeffcott
+    rotor's (8 states) plus those of the journals' antisymmetric motion x0 - x2 (which the Jeffcott rotor lacks)."""
+    code, stdout, err = run(capsys, "floquet", "--preset", "fe-paper-rigid", "--speed", "361", "--json")
+    assert code == 0, err
+    fe = json.loads(stdout)
+    code, stdout, err = run(capsys, "floquet", "--preset", "paper-rigid", "--speed", "361", "--json")
+    jeff = json.loads(stdout)
+    assert fe["converged"] and jeff["converged"] and fe["stable"] == jeff["stable"]
+    a = np.array([complex(*m) for m in fe["multipliers"]])
+    for m in (complex(*m) for m in jeff["multipliers"]):
+        if abs(m) > 1e-6:  # below: rounding of the shooting Jacobian
+            assert np.min(np.abs(a - m)) < 1e-6 * max(1.0, abs(m))
+    assert fe["max_abs"] == pytest.approx(jeff["max_abs"], abs=1e-7)
+    for k in ("x1", "y1", "dx1", "dy1"):
+        assert fe["state"][k] == pytest.approx(jeff["state"][k], abs=1e-7)
+    st = fe["rub_stations"]
+    assert [s["node"] for s in st] == [1] and set(st[0]) >= {"node", "max_relative_radius", "rub_fraction", "rub", "whirl"}
+    assert st[0]["max_relative_radius"] == pytest.approx(jeff["max_relative_radius"], abs=1e-7)
+    assert st[0]["rub"] == "partial" and 0 < st[0]["rub_fraction"] < 1
+
+
+@pytest.mark.parametrize("source, speed", [("fe-paper-rigid", 361.0), ("fe-two-disk-rub", 105.0)])
+def test_floquet_multiplier_is_the_lyapunov_exponent_of_a_rubbing_orbit(source, speed):
+    """Two methods on one stable rubbing orbit: ln of the largest Floquet multiplier's modulus (shooting's monodromy
+    matrix) is the largest Lyapunov exponent per revolution (tangent equations renormalised each revolution).
+    The Lyapunov estimate started on the orbit is off by at most ln|c|/N (c: the start vector's share of the leading
+    direction, |ln c| < 3 for a start not nearly orthogonal to it) plus its batch-means error."""
+    from rotorrub.rotor.exponents import rotor_lyapunov
+    from rotorrub.rotor.orbits import rotor_orbit
+
+    m = load_machine(source)
+    orbit = rotor_orbit(m, speed)
+    assert orbit.converged and orbit.stable
+    assert orbit.summary()["rub_stations"][0]["rub_fraction"] > 0  # a rubbing orbit
+    periods = 200
+    lam = rotor_lyapunov(m, speed, transient=0, periods=periods, y0=orbit.state)
+    assert lam.status == "ok"
+    assert abs(lam.mle - math.log(orbit.max_abs)) < 3.0 / periods + 3 * lam.uncertainty
+
+
+def test_tangent_kernels_of_machines_of_two_sizes():
+    """Machines share one compiled right-hand side whatever their size; each one's tangent system must still be
+    its own (a kernel compiled for another size overran its arrays: a crash or wrong products). Reference: the
+    tangent product of the augmented system against J v from the machine's Jacobian, written out here."""
+    from rotorrub.dynamics.tangent import tangent_system
+    from rotorrub.rotor.models.model import rotor_system
+
+    rng = np.random.default_rng(0)
+    for source, speed in (("fe-paper-rigid", 361.0), ("fe-two-disk-rub", 105.0)):
+        system = rotor_system(load_machine(source), speed)
+        n = system.n_states
+        aug = tangent_system(system, 1)
+        y = rng.normal(scale=0.3, size=n)  # inside the films (|journal| < c); the rub law is checked elsewhere
+        v = rng.normal(size=n)
+        out = np.empty(2 * n)
+        aug.rhs(0.4, np.concatenate([y, v]), aug.p, out)
+        J, dfdt, f = np.empty((n, n)), np.empty(n), np.empty(n)
+        system.jac(0.4, y, system.p, J, dfdt)
+        system.rhs(0.4, y, system.p, f)
+        assert np.allclose(out[:n], f, rtol=1e-13, atol=1e-13)
+        assert np.allclose(out[n:], J @ v, rtol=1e-12, atol=1e-12 * np.abs(J).max())

@@ -230,6 +230,8 @@ def params_from_options(preset: str | None, params_file: str | None, sets: tuple
     """
     if preset and params_file:
         fail("give either --preset or --params, not both")
+    if (machine := fe_source(preset, params_file)) is not None:
+        refuse_machine(machine)
     try:
         overrides = parse_assignments(sets)
     except ParameterError as exc:
@@ -274,6 +276,19 @@ def fe_source(preset: str | None, params_file: str | None):
     if params_file is not None and params_file.strip() and Path(params_file).expanduser().is_file() and is_fe_source(Path(params_file)):
         return Path(params_file)
     return None
+
+
+FE_COMMANDS = ("simulate", "lyapunov", "floquet", "campbell", "response")  # those that take finite-element rotors
+
+
+def refuse_machine(source) -> None:
+    """Exit 2 with one line: this command runs on the Jeffcott rotor only, so far (issue 25 lists the rest)."""
+    try:
+        command = click.get_current_context().info_name
+    except RuntimeError:  # not inside a command (a library caller): the loader's own message follows
+        return
+    fail(f"{command}: {source} is a finite-element rotor or machine; this command takes the Jeffcott rotor only so "
+         f"far (finite-element machines run in {', '.join(FE_COMMANDS)})")
 
 
 def model_from_options(preset: str | None, params_file: str | None, sets: tuple[str, ...]):

@@ -11,9 +11,9 @@ import click
 
 from ..rotor.specs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, ORBIT_MAX_ITER, ORBIT_TOL, BranchSpec, CurveSpec, OrbitSpec
 from ..rotor.specs import SHOOTING_RTOL, shooting_solver
-from ..rotor.params import ParameterError
+from ..rotor.params import ParameterError, Params
 from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, yes_option
-from .app import EXIT_OK, finish, json_option
+from .app import EXIT_OK, finish, json_option, model_from_options
 from ..rotor.models.model import rotor_model
 
 
@@ -69,8 +69,9 @@ def _check_store(store: str | None, overwrite: bool) -> None:
             fail(str(exc))
 
 
-def _start_state(initial, names):
-    return parse_initial_state(initial, names) if initial else None
+def _start_state(initial, names, params=None):
+    """``--initial`` over the model's default start (a machine's [initial] table), or None without it."""
+    return parse_initial_state(initial, names, params if not isinstance(params, Params) else None) if initial else None
 
 
 def _open_store(option: str, path: str):
@@ -107,14 +108,17 @@ def floquet(preset, params_file, sets, speed, n, initial, from_store, rtol, tol,
     physical for a bearing failure, numerical for the integrator's failures,
     null otherwise; ``converged``), and so does the exit code.
     """
-    p = params_from_options(preset, params_file, sets)
+    p = model_from_options(preset, params_file, sets)  # a finite-element machine too
     solver = _check_rtol(rtol)
     spec = build_spec(OrbitSpec, speed=speed, n=n, solver=solver, tol=tol, max_iter=max_iter)
     if initial and from_store:
         fail("give either --initial or --from-store, not both")
     check_figure("--out", out)
     check_folder("--data", data)
-    y0 = _start_state(initial, rotor_model(p).states)
+    if from_store and not isinstance(p, Params):  # bifurcation stores hold Jeffcott sweeps only, so far
+        fail("--from-store: a finite-element machine starts from --initial or a transient from rest (bifurcation "
+             "stores of machines are not written yet)")
+    y0 = _start_state(initial, rotor_model(p).states, p)
     if from_store:
         y0 = _start_from_store(from_store, spec.speed, rotor_model(p).states, p)
     if y0 is not None:

@@ -7,7 +7,7 @@ import click
 from ..rotor import specs as specs
 from ..rotor.specs import LyapunovSpec, SimulationSpec
 from ..rotor.params import ParameterError
-from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, check_scaling, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
+from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, check_scaling, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, run_exit_code, solver_from_options, solver_options, yes_option
 from .app import INVOCATION, finish, json_option, model_from_options
 from ..rotor.models.model import rotor_model
 
@@ -103,7 +103,7 @@ def lyapunov(preset, params_file, sets, speed, transient, periods, estimator, n_
     Defaults (500 revolutions discarded, 1000 measured) are long enough for
     the paper's cases at 361 and 900 rad/s.
     """
-    p = params_from_options(preset, params_file, sets)
+    p = model_from_options(preset, params_file, sets)  # a finite-element machine too
     check_figure("--out", out)
     from ..dynamics.integrate import Auto
 

@@ -99,7 +99,7 @@ NON_ANALYTIC = frozenset({
 
 _compilations = 0
 _SYSTEMS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()  # f -> {(jac, n, n_params): System}
-_TANGENTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()  # system.rhs -> {(jac, jvp, events, monitor, k): kernels}
+_TANGENTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()  # system.rhs -> {(jac, jvp, events, monitor, k, n): kernels}
 
 
 def compilations() -> int:
@@ -458,7 +458,9 @@ def tangent_system(system: System, k: int = 1) -> System:
                       name=f"{system.name} + {k} tangent vector(s)", second_order=system.second_order,
                       limit_status=system.limit_status, derivatives=system.derivatives,
                       derivatives_note=system.derivatives_note)
-    key = (system.jac, system.jvp, system.events, system.monitor, int(k))
+    # n too: the closures are compiled for one state size, and one right-hand side can serve systems of several
+    # (a finite-element machine's kernels read their size from p); a kernel of another size overruns its arrays.
+    key = (system.jac, system.jvp, system.events, system.monitor, int(k), int(n))
     try:
         kernels = _TANGENTS.get(system.rhs, {}).get(key)
     except TypeError:

@@ -22,8 +22,8 @@ from ..dynamics.integrate import Solver
 from .specs import LYAPUNOV_PERIODS, LYAPUNOV_TRANSIENT, LyapunovSpec
 from .models import rotor_system
 from ..dynamics.numbers import finite_or_none
-from .params import Params, check_params
-from .models.model import initial_state, rotor_model
+from .params import Params
+from .models.model import check_model_params, initial_state, rotor_model
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -124,7 +124,7 @@ def rotor_lyapunov(
 
 def run_lyapunov(params: Params, spec: LyapunovSpec) -> LyapunovResult:
     """Run a validated :class:`~rotorrub.rotor.specs.LyapunovSpec` (what :func:`rotor_lyapunov` does after building one)."""
-    check_params(params, "rotor_lyapunov")
+    check_model_params(params, "rotor_lyapunov")  # a finite-element machine too
     spec.check_states(rotor_model(params).n_states)
     speed, transient, periods = spec.speed, spec.transient, spec.periods
     system = rotor_system(params, speed)

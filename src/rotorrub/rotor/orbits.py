@@ -43,7 +43,7 @@ from .params.schema import check_params
 from .progress import Progress, Reporter
 from .params.nondim import coefficients
 from .simulation import check_speed, failure_kind, simulate
-from .models.model import initial_state, rotor_model
+from .models.model import check_model_params, initial_state, rotor_model
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -51,7 +51,7 @@ if TYPE_CHECKING:
 
 def _frozen(params: Params) -> tuple[int, ...]:
     """The states shooting leaves out: the pinned ones (their multipliers would be trivial)."""
-    return rotor_model(params).pinned(params.bearing)
+    return rotor_model(params).pinned(params.bearing)  # a machine pins nothing (its supports are out of its coordinates)
 
 
 def _num(v) -> float | None:
@@ -136,7 +136,21 @@ class OrbitResult:
         }
         if o.message:
             out["message"] = o.message
+        if not isinstance(self.params, Params):  # a machine: each rub station over the orbit
+            out["machine"] = self.params.source
+            out["rub_stations"] = self.rub_stations()
         return out
+
+    def rub_stations(self) -> list[dict[str, Any]]:
+        """A machine's rub stations over one period of the converged orbit (``node``, ``max_relative_radius``,
+        ``rub_fraction``, ``rub``, ``whirl``: :meth:`~rotorrub.rotor.simulation.SimulationResult.rub_stations`);
+        empty for the Jeffcott rotor or an orbit not found."""
+        if isinstance(self.params, Params) or not self.converged:
+            return []
+        # One more run over the orbit's n revolutions from its state: the per-station maxima, contact times and
+        # winding come from the same monitor and time series as simulate's (the shooting runs keep no time series).
+        r = simulate(self.params, self.speed, transient=0, periods=self.n, y0=self.orbit.state, solver=self.solver)
+        return r.rub_stations()
 
     def plot(self, path=None):
         """The multipliers in the complex plane with the unit circle."""
@@ -166,15 +180,16 @@ def rotor_orbit(
     status. Raises ParameterError for a bad speed, ``n`` or ``y0``
     (the rules of :class:`~rotorrub.rotor.specs.orbits.OrbitSpec`).
     """
-    params = check_params(params, "rotor_orbit")
+    params = check_model_params(params, "rotor_orbit")
     spec = OrbitSpec(speed=speed, n=n, y0=None if y0 is None else tuple(np.ravel(y0)), solver=solver, tol=tol,
                      max_iter=max_iter)
     return run_orbit(params, spec)
 
 
 def run_orbit(params: Params, spec: OrbitSpec) -> OrbitResult:
-    """Run a validated :class:`~rotorrub.rotor.specs.orbits.OrbitSpec` (what :func:`rotor_orbit` does after building one)."""
-    params = check_params(params, "run_orbit")
+    """Run a validated :class:`~rotorrub.rotor.specs.orbits.OrbitSpec` (what :func:`rotor_orbit` does after building one;
+    ``params`` a finite-element machine too)."""
+    params = check_model_params(params, "run_orbit")
     speed, n = spec.speed, spec.n
     system = rotor_system(params, speed)
     if spec.y0 is None:

@@ -72,7 +72,8 @@ def _parse(text: str, source: str) -> dict[str, Any]:
     if kind is not None:
         what = {"ross": "a ROSS rotor file", "machine": "a machine file", "rotorrub": "a finite-element rotor file"}[kind]
         raise ParameterError(f"{source}: {what}, not a parameter file of the Jeffcott rotor; so far `simulate`, "
-                             "`campbell` and `response` take finite-element rotors and machines (this command not yet)")
+                             "`lyapunov`, `floquet`, `campbell` and `response` take finite-element rotors and machines "
+                             "(read them with rotorrub.rotor.fe.files.load_machine)")
     return _flatten(doc, source)
 
 
