@@ -275,6 +275,19 @@ def test_bad_command_line_on_a_machine(capsys, args, message):
     assert code == 2 and len(err.strip().splitlines()) == 1 and message in err, err
 
 
+@pytest.mark.parametrize("command, args, message", [
+    ("floquet", ["--initial", "x0=2"], "starts outside its film"),
+    ("floquet", ["--initial", "x7=0.1"], "unknown state 'x7'"),
+    ("floquet", ["--set", "rub.0.clearance=0"], "rub.0.clearance: must be > 0"),
+    ("lyapunov", ["--set", "rub.0.clearance=-1e-5"], "rub.0.clearance: must be > 0"),
+    ("lyapunov", ["--set", "film.3.mu=0.01"], "the machine has 2 film entries"),
+])
+def test_bad_input_to_lyapunov_and_floquet_on_a_machine(capsys, command, args, message):
+    code, stdout, err = run(capsys, command, "--preset", "fe-paper-rigid", "--speed", "100", *args)
+    lines = own_lines(err)
+    assert code == 2 and len(lines) == 1 and message in lines[0], err
+
+
 @pytest.mark.parametrize("args", [
     ["bifurcation", "--speeds", "300:400:3"],
     ["classify", "--speeds", "300:400:3"],
