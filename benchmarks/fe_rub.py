@@ -147,7 +147,7 @@ def main() -> int:
         print(f"ROSS {ross['version']} run_rubbing: {ross['per_rev'] * 1e3:.2f} ms/rev wall ({ross['cpu'] / ross['revolutions'] * 1e3:.2f} ms "
               f"CPU), {ross['dof']} DOF, {ross['steps']} fixed steps, max r/h {ross['max_relative_radius']:.4f}")
         print(f"ratio ROSS / rotorrub per revolution (same rotor file): {ross['per_rev'] / same['per_rev']:.2f} (wall), "
-              f"{ross['cpu'] / same['cpu']:.2f} (CPU)")
+              f"{(ross['cpu'] / ross['revolutions']) / (same['cpu'] / same['revolutions']):.2f} (CPU)")
     return 0
 
 

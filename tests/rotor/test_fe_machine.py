@@ -292,7 +292,6 @@ def test_bad_input_to_lyapunov_and_floquet_on_a_machine(capsys, command, args, m
     ["bifurcation", "--speeds", "300:400:3"],
     ["classify", "--speeds", "300:400:3"],
     ["design", "--speeds", "300:400:3", "--param", "ks", "--values", "1e7,2e7"],
-    ["continue", "--param", "speed", "--from", "300", "--to", "400"],
     ["basins", "--speed", "361", "--grid", "x1=-1:1:3", "--grid", "y1=-1:1:3"],
     ["runup", "--from", "100", "--to", "400", "--rate", "100"],
 ])
@@ -381,3 +380,38 @@ def test_tangent_kernels_of_machines_of_two_sizes():
         system.rhs(0.4, y, system.p, f)
         assert np.allclose(out[:n], f, rtol=1e-13, atol=1e-13)
         assert np.allclose(out[n:], J @ v, rtol=1e-12, atol=1e-12 * np.abs(J).max())
+
+
+def test_continue_in_speed_on_a_machine_below_the_clearance_is_the_linear_response(capsys):
+    """`continue` on fe-two-disk-rub below its rub (grazing near 74.5 rad/s): each orbit is linear, so node 3's
+    largest radius is the major semi-axis of part 1's unbalance-response ellipse, 1/2 (|w|^2 + |w . w|) for the
+    complex amplitudes w = (x3, y3) (x = Re(w e^{i tau})). Tolerance: the reduction's synchronous error (< 2e-5,
+    test_reduced_linear_response_converges_with_the_cutoff) with room for the shooting tolerance."""
+    code, stdout, err = run(capsys, "continue", "--preset", "fe-two-disk-rub", "--param", "speed", "--from", "70",
+                            "--to", "72", "--max-points", "4", "--quiet", "--json")
+    assert code == 0, err
+    d = json.loads(stdout)
+    points = [pt for br in d["branches"] for pt in br["points"]]
+    assert len(points) >= 2
+    m = load_machine("fe-two-disk-rub")
+    rotor = m.nonlinear_rotor
+    for pt in points:
+        speed = pt["value"]
+        q = harmonic_response(rotor, speed, rotor.unbalance_force(speed)) / m.rubs[0].clearance
+        w = q[12:14]
+        want = math.sqrt(0.5 * (np.vdot(w, w).real + abs(w @ w)))
+        st = pt["rub_stations"]
+        assert [s["node"] for s in st] == [3] and st[0]["max_relative_radius"] < 1  # not rubbing
+        assert st[0]["max_relative_radius"] == pytest.approx(want, rel=1e-4)
+        assert pt["max_relative_radius"] == st[0]["max_relative_radius"] and pt["stable"]
+
+
+def test_continue_on_a_machine_refuses_what_it_cannot_do(capsys):
+    code, stdout, err = run(capsys, "continue", "--preset", "fe-two-disk-rub", "--param", "ks", "--from", "1e6", "--to", "2e6",
+                            "--speed", "90")
+    lines = own_lines(err)
+    assert code == 2 and len(lines) == 1 and "continued in speed only" in lines[0], err
+    code, stdout, err = run(capsys, "continue", "--preset", "fe-two-disk-rub", "--param", "speed", "--from", "70", "--to", "72",
+                            "--param2", "ks", "--to2", "2e7")
+    lines = own_lines(err)
+    assert code == 2 and len(lines) == 1 and "--param2" in lines[0], err

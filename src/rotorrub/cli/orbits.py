@@ -12,7 +12,7 @@ import click
 from ..rotor.specs.orbits import BRANCH_MAX_PERIOD, BRANCH_MAX_POINTS, BRANCH_STEP, ORBIT_MAX_ITER, ORBIT_TOL, BranchSpec, CurveSpec, OrbitSpec
 from ..rotor.specs import SHOOTING_RTOL, shooting_solver
 from ..rotor.params import ParameterError, Params
-from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, yes_option
+from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, run_exit_code, yes_option
 from .app import EXIT_OK, finish, json_option, model_from_options
 from ..rotor.models.model import rotor_model
 
@@ -215,7 +215,12 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
     Exit 0 once complete, whatever the branches ended in (each branch's
     status and message record it).
     """
-    p = params_from_options(preset, params_file, sets)
+    p = model_from_options(preset, params_file, sets)  # a finite-element machine too (in speed)
+    machine = not isinstance(p, Params)
+    if machine and (param2 is not None or background or map_store):
+        fail("--param2/--background/--map: not for a finite-element machine yet (it is continued in speed alone)")
+    if machine and coord == "x1" and coord not in rotor_model(p).states:  # the default: the first rub node's x
+        coord = rotor_model(p).states[rotor_model(p).disk.x]
     solver = _check_rtol(rtol)
     spec = build_spec(BranchSpec, param=param, to=to, start=start, speed=speed, n=n, step=step, max_points=max_points,
                       max_period=max_period, switch=max_period > 1, solver=solver)
@@ -245,7 +250,7 @@ def continue_(preset, params_file, sets, param, start, to, speed, n, initial, st
         dims = [d for d in design_map["status"].dims if d != "direction"] if "status" in design_map else []
         if sorted(dims) != sorted([param, param2]):
             fail(f"--map: the store is a map over {' x '.join(dims) or 'nothing'}, not {param} x {param2}")
-    y0 = _start_state(initial, rotor_model(p).states)
+    y0 = _start_state(initial, rotor_model(p).states, p)
     if y0 is not None:
         spec = dataclasses.replace(spec, y0=tuple(y0))
     from ..rotor.budget import branch_estimate

@@ -210,6 +210,8 @@ def run_orbit(params: Params, spec: OrbitSpec) -> OrbitResult:
 
 def _parameter_function(params: Params, spec: BranchSpec) -> Callable[[float], np.ndarray]:
     """The coefficient vector as a function of the continued parameter's value (``spec`` checked against ``params``)."""
+    if not isinstance(params, Params):  # a machine (speed only: BranchSpec.check_params): its packed matrices
+        return lambda v: rotor_system(params, check_speed(v)).p
     if spec.param == "speed":
         return lambda v: coefficients(params, check_speed(v))
     return lambda v: coefficients(params.replace(**{spec.param: float(v)}), spec.speed)
@@ -237,8 +239,21 @@ def _branch_test(kind: str) -> Callable[[Any], float]:
     return test
 
 
+def _station_test(k: int, node: int, acc_index: int) -> Callable[[Any], float]:
+    """Grazing of a machine's rub station ``k`` (at ``node``): its largest relative radius over the orbit minus 1."""
+    def test(pt) -> float:
+        return float(pt.acc[acc_index]) - 1.0
+
+    test.detail = f"the orbit's largest |node {node} - stator| reaches its clearance: rub begins (or contact is lost) there"  # type: ignore[attr-defined]
+    return test
+
+
 def _grazing_tests(params: Params) -> dict[str, Callable[[Any], float]]:
-    """The grazing tests that apply: full annular rub only about a stator fixed at the origin."""
+    """The grazing tests that apply: full annular rub only about a stator fixed at the origin; a machine: the
+    grazing of each rub station (``grazing-node-3``)."""
+    if not isinstance(params, Params):
+        return {f"grazing-node-{st.node}": _station_test(k, st.node, st.acc)
+                for k, st in enumerate(rotor_model(params).rub_stations)}
     kinds = ["grazing"] + (["grazing-full-rub"] if rotor_model(params).stator is None else [])
     return {kind: _branch_test(kind) for kind in kinds}
 
@@ -270,6 +285,7 @@ class BranchResult:
     def summary(self) -> dict[str, Any]:
         """What ``rotorrub continue --json`` prints."""
         names = rotor_model(self.params).states
+        stations = getattr(rotor_model(self.params), "rub_stations", ())  # a machine's, each with its own grazing test
         out_branches = []
         for br in self.branches:
             out_branches.append({
@@ -278,7 +294,9 @@ class BranchResult:
                 "message": br.message,
                 "points": [{"value": float(pt.value), "state": _state_dict(names, pt.state),
                             "multipliers": _multipliers_json(pt.multipliers), "stable": pt.stable,
-                            "max_relative_radius": _num(pt.acc[ACC_MAX_RADIUS]) if pt.acc is not None else None}
+                            "max_relative_radius": _num(pt.acc[ACC_MAX_RADIUS]) if pt.acc is not None else None,
+                            **({"rub_stations": [{"node": st.node, "max_relative_radius": _num(pt.acc[st.acc])}
+                                                 for st in stations]} if stations and pt.acc is not None else {})}
                            for pt in br.points],
             })
         return {"param": self.param, "speed": self.speed, "start": self.start_note, "branches": out_branches,
@@ -367,7 +385,7 @@ def rotor_branch(
     ignores, an unknown one, or a bad range (the rules of
     :class:`~rotorrub.rotor.specs.orbits.BranchSpec`).
     """
-    params = check_params(params, "rotor_branch")
+    params = check_model_params(params, "rotor_branch")
     spec = BranchSpec(param=param, to=to, start=start, speed=speed, n=n, y0=None if y0 is None else tuple(np.ravel(y0)),
                       step=step, max_points=max_points, max_period=max_period, switch=switch, tol=tol, solver=solver)
     return run_branch(params, spec, progress=progress)
@@ -379,7 +397,7 @@ def run_branch(params: Params, spec: BranchSpec, *, progress: Progress = None) -
     ``progress`` by point, after each (:mod:`rotorrub.rotor.progress`; the total is ``max_points``
     without branch switching, unknown (0) with it).
     """
-    params = check_params(params, "run_branch")
+    params = check_model_params(params, "run_branch")  # a finite-element machine too (in speed)
     spec.check_params(params)
     param, n, solver = spec.param, spec.n, spec.solver
     p_of = _parameter_function(params, spec)

@@ -146,7 +146,16 @@ class BranchSpec:
             set_(self, "solver", default_solver("shooting"))
 
     def check_params(self, params: Params) -> None:
-        """The rules that need the model: ``param`` is a key it uses, ``start``/``to`` values it accepts, a range it responds to."""
+        """The rules that need the model: ``param`` is a key it uses, ``start``/``to`` values it accepts, a range it responds to
+        (a finite-element machine: speed only, so far)."""
+        if not isinstance(params, Params):
+            if self.param != "speed":
+                raise ParameterError(f"param: a finite-element machine is continued in speed only so far, got {self.param!r}")
+            if self.start is None:
+                raise ParameterError("start: give the first speed (--from)")
+            check_speed(self.start)
+            check_speed(self.to)
+            return
         if self.param != "speed":
             check_key("param", self.param, params)
             check_value("start", params, self.param, self.start)
