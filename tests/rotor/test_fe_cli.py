@@ -86,7 +86,11 @@ def _bad(tmp_path, old, new, name="two_disk"):
     (lambda t: ["campbell", "--speeds", "100:200:10", "--modes-out", str(t / "m.png")], "--modes-out: only for a finite-element rotor"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--set", "disk.7.m=3"], "--set disk.7.m: the rotor has 2 disks"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--modes-at", "-5"], "--modes-at: must be a finite number > 0"),
-    (lambda t: ["simulate", "--params", str(DATA / "two_disk.toml"), "--speed", "300"], "a ROSS rotor file, not a parameter file"),
+    # simulate takes a ROSS rotor file since issue 25 (a machine without rub); a rub it does not have is refused.
+    (lambda t: ["simulate", "--params", str(DATA / "two_disk.toml"), "--speed", "300", "--set", "rub.0.clearance=1e-5"],
+     "--set rub.0.clearance: the machine has 0 rub entries"),
+    (lambda t: ["bifurcation", "--params", str(DATA / "two_disk.toml"), "--speeds", "300:400:3"],
+     "is a finite-element rotor or machine; this command takes the Jeffcott rotor only"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "-10:100:10"], "--speeds: -10 rad/s is negative; give speeds >= 0"),
 ])
 def test_bad_input_is_one_line_exit_2(argv, needle, tmp_path, capsys):

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from rotorrub.rotor.fe import load_rotor, modes, preset_names
+from rotorrub.rotor.fe.files import load_machine
 from rotorrub.rotor.fe.linear import campbell, response_point, ucs_map, undamped_critical_speeds, unbalance_response
 from rotorrub.rotor.params import ParameterError, load_params
 
@@ -25,7 +26,9 @@ def test_presets_load_and_are_commented():
         text = preset_text(name)
         assert text.startswith(f"# {name}:")
         rotor = load_rotor(name)
-        assert rotor.unbalances and rotor.n_nodes >= 3
+        # fe-paper is the bare rotor of the machine fe-paper-rigid, which carries its unbalance (issue 25).
+        assert (rotor.unbalances or name == "fe-paper") and rotor.n_nodes >= 3
+    assert load_rotor("fe-paper-rigid").unbalances
 
 
 def test_jeffcott_as_fe_rotor_matches_the_jeffcott_linear_layer():
@@ -148,9 +151,12 @@ def test_machine_file_errors_and_set_errors(tmp_path):
     m = _write(tmp_path, 'rotor = "missing.toml"\n', "m.toml")
     with pytest.raises(ParameterError, match=r"rotor = 'missing.toml': file .* not found \(a relative path is read from the machine file's folder\)"):
         load_rotor(m)
-    m = _write(tmp_path, 'rotor = "fe-two-disk"\nrub = 1\n', "m2.toml")
-    with pytest.raises(ParameterError, match=r"unknown key 'rub' in a machine file"):
+    m = _write(tmp_path, 'rotor = "fe-two-disk"\nrubs = 1\n', "m2.toml")
+    with pytest.raises(ParameterError, match=r"unknown key 'rubs' in a machine file"):
         load_rotor(m)
+    m = _write(tmp_path, 'rotor = "fe-two-disk"\nrub = 1\n', "m3.toml")  # rub is a machine's key since issue 25
+    with pytest.raises(ParameterError, match=r"rub must be \[\[rub\]\] tables"):
+        load_machine(m)
     with pytest.raises(ParameterError, match=r"^unbalance.5.magnitude: the rotor has 2 unbalances"):
         load_rotor("fe-two-disk", {"unbalance.5.magnitude": "1"})
     with pytest.raises(ParameterError, match=r"^ks: unknown key for a finite-element rotor"):
