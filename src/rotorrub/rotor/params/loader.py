@@ -71,8 +71,9 @@ def _parse(text: str, source: str) -> dict[str, Any]:
     kind = fe_document_kind(doc)
     if kind is not None:
         what = {"ross": "a ROSS rotor file", "machine": "a machine file", "rotorrub": "a finite-element rotor file"}[kind]
-        raise ParameterError(f"{source}: {what}, not a parameter file of the Jeffcott rotor; so far only `campbell` and "
-                             "`response` take finite-element rotors (the nonlinear commands follow in part 2)")
+        raise ParameterError(f"{source}: {what}, not a parameter file of the Jeffcott rotor; so far `simulate`, "
+                             "`lyapunov`, `floquet`, `campbell` and `response` take finite-element rotors and machines "
+                             "(read them with rotorrub.rotor.fe.files.load_machine)")
     return _flatten(doc, source)
 
 
