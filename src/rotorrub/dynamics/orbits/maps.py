@@ -33,9 +33,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import ParameterError
-from ..integrate import Solver
+from ..integrate import Solver, integrate
 from ..integrate.solvers import Auto
 from ..maps import ExplicitMap, Flow, StroboscopicMap, dynamical_system
+from ..system import System
+from ..tangent import tangent_system
+from .kernels import direct, parameters, sensitivity_system
 
 
 MAX_STEPS_PER_PERIOD = 20_000  # trial steps per forcing period before a shooting run gives up
@@ -59,7 +62,8 @@ class Evaluation:
     states (None when not asked for or failed); ``acc``: the monitor's
     accumulators over the ``n`` periods (flows; None for maps); ``status``:
     ``"ok"`` or the integrator's / map's failure (``bearing-failure``,
-    ``blow-up``, ...) with ``message``.
+    ``blow-up``, ...) with ``message``; ``dp``: the parameter column
+    ``dP/dp . d`` from the same run (:mod:`.kernels`), or None.
     """
 
     value: np.ndarray
@@ -67,6 +71,7 @@ class Evaluation:
     acc: np.ndarray | None
     status: str = "ok"
     message: str | None = None
+    dp: np.ndarray | None = None  # dP/dp . d on the free states, when asked for with a direction d and available
 
     @property
     def ok(self) -> bool:
@@ -104,12 +109,13 @@ class ShootingMap:
         self.tangent_runs = 0
         # The iteration itself is the generic stroboscopic map's (rotorrub.dynamics.maps); its tangent
         # system is compiled once per map (closures of user systems cost a compilation each) and shared by with_n.
-        self._period = StroboscopicMap(flow, solver=self.solver) if flow is not None else None
+        self._period = _stroboscopic(flow, self.solver, {}) if flow is not None else None
+        self._sensitivity: System | None | bool = False  # built on first use (False: not yet tried)
 
     @property
     def system(self):
         """The compiled system sampled once per forcing period (None for a map)."""
-        return None if self._period is None else self._period.system
+        return None if self._period is None else self.flow.sampled(self._period.interval)
 
     @property
     def discrete(self) -> bool:
@@ -127,7 +133,7 @@ class ShootingMap:
         if hasattr(self.solver, "max_steps") and dataclasses.is_dataclass(self.solver):
             other.solver = replace(self.solver, max_steps=MAX_STEPS_PER_PERIOD * other.n)
         if self._period is not None:
-            other._period = StroboscopicMap(self.flow, solver=other.solver, _tangent=self._period._tangent)
+            other._period = _stroboscopic(self.flow, other.solver, self._period._tangent)
         other.state_runs = 0
         other.tangent_runs = 0
         return other
@@ -150,7 +156,7 @@ class ShootingMap:
         other = object.__new__(ShootingMap)
         other.__dict__.update(self.__dict__)
         other.solver = solver
-        other._period = StroboscopicMap(self.flow, solver=solver, _tangent=self._period._tangent)
+        other._period = _stroboscopic(self.flow, solver, self._period._tangent)
         other.state_runs = 0
         other.tangent_runs = 0
         return other
@@ -160,16 +166,55 @@ class ShootingMap:
         out[self.free] = y
         return out
 
-    def __call__(self, y: np.ndarray, p: np.ndarray, monodromy: bool = True) -> Evaluation:
-        """P^n at the free states ``y`` and parameters ``p``; with ``monodromy`` also dP/dy."""
+    @property
+    def has_sensitivity(self) -> bool:
+        """Whether a direction ``d`` given to a call gets its exact parameter column ``dP/dp . d`` (:mod:`.kernels`)."""
+        return self._sensitivity_system() is not None
+
+    def _sensitivity_system(self) -> System | None:
+        if self._sensitivity is False:
+            flow = self.flow
+            plain = flow is not None and not isinstance(flow.f, System) and flow.jac is None
+            self._sensitivity = sensitivity_system(flow.f, self.system) if plain else None
+        return self._sensitivity
+
+    def __call__(self, y: np.ndarray, p: np.ndarray, monodromy: bool = True,
+                 direction: np.ndarray | None = None) -> Evaluation:
+        """P^n at the free states ``y`` and parameters ``p``; with ``monodromy`` also dP/dy.
+
+        With ``monodromy`` and a parameter ``direction`` d, also ``dP/dp . d``
+        (``Evaluation.dp``) from the same run where :attr:`has_sensitivity`.
+        """
         y_all = self.full(np.asarray(y, dtype=float))
         if self.discrete:
             return self._map(y_all, p, monodromy)
-        return self._flow(y_all, np.asarray(p, dtype=float), monodromy)
+        p = np.asarray(p, dtype=float)
+        if monodromy and direction is not None and self._sensitivity_system() is not None:
+            return self._flow_sensitivity(y_all, p, np.asarray(direction, dtype=float))
+        return self._flow(y_all, p, monodromy)
+
+    def _flow_sensitivity(self, y_all: np.ndarray, p: np.ndarray, d: np.ndarray) -> Evaluation:
+        """One run for P^n, its monodromy and its parameter column (the kernels of :mod:`.kernels`)."""
+        self.tangent_runs += 1
+        system = self._sensitivity
+        n = y_all.size
+        Y = np.concatenate([y_all, np.eye(n).ravel(), np.zeros(n)])
+        tr = integrate(replace(system, p=parameters(p, d, n)), Y, self.solver,
+                       transient=0, periods=self.n)
+        if not tr.ok:
+            at = tr.t_fail if tr.t_fail is not None else tr.t_end
+            return Evaluation(tr.y_final[:n][self.free], None, None, tr.status,
+                              f"the integration stopped with {tr.status} at t = {at:.6g}")
+        cols = tr.y_final[n:].reshape(n + 1, n)  # row j: column j of [M | dP/dp d]
+        M = cols[:n].T[np.ix_(self.free, self.free)].copy()
+        return Evaluation(tr.y_final[:n][self.free].copy(), M, tr.acc.copy(), dp=cols[n][self.free].copy())
 
     def _flow(self, y_all: np.ndarray, p: np.ndarray, monodromy: bool) -> Evaluation:
         if monodromy:
             self.tangent_runs += 1
+            k = y_all.size
+            if k not in self._period._tangent:  # built from the plain system (its kernels are cached per rhs)
+                self._period._tangent[k] = direct(tangent_system(self.system, k))
             step = self._period.iterate(y_all, steps=self.n, V=np.eye(y_all.size), p=p)  # column j: the image of e_j
         else:
             self.state_runs += 1
@@ -206,6 +251,13 @@ class ShootingMap:
             d[j] = e
             J[:, j] = (np.asarray(self.g(y + d, p), dtype=float) - np.asarray(self.g(y - d, p), dtype=float)) / (2 * e)
         return J
+
+
+def _stroboscopic(flow: Flow, solver: Solver, tangent: dict) -> StroboscopicMap:
+    """The flow's period map for the shooting runs: its compiled functions handed over by address (:func:`.kernels.direct`)."""
+    smap = StroboscopicMap(flow, solver=solver, _tangent=tangent)
+    smap.system = direct(smap.system)
+    return smap
 
 
 def make_map(system, y0: ArrayLike | None, p: ArrayLike | None, *, period: float | None = None, discrete: bool = False,
