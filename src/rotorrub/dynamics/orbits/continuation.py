@@ -7,16 +7,23 @@ Numerical contract of :func:`continue_branch`:
   so that ``step`` is a length in state units plus the share of the
   interval covered.
 * **Predictor** ``z + ds t`` along the unit tangent ``t`` (the null vector of
-  ``[M - I | dF/dm]``, oriented like the previous one); **corrector**: Newton
+  ``[M - I | dF/dm]``, oriented like the previous one), for a flow plus the
+  bending ``0.5 ds^2 dt/ds`` measured over the previous step (not after a
+  branch-point crossing, nor where the tangent turned by more than ~11
+  degrees); **corrector**: Newton
   on ``F(y, m) = P^n(y, m) - y = 0`` with the arclength condition
   ``t . (z - z_pred) = 0``, at most 8 steps, converged when
   ``max|F| <= tol max(1, max|y|)``. The monodromy ``M`` comes from the
-  tangent equations (:mod:`.maps`); the parameter derivative ``dF/dm`` is a
-  central difference of two extra trajectories (``dm = 1e-5``) at every
-  Newton iterate after the first (a forward difference stalls Newton on
-  sensitive period-2n orbits), so a Newton step costs one run with tangent
-  vectors and two state-only runs (and each point one more state-only run
-  for its tangent, a forward difference).
+  tangent equations (:mod:`.maps`). For a plain right-hand side (no
+  ``jac=``, complex-step tangents) the parameter column ``dF/dm`` comes
+  from the same run, one more tangent vector obeying ``w' = J w + (df/dp)
+  dp/dm`` (:mod:`.kernels`), exact to the integration's tolerance; a Newton
+  step is then one run. Otherwise it is a central difference of two extra
+  trajectories (``dm = 1e-5``) at every Newton iterate after the first (a
+  forward difference stalls Newton on sensitive period-2n orbits), so a
+  Newton step costs one run with tangent vectors and two state-only runs
+  (and each point one more state-only run for its tangent, a forward
+  difference).
 * **Adaptive step**: ``ds`` grows by 1.5 after a corrector that took at
   most 2 steps, shrinks by 0.6 after 5 or more, is halved after a failure
   (or a turn of the tangent by more than ~25 degrees); never above
@@ -255,9 +262,42 @@ class _Continuer:
         if p is None:
             return Evaluation(np.full(y.size, np.nan), None, None, "invalid-parameter",
                               f"the model refuses the parameter value {self.value(m):.10g}")
+        if monodromy and pmap.has_sensitivity:
+            d = self.direction(m)
+            if d is not None:
+                return pmap(y, p, monodromy, direction=d)
         return pmap(y, p, monodromy)
 
+    def direction(self, m: float) -> np.ndarray | None:
+        """``dp/dm`` at ``m``: a central difference of ``p_of`` (exact for a parameter that enters linearly,
+        as an index does), one-sided where the model refuses one side; None where it refuses both."""
+        v = self.value(m)
+        h = 1e-6 * max(1.0, abs(v))
+        try:
+            hi = np.asarray(self.p_of(v + h), dtype=float)
+        except ValueError:
+            hi, h_hi = None, 0.0
+        else:
+            h_hi = h
+        try:
+            lo = np.asarray(self.p_of(v - h), dtype=float)
+        except ValueError:
+            lo, h_lo = None, 0.0
+        else:
+            h_lo = h
+        if hi is None and lo is None:
+            return None
+        if hi is None or lo is None:
+            centre = self.p(m)
+            if centre is None:
+                return None
+            hi, h_hi = (centre, 0.0) if hi is None else (hi, h_hi)
+            lo, h_lo = (centre, 0.0) if lo is None else (lo, h_lo)
+        return (hi - lo) / (h_hi + h_lo) * self.span
+
     def dF_dm(self, pmap: ShootingMap, y: np.ndarray, m: float, at: Evaluation, central: bool = False) -> np.ndarray | None:
+        if at.dp is not None:  # integrated with the monodromy (:mod:`.kernels`): exact, and no extra run
+            return at.dp
         if central:  # a location's trial point: second order (near a branch point an inexact column stalls Newton)
             hi = self.evaluate(pmap, y, m + DM, monodromy=False)
             lo = self.evaluate(pmap, y, m - DM, monodromy=False)
@@ -335,6 +375,24 @@ class _Continuer:
         t /= np.linalg.norm(t)
         return t if t @ t_prev >= 0 else -t
 
+    @staticmethod
+    def predict(z: np.ndarray, t: np.ndarray, bend: np.ndarray | None, ds: float) -> np.ndarray:
+        """The predictor: along the tangent, plus the branch's bending ``0.5 ds^2 dt/ds`` when known.
+
+        The second-order term takes the predictor's error from O(ds^2) to O(ds^3), which saves a Newton
+        step (a run with the monodromy) at most points of a smooth branch.
+        """
+        return z + ds * t if bend is None else z + ds * t + (0.5 * ds * ds) * bend
+
+    @staticmethod
+    def bend(z_a: np.ndarray, t_a: np.ndarray, z_b: np.ndarray, t_b: np.ndarray) -> np.ndarray | None:
+        """``dt/ds`` over the step from ``z_a`` to ``z_b`` (unit tangents ``t_a``, ``t_b``), or None where
+        the tangent turned by more than ~11 degrees (a fold or a branch point near: no extrapolation)."""
+        ds = float(np.linalg.norm(z_b - z_a))
+        if ds == 0.0 or float(t_a @ t_b) < 0.98:
+            return None
+        return (t_b - t_a) / ds
+
     # ---- points -----------------------------------------------------------
     def point(self, pmap: ShootingMap, z: np.ndarray, ev: Evaluation) -> BranchPoint:
         size = z.size - 1
@@ -358,8 +416,9 @@ class _Continuer:
         branch.points.append(pt)
         tv = self.test_values(pt, branch)
         ds = self.step
+        bend = None  # dt/ds from the last step: the predictor's second-order term (None: a straight predictor)
         while len(branch.points) < self.max_points:
-            z_new, ev_new, iters = self.correct(pmap, z + ds * t, t, Fm)
+            z_new, ev_new, iters = self.correct(pmap, self.predict(z, t, bend, ds), t, Fm)
             Fm_new = None if z_new is None else self.dF_dm(pmap, z_new[:size], z_new[size], ev_new)
             t_new = None if Fm_new is None else self.tangent(ev_new.monodromy, Fm_new, t)
             if t_new is not None and ds * 0.6 >= self.min_step:
@@ -433,6 +492,8 @@ class _Continuer:
             if rejoins:
                 branch.message = f"rejoins the period-{pmap.n // 2} branch at {rejoins:.10g} (where that one doubles)"
                 break
+            # maps: a straight predictor (a corrector step costs no integration there, and the points stay as before)
+            bend = None if self._crossed is not None or pmap.discrete else self.bend(z, t, z_new, t_new)
             z, ev, t, Fm, tv = z_new, ev_new, t_new, Fm_new, tv_new
             ds = min(ds * 1.5, self.max_step) if iters <= 2 else (ds * 0.6 if iters >= 5 else ds)
             ds = max(ds, self.min_step)
