@@ -120,8 +120,22 @@ def _compile(f: Callable, base: System, n: int, n_p: int):
         return None
     _count_compilation()
     f_c = nb.njit(f_complex)
+    try:  # the signatures compile eagerly: numba's typing errors say that f is not written for complex parameters
+        rhs, jac = _kernels(f_c, n, n_p, base.jac)
+        y0 = np.linspace(0.1, 0.3, n)
+        Y = np.concatenate([y0, np.eye(n).ravel(), np.zeros(n)])
+        q = parameters(np.asarray(base.p, dtype=float), np.ones(n_p), n)
+        out = np.empty(Y.size)
+        rhs(0.3, Y, q, out)
+        jac(0.3, Y, q, np.empty((Y.size, Y.size)), np.empty(Y.size))
+    except Exception:  # numba's typing errors: f is not written for complex parameters
+        return None
+    return rhs, jac
+
+
+def _kernels(f_c, n: int, n_p: int, base_jac):
+    """The sensitivity system's compiled (rhs, jac) for the complex-capable ``f_c`` (see :func:`sensitivity_system`)."""
     k = n + 1
-    base_jac = base.jac
 
     @nb.njit(RHS_SIG)
     def rhs(t, Y, q, out):
@@ -175,13 +189,4 @@ def _compile(f: Callable, base: System, n: int, n_p: int):
         base_jac(t, Y[:n].copy(), q[:n_p].copy(), J, dfdt)
         block_diagonal(J, dfdt, n, k, JJ, dfdt_all)
 
-    try:
-        y0 = np.linspace(0.1, 0.3, n)
-        Y = np.concatenate([y0, np.eye(n).ravel(), np.zeros(n)])
-        q = parameters(np.asarray(base.p, dtype=float), np.ones(n_p), n)
-        out = np.empty(Y.size)
-        rhs(0.3, Y, q, out)
-        jac(0.3, Y, q, np.empty((Y.size, Y.size)), np.empty(Y.size))
-    except Exception:  # numba's typing errors: f is not written for complex parameters
-        return None
     return rhs, jac
