@@ -35,7 +35,8 @@ Numerical contract of :func:`continue_branch`:
   which parameter value.
 * The branch ends where it leaves the interval between the start and ``to``
   (the last point is put exactly on the boundary by Newton at the fixed
-  parameter), after ``max_points`` points, or on a failure.
+  parameter, carried on to 1e-13 or where its residual stalls), after
+  ``max_points`` points, or on a failure.
 * **Bifurcations** (test functions on the multipliers ``mu_i`` of each
   point, sign changes between neighbours): ``fold`` ``prod(mu_i - 1)``
   (when the parameter's tangent component also changes sign; otherwise the
@@ -464,6 +465,10 @@ class _Continuer:
                         f"no orbit at the end value {self.value(bound):.10g} ({msg}); "
                         f"the branch stops at {self.value(z[size]):.10g}")
                     break
+                # the end state, where a next run starts from, to the residual the map allows (one run more)
+                refined = self.fixed_parameter_orbit(pmap, y_b, bound)
+                if refined is not None:
+                    y_b, ev_b = refined
                 z_new, ev_new = np.concatenate([y_b, [bound]]), ev_b
                 t_new = t
             pt_new = self.point(pmap, z_new, ev_new)
