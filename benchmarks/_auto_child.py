@@ -41,6 +41,10 @@ def core_cpu(out_dir: str) -> float:
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
+def special_points(res) -> list:
+    return [pt for b in res.branches for pt in b.points if pt.point_type.name not in ("REGULAR", "END_POINT")]
+
+
 def main() -> None:
     job = json.load(sys.stdin)
     out = []
@@ -51,14 +55,25 @@ def main() -> None:
             par[0] = p0
             par[10] = period
 
+        f = MODELS[run["model"]]
         settings = dict(ips=auto.IPS_PERIODIC_ORBIT, ndim=4, npar=11, **run["settings"])
-        res = auto.run(MODELS[run["model"]], stpnt, settings, icu=[1, 11], dat=(run["times"], run["states"]),
+        res = auto.run(f, stpnt, settings, icu=[1, 11], dat=(run["times"], run["states"]),
                        transpile=True, keep_output=True)
-        pts = [pt for b in res.branches for pt in b.points]
-        special = [(pt.point_type.name, pt.parameters[0]) for pt in pts
-                   if pt.point_type.name not in ("REGULAR", "END_POINT")]
-        out.append(dict(name=run["name"], cpu=core_cpu(res.output_directory), points=len(pts), special=special))
-        shutil.rmtree(res.output_directory, ignore_errors=True)
+        results = [res]
+        # then switch (ISW = -1) at the first special point of each kind named in "switch", in turn, on the
+        # branch the previous switch gave: a branch point, then period doublings (the period-2, -4 branches)
+        for kind in run.get("switch", []):
+            at = next((pt for pt in special_points(results[-1]) if pt.point_type.name == kind), None)
+            if at is None:
+                break
+            results.append(auto.restart(f, dict(settings, **run.get("switch_settings", {})), at, icu=[1, 11],
+                                        isw=-1, transpile=True, keep_output=True))
+        cpu = sum(core_cpu(r.output_directory) for r in results)
+        special = [(pt.point_type.name, pt.parameters[0]) for r in results for pt in special_points(r)]
+        points = sum(len(b.points) for r in results for b in r.branches)
+        out.append(dict(name=run["name"], cpu=cpu, points=points, special=special, switched=len(results) - 1))
+        for r in results:
+            shutil.rmtree(r.output_directory, ignore_errors=True)
     print(json.dumps(out))
 
 

@@ -10,7 +10,11 @@ Problems (issue 26, item 4), each from a plain Python right-hand side (no ``jac=
 2. **ueda-sym**: x'' + 0.1x' + x^3 = B cos t, the symmetric orbit continued in B from 6.5 to 20
    (branch point, two folds), no switching;
 3. **ueda-asym**: the same to B = 17 with switching at the branch point and at the period doublings
-   up to period 4 (the asymmetric branch and its period-2 and period-4 branches).
+   up to period 4 (the asymmetric branch and its period-2 and period-4 branches). AUTO: the symmetric
+   run, then restarts with ISW = -1 at its branch point and at each next period doubling (DS = -0.02,
+   DSMAX = 0.05, NMX = 60 on the switched branches). Where AUTO does not detect the next doubling (so
+   far: the period-2 branch's, at these settings) the run is reported as incomplete and the ratio uses
+   the issue's figure.
 
 rotorrub's time is ``time.process_time`` of one call after a warm-up call (compilation is per process and
 cached on disk, so not counted). AUTO's is the CPU time of its compiled executable alone (bifpy's
@@ -116,6 +120,9 @@ def auto_jobs(symmetric: np.ndarray, ntst: int) -> list[dict]:
              settings=dict(base, nmx=400, dsmax=0.2, rl0=0.5, rl1=2.5)),
         dict(name="ueda-sym", model="ueda", p0=6.5, period=TWO_PI, times=tu, states=su,
              settings=dict(base, nmx=600, dsmax=0.5, rl0=6.5, rl1=20.0)),
+        dict(name="ueda-asym", model="ueda", p0=6.5, period=TWO_PI, times=tu, states=su,
+             settings=dict(base, nmx=600, dsmax=0.5, rl0=6.5, rl1=17.0),
+             switch=["BRANCH_POINT", "PERIOD_DOUBLING", "PERIOD_DOUBLING"], switch_settings=dict(nmx=60, ds=-0.02, dsmax=0.05)),
     ]
 
 
@@ -163,10 +170,15 @@ def main() -> None:
         if isinstance(res, str):
             print(f"AUTO: skipped ({res})")
         else:
+            wanted = {j["name"]: len(j.get("switch", [])) for j in jobs}
             for r in res:
-                auto_cpu[r["name"]] = r["cpu"]
                 sp = ", ".join(f"{k} {v:.12g}" for k, v in r["special"])
-                print(f"AUTO     {r['name']:<9} core  {r['cpu']:6.2f} s  {r['points']:4d} points  {sp}")
+                complete = r["switched"] == wanted[r["name"]]
+                if complete:
+                    auto_cpu[r["name"]] = r["cpu"]
+                note = "" if complete else (f"  (incomplete: {r['switched']} of {wanted[r['name']]} switches, "
+                                            "the next special point not detected; not used for the ratio)")
+                print(f"AUTO     {r['name']:<9} core  {r['cpu']:6.2f} s  {r['points']:4d} points  {sp}{note}")
     for name, cpu in ours.items():
         ref, where = (auto_cpu[name], "measured") if name in auto_cpu else (ISSUE_AUTO_CPU[name], "issue's figure")
         print(f"ratio    {name:<9} rotorrub plain / AUTO core = {cpu:.2f} / {ref:.2f} = {cpu / ref:5.2f}"
