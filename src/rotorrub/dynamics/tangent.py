@@ -504,32 +504,27 @@ def _compile_tangent(system: System, n: int, k: int) -> tuple:
 
     @nb.njit(RHS_SIG)
     def aug_rhs(t, Y, p, out):
-        y = Y[:n].copy()
-        f = np.empty(n)
-        rhs(t, y, p, f)
-        for i in range(n):
-            out[i] = f[i]
+        # Views, not copies: an allocation per call costs more than a small system's products.
+        y = Y[:n]
+        rhs(t, y, p, out[:n])
         if mode == 1:
             J = np.empty((n, n))
             dfdt = np.empty(n)
             jac(t, y, p, J, dfdt)
             tangent_products(J, Y, n, k, out)
             return
-        v = np.empty(n)
-        w = np.empty(n)
         if mode == 0:
             for j in range(k):
                 base = n * (j + 1)
-                for i in range(n):
-                    v[i] = Y[base + i]
-                jvp(t, y, p, v, w)
-                for i in range(n):
-                    out[base + i] = w[i]
+                jvp(t, y, p, Y[base:base + n], out[base:base + n])
             return
         # The step is a smooth function of (y, v), so the products carry no kinks for the step control to chase.
         ysq = 1.0
         for i in range(n):
             ysq += y[i] * y[i]
+        v = np.empty(n)
+        w = np.empty(n)
+        f = np.empty(n)
         fm = np.empty(n)
         for j in range(k):
             base = n * (j + 1)
@@ -554,7 +549,7 @@ def _compile_tangent(system: System, n: int, k: int) -> tuple:
 
         @nb.njit(JAC_SIG)
         def aug_jac(t, Y, p, JJ, dfdt_all):
-            y = Y[:n].copy()
+            y = Y[:n]
             J = np.empty((n, n))
             dfdt = np.empty(n)
             jac(t, y, p, J, dfdt)
@@ -566,12 +561,12 @@ def _compile_tangent(system: System, n: int, k: int) -> tuple:
 
         @nb.njit(EVENTS_SIG)
         def aug_events(t, Y, p, g):
-            events(t, Y[:n].copy(), p, g)
+            events(t, Y[:n], p, g)
 
     if monitor is not no_monitor:
 
         @nb.njit(MONITOR_SIG)
         def aug_monitor(t, dt, Y_old, Y_new, p, acc, record):
-            return monitor(t, dt, Y_old[:n].copy(), Y_new[:n].copy(), p, acc, record)
+            return monitor(t, dt, Y_old[:n], Y_new[:n], p, acc, record)
 
     return aug_rhs, aug_jac, aug_events, aug_monitor

@@ -79,6 +79,107 @@ def film_force(x: float, y: float, xd: float, yd: float) -> tuple[float, float]:
 
 
 @jit(inline="always")
+def film_primal(x: float, y: float, xd: float, yd: float) -> tuple[float, ...]:
+    """The intermediates of :func:`film_force`'s expression that its directional derivatives reuse.
+
+    A tuple ``(ok, x, y, u, v, rho2, rho, d, sd, n_, m_, at, inv_d, q, r, c, nd, den)``;
+    ``ok`` is 1.0 where :func:`film_force_jvp_at` applies (inside the bearing
+    and ``rho > 0``), 0.0 at ``rho = 0`` (:func:`film_force_and_jac`'s limits
+    apply) and NaN outside the bearing. Same operations in the same order as
+    :func:`film_force`, so the force it implies is that function's to the bit.
+    """
+    d = 1.0 - x * x - y * y
+    u = x - 2.0 * yd
+    v = y + 2.0 * xd
+    rho2 = u * u + v * v
+    if not d > 0.0:
+        return math.nan, x, y, u, v, rho2, 0.0, d, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    if rho2 == 0.0:
+        return 0.0, x, y, u, v, rho2, 0.0, d, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    rho = math.sqrt(rho2)
+    sd = math.sqrt(d)
+    n_ = x * v - y * u
+    m_ = x * u + y * v
+    at = HALF_PI + atan_ratio(n_, rho * sd)
+    inv_d = 1.0 / d
+    den = rho2 * d + n_ * n_
+    q = 2.0 * m_ / den
+    r = rho * inv_d
+    c = 2.0 * inv_d / sd
+    nd = 3.0 * n_ * inv_d
+    return 1.0, x, y, u, v, rho2, rho, d, sd, n_, m_, at, inv_d, q, r, c, nd, den
+
+
+@jit(inline="always")
+def film_force_jvp_at(pr: tuple[float, ...], dx: float, dy: float, dxd: float, dyd: float) -> tuple[float, float]:
+    """Directional derivative ``(dfx, dfy)`` of the film force along ``(dx, dy, dxd, dyd)``, from :func:`film_primal`'s ``pr``.
+
+    Forward-mode differentiation of :func:`film_force`'s expression written
+    out (each line the derivative of the primal line of the same name), so
+    it is exact to rounding: no step, no truncation error. Linear in the
+    direction. Valid only where ``pr[0] == 1.0`` (inside, ``rho > 0``); see
+    :func:`film_force_jvp` for the rest.
+    """
+    _, x, y, u, v, rho2, rho, d, sd, n_, m_, at, inv_d, q, r, c, nd, den = pr
+    du = dx - 2.0 * dyd
+    dv = dy + 2.0 * dxd
+    dd = -2.0 * (x * dx + y * dy)
+    half_drho2 = u * du + v * dv
+    drho = half_drho2 / rho
+    dsd = 0.5 * dd / sd
+    dn = dx * v + x * dv - dy * u - y * du
+    dm = dx * u + x * du + dy * v + y * dv
+    # at = pi/2 + atan(n / s), s = rho sd, and s^2 + n^2 = den
+    dat = (dn * (rho * sd) - n_ * (drho * sd + rho * dsd)) / den
+    dinv_d = -dd * inv_d * inv_d
+    dden = 2.0 * half_drho2 * d + rho2 * dd + 2.0 * n_ * dn
+    dq = (2.0 * dm - q * dden) / den
+    dr = drho * inv_d + rho * dinv_d
+    dc = (2.0 * dinv_d - c * dsd) / sd
+    dnd = 3.0 * (dn * inv_d + n_ * dinv_d)
+    ax = u * q - 6.0 * x * inv_d
+    bx = x * nd + v
+    ay = v * q - 6.0 * y * inv_d
+    by = y * nd - u
+    dax = du * q + u * dq - 6.0 * (dx * inv_d + x * dinv_d)
+    dbx = dx * nd + x * dnd + dv
+    day = dv * q + v * dq - 6.0 * (dy * inv_d + y * dinv_d)
+    dby = dy * nd + y * dnd - du
+    dfx = dr * ax + r * dax - dat * (c * bx) - at * (dc * bx + c * dbx)
+    dfy = dr * ay + r * day - dat * (c * by) - at * (dc * by + c * dby)
+    return dfx, dfy
+
+
+@jit(inline="always")
+def film_force_jvp(x: float, y: float, xd: float, yd: float, dx: float, dy: float, dxd: float,
+                   dyd: float) -> tuple[float, float]:
+    """``J (dx, dy, dxd, dyd)``: the film force's Jacobian times a direction, without forming ``J``.
+
+    Exact (forward mode, :func:`film_force_jvp_at`) where ``rho > 0``; at
+    ``rho = 0`` the product of :func:`film_force_and_jac`'s limit Jacobian
+    (the differentiable limit at the centre at rest, the one-sided one
+    elsewhere, see the module docs); NaN outside the bearing. About a third
+    of the full Jacobian's cost: one direction instead of four.
+    """
+    pr = film_primal(x, y, xd, yd)
+    if pr[0] == 1.0:
+        return film_force_jvp_at(pr, dx, dy, dxd, dyd)
+    return film_force_jvp_limit(x, y, xd, yd, dx, dy, dxd, dyd)
+
+
+@jit
+def film_force_jvp_limit(x: float, y: float, xd: float, yd: float, dx: float, dy: float, dxd: float,
+                         dyd: float) -> tuple[float, float]:
+    """``J v`` with :func:`film_force_and_jac`'s Jacobian: where ``rho = 0`` (its limits) or outside (NaN).
+
+    Inputs and output dimensionless as :func:`film_force`'s (clearance units, d/dtau).
+    """
+    _, _, J = film_force_and_jac(x, y, xd, yd)
+    return (J[0] * dx + J[1] * dy + J[2] * dxd + J[3] * dyd,
+            J[4] * dx + J[5] * dy + J[6] * dxd + J[7] * dyd)
+
+
+@jit(inline="always")
 def _directional(c, dx, dy, dxd, dyd):
     """Derivative of (fx, fy) along the input direction (dx, dy, dxd, dyd); a leading "d" marks it.
 

@@ -38,8 +38,8 @@ from ..params.nondim import (
     I_KS,
     I_PINNED,
 )
-from ...dynamics.system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, STATUS_NAMES, STATUS_PHYSICAL_LIMIT
-from .oil_film import film_force, film_force_and_jac
+from ...dynamics.system import EVENTS_SIG, JAC_SIG, JVP_SIG, MONITOR_SIG, RHS_SIG, STATUS_NAMES, STATUS_PHYSICAL_LIMIT
+from .oil_film import film_force, film_force_and_jac, film_force_jvp_at, film_force_jvp_limit, film_primal
 from .rub import contact_gap, rub_force, rub_force_jac
 from .trig import sincos
 
@@ -191,6 +191,96 @@ def rotor_jac(t, y, p, J, dfdt):
         J[11, 8] = krs * jyx
         J[11, 10] = -p[I_KS] + krs * jyy
         J[11, 11] = -p[I_CS]
+
+
+@jit(inline="always")
+def tangent_parts(y, p):
+    """What every Jacobian-vector product at ``y`` shares: the rub force's 2x2 Jacobian and the film's primal.
+
+    ``(jxx, jxy, jyx, jyy, film)``, ``film`` from
+    :func:`~.oil_film.film_primal` at the journal's film coordinates (at the
+    origin, unused, when the bearing is pinned).
+    """
+    n = y.shape[0]
+    dynamic = n == 12
+    xs = y[8] if dynamic else 0.0
+    ys = y[10] if dynamic else 0.0
+    jxx, jxy, jyx, jyy = rub_force_jac(y[0] - xs, y[2] - ys, p[I_FRIC])
+    if p[I_PINNED] != 0.0:
+        film = film_primal(0.0, 0.0, 0.0, 0.0)
+    else:
+        hc = p[I_HC]
+        film = film_primal(y[4] * hc, y[6] * hc, y[5] * hc, y[7] * hc)
+    return jxx, jxy, jyx, jyy, film
+
+
+@jit(inline="always")
+def film_direction(film, y, p, dx, dy, dxd, dyd):
+    """The film force's directional derivative in film coordinates, at the state ``film`` was taken at.
+
+    Exact forward mode where the film angle is defined; the limit
+    Jacobian's product at ``rho = 0`` (see :mod:`.oil_film`).
+    """
+    if p[I_PINNED] != 0.0:
+        return 0.0, 0.0  # the journal is held: no film force acts
+    if film[0] == 1.0:
+        return film_force_jvp_at(film, dx, dy, dxd, dyd)
+    hc = p[I_HC]
+    return film_force_jvp_limit(y[4] * hc, y[6] * hc, y[5] * hc, y[7] * hc, dx, dy, dxd, dyd)
+
+
+@jit(inline="always")
+def jvp_with(parts, fj, p, v, out, n):
+    """``out = J v`` from :func:`tangent_parts`'s ``parts`` and the film's product ``fj = (dfx, dfy)`` along the journal's part of ``v``.
+
+    The rows of :func:`rotor_jac` multiplied out by hand: the Jacobian is
+    sparse (about 30 of its 64 or 144 entries are nonzero), so this is
+    about a third of a dense product. ``fj`` is in film coordinates (the
+    derivative along ``(v4, v6, v5, v7)``), scaled here by ``film * hc``.
+    """
+    jxx, jxy, jyx, jyy, _ = parts
+    pinned = p[I_PINNED] != 0.0
+    dynamic = n == 12
+    kr1 = p[I_KR1]
+    k1 = p[I_K1]
+    c1 = p[I_C1]
+    dxr = v[0] - (v[8] if dynamic else 0.0)
+    dyr = v[2] - (v[10] if dynamic else 0.0)
+    x2 = 0.0 if pinned else v[4]
+    y2 = 0.0 if pinned else v[6]
+    out[0] = v[1]
+    out[1] = -c1 * v[1] - k1 * (v[0] - x2) + kr1 * (jxx * dxr + jxy * dyr)
+    out[2] = v[3]
+    out[3] = -c1 * v[3] - k1 * (v[2] - y2) + kr1 * (jyx * dxr + jyy * dyr)
+    if pinned:
+        out[4] = 0.0
+        out[5] = 0.0
+        out[6] = 0.0
+        out[7] = 0.0
+    else:
+        a = p[I_FILM] * p[I_HC]
+        k2 = p[I_K2]
+        c2 = p[I_C2]
+        out[4] = v[5]
+        out[5] = -c2 * v[5] - k2 * (v[4] - v[0]) + a * fj[0]
+        out[6] = v[7]
+        out[7] = -c2 * v[7] - k2 * (v[6] - v[2]) + a * fj[1]
+    if dynamic:
+        krs = p[I_KRS]
+        ks = p[I_KS]
+        cs = p[I_CS]
+        out[8] = v[9]
+        out[9] = -cs * v[9] - ks * v[8] - krs * (jxx * dxr + jxy * dyr)
+        out[10] = v[11]
+        out[11] = -cs * v[11] - ks * v[10] - krs * (jyx * dxr + jyy * dyr)
+
+
+@jit(JVP_SIG)
+def rotor_jvp(t, y, p, v, out):
+    """``out = J(t, y) v``, exact, without forming ``J`` (the film force's forward-mode directional derivative)."""
+    parts = tangent_parts(y, p)
+    fj = film_direction(parts[4], y, p, v[4], v[6], v[5], v[7])
+    jvp_with(parts, fj, p, v, out, y.shape[0])
 
 
 N_EVENTS = 1

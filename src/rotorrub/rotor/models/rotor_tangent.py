@@ -2,19 +2,28 @@
 
 State ``Y = (y, v_1, ..., v_k)``; the parameter vector is
 :func:`rotorrub.dynamics.tangent.tangent_parameters`'s: the rotor's, then
-``n^2 + n`` scratch entries (the Jacobian and dJ/dt of the current call),
-then ``n`` (8 or 12). Module-level functions calling the rotor's kernels
-directly, so numba caches them on disk like every other kernel. They
-allocate nothing: the state part is a view of ``Y``, ``f`` is written
-straight into ``out`` and the Jacobian into the scratch (an allocation per
-call cost more than the products themselves).
+``n^2 + n`` scratch entries (the Jacobian and dJ/dt of the current call,
+used by the tangent system's own Jacobian), then ``n`` (8 or 12).
+Module-level functions calling the rotor's kernels directly, so numba
+caches them on disk like every other kernel. They allocate nothing: the
+state part is a view of ``Y`` and ``f`` is written straight into ``out``.
+
+The tangent products never form the Jacobian: ``J v`` is the rotor's rows
+multiplied out (:func:`~.rotor.jvp_with`) with the film force's exact
+directional derivative (forward mode, :mod:`.oil_film`). What all vectors
+share (the rub force's 2x2 Jacobian, the film's primal intermediates) is
+computed once per call. With ``k >= FILM_COLUMNS_FROM`` vectors the film's
+four Jacobian columns (four directions) are cheaper than ``k`` directions,
+so they are taken once and applied to each vector; both are exact.
 """
 
 from __future__ import annotations
 
 from ._jit import jit
-from ...dynamics.system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, block_diagonal, tangent_products
-from .rotor import rotor_events, rotor_jac, rotor_monitor, rotor_rhs
+from ...dynamics.system import EVENTS_SIG, JAC_SIG, MONITOR_SIG, RHS_SIG, block_diagonal
+from .rotor import film_direction, jvp_with, rotor_events, rotor_jac, rotor_monitor, rotor_rhs, tangent_parts
+
+FILM_COLUMNS_FROM = 4  # the film force has four inputs: its full Jacobian costs four directional derivatives
 
 
 @jit(inline="always")
@@ -31,9 +40,24 @@ def rotor_tangent_rhs(t, Y, p, out):
     k = Y.shape[0] // n - 1
     y = Y[:n]
     rotor_rhs(t, y, p, out[:n])
-    J, dfdt = _scratch(p, n)
-    rotor_jac(t, y, p, J, dfdt)
-    tangent_products(J, Y, n, k, out)
+    parts = tangent_parts(y, p)
+    film = parts[4]
+    if k < FILM_COLUMNS_FROM:
+        for j in range(1, k + 1):
+            v = Y[j * n : (j + 1) * n]
+            fj = film_direction(film, y, p, v[4], v[6], v[5], v[7])
+            jvp_with(parts, fj, p, v, out[j * n : (j + 1) * n], n)
+        return
+    # film coordinates (x, y, xd, yd) are the states (4, 6, 5, 7)
+    cx = film_direction(film, y, p, 1.0, 0.0, 0.0, 0.0)
+    cy = film_direction(film, y, p, 0.0, 1.0, 0.0, 0.0)
+    cxd = film_direction(film, y, p, 0.0, 0.0, 1.0, 0.0)
+    cyd = film_direction(film, y, p, 0.0, 0.0, 0.0, 1.0)
+    for j in range(1, k + 1):
+        v = Y[j * n : (j + 1) * n]
+        fx = cx[0] * v[4] + cy[0] * v[6] + cxd[0] * v[5] + cyd[0] * v[7]
+        fy = cx[1] * v[4] + cy[1] * v[6] + cxd[1] * v[5] + cyd[1] * v[7]
+        jvp_with(parts, (fx, fy), p, v, out[j * n : (j + 1) * n], n)
 
 
 @jit(JAC_SIG)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from ..params.nondim import coefficients
 from ..params.schema import Params
 from ...dynamics.system import System
-from .rotor import ACC_INIT, BEARING_FAILURE, N_EVENTS, rotor_events, rotor_jac, rotor_monitor, rotor_rhs
+from .rotor import ACC_INIT, BEARING_FAILURE, N_EVENTS, rotor_events, rotor_jac, rotor_jvp, rotor_monitor, rotor_rhs
 from .rotor_tangent import KERNELS as tangent_kernels
 
 
@@ -19,6 +19,7 @@ def jeffcott_system(params: Params, speed: float, state_names: tuple[str, ...]) 
     return System(
         rhs=rotor_rhs,
         jac=rotor_jac,
+        jvp=rotor_jvp,  # exact J v without forming J (the film force in forward mode)
         p=coefficients(params, speed),
         state_names=state_names,
         events=rotor_events,  # g[0]: the disk-stator contact (rotor.EVENT_CONTACT)
