@@ -70,8 +70,10 @@ def test_benettin_cross_check_on_lorenz():
 
 
 def test_rossler_matches_sprott():
-    r = max_lyapunov(rossler, [1.0, 1.0, 0.0], [0.2, 0.2, 5.7], 5000.0, t_transient=100.0, interval=5.0)
+    # t 20000: at 5000 the batch-means error (~0.002) is half the 5% and the estimate moves by that with the seed
+    r = max_lyapunov(rossler, [1.0, 1.0, 0.0], [0.2, 0.2, 5.7], 20000.0, t_transient=100.0, interval=5.0)
     assert r.mle == pytest.approx(0.0714, rel=0.05)
+    assert abs(r.mle - 0.0714) < 3 * r.uncertainty + 1e-3
 
 
 

@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike
 
 from .errors import ParameterError
 from .integrate import Solver
-from .maps import DiscreteMap, ExplicitMap, Flow, dynamical_system
+from .maps import DiscreteMap, ExplicitMap, Flow, StroboscopicMap, dynamical_system
 from .numbers import finite_or_none
 from .system import System
 
@@ -148,6 +148,8 @@ def map_lyapunov(
         if not 1 <= k <= n:
             raise ParameterError(f"k: the number of exponents must lie in 1..{n}, got {k}")
         q, _ = np.linalg.qr(rng.standard_normal((n, k)))
+        if isinstance(step_map, StroboscopicMap):
+            return _stroboscopic_tangent(step_map, y, t, q, intervals)
         rates = np.empty((intervals, k))
         samples = np.full((intervals, n), np.nan)
         for m in range(intervals):
@@ -186,6 +188,40 @@ def map_lyapunov(
             z = y + diff * (d0 / dist)
         return _finish(rates, T, estimator)
     raise ParameterError(f"estimator: must be 'tangent' or 'benettin', got {estimator!r}")
+
+
+def _stroboscopic_tangent(step_map: StroboscopicMap, y: np.ndarray, t: float, q: np.ndarray,
+                          intervals: int) -> LyapunovResult:
+    """The tangent method on a flow's map with the renormalisation in compiled code (:meth:`~.maps.StroboscopicMap.renormalised`).
+
+    Same estimate as the per-interval loop of :func:`map_lyapunov`: the
+    rates are ``log |R_jj| / interval`` of the QR of the vectors sampled at
+    each interval's end (each interval starts from orthonormal vectors).
+    """
+    n, k, T = step_map.n_states, q.shape[1], step_map.step_time
+    run = step_map.renormalised(y, t, q, intervals)
+    rates = growth_rates(run.samples[:, n:], n, k) / T
+    if not run.ok:
+        return _finish(rates, T, "tangent", run.status, run.message)
+    order = np.argsort(-rates.mean(axis=0))
+    out = _finish(rates[:, order], T, "tangent")
+    out.samples = run.samples[:, :n].copy()
+    return out
+
+
+def growth_rates(vectors: np.ndarray, n: int, k: int) -> np.ndarray:
+    """``log |R_jj|`` of each row's ``k`` vectors of size ``n`` (rows of ``vectors``: ``v_1, ..., v_k``), shape (rows, k).
+
+    The growth of each direction over an interval that started from
+    orthonormal vectors: for ``k = 1`` the log of the norm.
+    """
+    if vectors.shape[0] == 0:
+        return np.empty((0, k))
+    if k == 1:
+        return np.log(np.linalg.norm(vectors, axis=1))[:, None]
+    stacked = vectors.reshape(-1, k, n).transpose(0, 2, 1)  # (rows, n, k): the vectors as columns
+    r = np.linalg.qr(stacked, mode="r")
+    return np.log(np.abs(np.diagonal(r, axis1=1, axis2=2)))
 
 
 def lyapunov_system(

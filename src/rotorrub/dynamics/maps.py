@@ -53,6 +53,7 @@ from numpy.typing import ArrayLike
 
 from .errors import ParameterError
 from .integrate import Solver, integrate
+from .integrate.chunks import CHUNK_RHS, chunk_periods
 from .integrate.output import Crossing, Output, Plane
 from .integrate.solve import Trajectory
 from .integrate.solvers import Auto, Dopri5
@@ -288,6 +289,55 @@ class StroboscopicMap:
         if not tr.ok:
             return MapStep(tr.y_final[:n].copy(), t, tr.status, _stopped(tr), V, acc=tr.acc.copy())
         return MapStep(tr.y_final[:n].copy(), t + steps * T, V=tr.y_final[n:].reshape(k, n).T.copy(), acc=tr.acc.copy())
+
+    def renormalised(self, y: np.ndarray, t: float, V: np.ndarray, intervals: int, *,
+                     chunk_rhs: int = CHUNK_RHS) -> TangentRun:
+        """``intervals`` iterations with the tangent vectors ``V`` (n x k) re-orthonormalised after each, in compiled code.
+
+        What :meth:`iterate` with ``V`` does once per interval, for many
+        intervals per compiled call (the integrator's ``orthonormalise``):
+        the vectors at each interval's end are kept *before* their QR
+        (``TangentRun.samples``), then replaced by its ``Q`` (R's diagonal
+        positive) and integrated on without restarting the step sequence.
+        The calls are sized by counted evaluations (``chunk_rhs``, as
+        :func:`~.integrate.chunks.integrate_in_chunks`), so Ctrl-C acts
+        between them and a run gives the same result every time.
+        """
+        n, T = self.system.n_states, self.interval
+        k = V.shape[1]
+        if k not in self._tangent:
+            self._tangent[k] = tangent_system(self.system, k)
+        p = self.system.p
+        pa = tangent_parameters(self.system, p) if self.system.tangent is not None else p
+        system = replace(self._tangent[k], p=np.ascontiguousarray(pa))
+        Y = np.concatenate([np.asarray(y, dtype=float), np.asarray(V, dtype=float).T.ravel()])
+        samples = np.full((intervals, n * (k + 1)), np.nan)
+        done, rhs = 0, 0
+        while done < intervals:
+            m = chunk_periods(done, rhs, intervals - done, chunk_rhs)
+            tr = integrate(system, Y, self.solver, transient=0, periods=m, t0=t + done * T, orthonormalise=k)
+            reached = m if tr.ok else int(np.all(np.isfinite(tr.samples), axis=1).cumprod().sum())
+            samples[done:done + reached] = tr.samples[:reached]
+            if not tr.ok:
+                return TangentRun(samples[:done + reached], tr.status, _stopped(tr))
+            done += m
+            rhs += tr.n_rhs
+            Y = tr.y_final
+        return TangentRun(samples)
+
+
+@dataclass
+class TangentRun:
+    """What :meth:`StroboscopicMap.renormalised` did: ``samples`` (one row per interval reached: the state, then
+    the ``k`` vectors before their renormalisation), ``status`` and ``message`` (as :class:`MapStep`)."""
+
+    samples: np.ndarray
+    status: str = "ok"
+    message: str | None = None
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
 
 
 def _stopped(tr) -> str:

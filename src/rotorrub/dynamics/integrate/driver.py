@@ -61,6 +61,17 @@ of :mod:`rotorrub.dynamics.system`, through the common step interface of
   actually discarded are ``stats[S_TRANSIENT]``, ``n`` is
   ``stats[S_SETTLED_ORDER]`` (0 if the maximum was reached), and
   ``t_rec`` above moves accordingly.
+* **Renormalised tangent vectors.** With ``cfg[C_ORTHO] = k > 0`` the
+  state is ``(y, v_1, ..., v_k)`` (``n = m (k + 1)``, ``v_j`` the ``m``
+  entries after ``y`` and the ``j - 1`` vectors before it). At each recorded
+  period boundary, right after its sample is written (so the sample holds
+  the vectors as integrated over the period), the ``v_j`` are replaced by
+  the ``Q`` of their QR factorisation with ``R``'s diagonal positive
+  (modified Gram-Schmidt, run twice: orthonormal to rounding even for
+  nearly parallel vectors), ``f`` is evaluated afresh there and the step
+  sequence goes on. The caller reads the growth over each period from the
+  samples (``|R_jj|`` of the sampled vectors): the Lyapunov exponents' loop
+  with no Python in it.
 * **Failures.** The loop stops, leaving ``stats[S_T_FAIL]`` at the time
   reached, with status 2 (blow-up) when an accepted state is non-finite or
   exceeds ``blowup`` in magnitude, 3 when the step falls below ``hmin``, 4
@@ -111,6 +122,7 @@ from .layout import (
     C_N_EVENTS,
     C_N_PERIODS,
     C_N_TRANSIENT,
+    C_ORTHO,
     C_PERIOD,
     C_RK4_STEPS,
     C_RTOL,
@@ -249,6 +261,34 @@ def _record_crossing(k, t, y, direction, table, n_rec, crossings, n_cross, t_fir
     return n_cross + 1, n_rec[k] >= wanted and table[k, E_STOP] != 0.0
 
 
+@jit(inline="always")
+def _orthonormalise(y: np.ndarray, m: int, k: int) -> None:
+    """Replace the ``k`` vectors after the first ``m`` entries of ``y`` by their QR factor ``Q`` (R's diagonal > 0).
+
+    Modified Gram-Schmidt twice ("twice is enough"): one pass leaves vectors
+    whose growths differ by ``e^40`` over a period far from orthogonal. A
+    zero or non-finite vector is left as it is (the caller sees its norm in
+    the sample and stops).
+    """
+    for j in range(k):
+        bj = m * (j + 1)
+        for _ in range(2):
+            for i in range(j):
+                bi = m * (i + 1)
+                r = 0.0
+                for a in range(m):
+                    r += y[bi + a] * y[bj + a]
+                for a in range(m):
+                    y[bj + a] -= r * y[bi + a]
+        s = 0.0
+        for a in range(m):
+            s += y[bj + a] * y[bj + a]
+        if s > 0.0 and math.isfinite(s):
+            inv = 1.0 / math.sqrt(s)
+            for a in range(m):
+                y[bj + a] *= inv
+
+
 @jit
 def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc, stats, y_final, crossings, extremes,
           vecs, w, hist, g0, g1, gbuf, thetas, n_rec):
@@ -278,6 +318,8 @@ def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc,
         recorded |= table[k, E_MAX_POINTS] > 0.0
     watch = locate or recorded  # events are evaluated: located, or (without location) only where recorded
     keep_extremes = cfg[C_EXTREMES] != 0.0
+    n_ortho = int(cfg[C_ORTHO])
+    m_ortho = n // (n_ortho + 1)
     blowup = cfg[C_BLOWUP]
     k_end = n_trans + n_per
     dt_dense = period / n_dense_pp if n_dense_pp > 0 else 0.0
@@ -569,6 +611,12 @@ def _loop(rhs, jac, events, monitor, p, cfg, planes, table, samples, dense, acc,
             if k_next > n_trans:
                 for i in range(n):
                     samples[k_next - n_trans - 1, i] = y[i]
+                if n_ortho > 0:
+                    _orthonormalise(y, m_ortho, n_ortho)
+                    rhs(t, y, p, f0)  # the slope of the new vectors (the state's part is unchanged)
+                    n_rhs += 1
+                    if watch:
+                        evaluate_events(events, n_sys, planes, t, y, p, g0)
             elif settling:
                 row = (k_next - 1) % hist.shape[0]
                 for i in range(n):

@@ -38,7 +38,8 @@ C_EXPLICIT = 20  # AUTO's explicit method: 0 DOPRI5, 1 DOP853
 C_BETA = 21  # PI exponent beta; < 0: the method's default
 C_N_EVENTS = 22  # the system's own events (the planes of the output follow them)
 C_EXTREMES = 23  # 1: keep each component's extremes over the recorded window
-N_CFG = 24
+C_ORTHO = 24  # k > 0: the state is (y, v_1 .. v_k); the v_j are re-orthonormalised after each recorded sample
+N_CFG = 25
 
 S_ACCEPTED = 0
 S_REJECTED = 1

@@ -80,6 +80,7 @@ def integrate(
     t0: float = 0.0,
     settle: Settle | None = None,
     output: Output | None = None,
+    orthonormalise: int = 0,
 ) -> Trajectory:
     """Integrate ``system`` from ``y0`` at ``t0`` for ``transient + periods`` periods.
 
@@ -89,6 +90,9 @@ def integrate(
     codes). ``output`` (:class:`.output.Output`) says what else to keep:
     dense samples, event crossings, extremes; the period samples are always
     kept. A crossing with ``stop`` ends the run with status ``"done"``.
+    ``orthonormalise = k > 0``: ``y0`` is a state followed by ``k`` tangent
+    vectors, re-orthonormalised (QR) after each recorded sample, which holds
+    them before that (:mod:`.driver`; what the Lyapunov exponents need).
     Never raises for a numerical failure: the trajectory's ``status`` says
     what happened and when. Raises ValueError for unusable input: ``y0`` of
     the wrong shape or not finite, a second-order system of odd size,
@@ -107,6 +111,8 @@ def integrate(
         raise ValueError(f"a second-order system has (position, velocity) pairs, but {system.name} has {n} states")
     transient = int(transient)
     periods = int(periods)
+    if orthonormalise < 0 or n % (int(orthonormalise) + 1):
+        raise ValueError(f"orthonormalise: {n} states do not split into a state and {orthonormalise} vectors of its size")
     if transient < 0 or periods < 1:
         raise ValueError(f"need transient >= 0 and periods >= 1, got {transient} and {periods}")
     planes, table = output.event_tables(n, system.n_events)
@@ -117,6 +123,7 @@ def integrate(
     cfg[layout.C_EXTREMES] = 1.0 if output.extremes else 0.0
     cfg[layout.C_SECOND_ORDER] = 1.0 if system.second_order else 0.0
     cfg[layout.C_FD_JAC] = 1.0 if system.jac is None else 0.0
+    cfg[layout.C_ORTHO] = int(orthonormalise)
     if settle is not None:
         cfg[layout.C_SETTLE_TOL] = settle.tol
         cfg[layout.C_SETTLE_ORDER] = int(settle.max_order)
