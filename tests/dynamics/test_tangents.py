@@ -155,3 +155,33 @@ def test_a_branch_that_cannot_close_on_its_end_value_says_so():
                          switch=False)
     assert br.status == "invalid-parameter" and "end value 1.4" in br.message
     assert f"stops at {br.values[-1]:.10g}" in br.message and br.values[-1] < 1.4
+
+
+SPRING_SOURCE = """
+def spring(t, y, p):
+    return np.array([y[1], -p[0] * y[1] - STIFFNESS * y[0] + np.cos(t)])
+"""
+
+
+def define_spring(stiffness: float):
+    """A new function object from the same source each call (as a notebook cell run again)."""
+    namespace = {"np": np, "STIFFNESS": stiffness}
+    exec(SPRING_SOURCE, namespace)
+    return namespace["spring"]
+
+
+def test_the_same_source_defined_again_compiles_nothing_and_a_changed_global_compiles_afresh():
+    first = define_spring(1.0)
+    a = max_lyapunov(first, [0.1, 0.0], [0.3], 20.0, interval=TWO_PI)
+    again = compilations()
+    second = define_spring(1.0)
+    assert second is not first
+    b = max_lyapunov(second, [0.1, 0.0], [0.3], 20.0, interval=TWO_PI)
+    assert compilations() == again
+    assert b.mle == a.mle
+    stiffer = define_spring(4.0)  # numba freezes the global: this must compile its own
+    system, y0 = system_from_function(stiffer, [0.1, 0.0], [0.3])
+    assert compilations() > again
+    out = np.empty(2)
+    system.rhs(0.0, y0, system.p, out)
+    assert out[1] == pytest.approx(-4.0 * 0.1 + 1.0)

@@ -42,9 +42,12 @@ the tangent vectors at the switching surface: the saltation matrix
 These builders compile closures, which numba cannot cache on disk: each new
 system compiles once per process (seconds). Both keep what they compiled:
 :func:`system_from_function` per function object (and ``jac``, state and
-parameter sizes), :func:`tangent_system` per compiled right-hand side and
-``k``, so calling an analysis twice with the same Python function compiles
-nothing the second time (:func:`compilations` counts the builds). Systems
+parameter sizes), and per what it compiles to (its code, and the globals and
+closure values it reads, by identity: the same source defined again, as a
+notebook cell run twice, compiles nothing), :func:`tangent_system` per
+compiled right-hand side and ``k``, so calling an analysis twice with the
+same Python function compiles nothing the second time (:func:`compilations`
+counts the builds). Systems
 may ship cached tangent kernels instead (``System.tangent``; the rotor's
 are in :mod:`rotorrub.rotor.models.rotor_tangent`): they read ``n`` from the last
 entry of the parameter vector and use the ``n^2 + n`` entries before it as
@@ -99,6 +102,8 @@ NON_ANALYTIC = frozenset({
 
 _compilations = 0
 _SYSTEMS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()  # f -> {(jac, n, n_params): System}
+# The same, by what f compiles to (_fingerprint): a function defined again with the same code compiles nothing.
+_BY_CODE: dict[tuple, System] = {}
 _TANGENTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()  # system.rhs -> {(jac, jvp, events, monitor, k): kernels}
 
 
@@ -254,11 +259,64 @@ def _rewrite_powers(py: Callable, code) -> tuple[Callable | None, str]:
     return namespace[fdef.name], ""
 
 
+def _code_fingerprint(code) -> tuple:
+    """What a code object compiles to: its bytecode, constants (nested code by its own fingerprint) and names."""
+    consts = tuple(_code_fingerprint(c) if hasattr(c, "co_code") else (type(c).__name__, repr(c)) for c in code.co_consts)
+    return (code.co_code, consts, code.co_names, code.co_varnames, code.co_freevars, code.co_argcount)
+
+
+def _fingerprint(f: Callable | None) -> tuple | None:
+    """A key equal for two function objects that numba compiles to the same machine code; None if there is none.
+
+    The same source defined again (a notebook cell run twice, a ``def``
+    inside a function called twice) makes a new function object with equal
+    code. Numba freezes the globals and closure values a function reads, so
+    the key holds those objects themselves (compared by identity, and kept
+    alive by the key, so an identity is never reused): a global rebound to
+    another value, or another helper function, gives another key.
+    """
+    if f is None:
+        return None
+    py = getattr(f, "py_func", f)
+    code = getattr(py, "__code__", None)
+    if code is None:
+        return None
+    names, stack = set(), [code]
+    while stack:
+        c = stack.pop()
+        names.update(c.co_names)
+        stack.extend(k for k in c.co_consts if hasattr(k, "co_code"))
+    glob = getattr(py, "__globals__", {})
+    refs = tuple((name, _Identity(glob[name])) for name in sorted(names) if name in glob)
+    cells = tuple(_Identity(cell.cell_contents) for cell in (py.__closure__ or ()))
+    defaults = tuple(_Identity(d) for d in (py.__defaults__ or ()))
+    return (_code_fingerprint(code), refs, cells, defaults)
+
+
+class _Identity:
+    """An object compared and hashed by identity, kept alive by the key it is part of."""
+
+    __slots__ = ("obj",)
+
+    def __init__(self, obj: object) -> None:
+        self.obj = obj
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, _Identity) and other.obj is self.obj
+
+    def __hash__(self) -> int:
+        return id(self.obj)
+
+
 def _lookup(f: Callable, key: tuple) -> System | None:
     try:
-        return _SYSTEMS.get(f, {}).get(key)
-    except TypeError:  # not weak-referenceable: compiled afresh each time
-        return None
+        hit = _SYSTEMS.get(f, {}).get(key)
+    except TypeError:  # not weak-referenceable: found by its fingerprint only
+        hit = None
+    if hit is not None:
+        return hit
+    fp = _fingerprint(f)
+    return None if fp is None else _BY_CODE.get((fp, _fingerprint(key[0]), key[1:]))
 
 
 def _store(f: Callable, key: tuple, system: System) -> None:
@@ -266,6 +324,9 @@ def _store(f: Callable, key: tuple, system: System) -> None:
         _SYSTEMS.setdefault(f, {})[key] = system
     except TypeError:
         pass
+    fp = _fingerprint(f)
+    if fp is not None and (key[0] is None or _fingerprint(key[0]) is not None):
+        _BY_CODE[(fp, _fingerprint(key[0]), key[1:])] = system
 
 
 def system_from_function(
