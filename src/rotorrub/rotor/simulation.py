@@ -43,7 +43,6 @@ from .models.rotor import (
 )
 from ..dynamics.numbers import finite_or_none
 from .params import Params
-from .params.schema import check_params
 from .models.machine_model import MachineModel
 from .models.model import check_model_params, initial_state, rotor_model, rotor_system
 
@@ -187,7 +186,7 @@ class SimulationResult:
             acc = self.trajectory.acc
             if not model.journals or acc[ACC_TIME] <= 0:
                 return math.nan
-            return min(f.c * (1.0 - float(acc[j.acc])) for f, j in zip(self.params.films, model.journals))
+            return min(f.c * (1.0 - float(acc[j.acc])) for f, j in zip(self.params.films, model.journals, strict=True))
         if rotor_model(self.params).pinned(self.params.bearing) or self.trajectory.acc[ACC_TIME] <= 0:
             return math.nan
         return self.params.c * (1.0 - float(self.trajectory.acc[ACC_MAX_ECC]))
@@ -256,7 +255,7 @@ class SimulationResult:
         acc = self.trajectory.acc
         ts = self.time_series
         out = []
-        for k, (st, rub) in enumerate(zip(model.rub_stations, self.params.rubs)):
+        for k, (st, rub) in enumerate(zip(model.rub_stations, self.params.rubs, strict=True)):
             recorded = acc[ACC_TIME] > 0
             radius = float(acc[st.acc]) if recorded else math.nan
             frac = float(acc[st.acc + 1] / acc[ACC_TIME]) if recorded else math.nan
