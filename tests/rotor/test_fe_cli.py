@@ -120,7 +120,9 @@ def _bad(tmp_path, old, new, name="two_disk"):
     # simulate takes a ROSS rotor file since issue 25 (a machine without rub); a rub it does not have is refused.
     (lambda t: ["simulate", "--params", str(DATA / "two_disk.toml"), "--speed", "300", "--set", "rub.0.clearance=1e-5"],
      "--set rub.0.clearance: the machine has 0 rub entries"),
-    (lambda t: ["bifurcation", "--params", str(DATA / "two_disk.toml"), "--speeds", "300:400:3"],
+    (lambda t: ["bifurcation", "--params", str(DATA / "two_disk.toml"), "--param", "disk.0.m", "--values", "1:2", "--num", "2",
+                "--speed", "300"], "--param: a finite-element machine is swept in speed only so far, got 'disk.0.m'"),
+    (lambda t: ["design", "--params", str(DATA / "two_disk.toml"), "--speeds", "300:400:50", "--values", "1:2", "--num", "2"],
      "is a finite-element rotor or machine; this command takes the Jeffcott rotor only"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "-10:100:10"], "--speeds: -10 rad/s is negative; give speeds >= 0"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--n-modes", "0"], "--n-modes: must be an integer >= 1"),

@@ -9,9 +9,9 @@ from pathlib import Path
 import click
 
 from ..rotor.specs import CLASSIFY_LYAPUNOV_PERIODS, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods, default_solver
-from ..rotor.params import ParameterError
-from .app import SWEEP_EXIT_HELP, announce_long, as_option, check_budget, check_figure, cli, fail, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options
-from .app import EXIT_OK, INVOCATION, check_workers_option, emit_json, finish, json_option
+from ..rotor.params import ParameterError, Params
+from .app import SWEEP_EXIT_HELP, announce_long, as_option, check_budget, check_figure, cli, fail, load_kernels, one_line_errors, param_options, solver_from_options, solver_options
+from .app import EXIT_OK, INVOCATION, check_workers_option, emit_json, fe_source, finish, json_option, model_from_options, refuse_machine
 from ..rotor.models.model import rotor_model
 
 
@@ -176,7 +176,9 @@ def _check_run_options(o: SweepOptions, p) -> bool:
         fail("give --resume or --overwrite, not both")
     if o.scheduler and o.dask_mode:
         fail("give --scheduler or --dask local, not both")
-    if o.coord not in (names := rotor_model(p).states):
+    names = rotor_model(p).states
+    # The default x1 on a machine without that state: its first rub station's x (what plot_bifurcation draws).
+    if o.coord not in names and not (o.coord == "x1" and not isinstance(p, Params)):
         fail(f"--coord: unknown state {o.coord!r}; states are {', '.join(names)}")
     _check_store(o.store, resume, o.overwrite, o.continue_existing)
     check_workers_option(o.workers)
@@ -189,9 +191,15 @@ def _sweep_spec(o: SweepOptions):
     Returns (spec, resume, estimate): whether an existing store is continued,
     and the size estimate announced before a long run.
     """
-    p = params_from_options(o.preset, o.params_file, o.sets)
+    p = model_from_options(o.preset, o.params_file, o.sets)  # a finite-element machine too (speed sweeps)
     if o.speeds and o.param:
         fail("give either --speeds or --param/--values, not both (for a map add --param2)")
+    if not isinstance(p, Params):
+        swept = [(f"--param{suffix}", key) for suffix, key in (("", o.param), (o.axis2_suffix, o.param2)) if key is not None]
+        if swept:
+            option, key = swept[0]
+            fail(f"{option}: a finite-element machine is swept in speed only so far, got {key!r} (change its value with "
+                 "--set, e.g. --set rub.0.friction=0.2, and sweep --speeds)")
     estimate = _check_size(p, o, "--speeds" if o.speeds else "--values", f"--values{o.axis2_suffix}")
     axis, axis2 = _axes(o)
     transient = _transient(o.transient_text)
@@ -334,11 +342,16 @@ def _check_store(store: str | None, resume: bool, overwrite: bool, adopt: bool) 
 
 @cli.command(epilog=SWEEP_EXIT_HELP)
 @_sweep_options
-@click.option("--coord", default="x1", show_default=True, help="Poincare coordinate plotted (x1, y1, ...).")
+@click.option("--coord", default="x1", show_default=True, help="Poincare coordinate plotted (x1, y1, ...; a machine: x3 for node 3, default its first rub node).")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure: bifurcation diagram, or the map for two parameters.")
 @click.option("--amplitude", "amplitude_out", type=click.Path(dir_okay=False), help="Figure of the max/min disk orbit radius.")
 def bifurcation(coord, out, amplitude_out, as_json, **options):
-    """Bifurcation diagram over speed or any parameter; two parameters make a map."""
+    """Bifurcation diagram over speed or any parameter; two parameters make a map.
+
+    A finite-element machine (``--preset fe-...``, ``--params machine.toml``) is swept in speed only; the figures
+    follow its first rub station (the Poincare x of that node, its orbit radius), and the store records the machine
+    (attribute ``machine_json``), so ``--resume`` refuses a store made by another one.
+    """
     o = SweepOptions.from_click(options, coord=coord)
     if o.param2 is not None and amplitude_out:
         fail("--amplitude: a response-amplitude figure needs a one-parameter sweep")
@@ -464,6 +477,8 @@ def design(preset, params_file, sets, speeds, param, values, num, log, transient
     Classifies every (speed, value) point of the map and says for which
     values no speed is chaotic.
     """
+    if (machine := fe_source(preset, params_file)) is not None:
+        refuse_machine(machine)  # a machine's design values (clearance, friction ...) are not swept so far
     try:
         check_lyapunov_periods(lyapunov_periods)
     except ParameterError as exc:

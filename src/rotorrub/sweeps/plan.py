@@ -34,9 +34,9 @@ from ..dynamics.integrate.settle import Settle
 from ..dynamics.integrate.solvers import Solver
 from ..dynamics.integrate.solvers import describe as describe_solver
 from ..rotor.specs import DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_count, check_lyapunov_periods
-from ..rotor.params import ParameterError, Params, check_params, check_speed
+from ..rotor.params import ParameterError, Params, check_speed
 from .grid import MAX_POINTS, Axis
-from ..rotor.models.model import rotor_model
+from ..rotor.models.model import check_model_params, rotor_model
 
 CONTINUATIONS = ("fresh", "up", "down", "both")
 DEFAULT_BLOCK = {"fresh": 8, "continued": 32}
@@ -78,6 +78,13 @@ class SweepSpec:
     (0: off) classifies every point (:mod:`rotorrub.dynamics.classify`), computing the
     largest Lyapunov exponent over that many revolutions where the Poincare
     samples are not periodic.
+
+    ``params`` may also be a finite-element machine
+    (:class:`~rotorrub.rotor.fe.machine.Machine`): it is swept in speed only
+    so far (a machine's values, clearance or friction, are refused as axes),
+    and the store records its whole description
+    (:meth:`~rotorrub.rotor.fe.machine.Machine.describe`), so a resume on
+    another machine is refused, naming what differs.
     """
 
     params: Params
@@ -95,7 +102,7 @@ class SweepSpec:
     lyapunov_periods: int = 0
 
     def __post_init__(self) -> None:
-        check_params(self.params, "sweep")
+        check_model_params(self.params, "sweep")
         if self.continuation not in CONTINUATIONS:
             raise ParameterError(f"continuation: must be one of {', '.join(CONTINUATIONS)}, got {self.continuation!r}")
         names = [a.name for a in self.axes]
@@ -107,7 +114,14 @@ class SweepSpec:
             if self.speed is None:
                 raise ParameterError(f"speed: sweeping {names[0]!r} needs a fixed shaft speed (--speed, rad/s)")
             object.__setattr__(self, "speed", check_speed(self.speed))
-        self.params.check_used(names, "sweeping it")
+        machine = not isinstance(self.params, Params)
+        if machine:
+            other = [n for n in names if n != "speed"]
+            if other:
+                raise ParameterError(f"param: a finite-element machine is swept in speed only so far, got {other[0]!r} "
+                                     "(change its value with --set and sweep the speed)")
+        else:
+            self.params.check_used(names, "sweeping it")
         for label, value, low in (("periods", self.periods, 1), ("transient", self.transient, 0), ("lead", self.lead, 0)):
             check_count(label, value, low)
         check_lyapunov_periods(self.lyapunov_periods, allow_off=True)
@@ -192,7 +206,7 @@ class SweepSpec:
     def fingerprint(self) -> dict:
         """Everything that determines the numbers (what a resumed store must match)."""
         return {
-            "parameters": self.params.to_dict(),
+            "parameters": self.params.to_dict() if isinstance(self.params, Params) else self.params.describe(),
             "axes": [{**ax.describe(), "values_sha256": _digest(ax.values)} for ax in self.axes],
             "speed": self.speed,
             "continuation": self.continuation,

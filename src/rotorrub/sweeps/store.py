@@ -160,7 +160,29 @@ def _template(spec: SweepSpec, state_names: tuple[str, ...]) -> xr.Dataset:
     if spec.speed is not None:
         attrs["speed"] = float(spec.speed)
         attrs["speed_units"] = "rad/s"
+    attrs.update(machine_attrs(spec.params))
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+
+
+def machine_attrs(params: Any) -> dict[str, Any]:
+    """A finite-element machine's record in a store (nothing for the Jeffcott rotor): ``machine`` (its source),
+    ``machine_json`` (:meth:`~rotorrub.rotor.fe.machine.Machine.describe`, also inside ``sweep_json``, which a
+    resume compares), and the rub station the figures follow: the first one (``rub_node``, its x state
+    ``rub_coordinate``, its clearance in units of h ``rub_clearance``; the state unit h is the machine's smallest
+    rub clearance)."""
+    from ..rotor.params import Params
+
+    if isinstance(params, Params):
+        return {}
+    model = rotor_model(params)
+    out: dict[str, Any] = {"machine": params.source, "machine_json": json.dumps(params.describe(), sort_keys=True),
+                           "length_scale": f"lengths divided by h = {model.h:.6g} m (the machine's smallest rub "
+                                           "clearance); derivatives d/dtau, tau = speed * t",
+                           "h": float(model.h), "rub_coordinate": model.states[model.disk.x]}
+    if model.rub_stations:
+        out["rub_node"] = int(model.rub_stations[0].node)
+        out["rub_clearance"] = float(model.rub_stations[0].clearance)
+    return out
 
 
 def _add_poincare(group: zarr.Group, spec: SweepSpec, state_names: tuple[str, ...]) -> None:

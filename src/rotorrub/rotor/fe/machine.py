@@ -189,6 +189,41 @@ class Machine:
             "rub_nodes": ",".join(str(r.node) for r in self.rubs), "film_nodes": ",".join(str(f.node) for f in self.films),
         }
 
+    def describe(self) -> dict[str, Any]:
+        """Everything that determines the machine's equations, as plain JSON values (SI units, phases in rad):
+        the rotor's elements, disks, bearings and unbalances, the rub stations, films, bows, gravity, the reduction,
+        the kept nodes and the initial state. Two machines with equal descriptions give the same numbers: what a
+        sweep store records and a resume compares (``source`` is only its name)."""
+        from dataclasses import asdict
+
+        r = self.rotor
+        return {
+            **self.to_dict(),
+            "keep": list(self.keep),
+            "initial": {k: v for k, v in self.initial},
+            "rubs": [asdict(x) for x in self.rubs],
+            "films": [asdict(x) for x in self.films],
+            "bows": [asdict(x) for x in self.bows],
+            "rotor": {
+                "source": r.source,
+                "elements": [asdict(e) for e in r.elements],
+                "disks": [asdict(d) for d in r.disks],
+                "bearings": [{"n": b.n, "coefficients": {k: list(v) for k, v in b.coefficients.items()},
+                              "frequency": None if b.frequency is None else list(b.frequency),
+                              "interpolation": b.interpolation, "rigid": b.rigid, "name": b.name} for b in r.bearings],
+                "unbalances": [asdict(u) for u in r.unbalances],
+            },
+        }
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled without its cache (the model holds a lambda and mapping proxies; a worker rebuilds it)."""
+        state = dict(self.__dict__)
+        state["_cache"] = {}
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+
 
 # ---- reading -------------------------------------------------------------------------------------------------
 

@@ -28,9 +28,20 @@ def _label(ds: xr.Dataset, name: str) -> str:
 
 
 def _title(ds: xr.Dataset) -> str:
-    stator = ds.attrs.get("param_stator", "?")
+    if "machine" in ds.attrs:  # a finite-element machine (rotorrub.sweeps.store.machine_attrs)
+        what = f"{ds.attrs['machine']}" + (f", rub node {ds.attrs['rub_node']}" if "rub_node" in ds.attrs else "")
+    else:
+        what = f"{ds.attrs.get('param_stator', '?')} stator"
     fixed = f" at {ds.attrs['speed']:g} rad/s" if "speed" in ds.attrs else ""
-    return f"{stator} stator{fixed}, {ds.attrs.get('continuation', 'fresh')} continuation"
+    return f"{what}{fixed}, {ds.attrs.get('continuation', 'fresh')} continuation"
+
+
+def default_coordinate(ds: xr.Dataset, coordinate: str = "x1") -> str:
+    """``coordinate``, except the default ``x1`` on a machine's store without that state: its rub station's x."""
+    states = [str(s) for s in ds["state"].values]
+    if coordinate == "x1" and coordinate not in states and "rub_coordinate" in ds.attrs:
+        return str(ds.attrs["rub_coordinate"])
+    return coordinate
 
 
 def _finish(fig, path):
@@ -59,6 +70,7 @@ def plot_bifurcation(
     if len(axes) != 1:
         raise ValueError("a bifurcation diagram needs a one-parameter sweep; this is a map (plot_map; on the command line --kind map)")
     name = axes[0]
+    coordinate = default_coordinate(ds, coordinate)
     if coordinate not in [str(s) for s in ds["state"].values]:
         raise ValueError(f"unknown state {coordinate!r}; states are {', '.join(map(str, ds['state'].values))}")
     fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(10, 5.5), constrained_layout=True)
@@ -98,7 +110,8 @@ def plot_bifurcation(
 
 
 def plot_amplitude(ds: xr.Dataset, path: str | os.PathLike | None = None, ax: Axes | None = None) -> Figure:
-    """Largest and smallest disk orbit radius |(x1, y1)| / h against the swept quantity."""
+    """Largest and smallest disk orbit radius |(x1, y1)| / h against the swept quantity (a machine: its first rub
+    station's node)."""
     axes = _axes_of(ds)
     if len(axes) != 1:
         raise ValueError("a response-amplitude plot needs a one-parameter sweep")
@@ -111,7 +124,11 @@ def plot_amplitude(ds: xr.Dataset, path: str | os.PathLike | None = None, ax: Ax
         colour, label = _DIRECTION_STYLE.get(d, ("k", ""))
         ax.plot(x, sel(ds["max_amplitude"]).values, "-", color=colour, lw=1, label=f"max {label}".strip())
         ax.plot(x, sel(ds["min_amplitude"]).values, "--", color=colour, lw=1, label=f"min {label}".strip())
-    if ds.attrs.get("param_stator") == "rigid":
+    if "machine" in ds.attrs:
+        if "rub_clearance" in ds.attrs:  # the first rub station's (a rigid or moving stator: its rest position)
+            ax.axhline(float(ds.attrs["rub_clearance"]), color="tab:red", lw=0.8, ls=":",
+                       label=f"rub clearance at node {ds.attrs.get('rub_node', '?')}")
+    elif ds.attrs.get("param_stator") == "rigid":
         ax.axhline(1.0, color="tab:red", lw=0.8, ls=":", label="rub clearance r = h")
     if ds[name].attrs.get("scale") == "log":
         ax.set_xscale("log")
