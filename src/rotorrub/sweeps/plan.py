@@ -241,5 +241,11 @@ def differences(stored: dict, wanted: dict, prefix: str = "") -> list[str]:
             for n, (x, y) in enumerate(zip(a, b, strict=True)):
                 out += differences(x, y, f"{prefix}{key}[{n}].")
         elif a != b:
-            out.append(f"{prefix}{key}: store has {a!r}, this run {b!r}")
+            out.append(f"{prefix}{key}: store has {_short(a)}, this run {_short(b)}")
     return out
+
+
+def _short(value, limit: int = 80) -> str:
+    """``repr(value)``, cut to ``limit`` characters (a machine's table of films, say)."""
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."

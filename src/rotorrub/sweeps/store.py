@@ -266,11 +266,22 @@ def open_for_resume(store: Any, spec: SweepSpec, *, adopt_bifurcation: bool = Fa
             "revolutions at its non-periodic points); continue it with `rotorrub classify` and the same options, "
             "or give bifurcation a new --store"
         )
+    rotors = [_rotor_named(f.get("parameters")) for f in (stored, wanted)]
+    if rotors[0] != rotors[1]:
+        raise StoreError(f"store {store!r} was made with another rotor: {rotors[0]}, this run {rotors[1]}; give a new "
+                         "--store (or --overwrite to replace it)")
     diff = differences(stored, wanted)
     if diff:
         more = f" (and {len(diff) - 3} more)" if len(diff) > 3 else ""
         raise StoreError(f"store {store!r} was made with other settings: {'; '.join(diff[:3])}{more}")
     return group
+
+
+def _rotor_named(parameters: Any) -> str:
+    """What a fingerprint's parameters describe: a finite-element machine by its source, else the Jeffcott rotor."""
+    if isinstance(parameters, dict) and "machine" in parameters:
+        return f"finite-element machine {parameters['machine']!r}"
+    return "the Jeffcott rotor"
 
 
 REQUIRED = ("poincare", "final_state", *POINT_VARIABLES)

@@ -1,0 +1,175 @@
+"""Speed sweeps (`bifurcation`, `classify`) of finite-element machines (issue 25, item 3).
+
+References, each independent of the sweep code on a machine:
+(a) the paper's Jeffcott rotor (the compiled `paper-rigid` model, its own sweep) against the same rotor written as a
+    finite-element machine (preset fe-paper-rigid, a different model: Craig-Bampton coordinates, its own kernels),
+    compared in physical units at the same speeds, within the integrator's tolerance;
+(b) an uninterrupted sweep against an interrupted and resumed one (the same blocks, by another path), and a
+    resume on another machine refused;
+(c) bad input refused in one line, exit 2.
+"""
+
+from __future__ import annotations
+
+import json
+import pickle
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from rotorrub.rotor.fe.files import load_machine
+from rotorrub.rotor.models.model import rotor_model
+from rotorrub.sweeps import Serial, run_sweep, sweep
+from rotorrub.sweeps.grid import Axis
+from rotorrub.sweeps.plan import SweepSpec
+from rotorrub.sweeps.store import StoreError
+from rotorrub.dynamics.integrate import make_solver
+
+from commandline import own_lines, run
+
+TIGHT = ["--rtol", "1e-10", "--atol", "1e-12"]
+# The machine's disk is node 1 and its journal node 0 (node 2 by symmetry); the Jeffcott rotor's are 1 and 2.
+FE_STATES = ["x1", "dx1", "y1", "dy1", "x0", "dx0", "y0", "dy0"]
+JEFFCOTT_STATES = ["x1", "dx1", "y1", "dy1", "x2", "dx2", "y2", "dy2"]
+
+
+def _physical(ds: xr.Dataset, names: list[str], h: float) -> np.ndarray:
+    """Poincare samples in physical units: lengths in m, derivatives d/dtau in m per radian (tau = Omega t in both
+    models, so the common factor Omega to m/s is left out)."""
+    return np.asarray(ds.poincare.sel(state=names).values) * h
+
+
+# ---- (a) the paper's Jeffcott rotor as a machine ---------------------------------------------------------------
+
+
+@pytest.mark.parametrize("command", ["bifurcation", "classify"])
+def test_machine_sweep_gives_the_jeffcott_rotor_sweep(tmp_path, capsys, command):
+    """A sweep of fe-paper-rigid, through the process pool (the machine pickled to the workers), against
+    paper-rigid's, serial: the same Poincare samples, amplitudes, period, regime, rub and whirl."""
+    common = ["--speeds", "100:360:65", "--transient", "100", "--periods", "10", *TIGHT, "--quiet"]
+    fe_store, jeff_store = tmp_path / "fe.zarr", tmp_path / "jeff.zarr"
+    code, out, err = run(capsys, command, "--preset", "fe-paper-rigid", *common, "--workers", "2", "--block", "2",
+                         "--store", str(fe_store), "--json")
+    assert code == 0, err
+    fe_out = json.loads(out)
+    code, out, err = run(capsys, command, "--preset", "paper-rigid", *common, "--workers", "1", "--store", str(jeff_store),
+                         "--json")
+    assert code == 0, err
+    jeff_out = json.loads(out)
+    fe, jeff = xr.open_zarr(fe_store).load(), xr.open_zarr(jeff_store).load()
+    assert (fe.status.values == 0).all() and (jeff.status.values == 0).all()
+    h_fe = rotor_model(load_machine("fe-paper-rigid")).h
+    h_jeff = float(jeff.attrs["param_h"])
+    assert float(fe.attrs["h"]) == h_fe
+    a, b = _physical(fe, FE_STATES, h_fe), _physical(jeff, JEFFCOTT_STATES, h_jeff)
+    assert np.max(np.abs(a - b)) < 1e-7 * h_jeff  # the simulate comparison's bound (test_fe_machine.py), per point
+    for name in ("max_relative_radius", "max_amplitude", "min_amplitude"):
+        assert np.allclose(fe[name].values, jeff[name].values, rtol=0, atol=1e-7), name
+    assert np.allclose(fe.rub_fraction.values, jeff.rub_fraction.values, rtol=0, atol=1e-5)
+    for name in ("distinct_points", "period", "regime", "rub", "whirl"):
+        assert (fe[name].values == jeff[name].values).all(), name
+    if command == "classify":
+        assert [(r["regime"], r["period"], r["rub"], r["whirl"]) for r in fe_out["points"]] == \
+               [(r["regime"], r["period"], r["rub"], r["whirl"]) for r in jeff_out["points"]]
+    else:
+        assert fe_out["status_counts"] == jeff_out["status_counts"] == {"ok": 5}
+    assert (fe.rub_fraction.values[1:] > 0).all()  # the comparison covers rubbing points
+    # The store records the machine that made it, and which rub station the figures follow.
+    assert fe.attrs["machine"] == "preset fe-paper-rigid" and fe.attrs["rub_node"] == 1 and fe.attrs["rub_coordinate"] == "x1"
+    recorded = json.loads(fe.attrs["machine_json"])
+    assert recorded == json.loads(json.dumps(load_machine("fe-paper-rigid").describe()))
+    assert recorded["rubs"][0]["friction"] == 0.1 and [f["node"] for f in recorded["films"]] == [0, 2]
+
+
+# ---- (b) resume ---------------------------------------------------------------------------------------------------
+
+
+class StopAfter(Serial):
+    """An executor interrupted (as by Ctrl-C) after some blocks."""
+
+    def __init__(self, blocks: int) -> None:
+        self.blocks = blocks
+
+    def imap_unordered(self, fn, tasks):
+        for n, task in enumerate(tasks):
+            if n == self.blocks:
+                raise KeyboardInterrupt
+            yield fn(task)
+
+
+FAST = dict(transient=30, settle=None, periods=5, solver=make_solver("auto", rtol=1e-7, atol=1e-9))
+
+
+def test_interrupted_machine_sweep_resumes_to_the_uninterrupted_store(tmp_path):
+    m = load_machine("fe-two-disk-rub")
+    speeds = np.array([90.0, 100.0, 105.0, 110.0])
+    full, part = tmp_path / "full.zarr", tmp_path / "part.zarr"
+    sweep(m, "speed", speeds, block=2, store=full, executor=Serial(), **FAST)
+    with pytest.raises(KeyboardInterrupt):
+        sweep(m, "speed", speeds, block=2, store=part, executor=StopAfter(1), **FAST)
+    partial = xr.open_zarr(part, consolidated=False).load()
+    assert (partial.status.values[:2] == 0).all() and (partial.status.values[2:] == -1).all()
+    again = load_machine("fe-two-disk-rub")  # another object of the same machine, pickled to the worker afresh
+    rotor_model(again)  # its cache filled: it must still pickle
+    assert pickle.loads(pickle.dumps(again)) == again
+    spec = SweepSpec(params=again, axis=Axis("speed", speeds), block=2, **FAST)
+    resumed = run_sweep(spec, part, resume=True, executor=Serial())
+    assert resumed.computed_points == 2
+    a, b = xr.open_zarr(part, consolidated=False).load(), xr.open_zarr(full, consolidated=False).load()
+    xr.testing.assert_identical(a, b)
+    assert (a.status.values == 0).all() and a.attrs["rub_node"] == 3
+    # Another machine (one rub value changed) is refused, naming the value.
+    other = load_machine("fe-two-disk-rub", {"rub.0.friction": "0.2"})
+    with pytest.raises(StoreError, match=r"parameters\.rubs\[0\]\.friction: store has 0\.1, this run 0\.2"):
+        sweep(other, "speed", speeds, block=2, store=part, resume=True, executor=Serial(), **FAST)
+
+
+def test_resume_on_another_machine_is_one_line(tmp_path, capsys):
+    store = tmp_path / "s.zarr"
+    common = ["--speeds", "90:100:10", "--transient", "20", "--periods", "4", "--workers", "1", "--quiet", "--store", str(store)]
+    code, _, err = run(capsys, "bifurcation", "--preset", "fe-two-disk-rub", *common, "--out", str(tmp_path / "b.png"),
+                       "--amplitude", str(tmp_path / "a.png"))
+    assert code == 0, err
+    assert (tmp_path / "b.png").stat().st_size > 0 and (tmp_path / "a.png").stat().st_size > 0
+    for args, needle in ((["--preset", "fe-two-disk-rub", "--set", "rub.0.stiffness=2e7"], "parameters.rubs[0].stiffness"),
+                         (["--preset", "fe-two-disk-rub", "--set", "disk.0.m=3"], "parameters.rotor.disks[0].m"),
+                         (["--preset", "fe-paper-rigid"], "made with another rotor: finite-element machine 'preset "
+                                                          "fe-two-disk-rub', this run finite-element machine 'preset fe-paper-rigid'"),
+                         (["--preset", "paper-rigid"], "this run the Jeffcott rotor")):
+        code, out, err = run(capsys, "bifurcation", *args, *common, "--resume")
+        lines = own_lines(err)
+        assert code == 2 and len(lines) == 1 and needle in lines[0], err
+    code, _, err = run(capsys, "bifurcation", "--preset", "fe-two-disk-rub", *common, "--resume")
+    assert code == 0, err
+    code, out, err = run(capsys, "plot", str(store), "--out", str(tmp_path / "p.png"))  # the default x1: the rub node's x3
+    assert code == 0, err
+
+
+# ---- (c) bad input ------------------------------------------------------------------------------------------------
+
+
+BAD = [
+    (["--set", "rub.0.clearance=0"], "rub.0.clearance: must be > 0"),
+    (["--set", "rub.4.friction=0.1"], "the machine has 1 rub entry"),
+    (["--set", "film.0.mu=-1"], "film.0.mu: must be > 0"),
+    (["--param", "rub.0.friction", "--values", "0.1:0.2", "--num", "3", "--speed", "300"],
+     "--param: a finite-element machine is swept in speed only so far"),
+]
+
+
+@pytest.mark.parametrize("command, args, needle", [("bifurcation", a, n) for a, n in BAD] + [("classify", a, n) for a, n in BAD]
+                         + [("bifurcation", ["--coord", "x7"], "--coord: unknown state 'x7'")])
+def test_bad_machine_sweeps_are_one_line_exit_2(capsys, command, args, needle):
+    base = [] if "--param" in args else ["--speeds", "300:400:50"]
+    code, _, err = run(capsys, command, "--preset", "fe-paper-rigid", *base, *args, "--quiet")
+    lines = own_lines(err)
+    assert code == 2 and len(lines) == 1 and needle in lines[0], err
+
+
+def test_bad_machine_file_in_a_sweep_is_one_line_exit_2(tmp_path, capsys):
+    f = tmp_path / "m.toml"
+    f.write_text('rotor = "fe-two-disk"\n[[rub]]\nnode = 3\nclearance = -1e-5\nstiffness = 1e7\n')
+    code, _, err = run(capsys, "bifurcation", "--params", str(f), "--speeds", "90:100:10", "--quiet")
+    lines = own_lines(err)
+    assert code == 2 and len(lines) == 1 and "rub 0: clearance must be > 0" in lines[0], err
