@@ -142,8 +142,11 @@ def test_resume_on_another_machine_is_one_line(tmp_path, capsys):
         assert code == 2 and len(lines) == 1 and needle in lines[0], err
     code, _, err = run(capsys, "bifurcation", "--preset", "fe-two-disk-rub", *common, "--resume")
     assert code == 0, err
-    code, out, err = run(capsys, "plot", str(store), "--out", str(tmp_path / "p.png"))  # the default x1: the rub node's x3
+    code, out, err = run(capsys, "plot", str(store), "--out", str(tmp_path / "p.png"))  # by default the rub node's x3
     assert code == 0, err
+    code, out, err = run(capsys, "plot", str(store), "--coord", "x1", "--out", str(tmp_path / "p.png"))  # node 1: modal
+    lines = own_lines(err)
+    assert code == 2 and len(lines) == 1 and "unknown state 'x1'" in lines[0], err
 
 
 # ---- (c) bad input ------------------------------------------------------------------------------------------------

@@ -129,7 +129,7 @@ class SweepOptions:
     quiet: bool = False
     yes: bool = False
     lyapunov_periods: int = 0
-    coord: str = "x1"
+    coord: str | None = None  # None: x1, on a machine its first rub station's x
     axis2_suffix: str = "2"
     continue_existing: bool = False
 
@@ -177,8 +177,7 @@ def _check_run_options(o: SweepOptions, p) -> bool:
     if o.scheduler and o.dask_mode:
         fail("give --scheduler or --dask local, not both")
     names = rotor_model(p).states
-    # The default x1 on a machine without that state: its first rub station's x (what plot_bifurcation draws).
-    if o.coord not in names and not (o.coord == "x1" and not isinstance(p, Params)):
+    if o.coord is not None and o.coord not in names:
         fail(f"--coord: unknown state {o.coord!r}; states are {', '.join(names)}")
     _check_store(o.store, resume, o.overwrite, o.continue_existing)
     check_workers_option(o.workers)
@@ -342,7 +341,7 @@ def _check_store(store: str | None, resume: bool, overwrite: bool, adopt: bool) 
 
 @cli.command(epilog=SWEEP_EXIT_HELP)
 @_sweep_options
-@click.option("--coord", default="x1", show_default=True, help="Poincare coordinate plotted (x1, y1, ...; a machine: x3 for node 3, default its first rub node).")
+@click.option("--coord", help="Poincare coordinate plotted (x1, y1, ...; a machine: x3 for node 3).  [default: x1; a machine: its first rub node's x]")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure: bifurcation diagram, or the map for two parameters.")
 @click.option("--amplitude", "amplitude_out", type=click.Path(dir_okay=False), help="Figure of the max/min disk orbit radius.")
 def bifurcation(coord, out, amplitude_out, as_json, **options):
@@ -362,7 +361,7 @@ def bifurcation(coord, out, amplitude_out, as_json, **options):
     from ..rotor.plots import plot_amplitude, plot_sweep
 
     if out:
-        plot_sweep(run.dataset, out, coordinate=coord)
+        plot_sweep(run.dataset, out, coordinate=coord)  # None: x1, a machine's first rub station's x
     if amplitude_out:
         plot_amplitude(run.dataset, amplitude_out)
     summary = run.summary()
@@ -409,7 +408,7 @@ def classify(lyapunov_periods, out, as_json, **options):
     if out:
         from ..rotor.plots import plot_bifurcation
 
-        plot_bifurcation(run.dataset, "x1", out, by_regime=True)
+        plot_bifurcation(run.dataset, None, out, by_regime=True)  # x1, a machine's first rub station's x
     if as_json:
         emit_json({"command": "classify", "axis": run.spec.axis.name, "unit": run.spec.axis.unit, "points": records})
         return
@@ -422,7 +421,7 @@ def classify(lyapunov_periods, out, as_json, **options):
 @click.argument("store", type=click.Path(file_okay=False))
 @click.option("--out", type=click.Path(dir_okay=False), required=True, help="Figure file (.png, .pdf, .svg).")
 @click.option("--kind", type=click.Choice(["auto", "bifurcation", "amplitude", "map"]), default="auto", show_default=True)
-@click.option("--coord", default="x1", show_default=True, help="Poincare coordinate of a bifurcation diagram.")
+@click.option("--coord", help="Poincare coordinate of a bifurcation diagram.  [default: x1; a machine's store: its first rub node's x]")
 @click.option("--by-regime", is_flag=True, help="Colour a bifurcation diagram by the classified regime.")
 def plot(store, out, kind, coord, by_regime):
     """Draw a figure from a sweep store (also a partial one)."""

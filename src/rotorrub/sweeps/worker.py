@@ -64,7 +64,16 @@ class BlockResult:
 
 
 def run_block(task: BlockTask) -> BlockResult:
-    """Integrate the task's points in order (continuing the state if asked)."""
+    """Integrate the task's points in order (continuing the state if asked).
+
+    The disk of the per-point variables (``distinct_points`` in its ``(x, y)``, ``min_amplitude`` and
+    ``max_amplitude`` of its orbit radius, ``whirl`` about its stator) is the model's
+    :data:`~rotorrub.rotor.models.model.DISK` station: the Jeffcott rotor's disk ``(x1, y1)``; on a
+    finite-element machine its **first rub station** (the first ``[[rub]]`` of the machine file, whatever the
+    others' radii), else its first journal. On a machine ``max_relative_radius`` (each station's radius over
+    its own clearance) and ``max_contact_force`` are the largest over its rub stations, and ``rub_fraction``
+    (hence ``rub``) counts the time with any station in contact.
+    """
     n_store = len(task.indices)
     first_params = task.points[0][0]
     n_states = rotor_model(first_params).n_states

@@ -36,12 +36,10 @@ def _title(ds: xr.Dataset) -> str:
     return f"{what}{fixed}, {ds.attrs.get('continuation', 'fresh')} continuation"
 
 
-def default_coordinate(ds: xr.Dataset, coordinate: str = "x1") -> str:
-    """``coordinate``, except the default ``x1`` on a machine's store without that state: its rub station's x."""
-    states = [str(s) for s in ds["state"].values]
-    if coordinate == "x1" and coordinate not in states and "rub_coordinate" in ds.attrs:
-        return str(ds.attrs["rub_coordinate"])
-    return coordinate
+def default_coordinate(ds: xr.Dataset, coordinate: str | None = None) -> str:
+    """``coordinate``, or when None the sweep's own: ``x1``, on a finite-element machine's store its first rub
+    station's x (attribute ``rub_coordinate``, :func:`rotorrub.sweeps.store.machine_attrs`)."""
+    return str(ds.attrs.get("rub_coordinate", "x1")) if coordinate is None else coordinate
 
 
 def _finish(fig, path):
@@ -55,10 +53,12 @@ REGIME_COLOURS = {"period-n": "k", "quasi-periodic": "tab:green", "chaotic": "ta
 
 
 def plot_bifurcation(
-    ds: xr.Dataset, coordinate: str = "x1", path: str | os.PathLike | None = None, ax: Axes | None = None,
+    ds: xr.Dataset, coordinate: str | None = None, path: str | os.PathLike | None = None, ax: Axes | None = None,
     by_regime: bool = False,
 ) -> Figure:
     """Poincare coordinate against the swept quantity, as small dots (dimensionless).
+
+    ``coordinate`` None: ``x1``, on a machine's store its first rub station's x (:func:`default_coordinate`).
 
     One dot per sampled revolution and grid point; with continuation
     ``both`` the up and down sweeps are overlaid in two colours, so
@@ -252,7 +252,7 @@ def _regime_map(ds, a1, a2, path, ax, direction):
 
 
 def plot_sweep(
-    ds: xr.Dataset, path: str | os.PathLike | None = None, coordinate: str = "x1", by_regime: bool = False
+    ds: xr.Dataset, path: str | os.PathLike | None = None, coordinate: str | None = None, by_regime: bool = False
 ) -> Figure:
     """The natural figure of a sweep: a map for two axes, else the bifurcation diagram."""
     if len(_axes_of(ds)) == 2:
