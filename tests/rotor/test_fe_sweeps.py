@@ -125,6 +125,25 @@ def test_interrupted_machine_sweep_resumes_to_the_uninterrupted_store(tmp_path):
         sweep(other, "speed", speeds, block=2, store=part, resume=True, executor=Serial(), **FAST)
 
 
+def test_machine_sweep_on_dask_equals_the_serial_one():
+    """The machine pickled to Dask workers (their cache rebuilt there): the same Dataset as in this process."""
+    from distributed import LocalCluster
+
+    from rotorrub.sweeps import DaskCluster
+
+    m = load_machine("fe-two-disk-rub")
+    speeds = np.array([90.0, 110.0])
+    ref = sweep(m, "speed", speeds, block=1, executor=Serial(), **FAST)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        ex = DaskCluster(cluster.scheduler_address)
+        try:
+            ds = sweep(m, "speed", speeds, block=1, executor=ex, **FAST)
+        finally:
+            ex.close()
+    xr.testing.assert_identical(ds, ref)
+    assert (ds.status.values == 0).all()
+
+
 def test_resume_on_another_machine_is_one_line(tmp_path, capsys):
     store = tmp_path / "s.zarr"
     common = ["--speeds", "90:100:10", "--transient", "20", "--periods", "4", "--workers", "1", "--quiet", "--store", str(store)]
