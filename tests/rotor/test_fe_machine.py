@@ -292,7 +292,6 @@ def test_bad_input_to_lyapunov_and_floquet_on_a_machine(capsys, command, args, m
     ["bifurcation", "--speeds", "300:400:3"],
     ["classify", "--speeds", "300:400:3"],
     ["design", "--speeds", "300:400:3", "--param", "ks", "--values", "1e7,2e7"],
-    ["basins", "--speed", "361", "--grid", "x1=-1:1:3", "--grid", "y1=-1:1:3"],
     ["runup", "--from", "100", "--to", "400", "--rate", "100"],
 ])
 @pytest.mark.parametrize("source", [["--params", str(DENSE)], ["--preset", "fe-paper-rigid"]])

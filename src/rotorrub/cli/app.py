@@ -278,7 +278,7 @@ def fe_source(preset: str | None, params_file: str | None):
     return None
 
 
-FE_COMMANDS = ("simulate", "lyapunov", "floquet", "continue", "campbell", "response")  # those that take finite-element rotors
+FE_COMMANDS = ("simulate", "lyapunov", "floquet", "continue", "basins", "campbell", "response")  # those that take finite-element rotors
 
 
 def refuse_machine(source) -> None:

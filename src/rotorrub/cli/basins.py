@@ -11,7 +11,7 @@ import click
 from ..rotor.specs import check_count, check_positive, default_solver
 from ..rotor.specs.basins import BASIN_BATCH, BASIN_WIDTH, MAX_EPS, MAX_START, BASIN_EPS, BASIN_LYAPUNOV_PERIODS, BASIN_PERIODS, BASIN_TRANSIENT, DEFAULT_BOX, FRACTIONS_SEED, BasinsSpec, FractionsSpec
 from ..rotor.params import ParameterError
-from .app import announce_long, as_option, build_spec, check_budget, check_figure, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, params_from_options, solver_from_options, solver_options, yes_option
+from .app import announce_long, as_option, build_spec, check_budget, check_figure, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, model_from_options, solver_from_options, solver_options, yes_option
 from .app import EXIT_OK, check_workers_option, finish, json_option
 from ..rotor.models.model import rotor_model
 
@@ -151,7 +151,7 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, width, 
     runs it anyway). Exit 0 once complete, whatever single starts did (the
     summary's `failed` and `unresolved` record them).
     """
-    p = params_from_options(preset, params_file, sets)
+    p = model_from_options(preset, params_file, sets)  # a finite-element machine too: its states named by node
     names = rotor_model(p).states
     if (speed is None) == (speeds is None):
         fail("give either --speed W (one speed) or --speeds START:STOP:STEP (a range)")

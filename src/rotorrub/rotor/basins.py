@@ -68,10 +68,10 @@ from .specs.basins import (
 )
 from ..dynamics.numbers import finite_or_none
 from .params import ParameterError, Params
-from .params.schema import check_params
 from .classification import classify_run
 from .progress import Progress, Reporter
-from .models.model import rotor_model
+from .models.machine_model import MachineModel
+from .models.model import check_model_params, rotor_model
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -111,8 +111,15 @@ def _index(params: Params, name: str, field_name: str) -> int:
 
 def check_starts(params: Params, starts: np.ndarray, field_name: str = "grid") -> None:
     """Refuse starts outside the physical region: the journal at or beyond the bearing wall,
-    ``|(x2, y2)| >= c / h`` (oil-film bearing; a pinned journal is held at zero anyway)."""
+    ``|(x2, y2)| >= c / h`` (oil-film bearing; a pinned journal is held at zero anyway); on a finite-element
+    machine, any oil-film journal at or beyond its film's failure eccentricity (``max_eccentricity c / h``)."""
     model = rotor_model(params)
+    if isinstance(model, MachineModel):
+        if model.journals and len(starts):
+            ecc = np.max([np.hypot(starts[:, model.stations[j.station].x], starts[:, model.stations[j.station].y])
+                          / (j.clearance * j.max_eccentricity) for j in model.journals], axis=0)
+            model.check_journal_start(params, starts[int(np.argmax(ecc))], label=field_name)
+        return
     if model.pinned(params.bearing) or starts.shape[1] < model.n_states:
         return
     wall = params.c / params.h
@@ -125,8 +132,9 @@ def check_starts(params: Params, starts: np.ndarray, field_name: str = "grid") -
 
 
 def base_state(params: Params, initial: Mapping[str, float] | None = None) -> np.ndarray:
-    """The state of the coordinates not varied: at rest, centred, or as set in ``initial``."""
-    y = np.zeros(rotor_model(params).n_states)
+    """The state of the coordinates not varied: the model's default initial state (at rest, centred; a machine
+    file's ``[initial]``), or as set in ``initial``."""
+    y = rotor_model(params).default_state()
     for name, value in (initial or {}).items():
         y[_index(params, name, "initial")] = float(value)
     return rotor_model(params).hold_pinned(y, params.bearing)
@@ -149,7 +157,9 @@ def rotor_grid(params: Params, grid: Mapping[str, tuple[float, float, int]],
         axes.append((_index(params, name, "grid"), v))
         names.append(name)
         values.append(v)
-    starts, _ = grid_starts(base_state(params, initial), axes)
+    base = base_state(params, initial)
+    check_starts(params, base[None, :], "initial")  # a journal set outside its film by --initial, named so
+    starts, _ = grid_starts(base, axes)
     rotor_model(params).hold_pinned(starts, params.bearing)
     check_starts(params, starts, "grid")
     return starts, tuple(names), values
@@ -183,6 +193,7 @@ def start_stream(params: Params, box: Mapping[str, tuple[float, float]], seed: i
     initial = check_initial(initial, box)
     spans = tuple((_index(params, name, "box"), lo, hi) for name, (lo, hi) in box.items())
     base = base_state(params, initial)
+    check_starts(params, base[None, :], "initial")
     # The box's far corner decides whether any start can cross the wall (a random draw might miss it).
     corner = base.copy()
     for i, lo, hi in spans:
@@ -510,7 +521,7 @@ def rotor_basins(
     no samples, starts beyond the bearing wall: the rules of
     :class:`~rotorrub.rotor.specs.basins.BasinsSpec`).
     """
-    params = check_params(params, "rotor_basins")
+    params = check_model_params(params, "rotor_basins")
     spec = BasinsSpec(speed=speed, grid=grid, box=box, samples=samples, seed=seed, initial=initial, transient=transient,
                       periods=periods, early_stop=early_stop, eps=eps, lyapunov_periods=lyapunov_periods, width=width,
                       batch=batch, solver=solver)
@@ -525,7 +536,7 @@ def run_basins(params: Params, spec: BasinsSpec, *, executor: Any | None = None,
     start, after each block (:mod:`rotorrub.rotor.progress`); ``known``
     attractors prime the early stop.
     """
-    params = check_params(params, "run_basins")
+    params = check_model_params(params, "run_basins")
     settings = _settings(spec.transient, spec.periods, spec.early_stop)
     names: tuple[str, ...] = ()
     axes: list[np.ndarray] = []
@@ -661,7 +672,7 @@ def rotor_fractions(
     locked while the run writes it. The rules are
     :class:`~rotorrub.rotor.specs.basins.FractionsSpec`'s.
     """
-    params = check_params(params, "rotor_fractions")
+    params = check_model_params(params, "rotor_fractions")
     spec = FractionsSpec(speeds=tuple(np.ravel(speeds)), box=box, samples=samples, seed=seed, initial=initial,
                          transient=transient, periods=periods, lyapunov_periods=lyapunov_periods, threshold=threshold,
                          width=width, batch=batch, solver=solver)
@@ -678,7 +689,7 @@ def run_fractions(params: Params, spec: FractionsSpec, *, executor: Any | None =
     ``progress`` by start, the starts of every speed counted (:mod:`rotorrub.rotor.progress`); ``say``:
     where a resume reports the stored speeds it found damaged (e.g. a print to stderr).
     """
-    params = check_params(params, "run_fractions")
+    params = check_model_params(params, "run_fractions")
     if store is None:
         return _run_fractions(params, spec, executor, progress, None, resume, overwrite, say)
     from ..files.stores import Store

@@ -47,6 +47,13 @@ def attractor_colour(d: dict[str, Any]) -> str:
     return _CYCLE[(int(d["id"]) - 1) % len(_CYCLE)]
 
 
+def _rotor_text(params: Any) -> str:
+    """What the title names: the Jeffcott rotor's stator, or a finite-element machine by its source."""
+    if hasattr(params, "rotor_model"):  # a finite-element machine
+        return f"machine {params.source}"
+    return f"{params.stator} stator"
+
+
 def plot_basins(result: Any, path: str | os.PathLike | None = None) -> Figure:
     """Basin image of a 2-D grid (or a scatter of random / 1-D starts) with each attractor's
     Poincare points overlaid; legend with regime, rub, whirl and fraction."""
@@ -89,7 +96,7 @@ def plot_basins(result: Any, path: str | os.PathLike | None = None) -> Figure:
         if fr[code].count:
             handles.append(Patch(color=colour, label=f"{label}: {fr[code].fraction:.3f}"))
     ax.legend(handles=handles, fontsize=8, loc="upper right", framealpha=0.85)
-    title = f"Basins at {result.speed:g} rad/s, {result.params.stator} stator"
+    title = f"Basins at {result.speed:g} rad/s, {_rotor_text(result.params)}"
     if result.entropy is not None:
         title += f"\nS_b = {result.entropy.basin:.3f}, S_bb = {result.entropy.boundary:.3f} (boxes of {result.entropy.eps} px)"
     ax.set(xlabel=f"{xlab} / h (start)", ylabel=f"{ylab} / h (start)" if ylab else "", title=title)
@@ -146,7 +153,7 @@ def plot_fractions(result: Any, path: str | os.PathLike | None = None, branches:
                 ax.text(bs.max(), level, f" {br.get('label', '')} (stable)", va="center", fontsize=7)
                 top = level + 0.03
     ax.set(xlabel="shaft speed  Omega [rad/s]", ylabel="basin fraction", ylim=(0, top),
-           title=f"Basin fractions over speed, {result.params.stator} stator ({_starts_text(n)} starts per speed)")
+           title=f"Basin fractions over speed, {_rotor_text(result.params)} ({_starts_text(n)} starts per speed)")
     if speeds.size > 1:
         ax.set_xlim(speeds[0], speeds[-1])
     ax.legend(fontsize=7, loc="lower left", framealpha=0.85)
