@@ -129,3 +129,24 @@ def test_bad_state_on_a_machine_is_one_line_exit_2(capsys, args, needle):
     lines = own_lines(err)
     assert code == 2 and len(lines) == 1 and needle in lines[0], err
     assert stdout == ""
+
+
+def test_fractions_over_speed_on_a_machine_in_worker_processes_and_resumed(tmp_path, capsys):
+    """A machine travels to worker processes (its cache does not pickle: it is built again there) and its
+    fractions store resumes as the Jeffcott rotor's: the resumed run reads back what the first run wrote, and the
+    pool's labels are those of a run here (the same starts, the same deterministic integration)."""
+    store = tmp_path / "f.zarr"
+    argv = ["basins", "--preset", "fe-paper-rigid", "--speeds", "690:700:10", "--samples", "4", "--fixed",
+            "--box", "x1=-1:0", "--box", "y1=-1:0", "--lyapunov-periods", "0", "--quiet", "--json"]
+    code, stdout, err = run(capsys, *argv, "--workers", "2", "--store", str(store))
+    assert code == 0, err
+    pool = json.loads(stdout)
+    code, stdout, err = run(capsys, *argv, "--workers", "2", "--store", str(store), "--resume")
+    assert code == 0, err
+    assert json.loads(stdout) == pool
+    code, stdout, err = run(capsys, *argv, "--workers", "1")
+    assert code == 0, err
+    here = json.loads(stdout)
+    for a, b in zip(pool["results"], here["results"], strict=True):
+        assert [(x["count"], x["period"]) for x in a["attractors"]] == [(x["count"], x["period"]) for x in b["attractors"]]
+    assert [r["speed"] for r in pool["results"]] == [690.0, 700.0]

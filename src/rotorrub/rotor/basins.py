@@ -98,6 +98,16 @@ class RotorMap:
 
         return rotor_system(self.params, self.speed)
 
+    def __reduce__(self):
+        # A finite-element machine travels without its cache (its model and matrices, built again where it lands:
+        # the model holds read-only mappings, which do not pickle).
+        params = self.params
+        if hasattr(params, "rotor_model") and getattr(params, "_cache", None):
+            import dataclasses
+
+            params = dataclasses.replace(params, _cache={})
+        return (RotorMap, (params, self.speed))
+
 
 # ---- ensembles of starts --------------------------------------------------------
 
