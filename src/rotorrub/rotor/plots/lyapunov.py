@@ -13,6 +13,11 @@ from ...files.outputs import save_figure
 
 
 
+def _rotor_text(params: Any) -> str:
+    """The Jeffcott rotor's stator, or a finite-element machine by its source."""
+    return f"machine {params.source}" if hasattr(params, "rotor_model") else f"{params.stator} stator"
+
+
 def plot_lyapunov(result: Any, path: str | os.PathLike | None = None, ax: Axes | None = None) -> Figure:
     """Running estimate of the largest exponent per revolution against revolutions measured.
 
@@ -29,7 +34,7 @@ def plot_lyapunov(result: Any, path: str | os.PathLike | None = None, ax: Axes |
                    label=f"MLE = {result.mle:.4g} +- {result.uncertainty:.2g} per revolution")
         ax.legend(loc="best", fontsize=9)
     ax.set(xlabel="revolutions measured", ylabel="largest Lyapunov exponent [1/revolution]",
-           title=f"Maximum Lyapunov exponent, {result.params.stator} stator at {result.speed:g} rad/s")
+           title=f"Maximum Lyapunov exponent, {_rotor_text(result.params)} at {result.speed:g} rad/s")
     if path is not None:
         save_figure(fig, path, dpi=150)
     return fig
