@@ -51,7 +51,7 @@ def _set_distance(a: np.ndarray, b: np.ndarray) -> float:
     return float(max(d.min(axis=1).max(), d.min(axis=0).max()))
 
 
-def _compare(jeff, fe) -> None:
+def _compare(jeff, fe) -> dict[int, int]:
     """The same attractors (paired by their Poincare sets, in metres) and the same verdict at every start."""
     pj, pf = _points(jeff, JEFF_COLUMNS), _points(fe, FE_COLUMNS)
     assert len(pj) == len(pf) >= 2
@@ -68,6 +68,7 @@ def _compare(jeff, fe) -> None:
     df = {d["id"]: d for d in fe.descriptions}
     for a, b in pair.items():
         assert (dj[a]["regime"], dj[a]["period"], dj[a]["rub"]) == (df[b]["regime"], df[b]["period"], df[b]["rub"])
+    return pair
 
 
 def test_fe_paper_rigid_basins_are_the_jeffcott_basins_point_for_point():
@@ -78,10 +79,18 @@ def test_fe_paper_rigid_basins_are_the_jeffcott_basins_point_for_point():
     # the starts: the same disk positions in metres, everything else at the machine's default initial state (rest)
     assert np.allclose(fe.starts[:, [0, 2]] * m.h, jeff.starts[:, [0, 2]] * p.h, rtol=0, atol=1e-15)
     assert np.all(fe.starts[:, [1, 3, 4, 5, 6, 7, 8, 9, 10, 11]] == 0)
-    _compare(jeff, fe)
+    pair = _compare(jeff, fe)
     periods = {d["id"]: d["period"] for d in fe.descriptions}
     assert sorted(periods.values()) == [1, 2]  # the two coexisting orbits: a test with one attractor would prove less
     assert all(np.sum(fe.labels == k) >= 3 for k in periods), fe.image  # each basin more than a point
+    # basin stability of the period-2 orbit: the same kicks (the disk's four states, one seed) on both rotors
+    from rotorrub.rotor.basins import basin_stability
+
+    p2 = next(a for a, b in pair.items() if periods[b] == 2)
+    sj = basin_stability(jeff, p2, 0.6, 8, seed=0)
+    sf = basin_stability(fe, pair[p2], 0.6, 8, seed=0)
+    assert sj["stability"] == sf["stability"] and 0 < sf["stability"] < 1  # some kicks leave it: a real check
+    assert {pair[int(k)]: v for k, v in sj["elsewhere"].items()} == {int(k): v for k, v in sf["elsewhere"].items()}
 
 
 def test_basins_command_on_a_machine_json_store_and_figure(tmp_path, capsys):
@@ -115,6 +124,18 @@ def test_basins_command_on_a_machine_json_store_and_figure(tmp_path, capsys):
         pair[aid] = min(dist, key=dist.get)
         assert dist[pair[aid]] < 1e-3 * p.h
     assert np.array_equal([pair.get(int(v), int(v)) for v in jeff.labels], labels)
+
+
+def test_fractions_on_a_machine_meet_the_continued_orbit(capsys):
+    """`--branches` on a machine: the period-1 orbit continued in speed (`continue`'s machine path) is an
+    attractor the random starts found at each speed."""
+    code, stdout, err = run(capsys, "basins", "--preset", "fe-paper-rigid", "--speeds", "690:700:10", "--samples", "4",
+                            "--fixed", "--box", "x1=-1:0", "--box", "y1=-1:0", "--lyapunov-periods", "0", "--branches",
+                            "--workers", "1", "--quiet", "--json")
+    assert code == 0, err
+    d = json.loads(stdout)
+    assert [b["speed"] for b in d["branches"]] == [690.0, 700.0]
+    assert all(b["verdict"] == "attractor" for b in d["branches"]), d["branches"]
 
 
 @pytest.mark.parametrize("args, needle", [
