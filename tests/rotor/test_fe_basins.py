@@ -138,6 +138,26 @@ def test_fractions_on_a_machine_meet_the_continued_orbit(capsys):
     assert all(b["verdict"] == "attractor" for b in d["branches"]), d["branches"]
 
 
+def test_default_box_of_a_machine_is_its_first_rub_node(tmp_path, capsys):
+    """fe-two-disk-rub has no node 1 (its rub station is node 3): random starts without --box vary x3, y3 over the
+    Jeffcott rotor's default span (-1.5..1.5 h); every other state starts at the machine's default initial state."""
+    import xarray as xr
+
+    store = tmp_path / "r.zarr"
+    code, stdout, err = run(capsys, "basins", "--preset", "fe-two-disk-rub", "--speed", "105", "--samples", "4", "--fixed",
+                            "--lyapunov-periods", "0", "--workers", "1", "--quiet", "--store", str(store), "--json")
+    assert code == 0, err
+    assert json.loads(stdout)["starts"] == 4
+    ds = xr.open_zarr(store, consolidated=False)
+    names = list(ds["state"].values)
+    starts = ds["start_state"].values
+    varied = [names.index("x3"), names.index("y3")]
+    assert np.all(np.abs(starts[:, varied]) <= 1.5) and np.all(np.ptp(starts[:, varied], axis=0) > 0)
+    rest = [i for i in range(len(names)) if i not in varied]
+    base = rotor_model(load_machine("fe-two-disk-rub")).default_state()
+    assert np.array_equal(starts[:, rest], np.broadcast_to(base[rest], (4, len(rest))))
+
+
 @pytest.mark.parametrize("args, needle", [
     (["--grid", "x3=-1:1:3", "--grid", "y1=-1:1:3"], "--grid: unknown state 'x3'; states are x1, dx1, y1, dy1, x0"),
     (["--grid", "x1=-1:1:3", "--grid", "z1=-1:1:3"], "--grid: unknown state 'z1'; states are x1, dx1, y1, dy1, x0"),

@@ -100,13 +100,13 @@ def _check_basins_budget(spec, n_speeds: int, n_states: int, workers: int | None
 @click.option("--speed", type=float, help="Shaft speed Omega [rad/s] (one speed: basins on --grid or --box).")
 @click.option("--speeds", metavar="START:STOP:STEP", help="Speed range [rad/s]: basin fractions over speed (random starts in --box).")
 @click.option("--grid", "grid", multiple=True, metavar="KEY=LO:HI:N", help="Grid axis over a state: N points from LO to HI, both included (lengths / h, derivatives d/dtau); give two for a basin image.")
-@click.option("--box", "box", multiple=True, metavar="KEY=LO:HI", help="Random starts uniform over LO..HI in this state, repeatable (default with --samples: x1, y1 in -1.5:1.5).")
+@click.option("--box", "box", multiple=True, metavar="KEY=LO:HI", help="Random starts uniform over LO..HI in this state, repeatable (default with --samples: x1, y1 in -1.5:1.5; a machine: its first rub node's x, y).")
 @click.option("--samples", type=int, help="Random starts in --box (per speed): the most drawn, or exactly this many with --fixed.")
 @click.option("--width", type=float, help=f"Draw starts until every fraction's 95 % interval is narrower than this (full width, a share; default {BASIN_WIDTH:g}); --samples is the cap.")
 @click.option("--fixed", is_flag=True, help="Draw exactly --samples starts, whatever the intervals' widths.")
 @click.option("--batch", type=int, help=f"Starts per batch; the widths are looked at after each (default {BASIN_BATCH}).")
 @click.option("--seed", type=int, default=FRACTIONS_SEED, show_default=True, help="Seed of the random starts.")
-@click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE", help="Value of a state not on the grid / in the box (default at rest, centred).")
+@click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE", help="Value of a state not on the grid / in the box (default at rest, centred; a machine file's [initial]).")
 @click.option("--transient", type=int, default=BASIN_TRANSIENT, show_default=True, help="Revolutions at most before a start must have settled.")
 @click.option("--periods", type=int, default=BASIN_PERIODS, show_default=True, help="Revolutions sampled for a new attractor.")
 @click.option("--no-early-stop", is_flag=True, help="Run every start to the maximum (the reference the early stop is checked against).")
@@ -180,7 +180,9 @@ def basins(preset, params_file, sets, speed, speeds, grid, box, samples, width, 
     if not grid_spec:
         if samples is None:
             fail("--samples: give the number of random starts (or --grid KEY=LO:HI:N for a basin image)")
-        box_spec = box_spec or DEFAULT_BOX
+        if not box_spec:  # the disk's position: a machine's first rub station (its node's x, y)
+            disk = rotor_model(p).disk
+            box_spec = dict(zip((names[disk.x], names[disk.y]), DEFAULT_BOX.values(), strict=True))
     try:  # checked with or without --stability: a bad value is never silently unused
         if stability_id is not None:
             check_count("stability", stability_id, 0, high=MAX_ATTRACTOR_ID, hint=" (an attractor id of the result)")
