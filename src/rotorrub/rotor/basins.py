@@ -7,6 +7,11 @@ describes each attractor found the way ``classify --json`` describes a
 point: regime, period, largest Lyapunov exponent (per revolution), rub
 type, whirl direction, plus its amplitude (largest |(x1, y1)| / h).
 
+A finite-element machine (:class:`~rotorrub.rotor.fe.machine.Machine`) is taken
+wherever ``params`` is: its states are named by node (``x1, dx1, y1, dy1`` of
+node 1, ...), the states not varied start at its default initial state, and a
+start with an oil-film journal outside its film is refused.
+
 >>> import rotorrub
 >>> from rotorrub.rotor.basins import rotor_basins
 >>> p = rotorrub.load_params("paper-rigid", {"mu": 0.015})
