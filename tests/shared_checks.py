@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from rotorrub.dynamics.basins import set_distance
+from rotorrub.dynamics.maps import StroboscopicMap
 
 
 def capped(cls, locate):
@@ -32,3 +33,13 @@ def same_assignment(a, b) -> bool:
         pair[x.id] = best
     mapped = np.array([pair.get(int(v), int(v)) for v in a.labels])
     return bool(np.array_equal(mapped, b.labels))
+
+
+class PerInterval:
+    """A flow's map seen only through :meth:`iterate`: :func:`map_lyapunov` then runs its per-interval Python loop."""
+
+    def __init__(self, inner: StroboscopicMap) -> None:
+        self.inner, self.n_states, self.step_time = inner, inner.n_states, inner.step_time
+
+    def iterate(self, y, t=0.0, *, steps=1, V=None):
+        return self.inner.iterate(y, t, steps=steps, V=V)

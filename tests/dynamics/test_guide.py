@@ -28,9 +28,12 @@ def test_the_guide_has_the_generic_examples():
 @pytest.mark.skipif(not GUIDE.exists(), reason="the docs are not shipped with this checkout")
 def test_the_guides_generic_examples_run_and_give_what_they_say():
     namespace: dict = {}
+    logistic_branch = None
     for block in _generic_blocks():
         exec(compile(block, str(GUIDE), "exec"), namespace)
-    pds = sorted(x.value for x in namespace["br"].all_bifurcations() if x.kind == "period-doubling")
+        if "logistic" in block:  # later blocks (the Hopf cycles) name their own branch `br` too
+            logistic_branch = namespace["br"]
+    pds = sorted(x.value for x in logistic_branch.all_bifurcations() if x.kind == "period-doubling")
     assert pds[0] == pytest.approx(3.0, abs=1e-6) and pds[1] == pytest.approx(1 + math.sqrt(6), abs=1e-6)
     assert namespace["pd"].value == pytest.approx(0.3675, abs=1e-9)  # 3 (1 - b)^2 / 4 at b = 0.3
     curve = namespace["curve"]

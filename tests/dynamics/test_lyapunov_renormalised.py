@@ -16,25 +16,13 @@ import math
 import numpy as np
 import pytest
 
-import rotorrub
 from rotorrub.dynamics.integrate import Dop853, integrate
 from rotorrub.dynamics.lyapunov import map_lyapunov
-from rotorrub.dynamics.maps import Flow, StroboscopicMap
+from rotorrub.dynamics.maps import Flow
 from rotorrub.dynamics.tangent import tangent_system
-from rotorrub.rotor.models import rotor_system
-from rotorrub.rotor.params import load_params
+from shared_checks import PerInterval
 
 TWO_PI = 2.0 * math.pi
-
-
-class PerInterval:
-    """A flow's map seen only through :meth:`iterate`: :func:`map_lyapunov` then runs its per-interval Python loop."""
-
-    def __init__(self, inner: StroboscopicMap) -> None:
-        self.inner, self.n_states, self.step_time = inner, inner.n_states, inner.step_time
-
-    def iterate(self, y, t=0.0, *, steps=1, V=None):
-        return self.inner.iterate(y, t, steps=steps, V=V)
 
 
 def oscillator(t, y, p):
@@ -71,21 +59,6 @@ def test_the_damped_oscillators_spectrum_is_exact_both_ways():
 
 
 def test_orthonormalise_must_split_the_state():
-    system = rotor_system(load_params("paper-rigid"), 361.0)
+    system = Flow(oscillator, [0.1, 0.0], [0.1, 1.3], period=TWO_PI).system
     with pytest.raises(ValueError, match="orthonormalise"):
-        integrate(tangent_system(system, 1), np.zeros(16), Dop853(), transient=0, periods=1, orthonormalise=2)
-
-
-@pytest.mark.parametrize("speed, k, periods", [(361.0, 1, 200), (361.0, 3, 200), (900.0, 1, 500)])
-def test_rotor_exponents_unchanged_against_the_per_interval_loop(speed, k, periods):
-    """361 rad/s is periodic (the estimate converges, so the two agree closely); 900 rad/s is chaotic (within 3 sigma)."""
-    params = load_params("paper-rigid")
-    y = rotorrub.simulate(params, speed, transient=200, periods=1, samples_per_period=0).trajectory.y_final
-    system = rotor_system(params, speed)
-    smap = Flow(system).stroboscopic(system.period)
-    new = map_lyapunov(smap, y, intervals=periods, k=k)
-    old = map_lyapunov(PerInterval(smap), y, intervals=periods, k=k)
-    assert new.status == old.status == "ok"
-    sigma = math.hypot(new.uncertainty, old.uncertainty)
-    np.testing.assert_allclose(new.exponents, old.exponents, rtol=0.0, atol=3.0 * sigma + 1e-4)
-    np.testing.assert_allclose(new.samples[0], old.samples[0], rtol=1e-6, atol=1e-9)  # the same first interval
+        integrate(tangent_system(system, 1), np.zeros(4), Dop853(), transient=0, periods=1, orthonormalise=2)
