@@ -57,12 +57,23 @@ class RunupResult:
     start: dict[str, Any]
     speed_ref: float
     state_names: tuple[str, ...] = field(default=())
+    node: str | None = None  # a machine's tracked node (None: its first rub station's, the Jeffcott rotor's disk)
 
     def __post_init__(self) -> None:
         if not self.state_names:
             self.state_names = rotor_model(self.params).states
 
     # ---- time bases --------------------------------------------------
+    @property
+    def is_machine(self) -> bool:
+        return not isinstance(self.params, Params)
+
+    @property
+    def tracked(self):
+        """The :class:`~rotorrub.rotor.models.model.Station` whose orders are tracked (the disk, or ``node``)."""
+        model = rotor_model(self.params)
+        return model.stations[self.node] if self.node is not None else model.disk
+
     @property
     def revolutions(self) -> int:
         return self.keyphasor.shape[0]
@@ -99,8 +110,14 @@ class RunupResult:
     def tracking(self) -> dict[str, np.ndarray]:
         """One entry per revolution (see :func:`rotorrub.rotor.runup.tracking.track`): speed, 1X/2X/1/2X, centreline, rub."""
         p = self.params
-        return track(self.dense, self.samples_per_revolution, h=p.h, c=p.c, model=rotor_model(p),
-                     pinned=bool(rotor_model(p).pinned(p.bearing)), speed_ref=self.speed_ref, speed_of_time=self.profile.speed)
+        model = rotor_model(p)
+        if self.is_machine:  # the first journal is the centreline's; a machine without films has none
+            c = model.journals[0].clearance * p.h if model.journals else math.nan
+            pinned = not model.journals
+        else:
+            c, pinned = p.c, bool(model.pinned(p.bearing))
+        return track(self.dense, self.samples_per_revolution, h=p.h, c=c, model=model, pinned=pinned,
+                     speed_ref=self.speed_ref, speed_of_time=self.profile.speed, disk=self.tracked)
 
     @property
     def rub_intervals(self) -> list[list]:
@@ -118,7 +135,11 @@ class RunupResult:
         """
         from scipy.interpolate import CubicSpline
 
-        i = {"disk": 0, "journal": 4}[coordinate]
+        from ..models.model import BEARING
+
+        if coordinate not in ("disk", "journal"):
+            raise KeyError(coordinate)
+        i = self.tracked.x if coordinate == "disk" else rotor_model(self.params).stations[BEARING].x
         t = self.time
         z = self.params.h * (self.dense[:, i] + 1j * self.dense[:, i + 2])
         if rate is None:
@@ -162,6 +183,16 @@ class RunupResult:
         from ..linear.equilibrium import EquilibriumError
 
         w = np.linspace(min(self.profile.start, self.profile.end), max(self.profile.start, self.profile.end), num)
+        if self.is_machine:
+            # A machine without films or bows: its rotor's unbalance response at the tracked node (rub left out).
+            if self.params.films or self.params.bows:
+                return None
+            from ..fe.linear import response_point
+
+            node = int(self.tracked.name)
+            pts = [response_point(self.params.nonlinear_rotor, float(v)) for v in w]
+            lag = [pt.phase_deg(node) for pt in pts]
+            return w, np.array([pt.amplitude(node) for pt in pts]), np.array([math.nan if v is None else v for v in lag])
         try:
             points = unbalance_response(self.params, w).to_dict()["points"]
         except (EquilibriumError, ParameterError):
@@ -179,6 +210,11 @@ class RunupResult:
     @property
     def min_film_thickness(self) -> float:
         """Smallest film thickness c (1 - e_max) [m]; NaN with a pinned bearing."""
+        if self.is_machine:
+            js = rotor_model(self.params).journals
+            if not js or self.acc[ACC_TIME] <= 0:
+                return math.nan
+            return min(j.clearance * self.params.h * (1.0 - float(self.acc[j.acc])) for j in js)
         if self.params.bearing == "rigid" or self.acc[ACC_TIME] <= 0:
             return math.nan
         return self.params.c * (1.0 - float(self.acc[ACC_MAX_ECC]))
@@ -229,6 +265,9 @@ class RunupResult:
             "bearing": self.params.bearing,
             "start": self.start,
         }
+        if self.is_machine:
+            out["machine"] = self.params.source
+            out["node"] = int(self.tracked.name)
         if tracking:
             keys = [key for key in TRACKING_JSON_KEYS if key in tr]
             cols = [tr[key] for key in keys]

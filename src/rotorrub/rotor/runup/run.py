@@ -19,6 +19,7 @@ from ..models.rotor import merge_accumulators
 from ..models.runup import runup_system
 from ..params import Params
 from ..params.schema import ParameterError, check_params
+from ..models.model import check_model_params
 from ..progress import Progress, Reporter
 from ..specs import DEFAULT_MAX_TRANSIENT
 from ..specs.runup import MAX_STEPS_PER_CALL, RUNUP_SAMPLES_PER_REV, RunupSpec
@@ -60,6 +61,7 @@ def runup(
     samples_per_revolution: int = RUNUP_SAMPLES_PER_REV,
     solver: Solver | None = None,
     progress: Progress = None,
+    node: str | None = None,
 ) -> RunupResult:
     """Integrate the rotor through ``profile`` and keep what order tracking and spectra need.
 
@@ -73,17 +75,18 @@ def runup(
     ``samples_per_revolution`` dense samples per revolution, uniform in
     shaft angle. ``solver`` defaults to the one of ``simulate`` (``auto``,
     rtol 1e-7, atol 1e-9 on the dimensionless state). ``progress``: by
-    revolution (:mod:`rotorrub.rotor.progress`).
+    revolution (:mod:`rotorrub.rotor.progress`). ``params`` may be a finite-element machine, ``node`` the node it
+    tracks (:func:`run_runup`).
 
     A physical failure (bearing failure, blow-up) does not raise: the run
     stops there and ``result.status`` says so. Raises
     :class:`~rotorrub.rotor.params.ParameterError` for unusable input (the rules
     of :class:`~rotorrub.rotor.specs.runup.RunupSpec`).
     """
-    check_params(params, "runup")
+    check_model_params(params, "runup")
     spec = RunupSpec(profile=profile, initial=None if initial is None else tuple(np.ravel(initial)), settle=settle,
                      samples_per_revolution=samples_per_revolution, solver=solver)
-    return run_runup(params, spec, progress=progress)
+    return run_runup(params, spec, progress=progress, node=node)
 
 
 def _next_chunk(steps_per_rev: float | None, remaining: int, cap: int) -> int:
@@ -103,28 +106,47 @@ def _allocate(shape: tuple[int, int], what: str) -> np.ndarray:
                              "ask for fewer revolutions or samples per revolution") from None
 
 
-def run_runup(params: Params, spec: RunupSpec, *, progress: Progress = None) -> RunupResult:
+def run_runup(params: Params, spec: RunupSpec, *, progress: Progress = None, node: str | None = None) -> RunupResult:
     """Run a validated :class:`~rotorrub.rotor.specs.runup.RunupSpec` (what :func:`runup` does after building one).
 
     ``progress`` by revolution, after each compiled call (:mod:`rotorrub.rotor.progress`). A constant-speed
     start that fails is a result too: no revolutions, its status, ``start["status"]`` saying so.
     A KeyboardInterrupt (Ctrl-C, or SIGTERM through the command line's handler) propagates within one
     compiled call, at most :data:`~rotorrub.rotor.specs.runup.MAX_STEPS_PER_CALL` trial steps.
+
+    ``params`` may be a finite-element machine (:class:`~rotorrub.rotor.fe.machine.Machine`,
+    :mod:`rotorrub.rotor.models.fe_runup`); ``node`` then names the node whose orders are tracked (default its
+    first rub station's, :attr:`~rotorrub.rotor.models.model.RotorModel.disk`).
     """
-    check_params(params, "runup")
+    machine = not isinstance(params, Params)
+    if machine:
+        check_model_params(params, "runup")
+    else:
+        check_params(params, "runup")
+    model = rotor_model(params)
+    if node is not None and (not machine or str(node) not in model.stations or not str(node).isdigit()):
+        nodes = ", ".join(k for k in model.stations if k.isdigit()) if machine else "none: the Jeffcott rotor tracks its disk"
+        raise ParameterError(f"node: unknown node {node!r}; nodes with a lateral state are {nodes}")
     profile, solver, K = spec.profile, spec.solver, spec.samples_per_revolution
     w_ref = profile.start
-    n = rotor_model(params).n_states
+    n = model.n_states
     y_rotor = initial_state(params, spec.initial)
     start_info: dict = {"settled": False}
-    system = runup_system(params, w_ref, profile.block())
+    if machine:
+        from ..models.fe_runup import fe_runup_system
+
+        system = fe_runup_system(params, w_ref, profile.block())
+        merge = model.merge_accumulators
+    else:
+        system = runup_system(params, w_ref, profile.block())
+        merge = merge_accumulators
     counts = {"accepted": 0, "rejected": 0, "rhs": 0, "jac": 0, "events": 0, "stiff_steps": 0}
     acc = np.array(system.acc_init, dtype=float)
 
     def result(keyphasor: np.ndarray, dense: np.ndarray, status: str, phi_fail: float | None) -> RunupResult:
         return RunupResult(params=params, profile=profile, solver=solver, samples_per_revolution=K, keyphasor=keyphasor,
                            dense=dense, acc=acc, status=status, phi_fail=phi_fail, counts=counts, start=start_info,
-                           speed_ref=w_ref)
+                           speed_ref=w_ref, node=None if node is None else str(node))
 
     if spec.settle:
         y_rotor, info = settled_start(params, w_ref, solver, y_rotor)
@@ -139,13 +161,13 @@ def run_runup(params: Params, spec: RunupSpec, *, progress: Progress = None) -> 
     report = Reporter(progress, total, "runup", "rev")
     try:
         status, t_fail, done = _integrate_runup(system, y, solver, call_solver, K, total, keyphasor, dense, acc, counts, report,
-                                                rotor_model(params).disk.x)
+                                                model.disk.x, merge)
     finally:
         report.close()
     return result(keyphasor[:done], dense[: done * K], status, t_fail)
 
 
-def _integrate_runup(system, y, solver, call_solver, K, total, keyphasor, dense, acc, counts, report, disk_x):
+def _integrate_runup(system, y, solver, call_solver, K, total, keyphasor, dense, acc, counts, report, disk_x, merge=merge_accumulators):
     """The run-up's compiled calls, filling ``keyphasor`` and ``dense``; returns ``(status, t_fail, revolutions done)``."""
     done = 0
     status, t_fail = "ok", None
@@ -159,7 +181,7 @@ def _integrate_runup(system, y, solver, call_solver, K, total, keyphasor, dense,
             continue
         keyphasor[done : done + chunk] = traj.samples
         dense[done * K : (done + chunk) * K] = traj.dense
-        merge_accumulators(acc, traj.acc)
+        merge(acc, traj.acc)
         counts["accepted"] += traj.n_accepted
         counts["rejected"] += traj.n_rejected
         counts["rhs"] += traj.n_rhs

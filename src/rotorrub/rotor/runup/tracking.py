@@ -96,7 +96,7 @@ def order_table(z: np.ndarray, K: int, scale: float) -> dict[str, np.ndarray]:
 
 
 def track(dense: np.ndarray, K: int, *, h: float, c: float, model: RotorModel, pinned: bool, speed_ref: float,
-          speed_of_time: Callable[[np.ndarray], np.ndarray]) -> dict[str, np.ndarray]:
+          speed_of_time: Callable[[np.ndarray], np.ndarray], disk=None) -> dict[str, np.ndarray]:
     """The per-revolution table of a run-up from its dense samples (rows: rotor state + scaled time).
 
     ``speed_of_time(t)`` is the profile's Omega(t) [rad/s]. Keys: ``time``,
@@ -109,17 +109,22 @@ def track(dense: np.ndarray, K: int, *, h: float, c: float, model: RotorModel, p
     contact point from the stator centre, NaN without contact) and
     ``whirl`` (+1 forward / -1 backward: the sign of the dominant circular
     part of the disk's motion relative to the stator, orders 1..K/2).
+    ``disk``: the station tracked as the disk (default ``model.disk``; a machine's node); the rub columns are
+    always the model's first rub station's.
     """
     n_rev = dense.shape[0] // K
     d = dense[: n_rev * K]
     mid = d[K // 2 - 1 :: K]  # phi = 2 pi k + pi
     t_mid = mid[:, model.n_states] / speed_ref  # the run-up's time state, after the rotor's
     out: dict[str, np.ndarray] = {"time": t_mid, "speed": np.asarray(speed_of_time(t_mid), dtype=float)}
-    disk, journal, stator = model.disk, model.stations[BEARING], model.stator
+    rubbing, stator = model.disk, model.stator
+    disk = rubbing if disk is None else disk
+    journal = None if pinned else model.stations[BEARING]
     z1 = d[:, disk.x] + 1j * d[:, disk.y]
     out.update(order_table(z1, K, h))
     out["x"] = h * z1.real.reshape(n_rev, K).mean(axis=1)
     out["y"] = h * z1.imag.reshape(n_rev, K).mean(axis=1)
+    z1 = d[:, rubbing.x] + 1j * d[:, rubbing.y]
     if not pinned:
         z2 = d[:, journal.x] + 1j * d[:, journal.y]
         for key, v in order_table(z2, K, h).items():
@@ -130,7 +135,14 @@ def track(dense: np.ndarray, K: int, *, h: float, c: float, model: RotorModel, p
         jx = jy = np.zeros(n_rev)
     out["journal_x"], out["journal_y"] = jx, jy
     out["journal_eccentricity"] = np.hypot(jx, jy) / c
-    rel = z1 - ((d[:, stator.x] + 1j * d[:, stator.y]) if stator is not None else 0.0)
+    rubs = getattr(model, "rub_stations", None)
+    if rubs is None:  # the Jeffcott rotor: clearance h, stator centred
+        rel = z1 - ((d[:, stator.x] + 1j * d[:, stator.y]) if stator is not None else 0.0)
+    elif rubs:  # a machine: its first rub station relative to stator + offset, per unit of its clearance
+        rx, ry = model.relative(d, 0)
+        rel = (rx + 1j * ry) / rubs[0].clearance
+    else:  # a machine without rub stations never touches
+        rel = np.zeros_like(z1)
     r = np.abs(rel).reshape(n_rev, K)
     touch = r > 1.0
     out["rub_fraction"] = touch.mean(axis=1)
