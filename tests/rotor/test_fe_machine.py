@@ -290,7 +290,6 @@ def test_bad_input_to_lyapunov_and_floquet_on_a_machine(capsys, command, args, m
 
 @pytest.mark.parametrize("args", [
     ["design", "--speeds", "300:400:3", "--param", "ks", "--values", "1e7,2e7"],
-    ["runup", "--from", "100", "--to", "400", "--rate", "100"],
 ])
 @pytest.mark.parametrize("source", [["--params", str(DENSE)], ["--preset", "fe-paper-rigid"]])
 def test_commands_without_machines_refuse_them_in_one_line(capsys, args, source):

@@ -279,7 +279,7 @@ def fe_source(preset: str | None, params_file: str | None):
 
 
 FE_COMMANDS = ("simulate", "lyapunov", "floquet", "continue", "bifurcation", "classify", "basins", "campbell",
-               "response")  # those that take finite-element rotors
+               "response", "runup")  # those that take finite-element rotors
 
 
 def refuse_machine(source) -> None:

@@ -14,8 +14,8 @@ import click
 from ..rotor.specs import DEFAULT_MAX_TRANSIENT, default_solver
 from ..rotor.specs.runup import RUNUP_SAMPLES_PER_REV, RunupSpec
 from ..rotor.params import ParameterError
-from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, params_from_options, run_exit_code, solver_from_options, solver_options, yes_option
-from .app import INVOCATION, finish, json_option
+from .app import EXIT_CODES_HELP, as_option, build_spec, check_budget, check_figure, check_folder, cli, fail, fmt_num, parse_initial_state, load_kernels, one_line_errors, param_options, run_exit_code, solver_from_options, solver_options, yes_option
+from .app import INVOCATION, finish, json_option, model_from_options
 from ..rotor.models.model import rotor_model
 
 KINDS = ("overview", "bode", "polar", "waterfall", "full-spectrum", "spectrogram", "orbit", "keyphasor", "centreline")
@@ -117,17 +117,36 @@ def _check_scaling(params, prof) -> None:
     """The dimensionless equations must exist in floating point over the whole profile (before the kernels load).
 
     Their coefficients grow as 1/speed^2, so the lowest speed of the run decides; an error about the speed
-    names the option that sets it.
+    names the option that sets it. A machine: only the speed's own rule (as `simulate`).
     """
+    from ..rotor.params import Params
     from ..rotor.params.nondim import coefficients
+    from ..rotor.params.schema import check_speed
     from ..rotor.runup.profiles import Table
 
     low = min(prof.start, prof.end)
     option = "--profile" if isinstance(prof, Table) else ("--from" if prof.start <= prof.end else "--to")
     try:
-        coefficients(params, low)
+        if isinstance(params, Params):
+            coefficients(params, low)
+        else:
+            check_speed(low)
     except ParameterError as exc:
         fail(as_option(exc, {**_OPTION, "speed": option}))
+
+
+def _check_node(params, node: str | None) -> str | None:
+    """--node: a machine's node with a lateral state (default its first rub station's); refused for the Jeffcott rotor."""
+    from ..rotor.params import Params
+
+    if node is None:
+        return None
+    if isinstance(params, Params):
+        fail("--node: belongs to finite-element machines (--preset fe-..., a machine file); the Jeffcott rotor tracks its disk")
+    nodes = [k for k in rotor_model(params).stations if k.isdigit()]
+    if node.strip() not in nodes:
+        fail(f"--node: unknown node {node!r}; the nodes of {params.source} with a lateral state are {', '.join(nodes)}")
+    return node.strip()
 
 
 def _load_runup_kernels():
@@ -158,6 +177,7 @@ def _load_runup_kernels():
 @solver_options(rtol=default_solver().rtol, atol=default_solver().atol)
 @click.option("--initial", "initial", multiple=True, metavar="STATE=VALUE",
               help="Start from this state (lengths / h, derivatives d/dtau) instead of the settled motion at --from; repeatable.")
+@click.option("--node", metavar="N", help="A finite-element machine: the node whose orders are tracked (default its first rub station's node).")
 @click.option("--kind", type=click.Choice(KINDS), default="overview", show_default=True, help="Figure of --out (overview: Bode, waterfall, full spectrum).")
 @click.option("--out", type=click.Path(dir_okay=False), help="Figure file (.png, .pdf, .svg).")
 @click.option("--steady", "steady_store", metavar="STORE.zarr", help="A bifurcation store (a speed sweep) drawn under --kind keyphasor: "
@@ -169,18 +189,20 @@ def _load_runup_kernels():
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @yes_option
 def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down, samples_per_rev, method, rtol, atol, rk4_steps,
-          initial, kind, out, steady_store, data, as_json, both, quiet, yes):
+          initial, node, kind, out, steady_store, data, as_json, both, quiet, yes):
     """Run-up or coast-down through a speed profile: order tracking (Bode, polar), waterfall, full spectrum.
 
     Starts on the settled motion at the start speed (a constant-speed
     transient first, as `simulate --transient auto`) unless --initial is given.
     A run that ends in a failure (of the start or on the way) is a result:
     its JSON says so (`status`, `failure_kind`) and the exit code tells
-    which kind.
+    which kind. A finite-element machine (--preset fe-..., a machine file) runs
+    with its linear part at the instantaneous speed; --node picks the node tracked.
     """
     from ..rotor.budget import LONG_S, runup_estimate
 
-    p = params_from_options(preset, params_file, sets)
+    p = model_from_options(preset, params_file, sets)  # a finite-element machine too
+    node = _check_node(p, node)
     prof = build_profile(profile, start, end, rate, tau, coast_down)
     solver = solver_from_options(method, rtol, atol, rk4_steps)
     y0 = parse_initial_state(initial, rotor_model(p).states) if initial else None
@@ -191,6 +213,8 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
     _check_creatable("--out", out)
     if kind == "centreline" and p.bearing == "rigid":
         fail("--kind centreline: the journal is pinned (bearing = rigid), so it has no centreline; pick another --kind")
+    if kind == "centreline" and not getattr(rotor_model(p), "journals", True):
+        fail("--kind centreline: the machine has no oil-film journal, so it has no centreline; pick another --kind")
     steady = _open_steady(steady_store, kind, out) if steady_store else None
     _check_creatable("--data", data)
     back = prof.reverse() if both else None
@@ -225,12 +249,12 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
             bar.refresh()
 
         try:
-            result = run_runup(p, spec, progress=progress if bar else None)
+            result = run_runup(p, spec, progress=progress if bar else None, node=node)
             if back is not None and result.status == "ok":
                 offset = result.revolutions
                 # From where the first run ended (a whole revolution, phase 0, at the profile's end speed).
                 back_spec = dataclasses.replace(spec, profile=back, initial=tuple(result.keyphasor[-1, : rotor_model(p).n_states]), settle=False)
-                reverse = run_runup(p, back_spec, progress=progress if bar else None)
+                reverse = run_runup(p, back_spec, progress=progress if bar else None, node=node)
         except ParameterError as exc:
             fail(as_option(exc, _OPTION))
         finally:
@@ -251,7 +275,8 @@ def runup(preset, params_file, sets, start, end, rate, tau, profile, coast_down,
     failed = next((r for r in runs if r.failure_kind is not None), None)
 
     def text() -> None:
-        click.echo(f"{prof.kind} {prof.direction} {prof.start:g} -> {prof.end:g} rad/s, {s['duration']:.4g} s, {s['revolutions']} revolutions: status {s['status']}"
+        what = f"machine {p.source}, node {s['node']}: " if "machine" in s else ""
+        click.echo(f"{what}{prof.kind} {prof.direction} {prof.start:g} -> {prof.end:g} rad/s, {s['duration']:.4g} s, {s['revolutions']} revolutions: status {s['status']}"
                    + (f" ({result.message})" if result.message else ""))
         click.echo(f"  max 1X amplitude {fmt_num(s['max_amplitude'], 'm')} at {fmt_num(s['speed_at_max'], 'rad/s')}; "
                    f"max |r|/h {fmt_num(s['max_relative_radius'])}; {s['steps']['per_revolution']:.0f} steps per revolution")

@@ -75,13 +75,13 @@ def plot_bode(results: Sequence[Any], ax_amp: Axes, ax_phase: Axes) -> None:
             _shade_rub(ax_amp, r, sides=True)
             _shade_rub(ax_phase, r)
     r = results[0]
-    p = r.params
     steady = r.steady_linear_response()
     if steady is not None:
         w, amp, ph = steady
         ax_amp.plot(w, _UM * amp, "k-", lw=0.6, alpha=0.6, label="steady state (linear, no rub)")
         ax_phase.plot(w, ph, "k-", lw=0.6, alpha=0.6)
-    ax_amp.axhline(_UM * p.h, color="r", lw=0.6, ls="--", label="rub clearance h")
+    if r.rub_clearance is not None:
+        ax_amp.axhline(_UM * r.rub_clearance, color="r", lw=0.6, ls="--", label="rub clearance h")
     ax_amp.set(ylabel="amplitude [µm]", title="(a) Bode: order-tracked amplitude")
     ax_amp.legend(fontsize=7, loc="upper right")
     ax_phase.set(xlabel="shaft speed [rad/s]", ylabel="1X phase lag [deg]", ylim=(0, 360), yticks=range(0, 361, 90), title="(b) Bode: 1X phase")
@@ -151,12 +151,14 @@ def plot_spectrogram(result: Any, ax: Axes) -> None:
     ax.legend(fontsize=7, loc="upper left")
 
 
-def plot_keyphasor(results: Sequence[Any], ax: Axes, steady=None, coordinate: str = "x1") -> None:
+def plot_keyphasor(results: Sequence[Any], ax: Axes, steady=None, coordinate: str | None = None) -> None:
     """The once-per-revolution samples (phi = 2 pi n) against speed: a run-up's bifurcation diagram.
 
     ``steady``: a bifurcation store's Dataset (``xr.open_zarr``; a speed sweep) drawn underneath, so a
     quasi-static run-up can be checked against the stable branches and a jump against where they end.
+    ``coordinate``: default the tracked node's x (the Jeffcott rotor's x1).
     """
+    coordinate = coordinate or results[0].state_names[results[0].tracked.x]
     if steady is not None:
         from .sweep import plot_bifurcation
 
@@ -196,7 +198,7 @@ def plot_centreline(results: Sequence[Any], ax_plane: Axes, ax_ecc: Axes) -> Non
     ax_plane.plot(np.cos(th), np.sin(th), "k-", lw=0.8, label="bearing clearance")
     for r in results:
         tr = r.tracking
-        c = r.params.c
+        c = r.journal_clearance
         sc = ax_plane.scatter(tr["journal_x"] / c, tr["journal_y"] / c, c=tr["speed"], s=3, cmap="viridis")
         ax_ecc.plot(tr["speed"], tr["journal_eccentricity"], lw=1, label=_label(r))
     ax_plane.figure.colorbar(sc, ax=ax_plane, label="shaft speed [rad/s]")
@@ -244,11 +246,11 @@ def plot_runup(result: Any | Sequence[Any], path: str | os.PathLike | None = Non
         fig, ax = plt.subplots(figsize=(10, 6), constrained_layout=True)
         plot_keyphasor(results, ax, steady=steady)
     elif kind == "centreline":
-        if first.params.bearing == "rigid":
+        if not first.has_journal:
             raise ValueError("centreline: the journal is pinned (bearing = rigid); there is no centreline to draw")
         fig, (a, b) = plt.subplots(1, 2, figsize=(13, 6), constrained_layout=True)
         plot_centreline(results, a, b)
-    fig.suptitle(f"{first.params.stator} stator, {first.params.bearing} bearing: {_label(first)}, status {first.status}")
+    fig.suptitle(f"{first.what}: {_label(first)}, status {first.status}")
     if path is not None:
         save_figure(fig, path, dpi=130)
     return fig

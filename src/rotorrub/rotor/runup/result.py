@@ -75,6 +75,33 @@ class RunupResult:
         return model.stations[self.node] if self.node is not None else model.disk
 
     @property
+    def journal_clearance(self) -> float:
+        """The (first) journal's bearing clearance c [m]; NaN for a machine without films."""
+        if not self.is_machine:
+            return float(self.params.c)
+        js = rotor_model(self.params).journals
+        return js[0].clearance * self.params.h if js else math.nan
+
+    @property
+    def rub_clearance(self) -> float | None:
+        """The first rub station's clearance [m] (the Jeffcott rotor's h); None for a machine without rub."""
+        if not self.is_machine:
+            return float(self.params.h)
+        rubs = rotor_model(self.params).rub_stations
+        return rubs[0].clearance * self.params.h if rubs else None
+
+    @property
+    def has_journal(self) -> bool:
+        return bool(rotor_model(self.params).journals) if self.is_machine else self.params.bearing != "rigid"
+
+    @property
+    def what(self) -> str:
+        """What ran, in words (figure titles)."""
+        if self.is_machine:
+            return f"machine {self.params.source}, node {self.tracked.name}"
+        return f"{self.params.stator} stator, {self.params.bearing} bearing"
+
+    @property
     def revolutions(self) -> int:
         return self.keyphasor.shape[0]
 
