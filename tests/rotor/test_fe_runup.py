@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from importlib.resources import files
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -27,17 +29,29 @@ from commandline import own_lines, run
 # ---- (1) the Jeffcott rotor as a machine, through the command ---------------------------------------------------
 
 
-def test_paper_machine_runup_gives_the_jeffcott_runup(capsys, tmp_path):
+def _with_dynamic_stator(tmp_path) -> Path:
+    """fe-paper-rigid with paper-stator's stator (Table 2) on its rub station."""
+    text = (files("rotorrub.rotor.fe") / "presets" / "fe-paper-rigid.toml").read_text()
+    assert text.count('stator = "rigid"') == 1
+    f = tmp_path / "fe-paper-stator.toml"
+    f.write_text(text.replace('stator = "rigid"', "[rub.stator]\nmass = 10.0\nstiffness = 7.5e6\ndamping = 2100.0"))
+    return f
+
+
+@pytest.mark.parametrize("jeffcott", ["paper-rigid", "paper-stator"])
+def test_paper_machine_runup_gives_the_jeffcott_runup(capsys, tmp_path, jeffcott):
     # 200 -> 260 rad/s at 200 rad/s^2: the rotor starts rubbing at once and the angular acceleration is large
-    # (W'/W^2 = 0.005), so the tangential unbalance and the -a q' terms both count.
+    # (W'/W^2 = 0.005), so the tangential unbalance and the -a q' terms both count; paper-stator adds the
+    # stator's dynamics and weight.
     common = ["--from", "200", "--to", "260", "--rate", "200", "--rtol", "1e-9", "--atol", "1e-11", "--json", "--quiet"]
-    code, stdout, err = run(capsys, "runup", "--preset", "fe-paper-rigid", *common, "--data", str(tmp_path / "fe.nc"))
+    machine = ["--preset", "fe-paper-rigid"] if jeffcott == "paper-rigid" else ["--params", str(_with_dynamic_stator(tmp_path))]
+    code, stdout, err = run(capsys, "runup", *machine, *common, "--data", str(tmp_path / "fe.nc"))
     assert code == 0, err
     fe = json.loads(stdout)
-    code, stdout, err = run(capsys, "runup", "--preset", "paper-rigid", *common)
+    code, stdout, err = run(capsys, "runup", "--preset", jeffcott, *common)
     assert code == 0, err
     jeff = json.loads(stdout)
-    assert fe["machine"] == "preset fe-paper-rigid" and fe["node"] == 1  # the first rub station's node, the disk
+    assert fe["node"] == 1 and "fe-paper" in fe["machine"]  # the first rub station's node, the disk
     assert fe["status"] == jeff["status"] == "ok" and fe["revolutions"] == jeff["revolutions"] > 5
     assert jeff["rub_intervals"] and len(fe["rub_intervals"]) == len(jeff["rub_intervals"])
     peak = jeff["max_amplitude"]

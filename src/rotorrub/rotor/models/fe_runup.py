@@ -125,7 +125,8 @@ def runup_vectors(m, speed_ref: float) -> tuple[np.ndarray, np.ndarray, np.ndarr
         q = parts[k]
         v = fk.pack(R, q["Ak"], q["Ad"], q["Fc"], q["Fs"], q["Fg"], q["g"], q["rubs"], q["films"])
         if k:
-            v[: fk.HEADER] = 0.0  # the layout (sizes, offsets) lives in P0 alone
+            v[: fk.HEADER] = 0.0  # the layout (sizes, offsets) lives in P0 alone; the stator's gravity in P2
+            v[fk.H_G] = q["g"]
         out.append(v)
     return tuple(out)
 
