@@ -164,7 +164,7 @@ def test_machine_file_errors_and_set_errors(tmp_path):
 
 
 def test_parameter_loader_recognises_fe_files():
-    with pytest.raises(ParameterError, match=r"a ROSS rotor file, not a parameter file of the Jeffcott rotor; so far `simulate`, `lyapunov`, `floquet`, `campbell`"):
+    with pytest.raises(ParameterError, match=r"a ROSS rotor file, not a parameter file of the Jeffcott rotor; the commands that take finite-element rotors read it with --params"):
         load_params(DATA / "two_disk.toml")
 
 

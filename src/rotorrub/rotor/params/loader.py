@@ -71,9 +71,9 @@ def _parse(text: str, source: str) -> dict[str, Any]:
     kind = fe_document_kind(doc)
     if kind is not None:
         what = {"ross": "a ROSS rotor file", "machine": "a machine file", "rotorrub": "a finite-element rotor file"}[kind]
-        raise ParameterError(f"{source}: {what}, not a parameter file of the Jeffcott rotor; so far `simulate`, "
-                             "`lyapunov`, `floquet`, `campbell` and `response` take finite-element rotors and machines "
-                             "(read them with rotorrub.rotor.fe.files.load_machine)")
+        raise ParameterError(f"{source}: {what}, not a parameter file of the Jeffcott rotor; the commands "
+                             "that take finite-element rotors read it with --params (docs/guide/own-rotor.md lists "
+                             "them), Python with rotorrub.rotor.fe.files.load_machine")
     return _flatten(doc, source)
 
 
