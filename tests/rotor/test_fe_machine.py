@@ -103,8 +103,7 @@ def test_steady_orbit_below_the_clearance_is_the_linear_response(tmp_path):
 # ---- (c) reduction convergence ----------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("source, speed", [("fe-two-disk-rub", 95.0), ("fe-two-disk-rub", 105.0), ("fe-paper-rigid", 361.0),
-                                           (str(DENSE), 95.0)])
+@pytest.mark.parametrize("source, speed", [("fe-two-disk-rub", 95.0), ("fe-two-disk-rub", 105.0), ("fe-paper-rigid", 361.0)])
 def test_default_cutoff_within_5e4_of_the_full_model(source, speed):
     full = simulate(load_machine(source, {"reduction": "none"}), speed, transient=300, periods=10)
     red = simulate(load_machine(source), speed, transient=300, periods=10)
@@ -112,6 +111,60 @@ def test_default_cutoff_within_5e4_of_the_full_model(source, speed):
     assert full.rub_fraction > 0.5  # rubbing
     assert abs(red.max_relative_radius - full.max_relative_radius) < 5e-4
     assert len(red.state_names) < len(full.state_names) or source == "fe-paper-rigid"
+
+
+def _in_full_coordinates(red, full, y):
+    """The reduced machine's state ``y`` as the full one's (the physical displacements and velocities T Q)."""
+    from rotorrub.rotor.fe.machine_system import machine_matrices
+
+    T = machine_matrices(red, 95.0)["T"]  # the basis does not depend on the speed
+    kept = [int(i) for i in full.nonlinear_rotor.reduction().kept]
+    out = np.empty(2 * len(kept))
+    out[0::2], out[1::2] = (T @ y[0::2])[kept], (T @ y[1::2])[kept]
+    return out
+
+
+# Material damping for the dense mesh: beta = 1e-6 s, a modal damping ratio beta w / 2 of 5e-5 at 95 rad/s, 0.2 % at
+# the first bending mode (~4000 rad/s), 2 % at 40000 rad/s.
+DENSE_DAMPED = {f"element.{i}.beta": "1e-6" for i in range(30)}
+
+
+@pytest.mark.parametrize("damping", [{}, DENSE_DAMPED], ids=["undamped", "damped"])
+def test_default_cutoff_keeps_the_dense_mesh_orbit(damping):
+    """The rub at node 15 of a 30-element mesh (between the disks): the reduced model's settled rubbing orbit, as the
+    full model's initial state, stays the full model's orbit, and max_relative_radius over 5 revolutions from it moves
+    by less than 5e-4. From the same state, not after 300 revolutions from rest each: without material damping the
+    orbit is unstable in the full model (modes above 2e4 rad/s, see the next test), which leaves it after ~100
+    revolutions for another motion no cut-off converges to (docs/guide/own-rotor.md)."""
+    speed = 95.0
+    red, full = load_machine(DENSE, damping), load_machine(DENSE, {"reduction": "none", **damping})
+    settled = simulate(red, speed, transient=60, periods=1, samples_per_period=0).trajectory.y_final
+    a = simulate(red, speed, transient=0, periods=5, y0=settled)
+    b = simulate(full, speed, transient=0, periods=5, y0=_in_full_coordinates(red, full, settled))
+    assert a.status == b.status == "ok" and a.rub_fraction > 0.5
+    assert np.max(np.abs(_columns(a, ["x15", "y15"]) - _columns(b, ["x15", "y15"]))) < 5e-4
+    assert abs(a.max_relative_radius - b.max_relative_radius) < 5e-4
+    assert len(a.state_names) < len(b.state_names)
+
+
+def test_dense_mesh_orbit_is_unstable_through_undamped_modes_above_the_default_cutoff():
+    """Why the long runs disagree: the same rubbing orbit (max_relative_radius to 1e-5) at every cut-off, but without
+    material damping the modes kept above 2e4 rad/s make it unstable (a multiplier outside the unit circle), which the
+    default cut-off's model cannot show; with beta = 1e-6 s it is stable with them, its multipliers those of the default."""
+    from rotorrub.rotor.orbits import rotor_orbit
+
+    def orbit(sets):
+        m = load_machine(DENSE, sets)
+        start = simulate(m, 95.0, transient=50, periods=1, samples_per_period=0).trajectory.y_final
+        o = rotor_orbit(m, 95.0, y0=start)
+        assert o.status == "ok"
+        return o
+
+    default, high = orbit({}), orbit({"cutoff": "40000"})
+    assert default.max_abs < 0.9 and high.max_abs > 1.03
+    assert high.max_relative_radius == pytest.approx(default.max_relative_radius, abs=1e-5)
+    damped_default, damped_high = orbit(DENSE_DAMPED), orbit({"cutoff": "40000", **DENSE_DAMPED})
+    assert damped_high.max_abs < 0.9 and damped_high.max_abs == pytest.approx(damped_default.max_abs, abs=1e-4)
 
 
 @pytest.mark.parametrize("source, node", [("fe-two-disk-rub", 3), (str(DENSE), 15)])
