@@ -20,6 +20,10 @@ are projected on it (a Ritz basis: any basis is valid, the cut-off sets the
 accuracy). With a cut-off above every interior frequency the basis spans
 the whole space and the reduced model is the full one to rounding. Static
 loads on the boundary are represented exactly (the constraint modes).
+What the basis cannot represent is the dynamics of the dropped modes: an
+orbit the reduced model finds stable may be unstable through them (a rubbing
+rotor without material damping, docs/guide/own-rotor.md "The cut-off and its
+convergence"); ``floquet`` at a higher cut-off tells.
 """
 
 from __future__ import annotations
