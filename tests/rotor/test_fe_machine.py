@@ -134,7 +134,7 @@ def test_default_cutoff_keeps_the_dense_mesh_orbit(damping):
     """The rub at node 15 of a 30-element mesh (between the disks): the reduced model's settled rubbing orbit, as the
     full model's initial state, stays the full model's orbit, and max_relative_radius over 5 revolutions from it moves
     by less than 5e-4. From the same state, not after 300 revolutions from rest each: without material damping the
-    orbit is unstable in the full model (modes above 2e4 rad/s, see the next test), which leaves it after ~100
+    orbit is unstable in the full model (modes above 1.3e4 rad/s, the next test), which leaves it after ~190
     revolutions for another motion no cut-off converges to (docs/guide/own-rotor.md)."""
     speed = 95.0
     red, full = load_machine(DENSE, damping), load_machine(DENSE, {"reduction": "none", **damping})
@@ -149,7 +149,7 @@ def test_default_cutoff_keeps_the_dense_mesh_orbit(damping):
 
 def test_dense_mesh_orbit_is_unstable_through_undamped_modes_above_the_default_cutoff():
     """Why the long runs disagree: the same rubbing orbit (max_relative_radius to 1e-5) at every cut-off, but without
-    material damping the modes kept above 2e4 rad/s make it unstable (a multiplier outside the unit circle), which the
+    material damping the modes kept above 1.3e4 rad/s make it unstable (a multiplier outside the unit circle), which the
     default cut-off's model cannot show; with beta = 1e-6 s it is stable with them, its multipliers those of the default."""
     from rotorrub.rotor.orbits import rotor_orbit
 
