@@ -302,6 +302,8 @@ MATRIX += [
     (["runup", "--profile", "runup-long.csv"], "--profile/--samples-per-rev: this run needs"),
     (["runup", "--profile", "runup-long.csv", "--both"], "pass --yes to run it anyway"),
     (["runup", "--profile", "runup-nan.csv"], "--profile: speed nan at row 2"),
+    ([*RUN, "--rate", "5", "--preset", "fe-two-disk-rub", "--node", "5"], "--node: unknown node '5'; the nodes of preset fe-two-disk-rub"),
+    ([*RUN, "--rate", "5", "--node", "1"], "--node: belongs to finite-element machines"),
     (["runup", "--profile", "runup-jump.csv"], "within 1e-320 s at rows 1-2 in 'runup-jump.csv'"),
     (["runup", "--profile", "runup-flat.csv"], "--to: equals from (100 rad/s)"),
     (["runup", "--profile", "runup-nan.csv", "--rate", "5"], "--rate: the CSV profile sets the speeds and times itself"),
