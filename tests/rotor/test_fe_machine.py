@@ -115,7 +115,7 @@ def test_default_cutoff_within_5e4_of_the_full_model(source, speed):
 
 def _in_full_coordinates(red, full, y):
     """The reduced machine's state ``y`` as the full one's (the physical displacements and velocities T Q)."""
-    from rotorrub.rotor.fe.machine_system import machine_matrices
+    from rotorrub.rotor.fe.machine import machine_matrices
 
     T = machine_matrices(red, 95.0)["T"]  # the basis does not depend on the speed
     kept = [int(i) for i in full.nonlinear_rotor.reduction().kept]
@@ -171,7 +171,7 @@ def test_dense_mesh_orbit_is_unstable_through_undamped_modes_above_the_default_c
 def test_reduced_linear_response_converges_with_the_cutoff(source, node):
     """The reduced matrices' synchronous response against part 1's full one: the error falls as the cut-off rises,
     below 2e-5 (relative) at the default cut-off and 200 rad/s, and to rounding with every mode kept."""
-    from rotorrub.rotor.fe.machine_system import machine_matrices
+    from rotorrub.rotor.fe.machine import machine_matrices
 
     def error(cutoff, W=200.0):
         m = load_machine(source, {"cutoff": str(cutoff)})

@@ -2,7 +2,7 @@
 
 The machine's reduced linear part and its nonlinear elements arrive packed
 in the parameter vector ``p`` (:func:`pack`, built by
-:mod:`rotorrub.rotor.fe.machine_system`), so one compiled right-hand side,
+:mod:`rotorrub.rotor.fe.machine`), so one compiled right-hand side,
 Jacobian, event and monitor function serves every machine and is cached on
 disk like the Jeffcott rotor's.
 

@@ -1,7 +1,7 @@
 """The rotor-model interface of a finite-element machine (issue 25): states named by node, rub stations, journals.
 
 A :class:`MachineModel` is a :class:`~.model.RotorModel` whose layout comes
-from a machine (:mod:`rotorrub.rotor.fe.machine_system` builds it; this
+from a machine (:mod:`rotorrub.rotor.fe.machine` builds it; this
 module loads no kernel and knows nothing of finite elements). Stations are
 named by node number (``"3"``: states ``x3, dx3, y3, dy3``), a dynamic
 stator at rub node 3 by ``"s3"`` (``xs3, dxs3, ys3, dys3``); the roles the

@@ -115,7 +115,7 @@ def run_runup(params: Params, spec: RunupSpec, *, progress: Progress = None, nod
     compiled call, at most :data:`~rotorrub.rotor.specs.runup.MAX_STEPS_PER_CALL` trial steps.
 
     ``params`` may be a finite-element machine (:class:`~rotorrub.rotor.fe.machine.Machine`,
-    :mod:`rotorrub.rotor.models.fe_runup`); ``node`` then names the node whose orders are tracked (default its
+    :mod:`rotorrub.rotor.fe.runup`); ``node`` then names the node whose orders are tracked (default its
     first rub station's, :attr:`~rotorrub.rotor.models.model.RotorModel.disk`).
     """
     machine = not isinstance(params, Params)
@@ -133,7 +133,7 @@ def run_runup(params: Params, spec: RunupSpec, *, progress: Progress = None, nod
     y_rotor = initial_state(params, spec.initial)
     start_info: dict = {"settled": False}
     if machine:
-        from ..models.fe_runup import fe_runup_system
+        from ..fe.runup import fe_runup_system
 
         system = fe_runup_system(params, w_ref, profile.block())
         merge = model.merge_accumulators
