@@ -301,12 +301,18 @@ def model_from_options(preset: str | None, params_file: str | None, sets: tuple[
         return params_from_options(preset, params_file, sets)
     from ..rotor.fe.files import load_machine
 
+    return load_fe(load_machine, source, params_file, sets, example="rub.0.friction=0.2")
+
+
+def load_fe(loader, source, params_file: str | None, sets: tuple[str, ...], *, example: str):
+    """``loader(source, overrides)`` (a finite-element rotor or machine), or exit 2 with its error as one line that
+    names the --set or --params it came from."""
     try:
-        overrides = parse_assignments(sets, example="rub.0.friction=0.2")
+        overrides = parse_assignments(sets, example=example)
     except ParameterError as exc:
         fail(str(exc))
     try:
-        return load_machine(source, overrides)
+        return loader(source, overrides)
     except ParameterError as exc:
         msg = str(exc)
         if msg.partition(":")[0] in overrides:

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 
-from pathlib import Path
 
 import click
 
 from ..rotor.specs.linear import CampbellSpec, ResponseSpec
 from ..rotor.params import ParameterError
 from .app import build_spec, check_figure, check_folder, cli, fail, fmt_num, load_kernels, one_line_errors, param_options, params_from_options
-from .app import EXIT_OK, finish, json_option
+from .app import EXIT_OK, fe_source, finish, json_option, load_fe
 
 
 def _speeds(text: str):
@@ -127,36 +126,10 @@ def _check_speed_option(value: float, option: str) -> float:
 # ---- finite-element rotors (issue 24) -------------------------------------------------------------
 
 
-def _fe_source(preset: str | None, params_file: str | None):
-    """The finite-element rotor named by --preset / --params (a preset name or a Path), or None for the Jeffcott rotor."""
-    if preset and params_file:
-        return None  # params_from_options says "give either"
-    from ..rotor.fe.files import is_fe_source, preset_names
-
-    if preset is not None and preset in preset_names():
-        return preset
-    if params_file is not None and params_file.strip() and Path(params_file).expanduser().is_file() and is_fe_source(Path(params_file)):
-        return Path(params_file)
-    return None
-
-
 def _fe_rotor(source, params_file, sets):
     from ..rotor.fe.files import load_rotor
-    from ..rotor.params import parse_assignments
 
-    try:
-        overrides = parse_assignments(sets, example="unbalance.0.magnitude=2e-4")
-    except ParameterError as exc:
-        fail(str(exc))
-    try:
-        return load_rotor(source, overrides)
-    except ParameterError as exc:
-        msg = str(exc)
-        if msg.partition(":")[0] in overrides:
-            fail(f"--set {msg}")
-        if params_file is not None and params_file not in msg:
-            fail(f"--params {params_file}: {msg}")
-        fail(msg)
+    return load_fe(load_rotor, source, params_file, sets, example="unbalance.0.magnitude=2e-4")
 
 
 def _fe_speeds(text: str):
@@ -323,7 +296,7 @@ def campbell(preset, params_file, sets, speeds, out, data, as_json, quiet, table
     """
     if modes_at is not None:
         _check_speed_option(modes_at, "--modes-at")
-    fe = _fe_source(preset, params_file)
+    fe = fe_source(preset, params_file)
     if fe is not None:
         return _fe_campbell(fe, params_file, sets, speeds, out, data, as_json, quiet, table, hopf, modes_out, modes_at, ucs_out, n_modes, full)
     for option, value in (("--modes-out", modes_out), ("--modes-at", modes_at), ("--ucs-out", ucs_out), ("--n-modes", n_modes),
@@ -378,7 +351,7 @@ def response(preset, params_file, sets, speeds, operating, out, data, as_json, q
     `--set r0=0` for the unbalance alone. Amplitudes are major semi-axes of
     the orbits [m]; phase is the lag behind the unbalance [deg].
     """
-    fe = _fe_source(preset, params_file)
+    fe = fe_source(preset, params_file)
     if fe is not None:
         return _fe_response(fe, params_file, sets, speeds, operating, out, data, as_json, quiet)
     p = _common(preset, params_file, sets, out, data)
