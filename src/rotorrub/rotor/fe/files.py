@@ -64,7 +64,8 @@ from ..params.loader import fe_document_kind, is_preset_name
 from ..params.schema import ParameterError
 from .assembly import COEFFICIENTS, Bearing, FERotor, Unbalance, build_rotor
 from .elements import Disk, Material, ShaftElement
-from .machine import NONLINEAR_KEYS, Machine, apply_machine_overrides, is_machine_key, read_machine
+from .machine import (NONLINEAR_KEYS, Machine, apply_machine_overrides, is_machine_key, read_machine, refuse_unknown_keys,
+                      toml_tables)
 
 _PRESETS = "rotorrub.rotor.fe.presets"
 
@@ -150,7 +151,7 @@ def load_machine(source: str | Path, overrides: dict[str, str] | None = None) ->
         shown = str(source)
         doc = _read_toml(Path(source).expanduser(), shown)
     if fe_document_kind(doc) == "machine":
-        machine = read_machine(doc, shown, rotor, _tables(doc, "bearing", shown))
+        machine = read_machine(doc, shown, rotor, toml_tables(doc, "bearing", shown))
     else:
         machine = read_machine({}, shown, rotor, [])
     if machine_sets:
@@ -177,7 +178,7 @@ def _machine(doc: dict, shown: str, folder: Path | None, depth: int):
     unknown = set(doc) - known
     if unknown:
         raise ParameterError(f"{shown}: unknown key {sorted(unknown)[0]!r} in a machine file; known: {', '.join(sorted(known))}")
-    for i, t in enumerate(_tables(doc, "bearing", shown)):
+    for i, t in enumerate(toml_tables(doc, "bearing", shown)):
         if t.get("model") != "oil-film":
             raise ParameterError(f"{shown}: bearing {i}: a machine file's [[bearing]] needs model = \"oil-film\" (linear bearings "
                                  "belong in the rotor file), got model = {t.get('model')!r}")
@@ -225,21 +226,6 @@ def _node(table: dict, where: str, key: str = "node") -> int:
     return v
 
 
-def _tables(doc: dict, key: str, shown: str) -> list[dict]:
-    v = doc.get(key, [])
-    if isinstance(v, dict):
-        v = [v]
-    if not isinstance(v, list) or not all(isinstance(t, dict) for t in v):
-        raise ParameterError(f"{shown}: {key} must be [[{key}]] tables")
-    return v
-
-
-def _unknown(table: dict, known: set[str], where: str) -> None:
-    extra = sorted(set(table) - known)
-    if extra:
-        raise ParameterError(f"{where}: unknown key {extra[0]!r}; known keys: {', '.join(sorted(known))}")
-
-
 def _unbalances(tables, shown: str) -> list[Unbalance]:
     if isinstance(tables, dict):
         tables = [tables]
@@ -248,30 +234,30 @@ def _unbalances(tables, shown: str) -> list[Unbalance]:
         where = f"{shown}: unbalance {i}"
         if not isinstance(t, dict):
             raise ParameterError(f"{shown}: unbalance must be [[unbalance]] tables")
-        _unknown(t, {"node", "magnitude", "phase"}, where)
+        refuse_unknown_keys(t, {"node", "magnitude", "phase"}, where)
         out.append(Unbalance(_node(t, where), _number(t, "magnitude", where, lo=0.0), math.radians(_number(t, "phase", where, 0.0))))
     return out
 
 
 def _own(doc: dict, shown: str):
-    _unknown(doc, {"material", "section", "disk", "bearing", "unbalance", "title"}, shown)
+    refuse_unknown_keys(doc, {"material", "section", "disk", "bearing", "unbalance", "title"}, shown)
     materials: dict[str, Material] = {}
-    for i, t in enumerate(_tables(doc, "material", shown)):
+    for i, t in enumerate(toml_tables(doc, "material", shown)):
         where = f"{shown}: material {i}"
-        _unknown(t, {"name", "rho", "E", "G", "poisson"}, where)
+        refuse_unknown_keys(t, {"name", "rho", "E", "G", "poisson"}, where)
         name = t.get("name")
         if not isinstance(name, str) or not name:
             raise ParameterError(f"{where}: name must be a non-empty string")
         materials[name] = _material(t, where, "G", "poisson")
     elements: list[ShaftElement] = []
     n = 0
-    sections = _tables(doc, "section", shown)
+    sections = toml_tables(doc, "section", shown)
     if not sections:
         raise ParameterError(f"{shown}: no [[section]] tables; a rotor needs at least one shaft section")
     keys = {"material", "length", "elements", "od", "id", "odl", "odr", "idl", "idr", "alpha", "beta", "shear_effects", "rotary_inertia", "gyroscopic"}
     for i, t in enumerate(sections):
         where = f"{shown}: section {i}"
-        _unknown(t, keys, where)
+        refuse_unknown_keys(t, keys, where)
         mat = t.get("material")
         if mat not in materials:
             raise ParameterError(f"{where}: material {mat!r} is not one of the [[material]] names ({', '.join(materials) or 'none given'})")
@@ -299,14 +285,14 @@ def _own(doc: dict, shown: str):
                                          odl + (odr - odl) * s1, materials[mat], alpha, beta, **flags))
             n += 1
     disks = []
-    for i, t in enumerate(_tables(doc, "disk", shown)):
+    for i, t in enumerate(toml_tables(doc, "disk", shown)):
         where = f"{shown}: disk {i}"
-        _unknown(t, {"node", "m", "Id", "Ip"}, where)
+        refuse_unknown_keys(t, {"node", "m", "Id", "Ip"}, where)
         disks.append(Disk(_node(t, where), _number(t, "m", where, lo=0.0), _number(t, "Id", where, 0.0, lo=0.0), _number(t, "Ip", where, 0.0, lo=0.0)))
     bearings = []
-    for i, t in enumerate(_tables(doc, "bearing", shown)):
+    for i, t in enumerate(toml_tables(doc, "bearing", shown)):
         where = f"{shown}: bearing {i}"
-        _unknown(t, {"node", "rigid", "frequency", "name", *COEFFICIENTS}, where)
+        refuse_unknown_keys(t, {"node", "rigid", "frequency", "name", *COEFFICIENTS}, where)
         node = _node(t, where)
         rigid = t.get("rigid", False)
         if not isinstance(rigid, bool):
@@ -386,7 +372,7 @@ def _ross(doc: dict, shown: str):
         if cls == "ShaftElement":
             elements.append(_ross_shaft(table, where))
         elif cls == "DiskElement":
-            _unknown(table, {"n", "m", "Id", "Ip"} | _COSMETIC, where)
+            refuse_unknown_keys(table, {"n", "m", "Id", "Ip"} | _COSMETIC, where)
             disks.append(Disk(_node(table, where, "n"), _number(table, "m", where, lo=0.0), _number(table, "Id", where, lo=0.0), _number(table, "Ip", where, lo=0.0)))
         else:
             bearings.append(_ross_bearing(table, where, tag, seal=cls == "SealElement"))
@@ -398,7 +384,7 @@ def _ross(doc: dict, shown: str):
 def _ross_shaft(t: dict, where: str) -> ShaftElement:
     known = {"L", "idl", "odl", "idr", "odr", "n", "axial_force", "torque", "shear_effects", "rotary_inertia", "gyroscopic",
              "shear_method_calc", "alpha", "beta", "material"} | _COSMETIC
-    _unknown(t, known, where)
+    refuse_unknown_keys(t, known, where)
     for key in ("axial_force", "torque"):
         if _number(t, key, where, 0.0) != 0.0:
             raise ParameterError(f"{where}: {key} = {t[key]!r}: rotorrub does not model axial force or torque (axial and torsional "
@@ -409,7 +395,7 @@ def _ross_shaft(t: dict, where: str) -> ShaftElement:
     mat = t.get("material")
     if not isinstance(mat, dict):
         raise ParameterError(f"{where}: material must be a table [{where.split('[', 1)[1][:-1]}.material] with rho, E, G_s (ROSS's save writes one)")
-    _unknown(mat, {"name", "rho", "E", "G_s", "Poisson", "color"}, f"{where}.material")
+    refuse_unknown_keys(mat, {"name", "rho", "E", "G_s", "Poisson", "color"}, f"{where}.material")
     material = _material(mat, f"{where}.material", "G_s", "Poisson")
     odl = _number(t, "odl", where)
     idl = _number(t, "idl", where)
@@ -426,7 +412,7 @@ def _ross_shaft(t: dict, where: str) -> ShaftElement:
 def _ross_bearing(t: dict, where: str, tag: str, seal: bool = False) -> Bearing:
     # A seal's leakage [kg/s] is information, not dynamics: read past it.
     known = {"n", "frequency", *COEFFICIENTS, *_UNMODELLED_ZERO, "n_link"} | _COSMETIC | ({"seal_leakage"} if seal else set())
-    _unknown(t, known, where)
+    refuse_unknown_keys(t, known, where)
     if "n_link" in t:
         raise ParameterError(f"{where}: n_link = {t['n_link']!r}: bearings linked to a support node are not modelled; ground the bearing")
     for key in _UNMODELLED_ZERO:

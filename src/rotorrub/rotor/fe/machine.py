@@ -271,7 +271,8 @@ def _num(t: dict, key: str, where: str, default: float | None = None, *, positiv
     return v
 
 
-def _list(doc: dict, key: str, shown: str) -> list[dict]:
+def toml_tables(doc: dict, key: str, shown: str) -> list[dict]:
+    """``doc[key]`` as a list of tables (one table alone counts as a list of one; absent: none); else ParameterError."""
     v = doc.get(key, [])
     if isinstance(v, dict):
         v = [v]
@@ -280,7 +281,8 @@ def _list(doc: dict, key: str, shown: str) -> list[dict]:
     return v
 
 
-def _known(t: dict, known: set[str], where: str) -> None:
+def refuse_unknown_keys(t: dict, known: set[str], where: str) -> None:
+    """ParameterError naming the first key of ``t`` outside ``known``, and the known ones."""
     extra = sorted(set(t) - known)
     if extra:
         raise ParameterError(f"{where}: unknown key {extra[0]!r}; known keys: {', '.join(sorted(known))}")
@@ -300,20 +302,20 @@ def _stator(v: Any, where: str) -> Stator | None:
         return None
     if not isinstance(v, dict):
         raise ParameterError(f"{where}: stator must be \"rigid\" or a table {{mass, stiffness, damping}}, got {v!r}")
-    _known(v, {"mass", "stiffness", "damping"}, f"{where}: stator")
+    refuse_unknown_keys(v, {"mass", "stiffness", "damping"}, f"{where}: stator")
     return Stator(_num(v, "mass", f"{where}: stator", positive=True), _num(v, "stiffness", f"{where}: stator", positive=True),
                   _num(v, "damping", f"{where}: stator", 0.0, nonneg=True))
 
 
 def read_rub(t: dict, where: str, rotor: FERotor) -> Rub:
-    _known(t, {"node", "clearance", "stiffness", "friction", "offset_x", "offset_y", "stator"}, where)
+    refuse_unknown_keys(t, {"node", "clearance", "stiffness", "friction", "offset_x", "offset_y", "stator"}, where)
     return Rub(_node(t, where, rotor), _num(t, "clearance", where, positive=True), _num(t, "stiffness", where, positive=True),
                _num(t, "friction", where, 0.0, nonneg=True), _num(t, "offset_x", where, 0.0), _num(t, "offset_y", where, 0.0),
                _stator(t.get("stator", "rigid"), where))
 
 
 def read_film(t: dict, where: str, rotor: FERotor) -> Film:
-    _known(t, {"node", "model", "R", "L", "c", "mu", "mass", "damping", "max_eccentricity"}, where)
+    refuse_unknown_keys(t, {"node", "model", "R", "L", "c", "mu", "mass", "damping", "max_eccentricity"}, where)
     node = _node(t, where, rotor)
     if not any(b.n == node for b in rotor.bearings):
         raise ParameterError(f"{where}: node {node} has no bearing in the rotor file ({rotor.source}); an oil film replaces a "
@@ -329,12 +331,12 @@ def read_film(t: dict, where: str, rotor: FERotor) -> Film:
 def read_machine(doc: dict, shown: str, rotor: FERotor, film_tables: list[dict]) -> Machine:
     """The :class:`Machine` of machine file ``doc`` on ``rotor`` (its unbalances included); ``film_tables``: the
     ``[[bearing]]`` tables of the machine file. ParameterError (one line, naming the field) for bad input."""
-    rubs = tuple(read_rub(t, f"{shown}: rub {i}", rotor) for i, t in enumerate(_list(doc, "rub", shown)))
+    rubs = tuple(read_rub(t, f"{shown}: rub {i}", rotor) for i, t in enumerate(toml_tables(doc, "rub", shown)))
     films = tuple(read_film(t, f"{shown}: bearing {i}", rotor) for i, t in enumerate(film_tables))
     bows = []
-    for i, t in enumerate(_list(doc, "bow", shown)):
+    for i, t in enumerate(toml_tables(doc, "bow", shown)):
         where = f"{shown}: bow {i}"
-        _known(t, {"node", "magnitude", "phase"}, where)
+        refuse_unknown_keys(t, {"node", "magnitude", "phase"}, where)
         bows.append(Bow(_node(t, where, rotor), _num(t, "magnitude", where, nonneg=True), math.radians(_num(t, "phase", where, 0.0))))
     gravity = _num(doc, "gravity", shown, DEFAULT_GRAVITY, nonneg=True)
     reduction = doc.get("reduction", "craig-bampton")
