@@ -137,6 +137,13 @@ MATRIX = [
     ([*BIF, "--settle-tol", "-1"], "--settle-tol:"),
     ([*BIF, "--set", "m2=0"], "--set m2: must be > 0 (lumped journal (bearing) mass [kg])"),
     ([*BIF, "--preset", "nope"], "--preset: unknown preset 'nope'"),
+    (["bifurcation", "--preset", "fe-paper-rigid", "--param", "rub.0.clearance", "--values", "-1e-4:1e-4", "--num", "3",
+      "--speed", "300"], "--values rub.0.clearance: must be > 0, got -0.0001"),
+    (["bifurcation", "--preset", "fe-paper-rigid", "--param", "rub.0.friction", "--values", "0.1:0.2", "--num", "2",
+      "--speed", "300", "--param2", "bearing.9.kxx", "--values2", "1e6:1e7", "--num2", "2"],
+     "--param2: bearing.9.kxx: the rotor has 3 bearings"),
+    (["bifurcation", "--preset", "paper-rigid", "--param", "rub.0.friction", "--values", "0.1:0.2", "--num", "2",
+      "--speed", "300"], "--param: 'rub.0.friction' is a key of a finite-element machine"),
     # ---- classify --------------------------------------------------------------------------------
     ([*CLS, "--lyapunov-periods", "10"], "--lyapunov-periods: must be >= 20 revolutions"),
     ([*CLS, "--param2", "ks", "--values2", "1e6:1e8", "--num2", "3", "--preset", "paper-stator"], "classify needs a one-parameter sweep (no --param2)"),
@@ -144,6 +151,8 @@ MATRIX = [
     (["classify", "--speeds", "1:2:a"], "--speeds: STEP 'a' is not a number"),
     ([*CLS, "--set", "ks=1e8"], "--set ks: unused with stator = rigid"),
     ([*CLS, "--out", "regimes.xyz"], "--out: cannot write a .xyz figure"),
+    (["classify", "--preset", "fe-paper-rigid", "--param", "film.0.mu", "--values", "0:1", "--num", "2", "--speed", "300"],
+     "--values film.0.mu: must be > 0, got 0.0"),
     # ---- design ------------------------------------------------------------------------------------
     (["design", "--speeds", "300:320:10", "--values", "1e6:1e10"], "--num N"),
     ([*DES, "--lyapunov-periods", "5"], "--lyapunov-periods: must be >= 20 revolutions"),

@@ -1,9 +1,11 @@
-"""Speed sweeps (`bifurcation`, `classify`) of finite-element machines (issue 25, item 3).
+"""Sweeps (`bifurcation`, `classify`) of finite-element machines over speed or a value of the machine (issue 25, item 3).
 
 References, each independent of the sweep code on a machine:
 (a) the paper's Jeffcott rotor (the compiled `paper-rigid` model, its own sweep) against the same rotor written as a
     finite-element machine (preset fe-paper-rigid, a different model: Craig-Bampton coordinates, its own kernels),
-    compared in physical units at the same speeds, within the integrator's tolerance;
+    compared in physical units at the same speeds, within the integrator's tolerance; the same for a sweep of the
+    machine's friction (rub.0.friction) against the Jeffcott rotor's (f), and each point of a machine's sweep over
+    one of its values against a single run of the machine loaded with that value (--set);
 (b) an uninterrupted sweep against an interrupted and resumed one (the same blocks, by another path), and a
     resume on another machine refused;
 (c) bad input refused in one line, exit 2.
@@ -80,6 +82,86 @@ def test_machine_sweep_gives_the_jeffcott_rotor_sweep(tmp_path, capsys, command)
     recorded = json.loads(fe.attrs["machine_json"])
     assert recorded == json.loads(json.dumps(load_machine("fe-paper-rigid").describe()))
     assert recorded["rubs"][0]["friction"] == 0.1 and [f["node"] for f in recorded["films"]] == [0, 2]
+
+
+# ---- (a') a machine's own value as the axis: --param rub.0.friction ... -------------------------------------------
+
+
+FRICTIONS = ["--values", "0.05:0.25", "--num", "3", "--speed", "300", "--transient", "100", "--periods", "10", *TIGHT,
+             "--workers", "1", "--quiet"]
+
+
+def test_machine_friction_sweep_gives_the_jeffcott_friction_sweep(tmp_path, capsys):
+    """--param rub.0.friction of fe-paper-rigid against --param f of paper-rigid (the Jeffcott rotor's own friction
+    axis, another model and another override path): the same Poincare samples in physical units at each value; the
+    store records the machine's axis as the Jeffcott rotor's store records its own."""
+    fe_store, jeff_store = tmp_path / "fe.zarr", tmp_path / "jeff.zarr"
+    code, out, err = run(capsys, "bifurcation", "--preset", "fe-paper-rigid", "--param", "rub.0.friction", *FRICTIONS,
+                         "--store", str(fe_store), "--json")
+    assert code == 0, err
+    summary = json.loads(out)
+    assert summary["grid"] == [{"name": "rub.0.friction", "size": 3, "first": 0.05, "last": 0.25, "log": False, "unit": "-"}]
+    code, _, err = run(capsys, "bifurcation", "--preset", "paper-rigid", "--param", "f", *FRICTIONS, "--store", str(jeff_store))
+    assert code == 0, err
+    fe, jeff = xr.open_zarr(fe_store).load(), xr.open_zarr(jeff_store).load()
+    assert (fe.status.values == 0).all() and (jeff.status.values == 0).all()
+    assert fe.poincare.dims[0] == "rub.0.friction" and fe.attrs["swept"] == "rub.0.friction" and jeff.attrs["swept"] == "f"
+    assert list(fe["rub.0.friction"].values) == list(jeff["f"].values) == list(np.linspace(0.05, 0.25, 3))
+    assert fe["rub.0.friction"].attrs == jeff["f"].attrs == {"units": "-", "scale": "linear"}
+    assert fe.attrs["speed"] == jeff.attrs["speed"] == 300.0
+    h = float(jeff.attrs["param_h"])
+    a, b = _physical(fe, FE_STATES, float(fe.attrs["h"])), _physical(jeff, JEFFCOTT_STATES, h)
+    assert np.max(np.abs(a - b)) < 1e-7 * h
+    assert (fe.rub_fraction.values > 0).all()  # friction acts only in contact: every point rubs
+    # the friction changes the motion (the comparison is not of one orbit three times)
+    x = fe.poincare.sel(state="x1").values[:, 0]
+    assert np.min(np.abs(np.diff(x))) > 1e-3
+    # the fingerprint a resume compares holds the axis (a resume with other values is refused, naming the axis)
+    assert json.loads(fe.attrs["sweep_json"])["axes"][0]["name"] == "rub.0.friction"
+    code, _, err = run(capsys, "bifurcation", "--preset", "fe-paper-rigid", "--param", "rub.0.friction", *FRICTIONS,
+                       "--store", str(fe_store), "--resume")
+    assert code == 0, err
+    other = [*FRICTIONS]
+    other[1] = "0.05:0.3"
+    code, _, err = run(capsys, "bifurcation", "--preset", "fe-paper-rigid", "--param", "rub.0.friction", *other,
+                       "--store", str(fe_store), "--resume")
+    lines = own_lines(err)
+    assert code == 2 and len(lines) == 1 and "axes[0].last: store has 0.25, this run 0.3" in lines[0], err
+
+
+def test_each_point_of_a_friction_sweep_is_the_simulate_run_with_that_set(tmp_path, capsys):
+    """Each grid point against `simulate --set rub.0.friction=V` (the machine loaded afresh with the value, one run)."""
+    store = tmp_path / "fe.zarr"
+    code, _, err = run(capsys, "bifurcation", "--preset", "fe-paper-rigid", "--param", "rub.0.friction", *FRICTIONS,
+                       "--store", str(store))
+    assert code == 0, err
+    ds = xr.open_zarr(store).load()
+    for k, value in enumerate(ds["rub.0.friction"].values):
+        data = tmp_path / f"s{k}.nc"
+        code, _, err = run(capsys, "simulate", "--preset", "fe-paper-rigid", "--set", f"rub.0.friction={float(value)!r}",
+                           "--speed", "300", "--transient", "100", "--periods", "10", "--samples-per-period", "16", *TIGHT,
+                           "--data", str(data))
+        assert code == 0, err
+        with xr.open_dataset(data) as single:
+            assert list(single.state.values) == list(ds.state.values)
+            assert np.max(np.abs(single.poincare.values - ds.poincare.values[k])) < 1e-9
+
+
+@pytest.mark.parametrize("key, values", [("bearing.0.kxx", [5e6, 2e7, 8e7]), ("disk.1.m", [1.0, 3.0]),
+                                         ("rub.0.clearance", [1e-5, 2e-5])])
+def test_machine_sweep_over_a_rotor_key_builds_each_point_as_set_does(key, values):
+    """A rotor's key (a bearing coefficient, a disk mass) and a rub's: each point of the sweep equals a simulation of
+    the machine loaded with that --set value (load_machine, the file read again)."""
+    from rotorrub.rotor.simulation import simulate
+
+    m = load_machine("fe-two-disk-rub")
+    ds = sweep(m, key, values, speed=100.0, block=2, executor=Serial(), **FAST)
+    assert (ds.status.values == 0).all() and ds.attrs["swept"] == key
+    for k, v in enumerate(values):
+        single = simulate(load_machine("fe-two-disk-rub", {key: repr(v)}), 100.0, transient=FAST["transient"],
+                          periods=FAST["periods"], samples_per_period=16, solver=FAST["solver"])
+        assert np.max(np.abs(single.poincare - ds.poincare.values[k])) < 1e-9
+    assert not np.allclose(ds.poincare.values[0], ds.poincare.values[-1])  # the key changes the motion
 
 
 # ---- (b) resume ---------------------------------------------------------------------------------------------------
@@ -175,8 +257,24 @@ BAD = [
     (["--set", "rub.0.clearance=0"], "rub.0.clearance: must be > 0"),
     (["--set", "rub.4.friction=0.1"], "the machine has 1 rub entry"),
     (["--set", "film.0.mu=-1"], "film.0.mu: must be > 0"),
-    (["--param", "rub.0.friction", "--values", "0.1:0.2", "--num", "3", "--speed", "300"],
-     "--param: a finite-element machine is swept in speed only so far"),
+    (["--param", "rub.0.clearance", "--values", "0:1e-4", "--num", "3", "--speed", "300"],
+     "--values rub.0.clearance: must be > 0, got 0.0"),
+    (["--param", "rub.0.friction", "--values", "-0.1:0.2", "--num", "3", "--speed", "300"],
+     "--values rub.0.friction: must be >= 0, got -0.1"),
+    (["--param", "film.0.max_eccentricity", "--values", "0.5:1.5", "--num", "3", "--speed", "300"],
+     "--values film.0.max_eccentricity: must lie in (0, 1), got 1.5"),
+    (["--param", "rub.4.friction", "--values", "0.1:0.2", "--num", "3", "--speed", "300"],
+     "--param: rub.4.friction: the machine has 1 rub entry"),
+    (["--param", "rub.0.stator.stiffness", "--values", "1e6:1e7", "--num", "3", "--speed", "300"],
+     "--param: rub.0.stator.stiffness: rub 0 has a rigid stator; give it a stator table"),
+    (["--param", "disk.5.m", "--values", "1:2", "--num", "3", "--speed", "300"], "--param: disk.5.m: the rotor has"),
+    (["--param", "rub.0.frction", "--values", "0.1:0.2", "--num", "3", "--speed", "300"],
+     "--param: 'rub.0.frction' is not a numeric value of a finite-element machine"),
+    (["--param", "f", "--values", "0.1:0.2", "--num", "3", "--speed", "300"],
+     "--param: 'f' is not a numeric value of a finite-element machine"),
+    (["--param", "reduction", "--values", "0:1", "--num", "2", "--speed", "300"],
+     "--param: 'reduction' is not a numeric value"),
+    (["--param", "rub.0.friction", "--values", "0.1:0.2", "--num", "3"], "sweeping 'rub.0.friction' needs a fixed shaft speed"),
 ]
 
 

@@ -163,6 +163,18 @@ def _axes(o: SweepOptions):
     return axis, _axis(o.axis2_suffix, o.param2, o.values2, o.num2, o.log2)
 
 
+def _check_machine_keys(machine, o: SweepOptions) -> None:
+    """A machine's --param/--param2 must be a numeric --set key of a machine (whether this one has the entry, and
+    each value, is for :meth:`~rotorrub.rotor.fe.machine.Machine.replace` to say, as for --set)."""
+    from ..rotor.fe.machine import MACHINE_SET_HELP, axis_unit
+
+    for suffix, key in (("", o.param), (o.axis2_suffix, o.param2)):
+        if key is not None and key != "speed" and axis_unit(key) is None:
+            fail(f"--param{suffix}: {key!r} is not a numeric value of a finite-element machine; sweep one of its numeric --set "
+                 f"keys: {MACHINE_SET_HELP}, or the rotor's disk.I.m|Id|Ip, bearing.I.kxx..cyy, unbalance.I.magnitude|phase, "
+                 "element.I.alpha|beta")
+
+
 def _check_run_options(o: SweepOptions, p) -> bool:
     """The checks of the run options (counts, store, executor); returns whether an existing store is resumed."""
     if o.max_transient < 0:
@@ -190,15 +202,18 @@ def _sweep_spec(o: SweepOptions):
     Returns (spec, resume, estimate): whether an existing store is continued,
     and the size estimate announced before a long run.
     """
-    p = model_from_options(o.preset, o.params_file, o.sets)  # a finite-element machine too (speed sweeps)
+    p = model_from_options(o.preset, o.params_file, o.sets)  # a finite-element machine too
     if o.speeds and o.param:
         fail("give either --speeds or --param/--values, not both (for a map add --param2)")
     if not isinstance(p, Params):
-        swept = [(f"--param{suffix}", key) for suffix, key in (("", o.param), (o.axis2_suffix, o.param2)) if key is not None]
-        if swept:
-            option, key = swept[0]
-            fail(f"{option}: a finite-element machine is swept in speed only so far, got {key!r} (change its value with "
-                 "--set, e.g. --set rub.0.friction=0.2, and sweep --speeds)")
+        _check_machine_keys(p, o)
+    else:
+        from ..rotor.params.schema import NUMERIC_KEYS
+
+        for suffix, key in (("", o.param), (o.axis2_suffix, o.param2)):
+            if key is not None and key != "speed" and key not in NUMERIC_KEYS and "." in key:
+                fail(f"--param{suffix}: {key!r} is a key of a finite-element machine (--preset fe-..., a machine file); "
+                     f"the Jeffcott rotor's are {', '.join(NUMERIC_KEYS)}")
     estimate = _check_size(p, o, "--speeds" if o.speeds else "--values", f"--values{o.axis2_suffix}")
     axis, axis2 = _axes(o)
     transient = _transient(o.transient_text)
@@ -206,14 +221,18 @@ def _sweep_spec(o: SweepOptions):
     from ..dynamics.integrate import Settle
     from ..sweeps.plan import SweepSpec  # import-cheap: the spec validates before the kernels load
 
-    for ax in (axis, axis2):  # the ends of a parameter's range obey its rules
+    for ax in (axis, axis2):  # the ends of a parameter's range obey its rules (a machine's: as --set checks them)
         if ax is not None and ax.name != "speed":
-            option = f"--values{o.axis2_suffix}" if ax is axis2 else "--values"
+            suffix = o.axis2_suffix if ax is axis2 else ""
             for value in (ax.values[0], ax.values[-1]):
                 try:
                     p.replace(**{ax.name: float(value)})
                 except ParameterError as exc:
-                    fail(f"{option} {exc}")
+                    # A value's error quotes it ("got ..."); one without is about the key (an entry the machine lacks).
+                    if isinstance(p, Params):
+                        fail(f"--values{suffix} {exc}")
+                    msg = str(exc) if str(exc).startswith(ax.name) else f"{ax.name} = {float(value):g}: {exc}"
+                    fail(f"--values{suffix} {msg}" if ", got " in msg else f"--param{suffix}: {msg}")
     solver = solver_from_options(o.method, o.rtol, o.atol, o.rk4_steps)
     try:
         settle = Settle(tol=o.settle_tol) if transient == "auto" else None
@@ -347,9 +366,10 @@ def _check_store(store: str | None, resume: bool, overwrite: bool, adopt: bool) 
 def bifurcation(coord, out, amplitude_out, as_json, **options):
     """Bifurcation diagram over speed or any parameter; two parameters make a map.
 
-    A finite-element machine (``--preset fe-...``, ``--params machine.toml``) is swept in speed only; the figures
-    follow its first rub station (the Poincare x of that node, its orbit radius), and the store records the machine
-    (attribute ``machine_json``), so ``--resume`` refuses a store made by another one.
+    A finite-element machine (``--preset fe-...``, ``--params machine.toml``) is swept in speed or in any numeric
+    ``--set`` key of it (``--param rub.0.friction``, ``bearing.0.kxx``, ``film.0.mu``...), each point's machine made
+    as ``--set`` makes it; the figures follow its first rub station (the Poincare x of that node, its orbit radius),
+    and the store records the machine (attribute ``machine_json``), so ``--resume`` refuses a store made by another one.
     """
     o = SweepOptions.from_click(options, coord=coord)
     if o.param2 is not None and amplitude_out:

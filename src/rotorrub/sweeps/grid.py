@@ -1,7 +1,9 @@
 """Sweep axes: which quantity is varied, over which values.
 
 An axis is the shaft ``speed`` [rad/s] or any numeric parameter key of
-:class:`~rotorrub.rotor.params.Params` (SI units), over strictly increasing values.
+:class:`~rotorrub.rotor.params.Params` (SI units), or of a finite-element machine any numeric ``--set`` key
+(``rub.0.friction``, ``bearing.0.kxx``, ``film.0.mu``...: :data:`~rotorrub.rotor.fe.machine.AXIS_UNITS`), over strictly
+increasing values.
 The CLI spellings are ``START:STOP:STEP`` (STOP included when it falls on
 the grid) and ``START:STOP`` with a number of points, linear or logarithmic.
 """
@@ -29,9 +31,10 @@ class Axis:
     log: bool = False
 
     def __post_init__(self) -> None:
-        if self.name != "speed" and self.name not in NUMERIC_KEYS:
+        if self.name != "speed" and self.name not in NUMERIC_KEYS and _machine_unit(self.name) is None:
             raise ParameterError(
-                f"unknown sweep parameter {self.name!r}; sweep 'speed' or one of {', '.join(NUMERIC_KEYS)}"
+                f"unknown sweep parameter {self.name!r}; sweep 'speed' or one of {', '.join(NUMERIC_KEYS)} (a finite-element "
+                "machine: a numeric --set key of it, e.g. rub.0.friction)"
             )
         v = np.asarray(self.values, dtype=np.float64).ravel()
         if v.size == 0:
@@ -52,10 +55,22 @@ class Axis:
 
     @property
     def unit(self) -> str:
-        return "rad/s" if self.name == "speed" else FIELDS[self.name].metadata["unit"]
+        if self.name == "speed":
+            return "rad/s"
+        return FIELDS[self.name].metadata["unit"] if self.name in FIELDS else _machine_unit(self.name)
 
     def describe(self) -> dict:
         return {"name": self.name, "size": self.size, "first": float(self.values[0]), "last": float(self.values[-1]), "log": self.log, "unit": self.unit}
+
+
+def _machine_unit(name: str) -> str | None:
+    """The unit of a finite-element machine's numeric ``--set`` key (``rub.0.friction``: ``-``), None for any other name
+    (imported only then: the Jeffcott rotor's sweeps do not load the machine modules)."""
+    if "." not in name and name not in ("gravity", "cutoff"):
+        return None
+    from ..rotor.fe.machine import axis_unit
+
+    return axis_unit(name)
 
 
 def _number(text: str, option: str, what: str) -> float:

@@ -35,6 +35,7 @@ from ..dynamics.integrate.solvers import Solver
 from ..dynamics.integrate.solvers import describe as describe_solver
 from ..rotor.specs import DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_count, check_lyapunov_periods
 from ..rotor.params import ParameterError, Params, check_speed
+from ..rotor.params.schema import NUMERIC_KEYS
 from .grid import MAX_POINTS, Axis
 from ..rotor.models.model import check_model_params, rotor_model
 
@@ -80,9 +81,10 @@ class SweepSpec:
     samples are not periodic.
 
     ``params`` may also be a finite-element machine
-    (:class:`~rotorrub.rotor.fe.machine.Machine`): it is swept in speed only
-    so far (a machine's values, clearance or friction, are refused as axes),
-    and the store records its whole description
+    (:class:`~rotorrub.rotor.fe.machine.Machine`): swept in speed or in any
+    numeric ``--set`` key of it (``rub.0.friction``, ``bearing.0.kxx``...),
+    each grid point's machine made by :meth:`~rotorrub.rotor.fe.machine.Machine.replace`,
+    the path ``--set`` takes; the store records the base machine's whole description
     (:meth:`~rotorrub.rotor.fe.machine.Machine.describe`), so a resume on
     another machine is refused, naming what differs.
     """
@@ -114,13 +116,11 @@ class SweepSpec:
             if self.speed is None:
                 raise ParameterError(f"speed: sweeping {names[0]!r} needs a fixed shaft speed (--speed, rad/s)")
             object.__setattr__(self, "speed", check_speed(self.speed))
-        machine = not isinstance(self.params, Params)
-        if machine:
-            other = [n for n in names if n != "speed"]
-            if other:
-                raise ParameterError(f"param: a finite-element machine is swept in speed only so far, got {other[0]!r} "
-                                     "(change its value with --set and sweep the speed)")
-        else:
+        if isinstance(self.params, Params):
+            machine_keys = [n for n in names if n != "speed" and n not in NUMERIC_KEYS]
+            if machine_keys:
+                raise ParameterError(f"param: {machine_keys[0]!r} is a finite-element machine's key; the Jeffcott rotor's "
+                                     f"are {', '.join(NUMERIC_KEYS)}")
             self.params.check_used(names, "sweeping it")
         for label, value, low in (("periods", self.periods, 1), ("transient", self.transient, 0), ("lead", self.lead, 0)):
             check_count(label, value, low)

@@ -242,6 +242,12 @@ class Machine:
             },
         }
 
+    def replace(self, **values: float) -> Machine:
+        """This machine with ``values`` (``--set`` keys, e.g. ``{"rub.0.friction": 0.2}``), by the path ``--set`` takes
+        (:func:`override_machine`): what a sweep's grid point is. ParameterError (one line, naming the key) for bad
+        values."""
+        return override_machine(self, {k: repr(float(v)) for k, v in values.items()})
+
     def __getstate__(self) -> dict[str, Any]:
         """Pickled without its cache (the model holds a lambda and mapping proxies; a worker rebuilds it)."""
         state = dict(self.__dict__)
@@ -444,6 +450,41 @@ def apply_machine_overrides(m: Machine, overrides: dict[str, str], rotor: FERoto
     out = Machine(rotor, tuple(rubs), tuple(films), tuple(bows), top.get("gravity", m.gravity), top.get("reduction", m.reduction),
                   top.get("cutoff", m.cutoff), m.keep, m.initial, m.source)
     return check_machine(out)
+
+
+def override_machine(m: Machine, overrides: dict[str, str]) -> Machine:
+    """``m`` with ``--set`` values (the rotor's keys of :mod:`.files` and the machine's, :data:`MACHINE_SET_HELP`), as
+    :func:`.files.load_machine` applies them: the rotor's first, then the machine's on that rotor."""
+    from .files import apply_overrides
+
+    machine_sets = {k: v for k, v in overrides.items() if is_machine_key(k)}
+    rotor_sets = {k: v for k, v in overrides.items() if k not in machine_sets}
+    rotor = apply_overrides(m.rotor, rotor_sets) if rotor_sets else m.rotor
+    return apply_machine_overrides(m, machine_sets, rotor)
+
+
+# Units of the numeric --set keys of a machine (what a sweep axis over one records); TABLE.I.FIELD with I any index.
+AXIS_UNITS = {
+    "gravity": "m/s^2", "cutoff": "rad/s",
+    "rub.clearance": "m", "rub.stiffness": "N/m", "rub.friction": "-", "rub.offset_x": "m", "rub.offset_y": "m",
+    "rub.stator.mass": "kg", "rub.stator.stiffness": "N/m", "rub.stator.damping": "N s/m",
+    "film.R": "m", "film.L": "m", "film.c": "m", "film.mu": "Pa s", "film.mass": "kg", "film.damping": "N s/m",
+    "film.max_eccentricity": "-", "bow.magnitude": "m", "bow.phase": "deg",
+    "unbalance.magnitude": "kg m", "unbalance.phase": "deg", "disk.m": "kg", "disk.Id": "kg m^2", "disk.Ip": "kg m^2",
+    **{f"bearing.{c}": "N/m" if c.startswith("k") else "N s/m" for c in ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")},
+    "element.alpha": "1/s", "element.beta": "s",
+}
+
+
+def axis_unit(key: str) -> str | None:
+    """The unit of machine ``--set`` key ``key`` as a sweep axis (:data:`AXIS_UNITS`), None when it is not a numeric
+    one (``reduction``, ``unbalance.I.node``, an unknown key). Whether the machine has that entry is for
+    :meth:`Machine.replace` to say."""
+    if key in AXIS_UNITS:
+        return AXIS_UNITS[key]
+    table, _, rest = key.partition(".")
+    index, _, fld = rest.partition(".")
+    return AXIS_UNITS.get(f"{table}.{fld}") if index.isdigit() else None
 
 
 # ---- the machine's model: state layout, reduced matrices, compiled system ----------------------------------
