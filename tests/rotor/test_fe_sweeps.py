@@ -127,6 +127,14 @@ def test_machine_friction_sweep_gives_the_jeffcott_friction_sweep(tmp_path, caps
                        "--store", str(fe_store), "--resume")
     lines = own_lines(err)
     assert code == 2 and len(lines) == 1 and "axes[0].last: store has 0.25, this run 0.3" in lines[0], err
+    # classify continues the store (its Poincare samples kept): the table reads the friction as given
+    code, out, err = run(capsys, "classify", "--preset", "fe-paper-rigid", "--param", "rub.0.friction", *FRICTIONS,
+                         "--store", str(fe_store))
+    assert code == 0, err
+    code, jeff_table, err = run(capsys, "classify", "--preset", "paper-rigid", "--param", "f", *FRICTIONS,
+                                "--store", str(jeff_store))
+    assert code == 0, err
+    assert out == jeff_table and out.startswith("0.05") and out.splitlines()[-1].split()[0].endswith("0.25"), out
 
 
 def test_each_point_of_a_friction_sweep_is_the_simulate_run_with_that_set(tmp_path, capsys):
@@ -205,6 +213,20 @@ def test_interrupted_machine_sweep_resumes_to_the_uninterrupted_store(tmp_path):
     other = load_machine("fe-two-disk-rub", {"rub.0.friction": "0.2"})
     with pytest.raises(StoreError, match=r"parameters\.rubs\[0\]\.friction: store has 0\.1, this run 0\.2"):
         sweep(other, "speed", speeds, block=2, store=part, resume=True, executor=Serial(), **FAST)
+
+
+def test_interrupted_sweep_of_a_machine_value_resumes_to_the_uninterrupted_store(tmp_path):
+    m = load_machine("fe-two-disk-rub")
+    values = np.array([0.0, 0.05, 0.1, 0.15])
+    full, part = tmp_path / "full.zarr", tmp_path / "part.zarr"
+    sweep(m, "rub.0.friction", values, speed=100.0, block=2, store=full, executor=Serial(), **FAST)
+    with pytest.raises(KeyboardInterrupt):
+        sweep(m, "rub.0.friction", values, speed=100.0, block=2, store=part, executor=StopAfter(1), **FAST)
+    spec = SweepSpec(params=load_machine("fe-two-disk-rub"), axis=Axis("rub.0.friction", values), speed=100.0, block=2, **FAST)
+    assert run_sweep(spec, part, resume=True, executor=Serial()).computed_points == 2
+    a, b = xr.open_zarr(part, consolidated=False).load(), xr.open_zarr(full, consolidated=False).load()
+    xr.testing.assert_identical(a, b)
+    assert (a.status.values == 0).all() and a.attrs["swept"] == "rub.0.friction"
 
 
 def test_machine_sweep_on_dask_equals_the_serial_one():

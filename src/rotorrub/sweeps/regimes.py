@@ -58,8 +58,9 @@ def regime_table(records: list[dict], name: str = "speed", unit: str = "rad/s") 
     for i in range(1, len(records) + 1):
         if i == len(records) or _label(records[i]) != _label(records[start]):
             a, b = records[start][name], records[i - 1][name]
-            span = f"{a:.1f}-{b:.1f}" if i - 1 > start else f"{a:.1f}"
-            lines.append(f"{span} {unit}  {_label(records[start])}")
+            fmt = ".1f" if name == "speed" else ".4g"  # a friction 0.05 or a stiffness 7.5e6 read as given
+            span = f"{a:{fmt}}-{b:{fmt}}" if i - 1 > start else f"{a:{fmt}}"
+            lines.append(f"{span}{'' if unit in ('', '-') else ' ' + unit}  {_label(records[start])}")
             start = i
     return lines
 
