@@ -160,6 +160,9 @@ MATRIX = [
     ([*DES, "--workers", "0"], "--workers: must be an integer >= 1"),
     ([*DES, "--set", "h=-1"], "--set h: must be > 0"),
     (["design", "--values", "1e6:1e8", "--num", "2"], "Missing option '--speeds'"),
+    ([*DES, "--preset", "fe-paper-rigid"], "--param: preset fe-paper-rigid has a rigid stator at its first rub station"),
+    ([*DES, "--preset", "fe-paper-rigid", "--param", "film.0.max_eccentricity"],
+     "--values film.0.max_eccentricity: must lie in (0, 1), got 1000000.0"),
     # ---- plot ---------------------------------------------------------------------------------------
     (["plot", "nosuch.zarr", "--out", "x.png"], "store 'nosuch.zarr' does not exist"),
     (["plot", "empty-folder", "--out", "x.png"], "empty-folder: "),

@@ -127,7 +127,7 @@ def _bad(tmp_path, old, new, name="two_disk"):
     (lambda t: ["bifurcation", "--params", str(DATA / "two_disk.toml"), "--param", "rub.0.friction", "--values", "0.1:0.2",
                 "--num", "2", "--speed", "300"], "--param: rub.0.friction: the machine has 0 rub entries"),
     (lambda t: ["design", "--params", str(DATA / "two_disk.toml"), "--speeds", "300:400:50", "--values", "1:2", "--num", "2"],
-     "is a finite-element rotor or machine; this command takes the Jeffcott rotor only"),
+     "has no rub station, so the default design parameter rub.0.stator.stiffness has nothing to vary"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "-10:100:10"], "--speeds: -10 rad/s is negative; give speeds >= 0"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--n-modes", "0"], "--n-modes: must be an integer >= 1"),
     (lambda t: ["campbell", "--speeds", "100:200:10", "--full"], "--full: only for a finite-element rotor"),

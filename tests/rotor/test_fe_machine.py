@@ -342,13 +342,15 @@ def test_bad_input_to_lyapunov_and_floquet_on_a_machine(capsys, command, args, m
 
 
 @pytest.mark.parametrize("args", [
-    ["design", "--speeds", "300:400:3", "--param", "ks", "--values", "1e7,2e7"],
+    ["design", "--speeds", "300:400:3", "--param", "ks", "--values", "1e7:2e7", "--num", "2"],
 ])
 @pytest.mark.parametrize("source", [["--params", str(DENSE)], ["--preset", "fe-paper-rigid"]])
-def test_commands_without_machines_refuse_them_in_one_line(capsys, args, source):
+def test_a_jeffcott_key_on_a_machine_is_refused_in_one_line(capsys, args, source):
+    """design takes machines since issue 25 item 3; the Jeffcott rotor's ks is not a machine's key (its stator's
+    stiffness is rub.0.stator.stiffness)."""
     code, stdout, err = run(capsys, *args, *source)
     lines = own_lines(err)
-    assert code == 2 and len(lines) == 1 and "finite-element rotor or machine" in lines[0] and args[0] in lines[0], err
+    assert code == 2 and len(lines) == 1 and "--param: 'ks' is not a numeric value of a finite-element machine" in lines[0], err
 
 
 # ---- lyapunov and floquet on a machine -------------------------------------------------------------------------

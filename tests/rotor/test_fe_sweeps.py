@@ -172,6 +172,45 @@ def test_machine_sweep_over_a_rotor_key_builds_each_point_as_set_does(key, value
     assert not np.allclose(ds.poincare.values[0], ds.poincare.values[-1])  # the key changes the motion
 
 
+def _with_dynamic_stator(tmp_path):
+    """fe-paper-rigid with paper-stator's stator (Table 2) on its rub station (as tests/rotor/test_fe_runup.py)."""
+    from importlib.resources import files
+
+    text = (files("rotorrub.rotor.fe") / "presets" / "fe-paper-rigid.toml").read_text()
+    assert text.count('stator = "rigid"') == 1
+    f = tmp_path / "fe-paper-stator.toml"
+    f.write_text(text.replace('stator = "rigid"', "[rub.stator]\nmass = 10.0\nstiffness = 7.5e6\ndamping = 2100.0"))
+    return f
+
+
+def test_machine_design_gives_the_jeffcott_design(tmp_path, capsys):
+    """`design` on the paper's machine with a dynamic stator, over its default rub.0.stator.stiffness, against `design`
+    on paper-stator over ks: the same map's Poincare samples (stator states too) in physical units, the same answer."""
+    common = ["--speeds", "250:370:60", "--values", "5e6:2e7", "--num", "2", "--transient", "100", "--periods", "10",
+              "--lyapunov-periods", "20", *TIGHT, "--workers", "1", "--quiet", "--json"]
+    fe_store, jeff_store = tmp_path / "fe.zarr", tmp_path / "jeff.zarr"
+    code, out, err = run(capsys, "design", "--params", str(_with_dynamic_stator(tmp_path)), *common, "--store", str(fe_store))
+    assert code == 0, err
+    fe_out = json.loads(out)
+    code, out, err = run(capsys, "design", "--preset", "paper-stator", *common, "--store", str(jeff_store))
+    assert code == 0, err
+    jeff_out = json.loads(out)
+    assert [{("ks" if k == "rub.0.stator.stiffness" else k): v for k, v in c.items()} for c in fe_out["by_value"]] \
+        == jeff_out["by_value"]
+    assert fe_out["answer"].replace("rub.0.stator.stiffness", "ks") == jeff_out["answer"]
+    fe, jeff = xr.open_zarr(fe_store).load(), xr.open_zarr(jeff_store).load()
+    assert fe.poincare.dims[:2] == ("speed", "rub.0.stator.stiffness") and fe["rub.0.stator.stiffness"].attrs["units"] == "N/m"
+    assert (fe.status.values == 0).all() and (jeff.status.values == 0).all()
+    h = float(jeff.attrs["param_h"])
+    a = _physical(fe, FE_STATES + ["xs1", "dxs1", "ys1", "dys1"], float(fe.attrs["h"]))
+    b = _physical(jeff, JEFFCOTT_STATES + ["xs", "dxs", "ys", "dys"], h)
+    assert np.max(np.abs(a - b)) < 1e-7 * h
+    assert (fe.regime.values == jeff.regime.values).all() and (fe.rub_fraction.values > 0).all()
+    # the stator's stiffness changes the motion at every speed (the comparison is not of one machine twice)
+    xs = np.abs(fe.poincare.sel(state="xs1").values).max(axis=-1)
+    assert np.min(np.abs(xs[:, 1] - xs[:, 0])) > 1e-3, xs
+
+
 # ---- (b) resume ---------------------------------------------------------------------------------------------------
 
 
@@ -305,6 +344,20 @@ BAD = [
 def test_bad_machine_sweeps_are_one_line_exit_2(capsys, command, args, needle):
     base = [] if "--param" in args else ["--speeds", "300:400:50"]
     code, _, err = run(capsys, command, "--preset", "fe-paper-rigid", *base, *args, "--quiet")
+    lines = own_lines(err)
+    assert code == 2 and len(lines) == 1 and needle in lines[0], err
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["--preset", "fe-paper-rigid"], "--param: preset fe-paper-rigid has a rigid stator at its first rub station, so the "
+                                     "default design parameter rub.0.stator.stiffness has nothing to vary; give that [[rub]]"),
+    (["--preset", "fe-two-disk"], "--param: preset fe-two-disk has no rub station"),
+    (["--preset", "fe-paper-rigid", "--param", "rub.0.stator.stiffness"], "--param: rub.0.stator.stiffness: rub 0 has a rigid stator"),
+    (["--preset", "fe-paper-rigid", "--param", "rub.0.stiffness", "--values", "-1:1e7"], "--values rub.0.stiffness: must be > 0, got -1.0"),
+    (["--preset", "fe-paper-rigid", "--param", "ks"], "--param: 'ks' is not a numeric value of a finite-element machine"),
+])
+def test_bad_machine_design_is_one_line_exit_2(capsys, args, needle):
+    code, _, err = run(capsys, "design", "--speeds", "300:360:30", "--values", "5e6:1e7", "--num", "2", *args, "--quiet")
     lines = own_lines(err)
     assert code == 2 and len(lines) == 1 and needle in lines[0], err
 

@@ -278,7 +278,7 @@ def fe_source(preset: str | None, params_file: str | None):
     return None
 
 
-FE_COMMANDS = ("simulate", "lyapunov", "floquet", "continue", "bifurcation", "classify", "basins", "campbell",
+FE_COMMANDS = ("simulate", "lyapunov", "floquet", "continue", "bifurcation", "classify", "design", "basins", "campbell",
                "response", "runup")  # those that take finite-element rotors
 
 

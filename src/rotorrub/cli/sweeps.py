@@ -11,7 +11,7 @@ import click
 from ..rotor.specs import CLASSIFY_LYAPUNOV_PERIODS, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods, default_solver
 from ..rotor.params import ParameterError, Params
 from .app import SWEEP_EXIT_HELP, announce_long, as_option, check_budget, check_figure, cli, fail, load_kernels, one_line_errors, param_options, solver_from_options, solver_options
-from .app import EXIT_OK, INVOCATION, check_workers_option, emit_json, fe_source, finish, json_option, model_from_options, refuse_machine
+from .app import EXIT_OK, INVOCATION, check_workers_option, emit_json, fe_source, finish, json_option, model_from_options
 from ..rotor.models.model import rotor_model
 
 
@@ -467,10 +467,24 @@ def plot(store, out, kind, coord, by_regime):
     click.echo(f"figure: {out}")
 
 
+def _machine_design_default(preset, params_file, sets) -> str:
+    """``rub.0.stator.stiffness``, the machine's counterpart of the Jeffcott rotor's ks; refused in one line when its first
+    rub has no stator with dynamics (or it has no rub), naming the fix."""
+    machine = model_from_options(preset, params_file, sets)
+    if not machine.rubs or machine.rubs[0].stator is None:
+        what, fix = (("has no rub station", "add a [[rub]] with a stator table [rub.stator] (mass, stiffness, damping) to "
+                      "the machine file") if not machine.rubs else
+                     ("has a rigid stator at its first rub station", "give that [[rub]] a stator table [rub.stator] (mass, "
+                      "stiffness, damping) in the machine file, or name the parameter, e.g. --param rub.0.stiffness"))
+        fail(f"--param: {machine.source} {what}, so the default design parameter rub.0.stator.stiffness has nothing to "
+             f"vary; {fix}")
+    return "rub.0.stator.stiffness"
+
+
 @cli.command(epilog=SWEEP_EXIT_HELP)
 @param_options
 @click.option("--speeds", metavar="START:STOP:STEP", required=True, help="Speed range [rad/s].")
-@click.option("--param", metavar="KEY", default="ks", show_default=True, help="The design parameter (SI units).")
+@click.option("--param", metavar="KEY", help="The design parameter (SI units).  [default: ks; a machine: rub.0.stator.stiffness]")
 @click.option("--values", metavar="START:STOP", required=True, help="Its range (with --num; or START:STOP:STEP).")
 @click.option("--num", type=int, help="Number of --values points.")
 @click.option("--log", is_flag=True, help="Space --values logarithmically.")
@@ -494,10 +508,13 @@ def design(preset, params_file, sets, speeds, param, values, num, log, transient
     """Which value of a design parameter (default the stator stiffness ks) keeps a speed range free of chaos?
 
     Classifies every (speed, value) point of the map and says for which
-    values no speed is chaotic.
+    values no speed is chaotic. On a finite-element machine the parameter is
+    any numeric --set key of it, by default its first rub's stator stiffness
+    ``rub.0.stator.stiffness`` (a stator with dynamics: a stator table in the
+    machine file).
     """
-    if (machine := fe_source(preset, params_file)) is not None:
-        refuse_machine(machine)  # a machine's design values (clearance, friction ...) are not swept so far
+    if param is None:
+        param = "ks" if fe_source(preset, params_file) is None else _machine_design_default(preset, params_file, sets)
     try:
         check_lyapunov_periods(lyapunov_periods)
     except ParameterError as exc:
