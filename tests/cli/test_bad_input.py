@@ -142,6 +142,8 @@ MATRIX = [
     (["bifurcation", "--preset", "fe-paper-rigid", "--param", "rub.0.friction", "--values", "0.1:0.2", "--num", "2",
       "--speed", "300", "--param2", "bearing.9.kxx", "--values2", "1e6:1e7", "--num2", "2"],
      "--param2: bearing.9.kxx: the rotor has 3 bearings"),
+    (["bifurcation", "--preset", "fe-two-disk-rub", "--param", "cutoff", "--values", "3000:10000", "--num", "3", "--speed",
+      "100"], "--values cutoff = 3000: the machine has 28 states there, not its 36"),
     (["bifurcation", "--preset", "paper-rigid", "--param", "rub.0.friction", "--values", "0.1:0.2", "--num", "2",
       "--speed", "300"], "--param: 'rub.0.friction' is a key of a finite-element machine"),
     # ---- classify --------------------------------------------------------------------------------

@@ -211,6 +211,18 @@ def test_machine_design_gives_the_jeffcott_design(tmp_path, capsys):
     assert np.min(np.abs(xs[:, 1] - xs[:, 0])) > 1e-3, xs
 
 
+def test_a_value_that_changes_the_machines_states_is_refused_naming_the_point():
+    """A lower cut-off keeps fewer modes (28 states instead of 36 on fe-two-disk-rub): one store layout cannot hold
+    both, so the spec refuses the sweep before any point runs, naming the first such value."""
+    from rotorrub.dynamics.errors import ParameterError
+
+    m = load_machine("fe-two-disk-rub")
+    assert len(rotor_model(m).states) == 36 and len(rotor_model(m.replace(cutoff=3000.0)).states) == 28
+    with pytest.raises(ParameterError, match=r"^cutoff = 3000: the machine has 28 states there, not its 36"):
+        SweepSpec(params=m, axis=Axis("cutoff", np.array([3000.0, 10000.0])), speed=100.0, **FAST)
+    SweepSpec(params=m, axis=Axis("cutoff", np.array([9000.0, 10000.0])), speed=100.0, **FAST)  # the same modes: taken
+
+
 # ---- (b) resume ---------------------------------------------------------------------------------------------------
 
 

@@ -243,7 +243,10 @@ def _sweep_spec(o: SweepOptions):
                          periods=o.periods, transient=o.max_transient if transient == "auto" else transient,
                          settle=settle, block=o.block, lyapunov_periods=o.lyapunov_periods)
     except ParameterError as exc:
-        fail(as_option(exc, SWEEP_OPTIONS))
+        msg = as_option(exc, SWEEP_OPTIONS)
+        if not isinstance(p, Params) and msg.startswith(f"{axis.name} = "):  # a grid point's machine (its states)
+            msg = f"--values {msg}"
+        fail(msg)
     return spec, resume, estimate
 
 

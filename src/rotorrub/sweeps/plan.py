@@ -138,6 +138,27 @@ class SweepSpec:
             if ax.name != "speed":
                 for v in (ax.values[0], ax.values[-1]):
                     self.params.replace(**{ax.name: float(v)})
+        if not isinstance(self.params, Params):
+            self._check_machine_states()
+
+    def _check_machine_states(self) -> None:
+        """Every grid point's machine must have the base machine's states (one store layout, one continued state):
+        a value that changes the modes the reduction keeps (``cutoff``, a disk's mass moving a mode across the
+        cut-off) is refused, naming the first such point."""
+        swept = [ax for ax in self.axes if ax.name != "speed"]
+        if not swept:
+            return
+        base = rotor_model(self.params).states
+        grids = [[(ax.name, float(v)) for v in ax.values] for ax in swept]
+        combos = [[a] for a in grids[0]] if len(grids) == 1 else [[a, b] for a in grids[0] for b in grids[1]]
+        for combo in combos:
+            states = rotor_model(self.params.replace(**dict(combo))).states
+            if states != base:
+                at = ", ".join(f"{k} = {v:g}" for k, v in combo)
+                raise ParameterError(
+                    f"{at}: the machine has {len(states)} states there, not its {len(base)} (its reduction keeps other "
+                    "modes); a sweep keeps one state layout: sweep a range that keeps the same modes, or set "
+                    "reduction = none (every degree of freedom)")
 
     # ---- shape ---------------------------------------------------------
     @property
