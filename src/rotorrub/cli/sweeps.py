@@ -54,7 +54,7 @@ def _sweep_options(f):
     """Options shared by `bifurcation` and `classify`."""
     options = [
         click.option("--speeds", metavar="START:STOP:STEP", help="Sweep the shaft speed [rad/s]; STOP is included when on the grid."),
-        click.option("--param", metavar="KEY", help="Sweep this parameter instead (SI units), at a fixed --speed."),
+        click.option("--param", metavar="KEY", help="Sweep this parameter instead (SI units), at a fixed --speed (a machine: a --set key, e.g. rub.0.friction)."),
         click.option("--values", metavar="START:STOP", help="Range of --param (with --num; or START:STOP:STEP)."),
         click.option("--num", type=int, help="Number of --values points."),
         click.option("--log", is_flag=True, help="Space --values logarithmically."),

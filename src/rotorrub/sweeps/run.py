@@ -264,7 +264,8 @@ def sweep(
     progress: Progress = None,
     lyapunov_periods: int = 0,
 ) -> xr.Dataset:
-    """Sweep ``name`` (``"speed"`` [rad/s] or a parameter key, SI) over ``values``.
+    """Sweep ``name`` (``"speed"`` [rad/s] or a parameter key, SI; of a finite-element machine a numeric ``--set``
+    key, e.g. ``"rub.0.friction"``) over ``values``.
 
     >>> ds = rotorrub.sweep(p, "speed", np.arange(100, 1001, 1.0), store="bif.zarr")
     >>> ds.poincare.sel(state="x1")            # (speed, sample)

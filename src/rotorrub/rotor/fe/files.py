@@ -55,7 +55,6 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -65,6 +64,7 @@ from ..params.schema import ParameterError
 from .assembly import COEFFICIENTS, Bearing, FERotor, Unbalance, build_rotor
 from .elements import Disk, Material, ShaftElement
 from .machine import NONLINEAR_KEYS, Machine, apply_machine_overrides, is_machine_key, read_machine
+from .overrides import apply_overrides
 
 _PRESETS = "rotorrub.rotor.fe.presets"
 
@@ -436,44 +436,3 @@ def _ross_bearing(t: dict, where: str, tag: str, seal: bool = False) -> Bearing:
             raise ParameterError(f"{where}: {key} = {list(v)!r}: rotorrub does not model {what}; set it to 0")
     coeffs, freq = _coefficients(t, where, defaults_yy=True)
     return Bearing(_node(t, where, "n"), coeffs, freq, "ross", name=tag)
-
-
-# --- --set on a rotor --------------------------------------------------------------------------------
-
-_SETTABLE = {
-    "unbalance": ("node", "magnitude", "phase"),
-    "disk": ("m", "Id", "Ip"),
-    "bearing": COEFFICIENTS,
-    "element": ("alpha", "beta"),
-}
-
-
-def apply_overrides(rotor: FERotor, overrides: dict[str, str]) -> FERotor:
-    """``rotor`` with ``--set`` values (module docs); each key ``TABLE.INDEX.FIELD``, refused in one line when unknown."""
-    parts = {"unbalance": list(rotor.unbalances), "disk": list(rotor.disks), "bearing": list(rotor.bearings), "element": list(rotor.elements)}
-    for key, raw in overrides.items():
-        table, _, rest = key.partition(".")
-        index, _, field = rest.partition(".")
-        if table not in _SETTABLE or not index.isdigit() or field not in _SETTABLE[table]:
-            raise ParameterError(f"{key}: unknown key for a finite-element rotor; give TABLE.INDEX.FIELD, e.g. unbalance.0.magnitude=2e-4 "
-                                 f"({'; '.join(f'{t}.I.' + '|'.join(f) for t, f in _SETTABLE.items())})")
-        items = parts[table]
-        i = int(index)
-        if i >= len(items):
-            raise ParameterError(f"{key}: the rotor has {len(items)} {table}{'s' if len(items) != 1 else ''} (indices 0..{len(items) - 1})")
-        try:
-            value = float(raw) if field != "node" else int(raw)
-        except ValueError:
-            raise ParameterError(f"{key}: {raw!r} is not a {'node number' if field == 'node' else 'number'}") from None
-        if field != "node" and not math.isfinite(value):
-            raise ParameterError(f"{key}: must be finite, got {raw!r}")
-        obj = items[i]
-        if table == "unbalance":
-            items[i] = replace(obj, **{field: math.radians(value) if field == "phase" else value})
-        elif table == "bearing":
-            if obj.rigid:
-                raise ParameterError(f"{key}: bearing {i} is rigid; it has no coefficients")
-            items[i] = replace(obj, coefficients={**obj.coefficients, field: (value,) * (len(obj.frequency) if obj.frequency else 1)}, _splines={})
-        else:
-            items[i] = replace(obj, **{field: value})
-    return build_rotor(parts["element"], parts["disk"], parts["bearing"], parts["unbalance"], source=rotor.source)

@@ -81,6 +81,7 @@ from ..models.model import BEARING, DISK, POSITION_UNIT, STATOR, VELOCITY_UNIT, 
 from ..params.schema import ParameterError, check_speed
 from .assembly import DOF_NAMES, Bearing, FERotor, build_rotor, reduced
 from .elements import Disk
+from .overrides import apply_overrides
 from .reduce import Basis, craig_bampton, identity
 
 DEFAULT_GRAVITY = 9.81  # m/s^2
@@ -399,7 +400,7 @@ MACHINE_SET_HELP = ("gravity, reduction (craig-bampton|none), cutoff [rad/s], ru
 
 
 def is_machine_key(key: str) -> bool:
-    """Whether ``--set key`` addresses the machine's nonlinear part (else the rotor's, :func:`.files.apply_overrides`)."""
+    """Whether ``--set key`` addresses the machine's nonlinear part (else the rotor's, :func:`.overrides.apply_overrides`)."""
     return key in ("gravity", "reduction", "cutoff") or key.split(".", 1)[0] in ("rub", "film", "bow")
 
 
@@ -453,10 +454,8 @@ def apply_machine_overrides(m: Machine, overrides: dict[str, str], rotor: FERoto
 
 
 def override_machine(m: Machine, overrides: dict[str, str]) -> Machine:
-    """``m`` with ``--set`` values (the rotor's keys of :mod:`.files` and the machine's, :data:`MACHINE_SET_HELP`), as
+    """``m`` with ``--set`` values (the rotor's keys, :mod:`.overrides`, and the machine's, :data:`MACHINE_SET_HELP`), as
     :func:`.files.load_machine` applies them: the rotor's first, then the machine's on that rotor."""
-    from .files import apply_overrides
-
     machine_sets = {k: v for k, v in overrides.items() if is_machine_key(k)}
     rotor_sets = {k: v for k, v in overrides.items() if k not in machine_sets}
     rotor = apply_overrides(m.rotor, rotor_sets) if rotor_sets else m.rotor
