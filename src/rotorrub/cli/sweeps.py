@@ -11,7 +11,7 @@ import click
 from ..rotor.specs import CLASSIFY_LYAPUNOV_PERIODS, DEFAULT_MAX_TRANSIENT, DEFAULT_PERIODS, check_lyapunov_periods, default_solver
 from ..rotor.params import ParameterError, Params
 from .app import SWEEP_EXIT_HELP, announce_long, as_option, check_budget, check_figure, cli, fail, load_kernels, one_line_errors, param_options, solver_from_options, solver_options
-from .app import EXIT_OK, INVOCATION, check_workers_option, emit_json, fe_source, finish, json_option, model_from_options, refuse_machine
+from .app import EXIT_OK, INVOCATION, check_workers_option, emit_json, fe_source, finish, json_option, model_from_options
 from ..rotor.models.model import rotor_model
 
 
@@ -54,7 +54,7 @@ def _sweep_options(f):
     """Options shared by `bifurcation` and `classify`."""
     options = [
         click.option("--speeds", metavar="START:STOP:STEP", help="Sweep the shaft speed [rad/s]; STOP is included when on the grid."),
-        click.option("--param", metavar="KEY", help="Sweep this parameter instead (SI units), at a fixed --speed."),
+        click.option("--param", metavar="KEY", help="Sweep this parameter instead (SI units), at a fixed --speed (a machine: a --set key, e.g. rub.0.friction)."),
         click.option("--values", metavar="START:STOP", help="Range of --param (with --num; or START:STOP:STEP)."),
         click.option("--num", type=int, help="Number of --values points."),
         click.option("--log", is_flag=True, help="Space --values logarithmically."),
@@ -163,6 +163,18 @@ def _axes(o: SweepOptions):
     return axis, _axis(o.axis2_suffix, o.param2, o.values2, o.num2, o.log2)
 
 
+def _check_machine_keys(machine, o: SweepOptions) -> None:
+    """A machine's --param/--param2 must be a numeric --set key of a machine (whether this one has the entry, and
+    each value, is for :meth:`~rotorrub.rotor.fe.machine.Machine.replace` to say, as for --set)."""
+    from ..rotor.fe.machine import MACHINE_SET_HELP, axis_unit
+
+    for suffix, key in (("", o.param), (o.axis2_suffix, o.param2)):
+        if key is not None and key != "speed" and axis_unit(key) is None:
+            fail(f"--param{suffix}: {key!r} is not a numeric value of a finite-element machine; sweep one of its numeric --set "
+                 f"keys: {MACHINE_SET_HELP}, or the rotor's disk.I.m|Id|Ip, bearing.I.kxx..cyy, unbalance.I.magnitude|phase, "
+                 "element.I.alpha|beta")
+
+
 def _check_run_options(o: SweepOptions, p) -> bool:
     """The checks of the run options (counts, store, executor); returns whether an existing store is resumed."""
     if o.max_transient < 0:
@@ -190,15 +202,18 @@ def _sweep_spec(o: SweepOptions):
     Returns (spec, resume, estimate): whether an existing store is continued,
     and the size estimate announced before a long run.
     """
-    p = model_from_options(o.preset, o.params_file, o.sets)  # a finite-element machine too (speed sweeps)
+    p = model_from_options(o.preset, o.params_file, o.sets)  # a finite-element machine too
     if o.speeds and o.param:
         fail("give either --speeds or --param/--values, not both (for a map add --param2)")
     if not isinstance(p, Params):
-        swept = [(f"--param{suffix}", key) for suffix, key in (("", o.param), (o.axis2_suffix, o.param2)) if key is not None]
-        if swept:
-            option, key = swept[0]
-            fail(f"{option}: a finite-element machine is swept in speed only so far, got {key!r} (change its value with "
-                 "--set, e.g. --set rub.0.friction=0.2, and sweep --speeds)")
+        _check_machine_keys(p, o)
+    else:
+        from ..rotor.params.schema import NUMERIC_KEYS
+
+        for suffix, key in (("", o.param), (o.axis2_suffix, o.param2)):
+            if key is not None and key != "speed" and key not in NUMERIC_KEYS and "." in key:
+                fail(f"--param{suffix}: {key!r} is a key of a finite-element machine (--preset fe-..., a machine file); "
+                     f"the Jeffcott rotor's are {', '.join(NUMERIC_KEYS)}")
     estimate = _check_size(p, o, "--speeds" if o.speeds else "--values", f"--values{o.axis2_suffix}")
     axis, axis2 = _axes(o)
     transient = _transient(o.transient_text)
@@ -206,14 +221,18 @@ def _sweep_spec(o: SweepOptions):
     from ..dynamics.integrate import Settle
     from ..sweeps.plan import SweepSpec  # import-cheap: the spec validates before the kernels load
 
-    for ax in (axis, axis2):  # the ends of a parameter's range obey its rules
+    for ax in (axis, axis2):  # the ends of a parameter's range obey its rules (a machine's: as --set checks them)
         if ax is not None and ax.name != "speed":
-            option = f"--values{o.axis2_suffix}" if ax is axis2 else "--values"
+            suffix = o.axis2_suffix if ax is axis2 else ""
             for value in (ax.values[0], ax.values[-1]):
                 try:
                     p.replace(**{ax.name: float(value)})
                 except ParameterError as exc:
-                    fail(f"{option} {exc}")
+                    # A value's error quotes it ("got ..."); one without is about the key (an entry the machine lacks).
+                    if isinstance(p, Params):
+                        fail(f"--values{suffix} {exc}")
+                    msg = str(exc) if str(exc).startswith(ax.name) else f"{ax.name} = {float(value):g}: {exc}"
+                    fail(f"--values{suffix} {msg}" if ", got " in msg else f"--param{suffix}: {msg}")
     solver = solver_from_options(o.method, o.rtol, o.atol, o.rk4_steps)
     try:
         settle = Settle(tol=o.settle_tol) if transient == "auto" else None
@@ -224,7 +243,10 @@ def _sweep_spec(o: SweepOptions):
                          periods=o.periods, transient=o.max_transient if transient == "auto" else transient,
                          settle=settle, block=o.block, lyapunov_periods=o.lyapunov_periods)
     except ParameterError as exc:
-        fail(as_option(exc, SWEEP_OPTIONS))
+        msg = as_option(exc, SWEEP_OPTIONS)
+        if not isinstance(p, Params) and msg.startswith(f"{axis.name} = "):  # a grid point's machine (its states)
+            msg = f"--values {msg}"
+        fail(msg)
     return spec, resume, estimate
 
 
@@ -347,9 +369,10 @@ def _check_store(store: str | None, resume: bool, overwrite: bool, adopt: bool) 
 def bifurcation(coord, out, amplitude_out, as_json, **options):
     """Bifurcation diagram over speed or any parameter; two parameters make a map.
 
-    A finite-element machine (``--preset fe-...``, ``--params machine.toml``) is swept in speed only; the figures
-    follow its first rub station (the Poincare x of that node, its orbit radius), and the store records the machine
-    (attribute ``machine_json``), so ``--resume`` refuses a store made by another one.
+    A finite-element machine (``--preset fe-...``, ``--params machine.toml``) is swept in speed or in any numeric
+    ``--set`` key of it (``--param rub.0.friction``, ``bearing.0.kxx``, ``film.0.mu``...), each point's machine made
+    as ``--set`` makes it; the figures follow its first rub station (the Poincare x of that node, its orbit radius),
+    and the store records the machine (attribute ``machine_json``), so ``--resume`` refuses a store made by another one.
     """
     o = SweepOptions.from_click(options, coord=coord)
     if o.param2 is not None and amplitude_out:
@@ -447,10 +470,24 @@ def plot(store, out, kind, coord, by_regime):
     click.echo(f"figure: {out}")
 
 
+def _machine_design_default(preset, params_file, sets) -> str:
+    """``rub.0.stator.stiffness``, the machine's counterpart of the Jeffcott rotor's ks; refused in one line when its first
+    rub has no stator with dynamics (or it has no rub), naming the fix."""
+    machine = model_from_options(preset, params_file, sets)
+    if not machine.rubs or machine.rubs[0].stator is None:
+        what, fix = (("has no rub station", "add a [[rub]] with a stator table [rub.stator] (mass, stiffness, damping) to "
+                      "the machine file") if not machine.rubs else
+                     ("has a rigid stator at its first rub station", "give that [[rub]] a stator table [rub.stator] (mass, "
+                      "stiffness, damping) in the machine file, or name the parameter, e.g. --param rub.0.stiffness"))
+        fail(f"--param: {machine.source} {what}, so the default design parameter rub.0.stator.stiffness has nothing to "
+             f"vary; {fix}")
+    return "rub.0.stator.stiffness"
+
+
 @cli.command(epilog=SWEEP_EXIT_HELP)
 @param_options
 @click.option("--speeds", metavar="START:STOP:STEP", required=True, help="Speed range [rad/s].")
-@click.option("--param", metavar="KEY", default="ks", show_default=True, help="The design parameter (SI units).")
+@click.option("--param", metavar="KEY", help="The design parameter (SI units).  [default: ks; a machine: rub.0.stator.stiffness]")
 @click.option("--values", metavar="START:STOP", required=True, help="Its range (with --num; or START:STOP:STEP).")
 @click.option("--num", type=int, help="Number of --values points.")
 @click.option("--log", is_flag=True, help="Space --values logarithmically.")
@@ -474,10 +511,13 @@ def design(preset, params_file, sets, speeds, param, values, num, log, transient
     """Which value of a design parameter (default the stator stiffness ks) keeps a speed range free of chaos?
 
     Classifies every (speed, value) point of the map and says for which
-    values no speed is chaotic.
+    values no speed is chaotic. On a finite-element machine the parameter is
+    any numeric --set key of it, by default its first rub's stator stiffness
+    ``rub.0.stator.stiffness`` (a stator with dynamics: a stator table in the
+    machine file).
     """
-    if (machine := fe_source(preset, params_file)) is not None:
-        refuse_machine(machine)  # a machine's design values (clearance, friction ...) are not swept so far
+    if param is None:
+        param = "ks" if fe_source(preset, params_file) is None else _machine_design_default(preset, params_file, sets)
     try:
         check_lyapunov_periods(lyapunov_periods)
     except ParameterError as exc:
