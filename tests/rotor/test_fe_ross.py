@@ -107,3 +107,30 @@ def test_machine_file_adds_unbalance_to_a_ross_rotor(tmp_path):
         for node in ref["response"]:
             X = complex(*node["x"][i])
             assert abs(p.xy[node["node"], 0] - X) <= 1e-9 * max(abs(X), 1e-30) + 1e-18
+
+
+def test_rub_orbit_matches_ross_run_rubbing_within_its_step_error(tmp_path):
+    """ROSS's ``run_rubbing`` (tests/data/ross_rub_reference.py: no friction, as ROSS's friction is not tangential)
+    at dt and dt/2: first order in dt (its contact force lags a step), so its error at dt/2 is about the
+    difference |ROSS(dt/2) - ROSS(dt)| and its Richardson value 2 ROSS(dt/2) - ROSS(dt) is better. rotorrub (its
+    Craig-Bampton model, adaptive steps) must be within half that difference of the Richardson value, plus 2e-3 h,
+    at each once-a-revolution sample and each revolution's largest radius."""
+    ref = json.loads((DATA / "two_disk_rub.json").read_text())
+    rub, (a, b) = ref["rub"], ref["runs"]
+    lines = ['rotor = "' + str(DATA / ref["rotor"]) + '"', f"gravity = {ref['gravity']!r}", "[[rub]]"]
+    lines += [f"{k} = {v!r}" for k, v in rub.items()]
+    for u in ref["unbalance"]:
+        lines += ["[[unbalance]]", f"node = {u['node']}", f"magnitude = {u['magnitude']!r}", f"phase = {math.degrees(u['phase'])!r}"]
+    (tmp_path / "m.toml").write_text("\n".join(lines) + "\n")
+    from rotorrub.rotor.fe.files import load_machine
+    from rotorrub.rotor.simulation import simulate
+
+    n = ref["revolutions"]
+    r = simulate(load_machine(tmp_path / "m.toml"), ref["speed"], transient=0, periods=n, samples_per_period=400)
+    ix, iy = r.state_names.index(f"x{rub['node']}"), r.state_names.index(f"y{rub['node']}")
+    ours = r.poincare[:, [ix, iy]]
+    radius = np.hypot(r.time_series[:, ix], r.time_series[:, iy]).reshape(n, -1).max(axis=1)
+    for mine, key in ((ours, "poincare"), (radius, "max_relative_radius")):
+        A, B = np.asarray(a[key]), np.asarray(b[key])
+        tol = 0.5 * np.abs(B - A) + 2e-3
+        assert np.all(np.abs(mine - (2 * B - A)) <= tol), (key, mine, 2 * B - A, tol)
