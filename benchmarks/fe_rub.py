@@ -12,13 +12,36 @@
    revolution and the ratio FE / Jeffcott (the issue's target: within 10x).
 
 2. ROSS 2.x ``Rotor.run_rubbing`` on the same rotor read from the same file (ROSS's own file
-   tests/data/ross/two_disk.toml; rotorrub reads it too, so both halves integrate one rotor, with the same
-   rub at node 3 and the same unbalances): its fixed-step integration of the full model over the same
-   number of revolutions, ``dt`` = 1/1000 revolution, ROSS's pseudo-modal reduction to 12 modes. ROSS is never a dependency of rotorrub: it is imported
-   where the running Python has it, or run in a subprocess with ``--ross-python``; otherwise that half is
-   skipped and said so. The ratio ROSS / rotorrub per revolution is printed. The two integrate different
-   things to different accuracies (rotorrub: adaptive steps with the contact events located, the reduced
-   model; ROSS: the step given, the full model), so the ratio is a cost, not a like-for-like accuracy match.
+   tests/data/ross/two_disk.toml; rotorrub reads it too), the same rub at node 3 (ROSS's ``n``: shaft element 3,
+   whose left node is node 3) and the same unbalances (ROSS's force m e w^2 (cos, sin)(w t + phase), phase in
+   rad: rotorrub's convention), gravity left out in both. ROSS's Newmark scheme with fixed steps, its pseudo-modal
+   reduction to ``ROSS_MODES`` = 24 modes (12, ROSS's documented example, moves the first revolution's radius by
+   0.3 %; 24 and 40 agree to 1e-4 h: measured), from rest, over ``--ross-revolutions`` revolutions of which the
+   first ``--ross-transient`` are discarded; the same window of rotorrub's run. Each ROSS run at
+   ``ROSS_STEPS`` and twice as many steps a revolution: their difference is ROSS's accuracy as measured.
+   ROSS's full model (no reduction) does not run: its Newton loop stops with "taking a long time to converge"
+   on the first revolution, at tol 1e-6 and 1e-3.
+
+   Two differences in ROSS's ``Rubbing`` make it another model or a poor integration of this one:
+
+   - its "friction" (``compute_rubbing_force``) is not the tangential Coulomb force of docs/model.md section 3:
+     ``f |F_normal|`` componentwise with the x sign flipped (``f (-|Fx|, |Fy|)`` while the surface speed is
+     positive, always here); at the orbit point (r, 0) it is radial, f k (r - delta) inward. Its normal force is
+     rotorrub's (k on the penetration r - delta, radial), so without friction the laws are the same
+     (tests/rotor/test_fe_ross.py compares that case);
+   - the contact force enters each Newmark step computed from the previous step's state (``add_to_RHS``): a lag
+     of one step, first order in dt, which acts at the contact as a negative damping of about k dt (k = 1e7
+     N/m: 150 N s/m at 4000 steps a revolution, beside bearings of 400-700 N s/m).
+
+   So three runs of ROSS's integrator, each at dt and dt/2: ``run_rubbing`` as shipped; with
+   ``compute_rubbing_force`` replaced by rotorrub's law (``Fx = -k (1 - delta/r)(x - f y)``,
+   ``Fy = -k (1 - delta/r)(f x + y)``) at ROSS's state; and with that law at the state extrapolated one step,
+   ``y + dt ydot``, which removes the lag's first-order error. Everything else (matrices, reduction,
+   unbalance, Newmark) is ROSS's.
+
+   ROSS is never a dependency of rotorrub: it is imported where the running Python has it, or run in a
+   subprocess with ``--ross-python``; otherwise that half is skipped and said so. The ratio ROSS / rotorrub per
+   revolution (ROSS's stock run at ``ROSS_STEPS``, or the first that ran; rotorrub's 200-revolution run) is printed as a cost.
 """
 
 from __future__ import annotations
@@ -43,7 +66,8 @@ ROSS_FILE = HERE.parent / "tests" / "data" / "ross" / "two_disk.toml"
 SPEED = 105.0  # rad/s: the 7-node rotor rubs through its first critical speeds
 JEFFCOTT_SPEED = 361.0  # rad/s: the paper's rotor rubs
 RUB = {"node": 3, "clearance": 1.0e-5, "stiffness": 1.0e7, "friction": 0.1}
-ROSS_STEPS = 1000  # fixed steps per revolution of ROSS's Newmark integration
+ROSS_STEPS = 4000  # fixed steps per revolution of ROSS's Newmark integration (and twice as many)
+ROSS_MODES = 24  # ROSS's pseudo-modal reduction
 UNBALANCES = [{"node": 2, "magnitude": 2.0e-4, "phase": 0.0}, {"node": 4, "magnitude": 1.0e-4, "phase": 60.0}]  # kg m, deg
 
 
@@ -81,42 +105,121 @@ def run_rotorrub(revolutions: int) -> tuple[dict, dict, dict]:
     return fe, jeff, same
 
 
-def run_ross(revolutions: int) -> dict:
-    """ROSS's half (in a Python that has ROSS): ``run_rubbing`` on the saved rotor, timed."""
+def _tangential_rub(lead: float):
+    """rotorrub's contact law (docs/model.md section 3) in ROSS's ``Rubbing.compute_rubbing_force`` signature,
+    evaluated at ``y + lead * ydot`` (``lead`` = 0: at ROSS's state, the previous step's; ``lead`` = dt: at the
+    position extrapolated to the step being solved, which removes the lag's first-order error)."""
     import numpy as np
-    import ross as rs
 
-    rotor = rs.Rotor.load(str(ROSS_FILE))
+    def force(self, y, ydot, ang_speed):
+        F = np.zeros_like(y)
+        x_, y_ = y[0] + lead * ydot[0], y[1] + lead * ydot[1]
+        r = float(np.hypot(x_, y_))
+        if r >= self.delta:
+            p = self.contact_stiffness * (r - self.delta) / r
+            F[0] = -p * (x_ - self.friction_coeff * y_)
+            F[1] = -p * (self.friction_coeff * x_ + y_)
+        return F
+
+    return force
+
+
+def _ross_run(rotor, law: str, steps: int, revolutions: int, transient: int) -> dict:
+    """One ROSS ``run_rubbing``, ``steps`` a revolution: ROSS's own rub law (``ross``), rotorrub's at ROSS's
+    state (``rotorrub``) or rotorrub's at the extrapolated state (``rotorrub-lead``)."""
+    import numpy as np
+    from ross.faults.rubbing import Rubbing
+
     period = 2 * np.pi / SPEED
-    # 1000 steps a revolution: at 200 ROSS's Newton iterations on the contact do not converge (measured).
-    t = np.arange(0.0, revolutions * period, period / ROSS_STEPS)
+    own = Rubbing.compute_rubbing_force
+    if law != "ross":
+        Rubbing.compute_rubbing_force = _tangential_rub(period / steps if law == "rotorrub-lead" else 0.0)
+    t = np.arange(revolutions * steps + 1) * (period / steps)  # t[k * steps] = k revolutions exactly
     kw = dict(n=RUB["node"], distance=RUB["clearance"], contact_stiffness=RUB["stiffness"], contact_damping=0.0,
               friction_coeff=RUB["friction"], torque=False, node=[u["node"] for u in UNBALANCES],
               unbalance_magnitude=[u["magnitude"] for u in UNBALANCES],
               unbalance_phase=[np.radians(u["phase"]) for u in UNBALANCES], speed=SPEED,
-              model_reduction={"method": "pseudomodal", "num_modes": 12})  # ROSS's documented example's reduction
+              model_reduction={"method": "pseudomodal", "num_modes": ROSS_MODES})
     t0, c0 = time.perf_counter(), time.process_time()
-    res = rotor.run_rubbing(t=t, **kw)
+    out = {"law": law, "steps": steps, "revolutions": revolutions}
+    try:
+        res = rotor.run_rubbing(t=t, **kw)
+    except Warning as e:  # ROSS's Newton loop: "taking a long time to converge"
+        return out | {"error": str(e)}
+    finally:
+        Rubbing.compute_rubbing_force = own
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     yout = np.asarray(res.yout)
     dof = rotor.number_dof
-    x, y = yout[:, dof * RUB["node"]], yout[:, dof * RUB["node"] + 1]
-    keep = slice(len(t) // 2, None)  # the kept half, as rotorrub's periods
-    r = float(np.max(np.hypot(x[keep], y[keep])) / RUB["clearance"])
-    return {"version": rs.__version__, "wall": wall, "cpu": cpu, "revolutions": revolutions, "per_rev": wall / revolutions,
-            "steps": len(t), "dof": int(rotor.ndof), "max_relative_radius": r}
+    x, y = yout[:, dof * RUB["node"]] / RUB["clearance"], yout[:, dof * RUB["node"] + 1] / RUB["clearance"]
+    window = slice(transient * steps, None)  # t from transient revolutions on, as rotorrub's kept window
+    return out | {"wall": wall, "cpu": cpu, "per_rev": wall / revolutions,
+                  "max_relative_radius": float(np.max(np.hypot(x[window], y[window]))),
+                  "poincare": [[float(x[k * steps]), float(y[k * steps])] for k in range(transient + 1, revolutions + 1)]}
+
+
+LAWS = {"ross": "ROSS's own rub law (run_rubbing as shipped)",
+        "rotorrub": "rotorrub's rub law at ROSS's state (the previous step's)",
+        "rotorrub-lead": "rotorrub's rub law at the state extrapolated one step (y + dt ydot)"}
+
+
+def run_ross(revolutions: int, transient: int) -> dict:
+    """ROSS's half (in a Python that has ROSS): ``run_rubbing`` with each of LAWS, at dt and dt/2."""
+    import ross as rs
+
+    rotor = rs.Rotor.load(str(ROSS_FILE))
+    runs = [_ross_run(rotor, law, s, revolutions, transient) for law in LAWS for s in (ROSS_STEPS, 2 * ROSS_STEPS)]
+    return {"version": rs.__version__, "dof": int(rotor.ndof), "runs": runs}
+
+
+def rotorrub_window(transient: int, periods: int) -> dict:
+    """rotorrub on the ROSS file's machine over ROSS's window: once-per-revolution samples of node 3 and the max radius."""
+    from rotorrub.rotor.fe.files import load_machine
+    from rotorrub.rotor.simulation import simulate
+
+    with tempfile.TemporaryDirectory() as d:
+        f = Path(d) / "machine.toml"
+        f.write_text(_machine_text(ROSS_FILE))
+        r = simulate(load_machine(f), SPEED, transient=transient, periods=periods)
+    ix, iy = r.state_names.index(f"x{RUB['node']}"), r.state_names.index(f"y{RUB['node']}")
+    return {"max_relative_radius": r.max_relative_radius, "poincare": [[float(p[ix]), float(p[iy])] for p in r.poincare]}
+
+
+def _report_agreement(ross: dict, rr: dict, transient: int) -> None:
+    import numpy as np
+
+    P = np.asarray(rr["poincare"])
+    print(f"rotorrub, revolutions {transient + 1}-{transient + len(P)}: max r/h {rr['max_relative_radius']:.5f}; "
+          f"node {RUB['node']} once a revolution (x/h, y/h) first {P[0].round(4).tolist()} last {P[-1].round(4).tolist()}")
+    for law, what in LAWS.items():
+        a, b = (r for r in ross["runs"] if r["law"] == law)
+        for r in (a, b):
+            if "error" in r:
+                print(f"ROSS {ross['version']}, {what}, {r['steps']} steps/rev: failed ({r['error']})")
+            else:
+                Q = np.asarray(r["poincare"])
+                print(f"ROSS {ross['version']}, {what}, {r['steps']} steps/rev: max r/h {r['max_relative_radius']:.5f}; "
+                      f"once a revolution first {Q[0].round(4).tolist()} last {Q[-1].round(4).tolist()}; "
+                      f"max |sample - rotorrub's| {np.max(np.abs(Q - P)):.1e} h")
+        if "error" not in a and "error" not in b:
+            Pa, Pb = np.asarray(a["poincare"]), np.asarray(b["poincare"])
+            print(f"  ROSS's accuracy (dt vs dt/2): max r/h differs by {abs(b['max_relative_radius'] - a['max_relative_radius']):.1e}, "
+                  f"samples by {np.max(np.abs(Pb - Pa)):.1e} h at most; ROSS (dt/2) - rotorrub: max r/h "
+                  f"{b['max_relative_radius'] - rr['max_relative_radius']:+.1e}")
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     ap.add_argument("--revolutions", type=int, default=200, help="revolutions per run (half discarded, half kept)")
-    ap.add_argument("--ross-revolutions", type=int, default=10,
-                    help="revolutions of ROSS's run (its cost per revolution is about constant; 10 keep it near a minute)")
+    ap.add_argument("--ross-revolutions", type=int, default=40,
+                    help="revolutions of each ROSS run (six runs; about 0.3-1 s a revolution each)")
+    ap.add_argument("--ross-transient", type=int, default=30,
+                    help="revolutions discarded before ROSS's and rotorrub's compared window (rotorrub settles by 30)")
     ap.add_argument("--ross-python", help="a Python interpreter with ROSS installed (run in a subprocess)")
     ap.add_argument("--ross-only", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
-    if args.ross_only:  # the subprocess's half: --revolutions carries --ross-revolutions
-        print(json.dumps(run_ross(args.revolutions)))
+    if args.ross_only:
+        print(json.dumps(run_ross(args.ross_revolutions, args.ross_transient)))
         return 0
     fe, jeff, same = run_rotorrub(args.revolutions)
     for label, r in (("fe-two-disk-rub at 105 rad/s", fe), ("paper-rigid (Jeffcott) at 361 rad/s", jeff),
@@ -132,7 +235,8 @@ def main() -> int:
     except ImportError:
         if args.ross_python:
             # cwd: the benchmarks folder, so that no stray ross.py in the caller's folder shadows the package.
-            out = subprocess.run([args.ross_python, str(HERE / "fe_rub.py"), "--ross-only", "--revolutions", str(args.ross_revolutions)],
+            out = subprocess.run([args.ross_python, str(HERE / "fe_rub.py"), "--ross-only", "--ross-revolutions",
+                                  str(args.ross_revolutions), "--ross-transient", str(args.ross_transient)],
                                  capture_output=True, text=True, cwd=HERE)
             if out.returncode == 0 and out.stdout.strip():
                 ross = json.loads(out.stdout.strip().splitlines()[-1])
@@ -142,12 +246,14 @@ def main() -> int:
         else:
             print("ROSS half skipped: ROSS not importable here (give --ross-python PATH to run it from ROSS's own venv)")
     else:
-        ross = run_ross(args.ross_revolutions)
+        ross = run_ross(args.ross_revolutions, args.ross_transient)
     if ross is not None:
-        print(f"ROSS {ross['version']} run_rubbing: {ross['per_rev'] * 1e3:.2f} ms/rev wall ({ross['cpu'] / ross['revolutions'] * 1e3:.2f} ms "
-              f"CPU), {ross['dof']} DOF, {ross['steps']} fixed steps, max r/h {ross['max_relative_radius']:.4f}")
-        print(f"ratio ROSS / rotorrub per revolution (same rotor file): {ross['per_rev'] / same['per_rev']:.2f} (wall), "
-              f"{(ross['cpu'] / ross['revolutions']) / (same['cpu'] / same['revolutions']):.2f} (CPU)")
+        stock = next(r for r in ross["runs"] if "error" not in r)
+        print(f"ROSS {ross['version']} run_rubbing: {stock['per_rev'] * 1e3:.2f} ms/rev wall ({stock['cpu'] / stock['revolutions'] * 1e3:.2f} "
+              f"ms CPU), {ross['dof']} DOF reduced to {ROSS_MODES} pseudo-modes, {stock['steps']} fixed steps/rev ({LAWS[stock['law']]})")
+        print(f"ratio ROSS / rotorrub per revolution (same rotor file): {stock['per_rev'] / same['per_rev']:.2f} (wall), "
+              f"{(stock['cpu'] / stock['revolutions']) / (same['cpu'] / same['revolutions']):.2f} (CPU)")
+        _report_agreement(ross, rotorrub_window(args.ross_transient, args.ross_revolutions - args.ross_transient), args.ross_transient)
     return 0
 
 
