@@ -16,7 +16,7 @@
    whose left node is node 3) and the same unbalances (ROSS's force m e w^2 (cos, sin)(w t + phase), phase in
    rad: rotorrub's convention), gravity left out in both. ROSS's Newmark scheme with fixed steps, its pseudo-modal
    reduction to ``ROSS_MODES`` = 24 modes (12, ROSS's documented example, moves the first revolution's radius by
-   0.3 %; 24 and 40 agree to 1e-4 h: measured), from rest, over ``--ross-revolutions`` revolutions of which the
+   0.3 %; 24 and 40 agree to 1e-4 h over three revolutions: measured), from rest, over ``--ross-revolutions`` revolutions of which the
    first ``--ross-transient`` are discarded; the same window of rotorrub's run. Each ROSS run at
    ``ROSS_STEPS`` and twice as many steps a revolution: their difference is ROSS's accuracy as measured.
    ROSS's full model (no reduction) does not run: its Newton loop stops with "taking a long time to converge"
