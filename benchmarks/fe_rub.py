@@ -20,7 +20,8 @@
    first ``--ross-transient`` are discarded; the same window of rotorrub's run. Each ROSS run at
    ``ROSS_STEPS`` and twice as many steps a revolution: their difference is ROSS's accuracy as measured.
    ROSS's full model (no reduction) does not run: its Newton loop stops with "taking a long time to converge"
-   on the first revolution, at tol 1e-6 and 1e-3.
+   inside a 10-revolution run at tol 1e-3 and a 30-revolution one at its default 1e-6 (why: not looked into); so
+   does ``run_rubbing`` as shipped at 2000 steps a revolution within 40 revolutions (measured).
 
    Two differences in ROSS's ``Rubbing`` make it another model or a poor integration of this one:
 
