@@ -87,7 +87,9 @@ def test_the_branch_from_one_run_finds_the_bifurcations_of_the_separate_runs_to_
     kw = dict(param=0, to=2.5, period=TWO_PI, step=0.05)
     plain = continue_branch(duffing_tau, [0.3, 0.0], [0.5], **kw)
     exact = continue_branch(duffing_tau, [0.3, 0.0], [0.5], jac=duffing_tau_jac, **kw)
-    assert plain.state_runs < 0.1 * plain.tangent_runs  # a Newton step is one run
+    # Both march with state-only chord steps; plain forms dF/dm in its runs with the monodromy, exact differences
+    # trajectories for it (one state run more per point at least).
+    assert plain.state_runs + len(exact.points) <= exact.state_runs
     a = [(b.kind, b.value) for b in plain.all_bifurcations()]
     b = [(b.kind, b.value) for b in exact.all_bifurcations()]
     assert [k for k, _ in a] == [k for k, _ in b] == ["fold", "fold"]

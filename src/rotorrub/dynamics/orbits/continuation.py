@@ -24,8 +24,19 @@ Numerical contract of :func:`continue_branch`:
   Newton step costs one run with tangent vectors and two state-only runs
   (and each point one more state-only run for its tangent, a forward
   difference).
+* **Chord corrector** (flows): the march's points are corrected by chord
+  steps with the last point's ``[M - I | dF/dm]`` (Broyden-updated along
+  each step), each iterate a state-only run (about a third of a run with
+  the monodromy and parameter column); the iterate expected to converge (or
+  found converged) is evaluated with its monodromy, which then replaces the
+  matrix, and is accepted when that run's residual is below ``tol`` too.
+  Where the chord fails (near a branch point the last point's matrix may
+  not serve) Newton as above is tried at the same step. A point then costs
+  about four state-only runs and one full run (three or four full runs
+  before). Maps, the switches and the locations keep Newton.
 * **Adaptive step**: ``ds`` grows by 1.5 after a corrector that took at
-  most 2 steps, shrinks by 0.6 after 5 or more, is halved after a failure
+  most 2 steps (3 chord steps), shrinks by 0.6 after 5 or more (7 chord
+  steps; a chord that fell back to Newton does not grow it), is halved after a failure
   (or a turn of the tangent by more than ~25 degrees); never above
   ``max_step``; below ``min_step`` the branch ends (status
   ``step-too-small``). A physical failure (the rotor's bearing failure) or
@@ -62,7 +73,12 @@ Numerical contract of :func:`continue_branch`:
   corrector's matrix loses rank there, so the point is located from four
   orbits at fixed parameter offsets +-h, +-2h away from it (h at least 1e-5
   relative; the arms of a pitchfork are then far) as the zero of the cubic
-  through their fold tests. A point that lands right beside the multiplier
+  through their fold tests, centred where the fold test interpolated
+  linearly between the two points vanishes (moved to the cubic's nearest
+  zero when that lies outside +-2h, h x 4), then once more around that
+  estimate at the first offsets; only where that fails is the
+  centre located by the Illinois method first (whose trial points' Newton
+  converges only linearly there). A point that lands right beside the multiplier
   +1 (its tangent ill-conditioned: the null space of ``[M - I | dF/dm]`` is
   two-dimensional there) is taken a shorter step away, and after a crossing
   the next point is found again at its parameter from the branch point
@@ -109,6 +125,9 @@ from .shooting import newton, residual_of, spectrum
 
 DM = 1e-5  # forward-difference step of the scaled parameter
 MAX_CORRECTOR = 8
+MAX_CHORD = 12
+CHORD = True
+CHORD_GROW, CHORD_SHRINK = 3, 7
 LOCATE_RTOL = 1e-12  # the parameter bracket of a located bifurcation, relative
 LOCATE_SOLVER_RTOL, LOCATE_SOLVER_ATOL = 1e-12, 1e-14  # the integration of a location's trial points (or tighter)
 LOCATE_TOL = 1e-13  # the trial points' Newton tolerance (reached, or the residual stalls below the branch's tol)
@@ -317,6 +336,55 @@ class _Continuer:
     def converged(self, ev: Evaluation, y: np.ndarray) -> bool:
         return ev.ok and residual_of(ev, y) <= self.tol * max(1.0, float(np.max(np.abs(y))))
 
+    def correct_chord(self, pmap: ShootingMap, z_pred: np.ndarray, t: np.ndarray, M: np.ndarray, Fm: np.ndarray):
+        """The march's corrector: chord steps on (F, t.(z - z_pred)) = 0 from z_pred with the last point's
+        ``[M - I | dF/dm]``, Broyden-updated, each iterate a state-only run; the iterate expected to converge
+        (or found converged) is evaluated with its monodromy (and parameter column), which then replaces the
+        matrix. (z, evaluation, steps) as :meth:`correct`.
+        """
+        size = z_pred.size - 1
+        A = np.zeros((size + 1, size + 1))
+        A[:size, :size] = M - np.eye(size)
+        A[:size, size] = Fm
+        A[size] = t
+        z = z_pred.copy()
+        last = math.inf
+        z_prev = F_prev = None
+        ev = None
+        full = False  # whether the next evaluation is a run with the monodromy
+        steps = 0  # chord steps taken (the step-size control's count)
+        for it in range(MAX_CHORD + 2):
+            ev = self.evaluate(pmap, z[:size], z[size], monodromy=full)
+            if not ev.ok:
+                return None, ev, it
+            F = ev.value - z[:size]
+            res = float(np.max(np.abs(F)))
+            bound = self.tol * max(1.0, float(np.max(np.abs(z[:size]))))
+            if res <= bound:
+                if full:
+                    return z, ev, steps
+                full = True  # converged on a state-only run: the same iterate again with its monodromy
+                continue
+            if steps >= MAX_CHORD or res > 2.0 * last:
+                return None, ev, steps
+            if full:  # the exact matrix at this iterate
+                A[:size, :size] = ev.monodromy - np.eye(size)
+                if ev.dp is not None:
+                    A[:size, size] = ev.dp
+            elif z_prev is not None:  # Broyden's update of the F rows along the last step
+                dz = z - z_prev
+                A[:size] += np.outer(F - F_prev - A[:size] @ dz, dz) / float(dz @ dz)
+            # the next residual expected below a tenth of the tolerance (the last rate, at least linear): that
+            # iterate is evaluated with its monodromy at once
+            full = math.isfinite(last) and res * (res / last) <= 0.1 * bound
+            last, z_prev, F_prev = res, z, F
+            try:
+                z = z + np.linalg.solve(A, np.concatenate([-F, [-float(t @ (z - z_pred))]]))
+            except np.linalg.LinAlgError:
+                return None, ev, steps
+            steps += 1
+        return None, ev, steps
+
     def correct(self, pmap: ShootingMap, z_pred: np.ndarray, t: np.ndarray, Fm: np.ndarray, tight: bool = False):
         """Newton on (F, t.(z - z_pred)) = 0 from z_pred; (z, evaluation, steps) or (None, failed evaluation, steps).
 
@@ -419,7 +487,17 @@ class _Continuer:
         ds = self.step
         bend = None  # dt/ds from the last step: the predictor's second-order term (None: a straight predictor)
         while len(branch.points) < self.max_points:
-            z_new, ev_new, iters = self.correct(pmap, self.predict(z, t, bend, ds), t, Fm)
+            z_pred = self.predict(z, t, bend, ds)
+            if CHORD and not pmap.discrete:
+                z_new, ev_new, iters = self.correct_chord(pmap, z_pred, t, ev.monodromy, Fm)
+                if z_new is None and ev_new is not None and ev_new.ok:
+                    # The chord's matrix is the last point's: near a branch point (where [M - I | dF/dm; t] loses
+                    # rank) it may not serve; Newton's, refreshed at each iterate, before a shorter step. The step
+                    # is then not lengthened.
+                    z_new, ev_new, iters = self.correct(pmap, z_pred, t, Fm)
+                    iters = max(iters, CHORD_GROW + 1)
+            else:
+                z_new, ev_new, iters = self.correct(pmap, z_pred, t, Fm)
             Fm_new = None if z_new is None else self.dF_dm(pmap, z_new[:size], z_new[size], ev_new)
             t_new = None if Fm_new is None else self.tangent(ev_new.monodromy, Fm_new, t)
             if t_new is not None and ds * 0.6 >= self.min_step:
@@ -500,7 +578,8 @@ class _Continuer:
             # maps: a straight predictor (a corrector step costs no integration there, and the points stay as before)
             bend = None if self._crossed is not None or pmap.discrete else self.bend(z, t, z_new, t_new)
             z, ev, t, Fm, tv = z_new, ev_new, t_new, Fm_new, tv_new
-            ds = min(ds * 1.5, self.max_step) if iters <= 2 else (ds * 0.6 if iters >= 5 else ds)
+            grow, shrink = (CHORD_GROW, CHORD_SHRINK) if CHORD and not pmap.discrete else (2, 5)
+            ds = min(ds * 1.5, self.max_step) if iters <= grow else (ds * 0.6 if iters >= shrink else ds)
             ds = max(ds, self.min_step)
         else:
             branch.message = f"max_points ({self.max_points}) reached at {branch.points[-1].value:.10g}"
@@ -520,10 +599,30 @@ class _Continuer:
             ga, gb = tv_a[name], tv_b[name]
             if not (math.isfinite(ga) and math.isfinite(gb)) or ga * gb >= 0:
                 continue
-            best, located = self.locate(pmap, name, z_a, t_a, Fm_a, ga, z_b, gb, branch)
+            # A multiplier through +1 with the parameter monotone: a branch point, located from orbits at fixed
+            # parameters around it (branch_point_from_afar, offsets 1e-3 of the step), centred where the fold test
+            # interpolated between the two points vanishes, then again around that first estimate (the offsets
+            # grown from a far centre leave it less accurate). Only where that fails is the centre located on the
+            # arclength first (its trial points' Newton converges only linearly there: the corrector loses rank).
+            crossing = name == "fold" and t_a[size] * t_b[size] > 0
+            near = None
+            if crossing:
+                w = ga / (ga - gb)
+                z_c = z_a + w * (z_b - z_a)
+                h = 1e-3 * abs(float(np.linalg.norm(z_b - z_a)) * t_a[size])
+                near = self.branch_point_from_afar(pmap, z_c, t_a, h)
+                if near is not None:  # again from there: a centre within the offsets (as a located one is)
+                    z_c = np.concatenate([near.state[pmap.free], [(near.value - self.v0) / self.span]])
+                    near = self.branch_point_from_afar(pmap, z_c, t_a, h)
+            if near is not None:
+                best, located = (None, None, near), True
+            else:
+                best, located = self.locate(pmap, name, z_a, t_a, Fm_a, ga, z_b, gb, branch)
             if best is None:
                 continue
             zs, evs, pt = best
+            if zs is None:
+                zs = np.concatenate([pt.state[pmap.free], [(pt.value - self.v0) / self.span]])
             if not -1e-12 <= zs[size] <= 1.0 + 1e-12:
                 continue  # between a point and its landing on the boundary: outside the interval asked for
             mult = pt.multipliers
@@ -531,8 +630,9 @@ class _Continuer:
             if name == "fold":
                 if t_a[size] * t_b[size] > 0:
                     kind, detail = "branch-point", "a multiplier crosses +1 without a turn of the branch"
-                    h = 1e-3 * abs(float(np.linalg.norm(z_b - z_a)) * t_a[size])
-                    near = self.branch_point_from_afar(pmap, zs, t_a, h)
+                    if near is None:
+                        h = 1e-3 * abs(float(np.linalg.norm(z_b - z_a)) * t_a[size])
+                        near = self.branch_point_from_afar(pmap, zs, t_a, h)
                     if near is not None:
                         pt = near
                         mult = pt.multipliers
