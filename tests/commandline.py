@@ -55,3 +55,47 @@ def ctrl_c_delivered() -> None:
 
     signal.signal(signal.SIGINT, signal.SIG_DFL)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
+
+
+def under_way_script(module: str, calls: int) -> str:
+    """``python -c`` text of a ``rotorrub`` command line that prints "UNDER WAY" on stderr once ``module``'s
+    ``integrate`` has returned ``calls`` times (so a test signals it at a known point of its run)."""
+    return f"""
+import sys
+import {module} as patched
+from rotorrub.cli.main import main
+
+real, calls = patched.integrate, []
+
+def integrate(*args, **kwargs):
+    result = real(*args, **kwargs)
+    calls.append(1)
+    if len(calls) == {calls}:
+        print("UNDER WAY", file=sys.stderr, flush=True)
+    return result
+
+patched.integrate = integrate
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def interrupted_when_under_way(script: str, *args: str) -> tuple[int, str, str]:
+    """Run ``script`` (:func:`under_way_script`) with ``args``, send SIGINT once it says "UNDER WAY";
+    ``(exit code, stdout, stderr)``. The 600 s timeout is a guard against a hang, not a measurement."""
+    import signal
+    import subprocess
+    import sys
+
+    proc = subprocess.Popen([sys.executable, "-c", script, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, preexec_fn=ctrl_c_delivered)
+    try:
+        seen = [proc.stderr.readline()]  # blocks until the run is under way (a first run also compiles the kernels)
+        while seen[-1] and seen[-1].strip() != "UNDER WAY":
+            seen.append(proc.stderr.readline())
+        assert seen[-1].strip() == "UNDER WAY", "".join(seen)
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=600)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    return proc.returncode, out, err

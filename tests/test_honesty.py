@@ -9,7 +9,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import signal
 import subprocess
 import sys
 
@@ -20,7 +19,7 @@ matplotlib.use("Agg")
 import numpy as np
 import pytest
 import xarray as xr
-from commandline import own_lines, ctrl_c_delivered
+from commandline import ctrl_c_delivered, interrupted_when_under_way, own_lines, under_way_script
 
 from rotorrub.dynamics.classify import window_settled
 from rotorrub.dynamics.integrate import RK4, Auto, Dop853, Dopri5, Rodas
@@ -223,23 +222,7 @@ def test_failed_run_figure_keeps_its_panels():
 
 
 # ``rotorrub simulate`` with a line on stderr once its second compiled call returns: the run is under way.
-SAY_WHEN_UNDER_WAY = """
-import sys
-import rotorrub.dynamics.integrate.chunks as chunks
-from rotorrub.cli.main import main
-
-real, calls = chunks.integrate, []
-
-def integrate(*args, **kwargs):
-    result = real(*args, **kwargs)
-    calls.append(1)
-    if len(calls) == 2:
-        print("UNDER WAY", file=sys.stderr, flush=True)
-    return result
-
-chunks.integrate = integrate
-sys.exit(main(sys.argv[1:]))
-"""
+SAY_WHEN_UNDER_WAY = under_way_script("rotorrub.dynamics.integrate.chunks", 2)
 
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
@@ -248,20 +231,9 @@ def test_ctrl_c_in_simulate_stops_the_run_under_way():
 
     How long Ctrl-C waits (one compiled call) is what benchmarks/interrupt.py measures; here the signal comes at a
     known point of the run, so nothing depends on the machine's speed."""
-    proc = subprocess.Popen([sys.executable, "-c", SAY_WHEN_UNDER_WAY, "simulate", "--speed", "100", "--transient", "20000",
-                             "--periods", "10", "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=ctrl_c_delivered)
-    try:
-        seen = [proc.stderr.readline()]  # blocks until the run is under way (a first run also compiles the kernels)
-        while seen[-1] and seen[-1].strip() != "UNDER WAY":
-            seen.append(proc.stderr.readline())
-        assert seen[-1].strip() == "UNDER WAY", "".join(seen)
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=600)  # a guard against a hang, not a measurement
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-    assert proc.returncode == 130, (err, out[-500:])
+    code, out, err = interrupted_when_under_way(SAY_WHEN_UNDER_WAY, "simulate", "--speed", "100", "--transient", "20000",
+                                                "--periods", "10", "--json")
+    assert code == 130, (err, out[-500:])
     assert "interrupted" in err and "Traceback" not in err
     assert json.loads(out)["status"] == "interrupted"  # --json: its one object, also when interrupted
 

@@ -2,15 +2,13 @@
 
 import json
 import os
-import signal
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 import rotorrub
 import rotorrub.rotor.linear as lin
+from commandline import interrupted_when_under_way, under_way_script
 from rotorrub.rotor.models.rotor import ACC_MAX_RADIUS
 from rotorrub.rotor.whirl import whirl_cycles
 
@@ -109,45 +107,16 @@ def test_whirl_command_keeps_a_user_file_and_answers_ctrl_c(tmp_path, capsys, mo
     assert doc["status"] == "interrupted" and doc["command"] == "whirl" and (doc["from"], doc["to"]) == (1500.0, 1800.0)
 
 
-SAY_WHEN_UNDER_WAY = """
-import sys
-import rotorrub.dynamics.orbits.cycle_map as cycle_map
-from rotorrub.cli.main import main
-
-real, calls = cycle_map.integrate, []
-
-def integrate(*args, **kwargs):
-    result = real(*args, **kwargs)
-    calls.append(1)
-    if len(calls) == 20:
-        print("UNDER WAY", file=sys.stderr, flush=True)
-    return result
-
-cycle_map.integrate = integrate
-sys.exit(main(sys.argv[1:]))
-"""
+SAY_WHEN_UNDER_WAY = under_way_script("rotorrub.dynamics.orbits.cycle_map", 20)
 
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
 def test_ctrl_c_stops_the_whirl_command_under_way(tmp_path):
     """A real SIGINT once the cycle's shooting runs are under way: one line, exit 130, the --json object, no figure."""
-    from commandline import ctrl_c_delivered
-
     fig = tmp_path / "w.png"
-    proc = subprocess.Popen([sys.executable, "-c", SAY_WHEN_UNDER_WAY, "whirl", "--preset", CAL, "--from", "300", "--to",
-                             "2500", "--out", str(fig), "--json", "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, preexec_fn=ctrl_c_delivered)
-    try:
-        seen = [proc.stderr.readline()]
-        while seen[-1] and seen[-1].strip() != "UNDER WAY":
-            seen.append(proc.stderr.readline())
-        assert seen[-1].strip() == "UNDER WAY", "".join(seen)
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=600)  # a guard against a hang, not a measurement
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-    assert proc.returncode == 130, (err, out[-500:])
+    code, out, err = interrupted_when_under_way(SAY_WHEN_UNDER_WAY, "whirl", "--preset", CAL, "--from", "300", "--to",
+                                                "2500", "--out", str(fig), "--json", "--quiet")
+    assert code == 130, (err, out[-500:])
     assert "rotorrub: interrupted" in err and "Traceback" not in err
     doc = json.loads(out)
     assert doc["status"] == "interrupted" and doc["command"] == "whirl" and (doc["from"], doc["to"]) == (300.0, 2500.0)
