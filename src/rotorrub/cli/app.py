@@ -283,7 +283,7 @@ FE_COMMANDS = ("simulate", "lyapunov", "floquet", "continue", "bifurcation", "cl
 
 
 def refuse_machine(source) -> None:
-    """Exit 2 with one line: this command runs on the Jeffcott rotor only, so far (issue 25 lists the rest)."""
+    """Exit 2 with one line: this command runs on the Jeffcott rotor only, so far (FE_COMMANDS: those that take a machine)."""
     try:
         command = click.get_current_context().info_name
     except RuntimeError:  # not inside a command (a library caller): the loader's own message follows

@@ -123,7 +123,7 @@ def _check_speed_option(value: float, option: str) -> float:
         fail(str(exc))
 
 
-# ---- finite-element rotors (issue 24) -------------------------------------------------------------
+# ---- finite-element rotors -------------------------------------------------------------------------
 
 
 def _fe_rotor(source, params_file, sets):
@@ -177,7 +177,7 @@ def _reach_note(r, n_modes_given: bool) -> None:
 
 def _fe_campbell(source, params_file, sets, speeds, out, data, as_json, quiet, table, hopf, modes_out, modes_at, ucs_out, n_modes, full):
     if hopf:
-        fail("--hopf: a finite-element rotor has no nonlinear model yet (part 2 of issue 24); drop --hopf")
+        fail("--hopf: a finite-element rotor has no nonlinear Hopf classification yet (the Jeffcott rotor only); drop --hopf")
     _check_n_modes(n_modes)
     rotor, s = _fe_common(source, params_file, sets, speeds, (("--out", out), ("--modes-out", modes_out), ("--ucs-out", ucs_out)), data)
     from ..rotor.fe.linear import supports

@@ -1,4 +1,4 @@
-"""The paper's central claim on basins: stator dynamics shrink the chaotic basin (issue 16 item 5).
+"""The paper's central claim on basins: stator dynamics shrink the chaotic basin.
 
 The reproduction's reading of :mod:`rotorrub.rotor.basins`: every start of a
 speed in one category, the chaotic basin fraction per speed with its

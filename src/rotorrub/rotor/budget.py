@@ -22,7 +22,7 @@ from dataclasses import dataclass
 # for simulate at rtol 1e-7, benchmarks/lyapunov.py for the tangent estimate; sweeps run at rtol 1e-6,
 # which takes fewer steps): a lower bound, so an estimate never refuses a run that would fit.
 SIMULATE_S_PER_REV = 2.0e-4
-LYAPUNOV_S_PER_REV = 6.9e-4  # benchmarks/lyapunov.py: 900 rad/s, DOPRI5, one exponent (0.138 s / 200 revolutions)
+LYAPUNOV_S_PER_REV = 6.9e-4  # benchmarks/lyapunov.py: 900 rad/s, DOPRI5, one exponent
 SWEEP_S_PER_REV = 1.3e-4
 # A run-up revolution: the CPU per revolution benchmarks/runup.py prints for its default run
 # (paper-rigid-calibrated, 100-2500 rad/s at 20 rad/s^2).
@@ -169,7 +169,7 @@ def disk_refusal(points: int, periods: int, n_states: int, folder: str | os.Path
 
 BASIN_ATTRACTORS = 4  # attractors described per speed in the estimate (each: a simulation and, if not periodic, an exponent)
 BASIN_DESCRIBE_PERIODS = 100  # revolutions simulated to describe an attractor (rotorrub.rotor.basins.DESCRIBE_PERIODS)
-SHOOTING_S_PER_REV = 2.0e-3  # one revolution with the monodromy's tangents (benchmarks/orbits.py, item 2)
+SHOOTING_S_PER_REV = 2.0e-3  # one revolution with the monodromy's tangents (benchmarks/orbits.py)
 SHOOTING_EVALUATIONS = 9  # the most period-map evaluations of one continuation point (corrector, 8 steps + 1)
 ORBIT_START_TRANSIENT = 500  # revolutions from rest before shooting, at most (rotorrub.rotor.orbits.start_from_rest)
 

@@ -1,4 +1,4 @@
-"""Finite-element rotors (issue 24): lateral Timoshenko shaft elements, disks, linear bearings and seals, unbalances.
+"""Finite-element rotors: lateral Timoshenko shaft elements, disks, linear bearings and seals, unbalances.
 
 ``elements`` (shaft element and disk matrices) -> ``assembly`` (the rotor,
 global matrices, rigid supports, static condensation of massless degrees of

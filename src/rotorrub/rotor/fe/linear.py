@@ -273,7 +273,7 @@ class FEModalPoint(Stability):
     modes: list[FEMode]
 
     def to_dict(self) -> dict:
-        """The issue's JSON point: ``speed``, ``eigenvalues`` ([re, im] [1/s]), ``whirl``, ``log_decrement``, ``stable``."""
+        """The JSON point: ``speed``, ``eigenvalues`` ([re, im] [1/s]), ``whirl``, ``log_decrement``, ``stable``."""
         return {
             "speed": self.speed,
             "eigenvalues": [[m.lam.real, m.lam.imag] for m in self.modes],

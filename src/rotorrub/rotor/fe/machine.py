@@ -1,6 +1,6 @@
-"""A machine: a finite-element rotor with its nonlinear elements (issue 25), read from a machine file.
+"""A machine: a finite-element rotor with its nonlinear elements, read from a machine file.
 
-A machine file names a rotor file (``rotor = "file.toml"``, part 1) and adds,
+A machine file names a rotor file (``rotor = "file.toml"``, :mod:`.files`) and adds,
 all optional (SI units):
 
 ```toml
@@ -59,7 +59,7 @@ those without mass condensed statically, exactly).
 Forces on the physical degrees of freedom (``T`` maps the coordinates to
 every one of them; the generalised force is ``T^T f``):
 
-- unbalance ``m e Omega^2`` (part 1's convention) and bow ``k_n r0`` (the
+- unbalance ``m e Omega^2`` (the rotor file's convention, :mod:`.assembly`) and bow ``k_n r0`` (the
   shaft's direct stiffness at the node, the other nodes' translations held
   and the rotations free; on that node alone, as the paper);
 - gravity ``-g M e_y`` (``e_y`` the unit rigid translation along y: the

@@ -1,4 +1,4 @@
-"""A finite-element machine's run-up system: the kernels' parameter vectors as functions of speed (issue 25).
+"""A finite-element machine's run-up system: the kernels' parameter vectors as functions of speed.
 
 The equations and the vector's layout are :mod:`rotorrub.rotor.models.fe_runup`'s (its module docstring): every
 slot of the machine's packed vector is ``P0 + s P1 + s^2 P2 + a P3`` with ``s = Omega_ref / W`` and

@@ -1,4 +1,4 @@
-"""The finite-element rotor with rub and oil film (issue 25), compiled: one set of kernels for every machine.
+"""The finite-element rotor with rub and oil film, compiled: one set of kernels for every machine.
 
 The machine's reduced linear part and its nonlinear elements arrive packed
 in the parameter vector ``p`` (:func:`pack`, built by

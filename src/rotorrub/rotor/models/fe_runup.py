@@ -1,4 +1,4 @@
-"""A finite-element machine with a shaft speed that varies in time (run-up, coast-down), compiled (issue 25).
+"""A finite-element machine with a shaft speed that varies in time (run-up, coast-down), compiled.
 
 The machine's kernels (:mod:`.fe_kernels`) are written in ``tau = Omega t``
 for one speed; as the Jeffcott run-up (:mod:`.runup`) this model takes the

@@ -1,4 +1,4 @@
-"""The rotor-model interface of a finite-element machine (issue 25): states named by node, rub stations, journals.
+"""The rotor-model interface of a finite-element machine: states named by node, rub stations, journals.
 
 A :class:`MachineModel` is a :class:`~.model.RotorModel` whose layout comes
 from a machine (:mod:`rotorrub.rotor.fe.machine` builds it; this
