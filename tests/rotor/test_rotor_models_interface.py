@@ -58,7 +58,7 @@ def test_the_model_agrees_with_its_compiled_system(preset):
     out = np.empty(model.n_states)
     system.rhs(0.0, y, system.p, out)
     assert np.all(out[list(model.pinned(params.bearing))] == 0.0)
-    # The contact switching function is r^2 - 1 of the disk relative to the stator (MODEL.md section 3).
+    # The contact switching function is r^2 - 1 of the disk relative to the stator (docs/model.md section 3).
     g = np.empty(system.n_events)
     system.events(0.0, y, system.p, g)
     dx, dy = model.rub_offset(y)

@@ -10,7 +10,7 @@ stations, named stations for the bodies the rotor layer asks about
 (:data:`DISK`, :data:`BEARING`, :data:`STATOR`), and a builder of its
 compiled :class:`~rotorrub.dynamics.system.System`.
 
-The two Jeffcott models of MODEL.md section 1 are :data:`RIGID_STATOR` (8
+The two Jeffcott models of docs/model.md section 1 are :data:`RIGID_STATOR` (8
 states) and :data:`STATOR_DYNAMICS` (12 states); :func:`rotor_model` picks
 the one a :class:`~rotorrub.rotor.params.Params` asks for.
 
@@ -128,7 +128,7 @@ class RotorModel:
         """The states held at zero with ``bearing``: all of the journal's with a pinned (``rigid``) bearing.
 
         A pinned journal sits at the bearing centre; its states are ignored by
-        the kernels and their derivatives are zero (MODEL.md section 1).
+        the kernels and their derivatives are zero (docs/model.md section 1).
         """
         if bearing != "rigid":
             return ()
@@ -247,7 +247,7 @@ def _jeffcott(name: str, bodies: Mapping[str, str]) -> RotorModel:
                       build=_jeffcott_system)
 
 
-# The Jeffcott rotor of MODEL.md sections 1-2: disk (1), journal (2) and, with stator dynamics, stator (s).
+# The Jeffcott rotor of docs/model.md sections 1-2: disk (1), journal (2) and, with stator dynamics, stator (s).
 RIGID_STATOR = _jeffcott("jeffcott, rigid stator", {DISK: "1", BEARING: "2"})
 STATOR_DYNAMICS = _jeffcott("jeffcott, stator dynamics", {DISK: "1", BEARING: "2", STATOR: "s"})
 
