@@ -262,3 +262,43 @@ def test_the_state_index_scan_sees_what_it_looks_for():
         "y0[4] += 0.01\n"))
     assert [line for line, _ in flagged] == [1, 2, 3, 3, 4, 5, 6, 7, 7, 8]
     assert _state_index_literals(ast.parse("y[model.disk.x] = 1.0\nfirst = pts[0]\nz = xs[:, 0]\nlast = samples[-1]\n")) == []
+
+
+# ---- the layout -----------------------------------------------------------------------------------------
+
+ROOT_MODULES = {"__init__", "__main__", "errors", "version"}
+ROOT_PACKAGES = {"dynamics", "rotor", "files", "sweeps", "reproduce", "cli"}
+
+
+def test_the_package_root_holds_four_modules_and_the_six_packages():
+    """ARCHITECTURE.md, "Layout": the only modules at the root, the two libraries and what sits above them."""
+    assert {p.stem for p in ROOT.glob("*.py")} == ROOT_MODULES
+    assert {p.name for p in ROOT.iterdir() if (p / "__init__.py").exists()} == ROOT_PACKAGES
+
+
+def test_the_dynamics_library_has_its_own_errors_and_compile_helper():
+    """rotorrub.dynamics could be published on its own: its exceptions and its numba helper are its own."""
+    assert {"rotorrub.dynamics.errors", "rotorrub.dynamics._jit"} <= set(MODULES)
+
+
+def test_the_tests_mirror_the_tree():
+    """tests/ has one folder per package of the root (and its data); nothing else."""
+    tests = Path(__file__).parent
+    folders = {p.name for p in tests.iterdir() if p.is_dir() and not p.name.startswith((".", "__"))}
+    assert folders == ROOT_PACKAGES | {"data"}
+
+
+def test_the_source_names_no_issue_and_the_model_document_by_its_path():
+    """Docstrings and comments say what the code does, not which issue asked for it; the model is docs/model.md."""
+    import re
+
+    pattern = re.compile(r"(?i:\bissue ?#?\d+|\bitems? \d+\b|\bpart \d+ of\b)|\bMODEL\.md\b")
+    assert [bool(pattern.search(s)) for s in ("(issue 25)", "Issue #3", "item 2", "MODEL.md", "docs/model.md")] == [
+        True, True, True, True, False]
+    found = []
+    for path in sorted(ROOT.rglob("*")):
+        if path.suffix in (".py", ".toml") and "__pycache__" not in path.parts:
+            for k, line in enumerate(path.read_text().splitlines(), 1):
+                if pattern.search(line):
+                    found.append(f"{path.relative_to(ROOT)}:{k}: {line.strip()}")
+    assert found == []
