@@ -3,7 +3,7 @@
 The compiled loop cannot see Ctrl-C: Python raises KeyboardInterrupt only
 when a compiled call returns. :func:`integrate_in_chunks` integrates a run
 in calls of about ``chunk_rhs`` right-hand-side evaluations (default
-:data:`CHUNK_RHS`, about 0.1-0.3 s on one core for the rotor), sized from
+:data:`CHUNK_RHS`: a fraction of a second on one core for the rotor), sized from
 the evaluations per sampling period counted so far: deterministic (counts,
 not clocks, decide the chunks), so a run gives the same result every time.
 """

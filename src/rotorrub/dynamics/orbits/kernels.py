@@ -21,8 +21,8 @@ parameters; otherwise None, and the caller differences trajectories.
 
 The integrator takes its functions as numba first-class functions; handing
 it a dispatcher costs a look-up of two addresses per function and call
-(~20 us each, eight per run: more than integrating a short period of a
-small system). :func:`direct` hands it the addresses found once instead
+(eight per run: together more than integrating a short period of a small
+system). :func:`direct` hands it the addresses found once instead
 (:class:`Addressed`), which the compiled loop calls the same way.
 """
 
