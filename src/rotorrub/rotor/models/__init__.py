@@ -8,6 +8,8 @@ A new rotor model goes here: its compiled functions with the
 :class:`RotorModel` instance (states, units, stations, pinned states,
 clearances, contact event, builder) returned by :func:`rotor_model` for its
 parameters. The jobs above read everything they need from the model.
+A new finite-element rotor or machine needs no code here: it is a file
+(:mod:`rotorrub.rotor.fe.machine`, packaged in ``rotor/fe/presets/``).
 """
 
 from importlib import import_module
