@@ -5,8 +5,13 @@ global matrices, rigid supports, static condensation of massless degrees of
 freedom) -> ``files`` (rotorrub's rotor TOML, ROSS's saved rotors, machine
 files, presets) -> ``linear`` (modes, Campbell diagram, threshold, critical
 speeds, unbalance response, API 684 amplification factors and separation
-margins, undamped critical speed map) -> ``plots``. Axial and torsional
-motion are out of scope. SI units throughout.
+margins, undamped critical speed map) -> ``plots``; ``whirl`` (whirl
+direction of a mode shape), ``overrides`` (``--set`` on a rotor's values).
+The nonlinear machine: ``machine`` (a rotor with rubs, oil films, bows and
+gravity; its reduced model, :class:`~rotorrub.rotor.models.machine_model.MachineModel`)
+on ``reduce`` (Craig-Bampton), and ``runup`` (its speed-dependent vectors
+for a run-up). Axial and torsional motion are out of scope. SI units
+throughout.
 
 >>> from rotorrub.rotor.fe import load_rotor, campbell
 >>> r = load_rotor("fe-two-disk")
