@@ -289,16 +289,19 @@ def test_the_tests_mirror_the_tree():
 
 
 def test_the_source_names_no_issue_and_the_model_document_by_its_path():
-    """Docstrings and comments say what the code does, not which issue asked for it; the model is docs/model.md."""
+    """Docstrings and comments (the tests' too) say what the code does, not which issue asked for it; the model
+    is docs/model.md."""
     import re
 
     pattern = re.compile(r"(?i:\bissue ?#?\d+|\bitems? \d+\b|\bpart \d+ of\b)|\bMODEL\.md\b")
     assert [bool(pattern.search(s)) for s in ("(issue 25)", "Issue #3", "item 2", "MODEL.md", "docs/model.md")] == [
         True, True, True, True, False]
     found = []
-    for path in sorted(ROOT.rglob("*")):
-        if path.suffix in (".py", ".toml") and "__pycache__" not in path.parts:
-            for k, line in enumerate(path.read_text().splitlines(), 1):
-                if pattern.search(line):
-                    found.append(f"{path.relative_to(ROOT)}:{k}: {line.strip()}")
+    tests = Path(__file__).resolve().parent
+    paths = [p for p in ROOT.rglob("*") if p.suffix in (".py", ".toml")] + [
+        p for p in tests.rglob("*.py") if p.resolve() != Path(__file__).resolve()]
+    for path in sorted(p for p in paths if "__pycache__" not in p.parts):
+        for k, line in enumerate(path.read_text().splitlines(), 1):
+            if pattern.search(line):
+                found.append(f"{path}:{k}: {line.strip()}")
     assert found == []

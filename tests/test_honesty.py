@@ -1,7 +1,7 @@
-"""Nothing silently wrong (issue 13, items 8, 9, 14, 18): tolerances the methods can honour,
+"""Nothing silently wrong: tolerances the methods can honour,
 settled windows, numerical vs physical failures, exit codes, figure layout, Ctrl-C.
 
-The 0-1 test (item 7) is tested in test_classify.py.
+The 0-1 test is tested in test_classify.py.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ def run_cli(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "rotorrub", *args], capture_output=True, text=True, timeout=300)
 
 
-# ---- item 8: tolerances, settled, failure kinds -----------------------------------------
+# ---- tolerances, settled, failure kinds -----------------------------------------
 
 
 @pytest.mark.parametrize("cls", [Dopri5, Dop853, Rodas, Auto])
@@ -98,7 +98,7 @@ def test_failure_kinds_physical_numerical_and_possibly_numerical():
     assert blow.to_dataset().attrs["failure_kind"] == "numerical"
 
 
-# ---- item 9: exit codes -------------------------------------------------------------
+# ---- exit codes -------------------------------------------------------------
 
 
 def run_main(capsys, *args: str) -> tuple[int, str, str]:
@@ -143,7 +143,7 @@ def test_exit_codes_of_completed_runs_with_their_json(capsys):
     assert blow.returncode == 4 and json.loads(blow.stdout)["status"] == "blow-up", blow.stderr
 
 
-# ---- item 14: figure layout ------------------------------------------------------------
+# ---- figure layout ------------------------------------------------------------
 
 
 def sweep_dataset(speeds: np.ndarray, values2: np.ndarray | None = None, periods: int = 5) -> xr.Dataset:
@@ -218,7 +218,7 @@ def test_failed_run_figure_keeps_its_panels():
     np.testing.assert_allclose(failed_boxes[:, 2:], ok_boxes[:, 2:], atol=0.03)
 
 
-# ---- item 18: Ctrl-C ---------------------------------------------------------------
+# ---- Ctrl-C ---------------------------------------------------------------
 
 
 # ``rotorrub simulate`` with a line on stderr once its second compiled call returns: the run is under way.

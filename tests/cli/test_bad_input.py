@@ -3,7 +3,7 @@
 Run in-process through the console entry point (``rotorrub.cli.main.main``,
 which returns the exit code), so each row costs milliseconds: every one of
 these is refused while the options are checked, before any run starts.
-Grow the table with every new command and every new refusal (issue 13).
+Grow the table with every new command and every new refusal.
 
 Each row: (argv, substring of the error line). The substring is the option
 or field the message must name together with (part of) the fix, so a row
@@ -219,14 +219,14 @@ MATRIX = [
     (["response", "--speeds", "0:500:10"], "--speeds: must be a finite number > 0 rad/s"),
     (["response", "--speeds", "100:500:10", "--operating", "300:200"], "--operating: need 0 < A <= B rad/s"),
     (["nosuch"], "No such command 'nosuch'"),
-    # ---- parameters the equations cannot scale, and hints (issue 22, items 10 and 12) ---------------
+    # ---- parameters the equations cannot scale, and hints ---------------
     ([*SIM, "--set", "h=1e-320"], "--set h: 1e-320 is a subnormal number (radial rub clearance"),
     ([*SIM, "--set", "em=1e308"], "--set em: 1e+308 m is beyond any machine"),
     ([*SIM, "--params", "tiny-h.toml"], "--params tiny-h.toml: h: 1e-320 is a subnormal number"),
     ([*SIM, "--params", "unit.toml"], "write the number without quotes (m1 = 32.0  # kg)"),
     ([*SIM, "--params", "paper-rigid"], "--params: paper-rigid is a preset: use --preset paper-rigid"),
     ([*SIM, "--params", "paper-rigid-calibrated"], "--params: paper-rigid-calibrated is a preset: use --preset paper-rigid-calibrated"),
-    # ---- floquet: budget, outputs, numbers (issue 22) -----------------------------------------------------
+    # ---- floquet: budget, outputs, numbers -----------------------------------------------------
     (["floquet", "--speed", "1e308"], "--speed: 1e+308 rad/s is beyond any rotor (at most 1e+06 rad/s)"),
     (["floquet", "--speed", "800", "--tol", "1e308"], "--tol: must be < 1 (a relative tolerance"),
     (["floquet", "--speed", "800", "--tol", "1"], "--tol: must be < 1"),
@@ -262,7 +262,7 @@ MATRIX = [
     (["basins", "--speed", "800", "--grid", "x1=-1:1:3", "--grid", "y1=-1:1:3", "--grid", "dx1=-1:1:3"], "--grid: a basin image has one or two axes, got 3"),
     (["basins", "--speed", "800", "--samples", "10", "--out", "/proc/x.png"], f"--out: {PROC}"),
     (["basins", "--speeds", "700:800:50", "--samples", "10", "--set", "h=1e-320"], "--set h: 1e-320 is a subnormal"),
-    # ---- basins: starts drawn to a width (issue 27 item 3) -------------------------------------------------
+    # ---- basins: starts drawn to a width -------------------------------------------------
     (["basins", "--speed", "800", "--samples", "10", "--width", "1"], "--width: must be < 1 (the full width of a 95 % interval"),
     (["basins", "--speed", "800", "--samples", "10", "--width", "0"], "--width: must be a finite number > 0"),
     (["basins", "--speed", "800", "--samples", "10", "--batch", "0"], "--batch: must be an integer >= 1"),

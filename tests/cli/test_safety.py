@@ -1,4 +1,4 @@
-"""Nothing lost, nothing silently wrong (issue 13, items 1-3, 10-12, 17).
+"""Nothing lost, nothing silently wrong.
 
 Each test plays the hostile or unlucky user: --overwrite on folders that are
 not stores, two writers on one store, damaged chunks, SIGTERM / kill -9 of a

@@ -1,4 +1,4 @@
-"""Every store has the same rules (issue 22, items 3, 4, 7, 12): sweeps, basins, branches.
+"""Every store has the same rules: sweeps, basins, branches.
 
 Played from the command line: a store is created, refused when it exists,
 resumed (interrupted or finished, damaged blocks recomputed to the same
@@ -43,7 +43,7 @@ def assert_same_data(path, reference: xr.Dataset) -> None:
         assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), name
 
 
-# --- item 3: every chunk of every variable ---------------------------------------------------------------------
+# --- every chunk of every variable ---------------------------------------------------------------------
 
 
 def test_check_names_every_damaged_block_and_resume_equals_a_clean_run(capsys, store, pristine):
@@ -83,7 +83,7 @@ def test_a_corrupt_array_definition_is_damage(capsys, store):
     assert code == 2 and "period" in one_error_line(err) and "--overwrite" in err
 
 
-# --- item 7: input stores ---------------------------------------------------------------------------------
+# --- input stores ---------------------------------------------------------------------------------
 
 
 @pytest.mark.parametrize("args, option", [
@@ -110,7 +110,7 @@ def test_an_input_store_with_a_missing_chunk_is_one_line(capsys, store):
     assert code == 2 and "status" in one_error_line(err)
 
 
-# --- item 4: one store class for sweeps, basins and branches -------------------------------------------------
+# --- one store class for sweeps, basins and branches -------------------------------------------------
 
 
 def test_fractions_store_create_resume_overwrite_lock(capsys, tmp_path):

@@ -1,6 +1,6 @@
 """The reproduction: scoring against the paper's statements, calibration, the report.
 
-References: the scoring rules of issue 5 applied by hand to hand-made
+References: the scoring rules of rotorrub.reproduce.claims applied by hand to hand-made
 regime sequences; the rub onset of a response whose r/h is known in closed
 form; docs/model.md section 6 (with c = 0.11 mm the disk already rubs at
 100 rad/s, with c = 0.05 mm not before 400 rad/s).

@@ -1,7 +1,7 @@
-"""Basins of the rotor drawn to a stated width (issue 27 item 3): ``--width``, ``--fixed``, ``--batch``, the JSON, the store.
+"""Basins of the rotor drawn to a stated width: ``--width``, ``--fixed``, ``--batch``, the JSON, the store.
 
 Reference: the uncalibrated stator-dynamics model at 930 rad/s, where every
-start from the box settles on one period-4 orbit (issue 27), so each share
+start from the box settles on one period-4 orbit, so each share
 is 0 or 1 and its Wilson interval is known in closed form: with n starts,
 [0, z^2 / (n + z^2)], 0.278 wide for n = 10 and 0.161 for n = 20.
 """

@@ -1,4 +1,4 @@
-"""`basins` on a finite-element machine (issue 25, item 3): the grid over the machine's named station states.
+"""`basins` on a finite-element machine: the grid over the machine's named station states.
 
 Reference, independent of the machine's code path: the paper's Jeffcott rotor (today's compiled `paper-rigid`
 model) against the same rotor written as a finite-element machine (preset fe-paper-rigid), as in

@@ -1,4 +1,4 @@
-"""The finite-element Campbell diagram's modal reduction against the dense solve (issue 24, item 4).
+"""The finite-element Campbell diagram's modal reduction against the dense solve.
 
 Contract (rotorrub.rotor.fe.linear.campbell): with the default
 ``method="reduced"`` every reported eigenvalue lies within REDUCED_TOL = 1e-6

@@ -1,4 +1,4 @@
-"""`campbell` and `response` on finite-element rotors (issue 24): presets, ROSS files, machine files; the JSON contract;
+"""`campbell` and `response` on finite-element rotors: presets, ROSS files, machine files; the JSON contract;
 mode shapes and the undamped critical speed map; bad input in one line, exit 2."""
 
 from __future__ import annotations
@@ -117,7 +117,7 @@ def _bad(tmp_path, old, new, name="two_disk"):
     (lambda t: ["campbell", "--speeds", "100:200:10", "--modes-out", str(t / "m.png")], "--modes-out: only for a finite-element rotor"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--set", "disk.7.m=3"], "--set disk.7.m: the rotor has 2 disks"),
     (lambda t: ["campbell", "--preset", "fe-two-disk", "--speeds", "0:100:10", "--modes-at", "-5"], "--modes-at: must be a finite number > 0"),
-    # simulate takes a ROSS rotor file since issue 25 (a machine without rub); a rub it does not have is refused.
+    # simulate takes a ROSS rotor file (a machine without rub); a rub it does not have is refused.
     (lambda t: ["simulate", "--params", str(DATA / "two_disk.toml"), "--speed", "300", "--set", "rub.0.clearance=1e-5"],
      "--set rub.0.clearance: the machine has 0 rub entries"),
     (lambda t: ["bifurcation", "--params", str(DATA / "two_disk.toml"), "--param", "disk.0.m", "--values", "-1:2", "--num", "2",

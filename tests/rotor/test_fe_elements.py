@@ -1,4 +1,4 @@
-"""Finite-element rotor (issue 24): element matrices and the closed-form Timoshenko beam.
+"""Finite-element rotor: element matrices and the closed-form Timoshenko beam.
 
 References: the pinned-pinned (simply supported) uniform Timoshenko beam in
 closed form (rotary inertia and shear deformation, Cowper's coefficient),

@@ -1,4 +1,4 @@
-"""Finite-element rotor files (issue 24): presets, rotorrub's own TOML, ROSS files, machine files, --set, bad input,
+"""Finite-element rotor files: presets, rotorrub's own TOML, ROSS files, machine files, --set, bad input,
 and the Jeffcott rotor written as a finite-element rotor against today's Jeffcott linear results."""
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ def test_presets_load_and_are_commented():
         text = preset_text(name)
         assert text.startswith(f"# {name}:")
         rotor = load_rotor(name)
-        # fe-paper is the bare rotor of the machine fe-paper-rigid, which carries its unbalance (issue 25).
+        # fe-paper is the bare rotor of the machine fe-paper-rigid, which carries its unbalance.
         assert (rotor.unbalances or name == "fe-paper") and rotor.n_nodes >= 3
     assert load_rotor("fe-paper-rigid").unbalances
 
@@ -154,7 +154,7 @@ def test_machine_file_errors_and_set_errors(tmp_path):
     m = _write(tmp_path, 'rotor = "fe-two-disk"\nrubs = 1\n', "m2.toml")
     with pytest.raises(ParameterError, match=r"unknown key 'rubs' in a machine file"):
         load_rotor(m)
-    m = _write(tmp_path, 'rotor = "fe-two-disk"\nrub = 1\n', "m3.toml")  # rub is a machine's key since issue 25
+    m = _write(tmp_path, 'rotor = "fe-two-disk"\nrub = 1\n', "m3.toml")  # rub is a machine's key
     with pytest.raises(ParameterError, match=r"rub must be \[\[rub\]\] tables"):
         load_machine(m)
     with pytest.raises(ParameterError, match=r"^unbalance.5.magnitude: the rotor has 2 unbalances"):

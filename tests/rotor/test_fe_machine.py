@@ -1,4 +1,4 @@
-"""The nonlinear finite-element machine (issue 25): rub stations, oil-film journals, reduction, `simulate`.
+"""The nonlinear finite-element machine: rub stations, oil-film journals, reduction, `simulate`.
 
 References, each independent of the code under test:
 (a) the paper's Jeffcott rotor (today's compiled `paper-rigid` model) against the same rotor written as a
@@ -346,7 +346,7 @@ def test_bad_input_to_lyapunov_and_floquet_on_a_machine(capsys, command, args, m
 ])
 @pytest.mark.parametrize("source", [["--params", str(DENSE)], ["--preset", "fe-paper-rigid"]])
 def test_a_jeffcott_key_on_a_machine_is_refused_in_one_line(capsys, args, source):
-    """design takes machines since issue 25 item 3; the Jeffcott rotor's ks is not a machine's key (its stator's
+    """design takes machines; the Jeffcott rotor's ks is not a machine's key (its stator's
     stiffness is rub.0.stator.stiffness)."""
     code, stdout, err = run(capsys, *args, *source)
     lines = own_lines(err)

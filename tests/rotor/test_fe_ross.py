@@ -1,4 +1,4 @@
-"""Finite-element rotors side by side with ROSS (issue 24).
+"""Finite-element rotors side by side with ROSS.
 
 The rotors were built in ROSS 2.3.0 and saved with ``Rotor.save`` by
 tests/data/ross_reference.py, which recorded ROSS's results next to them.

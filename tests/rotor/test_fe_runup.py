@@ -1,4 +1,4 @@
-"""Run-ups of finite-element machines (issue 25, item 3): `rotorrub runup --preset fe-...`, order tracking at a node.
+"""Run-ups of finite-element machines: `rotorrub runup --preset fe-...`, order tracking at a node.
 
 References, each independent of the machine's run-up model (rotorrub.rotor.models.fe_runup):
 (1) the paper's Jeffcott rotor (the compiled `paper-rigid` run-up, models/runup.py) against the same rotor written

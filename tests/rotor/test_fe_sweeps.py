@@ -1,4 +1,4 @@
-"""Sweeps (`bifurcation`, `classify`) of finite-element machines over speed or a value of the machine (issue 25, item 3).
+"""Sweeps (`bifurcation`, `classify`) of finite-element machines over speed or a value of the machine.
 
 References, each independent of the sweep code on a machine:
 (a) the paper's Jeffcott rotor (the compiled `paper-rigid` model, its own sweep) against the same rotor written as a

@@ -1,4 +1,4 @@
-"""Linear rotordynamics (issue 17) against independent references.
+"""Linear rotordynamics against independent references.
 
 References: the Ocvirk short bearing in closed form (equilibrium, Sommerfeld
 number); the short-bearing stiffness and damping coefficients of Friswell,
@@ -382,7 +382,7 @@ def test_eigenvalues_equal_the_classical_assembly_from_the_bearing_coefficients(
     np.testing.assert_allclose(np.array(got), np.array(ref), rtol=1e-8, atol=1e-8 * max(abs(z) for z in ref))
 
 
-# ---- issue 22: library input, atomic writes ----------------------------------------------------------------
+# ---- library input, atomic writes ----------------------------------------------------------------
 
 
 def test_linear_library_refuses_a_dict_a_flag_and_an_impossible_speed():

@@ -136,7 +136,7 @@ def test_speed_must_be_positive():
             coefficients(p, bad)
 
 
-# ---- issue 13: where parameters come from, and input that would be ignored ----------
+# ---- where parameters come from, and input that would be ignored ----------
 
 
 def test_preset_rule_needs_no_file_system():

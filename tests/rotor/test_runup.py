@@ -499,7 +499,7 @@ def test_bode_overlay_is_the_linear_steady_response_for_any_bearing():
     np.testing.assert_allclose(ampf, [q["disk_amplitude"] for q in pts], rtol=1e-12)
 
 
-# ---- bounds: every profile field a usable number, every compiled call bounded (issue 22) -----------------
+# ---- bounds: every profile field a usable number, every compiled call bounded -----------------
 
 
 @pytest.mark.parametrize("make, needle", [
@@ -588,7 +588,7 @@ def test_every_compiled_call_is_bounded_and_retaken_shorter(monkeypatch):
     assert "max-steps" in stuck.summary(tracking=False)["message"]
 
 
-# ---- failures are results: failure_kind and the exit code of simulate (issue 22) ------------------------------
+# ---- failures are results: failure_kind and the exit code of simulate ------------------------------
 
 COAST = ["runup", "--preset", "paper-rigid-calibrated", "--from", "300", "--to", "100", "--coast-down", "--rate", "200", "--quiet"]
 
@@ -627,7 +627,7 @@ def test_an_ok_run_up_exits_0_with_failure_kind_null(capfd):
     assert doc["status"] == "ok" and doc["failure_kind"] is None and "failed_at" not in doc
 
 
-# ---- budget and outputs: refused before computing (issue 22) ----------------------------------------------
+# ---- budget and outputs: refused before computing ----------------------------------------------
 
 
 def test_runup_estimate_counts_samples_revolutions_the_way_back_and_the_start():
@@ -719,7 +719,7 @@ def test_figure_and_netcdf_are_written_atomically(tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["r.nc", "r.png"]  # no temporary left
 
 
-# ---- Ctrl-C and SIGTERM stop a run-up (issue 22) ------------------------------------------------------------
+# ---- Ctrl-C and SIGTERM stop a run-up ------------------------------------------------------------
 
 
 @pytest.mark.parametrize("signum, code", [(2, 130), (15, 143)])  # SIGINT, SIGTERM
