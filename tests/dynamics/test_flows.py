@@ -182,4 +182,5 @@ def test_the_package_imports_cheaply_and_lists_its_names():
                  "assign", "Flow", "StroboscopicMap", "SectionMap", "ExplicitMap", "ParameterError"):
         assert name in rd.__all__ and name in dir(rd)
         assert getattr(rd, name) is not None
+    assert [n for n in dir(rd) if not n.startswith("__")] == sorted(rd.__all__)  # the exports, not what imports leave
     assert callable(rd.integrate) and rd.integrate.integrate is rd.integrate.solve.integrate

@@ -73,4 +73,5 @@ def __getattr__(name: str):
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+    """What the library exports (``__all__``) and the module's dunders; not the submodules an import leaves here."""
+    return sorted(set(__all__) | {k for k in globals() if k.startswith("__") and k.endswith("__")})
