@@ -241,7 +241,7 @@ MATRIX = [
     (["continue", "--from", "300", "--to", "400", "--out", "/proc/b.png"], f"--out: {PROC}"),
     (["continue", "--from", "300", "--to", "400", "--speed", "300", "--param", "c", "--set", "c=1e-320"], "--set c: 1e-320 is a subnormal"),
     # ---- whirl: the speed interval, the bearing, budget, outputs -------------------------------------------------
-    (["whirl", "--from", "2500", "--to", "300"], "--to: must be above --from (got --from 2500 --to 300)"),
+    (["whirl", "--from", "2500", "--to", "300"], "--to: must be above the start value (got 2500 .. 300 rad/s)"),
     (["whirl", "--from", "300", "--to", "300"], "--to: must differ from the start value"),
     (["whirl", "--from", "0", "--to", "300"], "--from: must be a finite number > 0 rad/s"),
     (["whirl", "--to", "300"], "Missing option '--from'"),

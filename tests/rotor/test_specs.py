@@ -1,4 +1,4 @@
-"""The specs of the orbit, basin, linear and run-up jobs (``rotorrub.rotor.specs.*``).
+"""The specs of the orbit, whirl, basin, linear and run-up jobs (``rotorrub.rotor.specs.*``).
 
 Each spec refuses a bad value with a ParameterError naming its field; its
 defaults are the command line's; building one loads no compiled module;
@@ -22,6 +22,7 @@ from rotorrub.rotor.specs.basins import DEFAULT_BOX, BasinsSpec, FractionsSpec
 from rotorrub.rotor.specs.linear import CampbellSpec, ResponseSpec
 from rotorrub.rotor.specs.orbits import BranchSpec, CurveSpec, OrbitSpec
 from rotorrub.rotor.specs.runup import RunupSpec
+from rotorrub.rotor.specs.whirl import WhirlSpec
 
 GRID = {"x1": (-1.0, 1.0, 3), "y1": (-1.0, 1.0, 3)}
 BAD = [
@@ -49,6 +50,18 @@ BAD = [
     (CurveSpec, {"param": "mu", "param2": "mu", "to2": 0.2, "speed": 300.0}, "param2"),
     (CurveSpec, {"param": "mu", "param2": "ks", "to2": 1e7}, "speed"),
     (CurveSpec, {"param2": "mu", "to2": 0.2, "max_points": 1}, "max_points"),
+    (WhirlSpec, {"start": 0.0}, "start"),
+    (WhirlSpec, {"to": float("inf")}, "to"),
+    (WhirlSpec, {"start": 300.0, "to": 300.0}, "to"),
+    (WhirlSpec, {"start": 2500.0, "to": 300.0}, "to"),
+    (WhirlSpec, {"threshold": -1.0}, "threshold"),
+    (WhirlSpec, {"threshold": 2000.0, "start": 300.0, "to": 1000.0}, "threshold"),
+    (WhirlSpec, {"threshold": 2000.0, "start": 2100.0}, "threshold"),
+    (WhirlSpec, {"speeds": (200.0, 100.0)}, "speeds"),
+    (WhirlSpec, {"speeds": ()}, "speeds"),
+    (WhirlSpec, {"step": 0.0}, "step"),
+    (WhirlSpec, {"step": 2.0}, "step"),
+    (WhirlSpec, {"max_points": 1}, "max_points"),
     (BasinsSpec, {"speed": -1.0, "grid": GRID}, "speed"),
     (BasinsSpec, {"speed": 800.0}, "grid"),
     (BasinsSpec, {"speed": 800.0, "grid": GRID, "box": DEFAULT_BOX, "samples": 5}, "grid"),
@@ -93,10 +106,11 @@ def test_a_spec_refuses_a_bad_value_naming_the_field(spec, fields, field):
     (BranchSpec(param="c", start=1e-4, to=-1.0, speed=361.0), None, "to"),  # the schema refuses c < 0
     (CurveSpec(param2="ks", to2=1e7), None, "param2"),
     (CurveSpec(param2="mu", to2=-1.0), None, "to2"),
-], ids=["branch-unused", "branch-value", "curve-unused", "curve-value"])
+    (WhirlSpec(), {"bearing": "rigid"}, "bearing"),  # a pinned journal has no oil whirl
+], ids=["branch-unused", "branch-value", "curve-unused", "curve-value", "whirl-pinned"])
 def test_the_rules_that_need_the_model_name_the_field_too(spec, fields, field):
     with pytest.raises(ParameterError) as exc:
-        spec.check_params(load_params("paper-rigid"))
+        spec.check_params(load_params("paper-rigid").replace(**(fields or {})))
     assert str(exc.value).startswith(f"{field}: "), str(exc.value)
 
 
@@ -120,6 +134,9 @@ def test_the_specs_defaults_are_the_command_lines():
         assert cont[option] == branch[name], option
     assert cont["rtol"] == default_solver("shooting").rtol
     assert _defaults(CurveSpec)["step"] == cont["step"]
+    whirl, cycle = _cli_defaults("whirl"), _defaults(WhirlSpec)
+    assert (whirl["step"], whirl["max_points"]) == (cycle["step"], cycle["max_points"])
+    assert whirl["rtol"] == default_solver("shooting").rtol
     basins, one, over = _cli_defaults("basins"), _defaults(BasinsSpec), _defaults(FractionsSpec)
     for name in ("transient", "periods", "eps", "lyapunov_periods"):
         assert basins[name] == one[name], name
@@ -141,6 +158,10 @@ def test_a_spec_fills_its_solver_and_normalises_its_fields():
     assert RunupSpec(profile=Linear(200.0, 210.0, 50.0)).settle is True
     assert RunupSpec(profile=Linear(200.0, 210.0, 50.0), initial=(0.0,) * 4).settle is False
     assert CampbellSpec(speeds=[100, 200]).speeds == (100.0, 200.0)
+    assert WhirlSpec().solver == default_solver("shooting")
+    assert WhirlSpec(speeds=np.array([100.0, 200.0]), start=300).speeds == (100.0, 200.0)
+    assert WhirlSpec(threshold=1000.0).interval(1000.0) == (200.0, 1500.0)
+    assert WhirlSpec(start=300, to=2500).interval(1719.5) == (300.0, 2500.0)
 
 
 BUILD_EVERY_SPEC = """
@@ -149,6 +170,7 @@ from rotorrub.rotor.specs.basins import DEFAULT_BOX, BasinsSpec, FractionsSpec
 from rotorrub.rotor.specs.linear import CampbellSpec, ResponseSpec
 from rotorrub.rotor.specs.orbits import BranchSpec, CurveSpec, OrbitSpec
 from rotorrub.rotor.specs.runup import RunupSpec
+from rotorrub.rotor.specs.whirl import WhirlSpec
 from rotorrub.rotor.params import load_params
 from rotorrub.rotor.runup.profiles import Exponential, Linear
 
@@ -163,8 +185,10 @@ CampbellSpec(speeds=(100.0, 200.0))
 ResponseSpec(speeds=(100.0, 200.0), operating=(150.0, 160.0))
 RunupSpec(profile=Linear(200.0, 260.0, rate=20.0))
 RunupSpec(profile=Exponential(200.0, 260.0, tau=1.0), samples_per_revolution=16)
+WhirlSpec(start=300.0, to=2500.0, speeds=(300.0, 325.0, 350.0)).check_params(p)
+WhirlSpec(threshold=1719.5).check_params(p)
 compiled = ("rotorrub.rotor.simulation", "rotorrub.dynamics.integrate.driver", "rotorrub.rotor.models", "rotorrub.rotor.orbits",
-            "rotorrub.rotor.basins", "rotorrub.rotor.linear", "rotorrub.rotor.runup.run", "rotorrub.dynamics.orbits", "rotorrub.dynamics.basins")
+            "rotorrub.rotor.whirl", "rotorrub.rotor.basins", "rotorrub.rotor.linear", "rotorrub.rotor.runup.run", "rotorrub.dynamics.orbits", "rotorrub.dynamics.basins")
 print(sorted(m for m in sys.modules if any(m == c or m.startswith(c + ".") for c in compiled)))
 """
 
@@ -186,6 +210,7 @@ JOBS = [
     ("LyapunovSpec", "rotorrub.rotor.exponents", "run_lyapunov", "rotor_lyapunov", "LyapunovResult", ("speed",)),
     ("OrbitSpec", "rotorrub.rotor.orbits", "run_orbit", "rotor_orbit", "OrbitResult", ("speed",)),
     ("BranchSpec", "rotorrub.rotor.orbits", "run_branch", "rotor_branch", "BranchResult", ()),
+    ("WhirlSpec", "rotorrub.rotor.whirl", "run_whirl", "rotor_whirl", "WhirlResult", ()),
     ("BasinsSpec", "rotorrub.rotor.basins", "run_basins", "rotor_basins", "BasinsResult", ("speed",)),
     ("FractionsSpec", "rotorrub.rotor.basins", "run_fractions", "rotor_fractions", "FractionsResult", ("speeds",)),
     ("CampbellSpec", "rotorrub.rotor.linear.campbell", "run_campbell", "campbell", "CampbellResult", ("speeds",)),
@@ -193,7 +218,7 @@ JOBS = [
     ("RunupSpec", "rotorrub.rotor.runup.run", "run_runup", "runup", "RunupResult", ("profile",)),
 ]
 SPEC_MODULES = ("rotorrub.rotor.specs", "rotorrub.rotor.specs.orbits", "rotorrub.rotor.specs.basins",
-                "rotorrub.rotor.specs.linear", "rotorrub.rotor.specs.runup")
+                "rotorrub.rotor.specs.linear", "rotorrub.rotor.specs.runup", "rotorrub.rotor.specs.whirl")
 
 
 def _spec_class(name: str):
@@ -259,6 +284,8 @@ NON_DEFAULT = {
     "OrbitSpec": dict(speed=300.0, n=2, y0=_Y0, solver=_SOLVER, tol=1e-7, max_iter=5),
     "BranchSpec": dict(param="speed", to=310.0, start=300.0, n=2, y0=_Y0, step=0.01, max_points=7, max_period=2,
                        switch=False, tol=1e-7, solver=_SOLVER),
+    "WhirlSpec": dict(threshold=1000.0, start=400.0, to=1200.0, speeds=(300.0, 400.0), step=0.01, max_points=7,
+                      solver=_SOLVER),
     "BasinsSpec": dict(speed=300.0, box=_BOX, samples=3, seed=5, initial={"x2": 0.1}, transient=7, periods=9,
                        early_stop=False, eps=2, lyapunov_periods=0, width=0.2, batch=2, solver=_SOLVER),
     "FractionsSpec": dict(speeds=(300.0, 310.0), box=_BOX, samples=3, seed=5, initial={"x2": 0.1}, transient=7, periods=9,

@@ -10,7 +10,7 @@ import rotorrub
 import rotorrub.rotor.linear as lin
 from commandline import interrupted_when_under_way, under_way_script
 from rotorrub.rotor.models.rotor import ACC_MAX_RADIUS
-from rotorrub.rotor.whirl import whirl_cycles
+from rotorrub.rotor.whirl import rotor_whirl
 
 CAL = "paper-rigid-calibrated"
 
@@ -19,7 +19,7 @@ def test_whirl_cycle_from_the_hopf_point_is_subcritical_as_simulated_and_folds()
     p = rotorrub.load_params(CAL)
     threshold = lin.campbell(p, np.arange(1600.0, 1801.0, 100.0)).threshold
     assert threshold.speed == pytest.approx(1719.5, abs=0.05)
-    r = whirl_cycles(p, threshold=threshold.speed, bounds=(300.0, 2500.0))
+    r = rotor_whirl(p, threshold=threshold.speed, start=300.0, to=2500.0)
     h, br = r.hopf, r.branch
     # The Hopf point of the model's own right-hand side is the linear threshold (refined there to 0.01 rad/s),
     # whirling at the linear analysis' frequency ratio (tau is speed * t: omega is a multiple of the running speed).
@@ -53,7 +53,7 @@ def test_film_alone_whirl_is_subcritical_too():
     # h = 1 cm keeps the disk off the stator: the film alone decides, and tests/rotor/test_linear.py's simulation
     # finds it subcritical as well. Here l1 needs its steps below the bearing clearance (0.005 h): the adaptive step.
     p = rotorrub.load_params(CAL).replace(h=1e-2)
-    r = whirl_cycles(p, threshold=1719.525, bounds=(1500.0, 1800.0), max_points=4)
+    r = rotor_whirl(p, threshold=1719.525, start=1500.0, to=1800.0, max_points=4)
     assert abs(r.hopf.value - 1719.525) < 0.01 and r.hopf.l1 > 0
     assert r.hopf.kind == "subcritical" and r.branch.character == "subcritical"
     assert all(pt.value < r.hopf.value and not pt.stable for pt in r.branch.points)
@@ -100,7 +100,7 @@ def test_whirl_command_keeps_a_user_file_and_answers_ctrl_c(tmp_path, capsys, mo
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(whirl_module, "whirl_cycles", interrupted)
+    monkeypatch.setattr(whirl_module, "run_whirl", interrupted)
     code, out, err = run(capsys, "whirl", "--preset", CAL, "--from", "1500", "--to", "1800", "--json", "--quiet")
     assert code == 130 and "rotorrub: interrupted" in err
     doc = json.loads(out)

@@ -3,28 +3,39 @@
 ``--from`` / ``--to`` the speed interval (the linear threshold is found in
 it on a 25 rad/s grid, the Hopf point near it, and the cycle is followed
 inside it), ``--step``, ``--max-points``, ``--rtol`` as for ``continue``;
-the job is :func:`rotorrub.rotor.whirl.whirl_cycles`. Every option is
-checked before the kernels load (one line, exit 2).
+the job is :func:`rotorrub.rotor.whirl.run_whirl` on the
+:class:`~rotorrub.rotor.specs.whirl.WhirlSpec` the options give, which
+checks them before the kernels load (one line, exit 2).
 """
 
 from __future__ import annotations
 
+import math
+
 import click
+import numpy as np
 
 from ..rotor.models.model import rotor_model
+from ..rotor.params import ParameterError
 from ..rotor.specs import SHOOTING_RTOL, shooting_solver
-from ..rotor.specs.orbits import BranchSpec
-from .app import (EXIT_OK, INVOCATION, build_spec, check_budget, check_figure, cli, fail, finish,
+from ..rotor.specs.whirl import WHIRL_MAX_POINTS, WHIRL_STEP, WhirlSpec
+from .app import (EXIT_OK, INVOCATION, as_option, build_spec, check_budget, check_figure, cli, fail, finish,
                   json_option, load_kernels, one_line_errors, param_options, params_from_options, yes_option)
 
-WHIRL_STEP = 0.05  # the first arclength step: the defaults of rotorrub.rotor.whirl.whirl_cycles
-WHIRL_MAX_POINTS = 150
 WHIRL_PERIOD_REVOLUTIONS = 4  # the whirl cycle lasts about 1 / 0.27 revolutions: the budget counts it as 4
 THRESHOLD_GRID = 25.0  # rad/s between the linear analysis' speeds that bracket the threshold
 WHIRL_EXIT_HELP = ("Exit codes: 0 the run completed, whatever the branch's status (it is a result: `status` / "
                    "`message` in the output, e.g. a branch stopped by bearing-failure, or no Hopf point found); "
                    "2 bad input (nothing run), or no threshold in --from .. --to; 130 interrupted (143 terminated). "
                    "With --json the summary is printed whatever the code.")
+
+
+def threshold_grid(start: float, to: float) -> np.ndarray | None:
+    """The speeds [rad/s] between --from and --to, about :data:`THRESHOLD_GRID` apart, the linear threshold is
+    looked for on (None where the interval is not one: the spec says why)."""
+    if not (math.isfinite(start) and math.isfinite(to) and 0 < start < to):
+        return None
+    return np.linspace(start, to, max(3, int((to - start) / THRESHOLD_GRID) + 1))
 
 
 @cli.command(epilog=WHIRL_EXIT_HELP)
@@ -48,18 +59,16 @@ def whirl(preset, params_file, sets, start, to, step, max_points, rtol, out, qui
     Floquet multipliers, folds, period doublings, tori and grazing located.
     """
     p = params_from_options(preset, params_file, sets)
-    if p.bearing == "rigid":
-        fail("bearing: a pinned journal (bearing = rigid) has no oil-film instability, so no whirl cycle; "
-             "use bearing = oil-film (e.g. --preset paper-rigid-calibrated)")
     try:
         solver = shooting_solver(rtol)
     except ValueError as exc:
         fail(f"--rtol: {exc} (this command sets atol = rtol / 100)")
-    spec = build_spec(BranchSpec, param="speed", start=start, to=to, step=step, max_points=max_points, switch=False,
-                      solver=solver)
-    if not spec.start < spec.to:
-        fail(f"--to: must be above --from (got --from {start:g} --to {to:g}); the cycle is followed both ways "
-             "from the Hopf point inside the interval")
+    spec = build_spec(WhirlSpec, start=start, to=to, speeds=threshold_grid(start, to), step=step,
+                      max_points=max_points, solver=solver)
+    try:
+        spec.check_params(p)
+    except ParameterError as exc:
+        fail(as_option(exc))
     check_figure("--out", out)
     from ..rotor.budget import branch_estimate
 
@@ -67,22 +76,18 @@ def whirl(preset, params_file, sets, start, to, step, max_points, rtol, out, qui
                                  rotor_model(p).n_states), "--max-points", yes)
     INVOCATION.done.update({"from": spec.start, "to": spec.to})
     load_kernels()
-    import numpy as np
-
     from ..rotor.linear import EquilibriumError
-    from ..rotor.whirl import whirl_cycles
+    from ..rotor.whirl import run_whirl
 
     click.echo("rotorrub: whirl: em = r0 = 0 (no unbalance, no bow: the rotor is autonomous)", err=True)
     lo, hi = spec.start, spec.to
-    grid = np.linspace(lo, hi, max(3, int((hi - lo) / THRESHOLD_GRID) + 1))
     with one_line_errors():
         try:
-            r = whirl_cycles(p, bounds=(lo, hi), speeds=grid, step=spec.step, max_points=spec.max_points,
-                             solver=spec.solver, progress=not quiet)
+            r = run_whirl(p, spec, progress=not quiet)
         except EquilibriumError as exc:
             fail(f"--from/--to: {exc}")
         except ValueError as exc:
-            fail(f"--from/--to: {str(exc).removeprefix('whirl_cycles: ').removeprefix('bounds: ')}"
+            fail(f"--from/--to: {str(exc).removeprefix('rotor_whirl: ').removeprefix('threshold: ')}"
                  f" ({lo:g} .. {hi:g} rad/s)")
     if out:
         with one_line_errors():

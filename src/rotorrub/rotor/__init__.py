@@ -5,7 +5,7 @@
 the one rotor-model interface) -> ``specs`` (validated job specs, import-cheap)
 -> the jobs: ``simulation``, ``exponents``, ``orbits``, ``whirl``,
 ``basins``, ``linear``, ``runup`` (each a spec runner ``run_*`` and its
-keyword form; ``whirl`` one function, ``whirl_cycles``) -> their
+keyword form) -> their
 ``datasets`` (NetCDF), ``plots`` (figures) and ``budget`` (estimates of time
 and memory). ``fe`` holds the finite-element rotors and machines (read from
 files; a machine carries its own model). A new rotor model goes into

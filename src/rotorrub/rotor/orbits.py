@@ -248,9 +248,9 @@ def _station_test(k: int, node: int, acc_index: int) -> Callable[[Any], float]:
     return test
 
 
-def _grazing_tests(params: Params) -> dict[str, Callable[[Any], float]]:
-    """The grazing tests that apply: full annular rub only about a stator fixed at the origin; a machine: the
-    grazing of each rub station (``grazing-node-3``)."""
+def grazing_tests(params: Params) -> dict[str, Callable[[Any], float]]:
+    """The grazing tests that apply (branches of orbits here, the whirl cycle in :mod:`.whirl`): full annular
+    rub only about a stator fixed at the origin; a machine: the grazing of each rub station (``grazing-node-3``)."""
     if not isinstance(params, Params):
         return {f"grazing-node-{st.node}": _station_test(k, st.node, st.acc)
                 for k, st in enumerate(rotor_model(params).rub_stations)}
@@ -415,7 +415,7 @@ def run_branch(params: Params, spec: BranchSpec, *, progress: Progress = None) -
                                 solver, note)
     else:
         y, note = initial_state(params, spec.y0), "given"
-    tests = _grazing_tests(params)
+    tests = grazing_tests(params)
     with Reporter(progress, 0 if spec.switch else spec.max_points, "continue", "pt") as report:
         br = continue_branch(system, y, None, param=p_of, to=spec.to, start=start, n=n, solver=solver,
                              step=spec.step, max_points=spec.max_points, tol=spec.tol, tests=tests, switch=spec.switch,

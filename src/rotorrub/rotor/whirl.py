@@ -31,11 +31,12 @@ from ..dynamics.maps import Flow
 from ..dynamics.orbits import CycleBranch, HopfPoint, continue_from_hopf, locate_hopf
 from .models import rotor_system
 from .models.rotor import ACC_MAX_RADIUS
-from .orbits import _grazing_tests
+from .orbits import grazing_tests
 from .params import Params
 from .params.nondim import coefficients
 from .progress import Progress, Reporter
 from .simulation import check_speed
+from .specs.whirl import WHIRL_MAX_POINTS, WHIRL_SPEEDS, WHIRL_STEP, WhirlSpec
 from . import linear
 
 
@@ -82,31 +83,41 @@ class WhirlResult:
         return plot_whirl(self, path)
 
 
-def whirl_cycles(params: Params, *, threshold: float | None = None, bounds: tuple[float, float] | None = None,
-                 speeds=None, step: float = 0.05, max_points: int = 150, solver: Solver | None = None,
-                 progress: Progress = None) -> WhirlResult:
+def rotor_whirl(params: Params, *, threshold: float | None = None, start: float | None = None, to: float | None = None,
+                speeds=None, step: float = WHIRL_STEP, max_points: int = WHIRL_MAX_POINTS, solver: Solver | None = None,
+                progress: Progress = None) -> WhirlResult:
     """Locate the oil-whirl Hopf point of ``params`` (``em = r0 = 0`` imposed) and follow its cycle (module docstring).
 
     ``threshold`` [rad/s]: the linear threshold (default: from
     :func:`~rotorrub.rotor.linear.campbell` over ``speeds``, default 100 to
-    3000 rad/s by 50). ``bounds`` [rad/s]: the speed interval the cycle is
-    followed in (default 0.2 to 1.5 times the threshold). ``progress`` by
-    point (:mod:`rotorrub.rotor.progress`, total ``max_points``). Raises
-    ValueError for a pinned bearing (no oil whirl), no threshold in
-    ``speeds`` or one outside ``bounds``.
+    3000 rad/s by 50). ``start`` / ``to`` [rad/s]: the speed interval the
+    cycle is followed in (default 0.2 and 1.5 times the threshold).
+    ``progress`` by point (:mod:`rotorrub.rotor.progress`, total
+    ``max_points``). Raises ParameterError for a pinned bearing (no oil
+    whirl) or a bad value (the rules of
+    :class:`~rotorrub.rotor.specs.whirl.WhirlSpec`), ValueError for no
+    threshold in ``speeds`` or one outside the interval.
     """
-    if params.bearing == "rigid":
-        raise ValueError("whirl_cycles: a pinned bearing has no oil-film instability")
+    spec = WhirlSpec(threshold=threshold, start=start, to=to, speeds=None if speeds is None else tuple(np.ravel(speeds)),
+                     step=step, max_points=max_points, solver=solver)
+    return run_whirl(params, spec, progress=progress)
+
+
+def run_whirl(params: Params, spec: WhirlSpec, *, progress: Progress = None) -> WhirlResult:
+    """Run a validated :class:`~rotorrub.rotor.specs.whirl.WhirlSpec` (what :func:`rotor_whirl` does after building one)."""
+    spec.check_params(params)
     p = params.replace(em=0.0, r0=0.0)  # the unbalance and the bow are the only forcing: without them, autonomous
+    threshold = spec.threshold
     if threshold is None:
-        grid = np.arange(100.0, 3001.0, 50.0) if speeds is None else np.asarray(speeds, dtype=float)
+        first, last, spacing = WHIRL_SPEEDS
+        grid = np.arange(first, last + 1.0, spacing) if spec.speeds is None else np.asarray(spec.speeds, dtype=float)
         th = linear.campbell(p, grid).threshold
         if th is None:
-            raise ValueError("whirl_cycles: no stability threshold in the speeds analysed")
+            raise ValueError("rotor_whirl: no stability threshold in the speeds analysed")
         threshold = float(th.speed)
-    lo, hi = sorted(bounds) if bounds is not None else (0.2 * threshold, 1.5 * threshold)
+    lo, hi = spec.interval(threshold)
     if not lo < threshold < hi:
-        raise ValueError(f"bounds: the threshold {threshold:.6g} rad/s lies outside {lo:.6g} .. {hi:.6g} rad/s")
+        raise ValueError(f"threshold: the threshold {threshold:.6g} rad/s lies outside {lo:.6g} .. {hi:.6g} rad/s")
 
     def p_of(speed: float) -> np.ndarray:
         return coefficients(p, check_speed(speed))
@@ -116,8 +127,8 @@ def whirl_cycles(params: Params, *, threshold: float | None = None, bounds: tupl
     hopf = locate_hopf(flow, y0, p_of, start=threshold)
     if hopf is None:
         return WhirlResult(float(threshold), None, None)
-    with Reporter(progress, max_points, "whirl", "pt") as report:
-        branch = continue_from_hopf(flow, hopf, p_of, (lo, hi), step=step, max_points=max_points, solver=solver,
-                                    tests=_grazing_tests(p),
+    with Reporter(progress, spec.max_points, "whirl", "pt") as report:
+        branch = continue_from_hopf(flow, hopf, p_of, (lo, hi), step=spec.step, max_points=spec.max_points,
+                                    solver=spec.solver, tests=grazing_tests(p),
                                     progress=lambda _n, value: report.advance(1, f"speed = {value:.6g}"))
     return WhirlResult(float(threshold), hopf, branch)

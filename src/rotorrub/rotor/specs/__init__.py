@@ -12,7 +12,7 @@ field names as its options in one place (:mod:`rotorrub.cli.app`).
 
 The other job families have one module each, on the same pattern (and the
 helpers here): :mod:`.orbits` (``OrbitSpec``, ``BranchSpec``,
-``CurveSpec``), :mod:`.basins` (``BasinsSpec``, ``FractionsSpec``),
+``CurveSpec``), :mod:`.whirl` (``WhirlSpec``), :mod:`.basins` (``BasinsSpec``, ``FractionsSpec``),
 :mod:`.linear` (``CampbellSpec``, ``ResponseSpec``), :mod:`.runup`
 (``RunupSpec``). A spec whose rules need the model's parameters has
 ``check_params(params)``, which the command line calls before the kernels
