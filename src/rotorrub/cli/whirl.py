@@ -10,7 +10,7 @@ checks them before the kernels load (one line, exit 2).
 
 from __future__ import annotations
 
-import math
+from dataclasses import replace
 
 import click
 import numpy as np
@@ -30,11 +30,9 @@ WHIRL_EXIT_HELP = ("Exit codes: 0 the run completed, whatever the branch's statu
                    "With --json the summary is printed whatever the code.")
 
 
-def threshold_grid(start: float, to: float) -> np.ndarray | None:
-    """The speeds [rad/s] between --from and --to, about :data:`THRESHOLD_GRID` apart, the linear threshold is
-    looked for on (None where the interval is not one: the spec says why)."""
-    if not (math.isfinite(start) and math.isfinite(to) and 0 < start < to):
-        return None
+def threshold_grid(start: float, to: float) -> np.ndarray:
+    """The speeds [rad/s] from ``start`` to ``to`` (a spec's, checked), about :data:`THRESHOLD_GRID` apart: the
+    linear threshold is looked for on them."""
     return np.linspace(start, to, max(3, int((to - start) / THRESHOLD_GRID) + 1))
 
 
@@ -63,8 +61,8 @@ def whirl(preset, params_file, sets, start, to, step, max_points, rtol, out, qui
         solver = shooting_solver(rtol)
     except ValueError as exc:
         fail(f"--rtol: {exc} (this command sets atol = rtol / 100)")
-    spec = build_spec(WhirlSpec, start=start, to=to, speeds=threshold_grid(start, to), step=step,
-                      max_points=max_points, solver=solver)
+    spec = build_spec(WhirlSpec, start=start, to=to, step=step, max_points=max_points, solver=solver)
+    spec = replace(spec, speeds=threshold_grid(spec.start, spec.to))
     try:
         spec.check_params(p)
     except ParameterError as exc:
