@@ -20,6 +20,25 @@ def test_dir_lists_exactly_the_exports_and_the_dunders():
     assert "import_module" not in names and "version" not in names and "rotor" not in names
 
 
+# The root keeps load_params, simulate and the rotor jobs (each job's keyword form) at its top level.
+EXPORTS = ["ParameterError", "Params", "SimulationResult", "__version__", "campbell", "load_params", "max_lyapunov",
+           "preset_names", "reproduce", "rotor_basins", "rotor_branch", "rotor_fractions", "rotor_lyapunov", "rotor_orbit",
+           "rotor_whirl", "runup", "simulate", "sweep", "unbalance_response"]
+
+
+def test_the_root_exports_every_rotor_job():
+    assert sorted(rotorrub.__all__) == EXPORTS
+
+
+def test_the_root_exports_each_jobs_keyword_form_itself():
+    from rotorrub.rotor import basins, linear, orbits, simulation, whirl
+
+    for module, names in ((simulation, ["simulate"]), (orbits, ["rotor_orbit", "rotor_branch"]), (whirl, ["rotor_whirl"]),
+                          (basins, ["rotor_basins", "rotor_fractions"]), (linear, ["campbell", "unbalance_response"])):
+        for name in names:
+            assert getattr(rotorrub, name) is getattr(module, name), name
+
+
 def test_every_export_resolves():
     for name in rotorrub.__all__:
         assert getattr(rotorrub, name) is not None, name

@@ -6,7 +6,8 @@ checks them): ``dynamics`` (the generic library: any System) and ``files``
 ``models``, ``specs``, the jobs, ``plots``) -> ``sweeps`` -> ``reproduce``
 -> ``cli``. Every job is a spec ``FooSpec`` (``rotorrub.rotor.specs``), its
 runner ``run_foo(params, spec)``, one keyword form (``rotorrub.simulate``,
-``rotorrub.rotor_orbit``, ...) and a result ``FooResult``; ``progress=`` is
+``rotorrub.rotor_orbit``, ``rotorrub.campbell``, ...; every rotor job's is
+exported here) and a result ``FooResult``; ``progress=`` is
 one type everywhere (:mod:`rotorrub.rotor.progress`). ``dir(rotorrub)``
 lists the exports.
 
@@ -30,6 +31,11 @@ _LAZY = {
     "reproduce": "rotorrub.reproduce",
     "rotor_orbit": "rotorrub.rotor.orbits",
     "rotor_branch": "rotorrub.rotor.orbits",
+    "rotor_whirl": "rotorrub.rotor.whirl",
+    "rotor_basins": "rotorrub.rotor.basins",
+    "rotor_fractions": "rotorrub.rotor.basins",
+    "campbell": "rotorrub.rotor.linear",
+    "unbalance_response": "rotorrub.rotor.linear",
 }
 # Packages exported as themselves: ``rotorrub.runup`` is callable (``rotorrub.runup(params, profile)``)
 # and holds its profiles (``rotorrub.runup.Linear``), whichever is touched first.
@@ -40,16 +46,21 @@ __all__ = [
     "Params",
     "SimulationResult",
     "__version__",
+    "campbell",
     "load_params",
     "max_lyapunov",
     "preset_names",
     "reproduce",
+    "rotor_basins",
     "rotor_branch",
+    "rotor_fractions",
     "rotor_lyapunov",
     "rotor_orbit",
+    "rotor_whirl",
     "runup",
     "simulate",
     "sweep",
+    "unbalance_response",
 ]
 
 
