@@ -41,6 +41,11 @@ def core_cpu(out_dir: str) -> float:
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
+def runs_cpu(out_dirs: list[str], repeats: int) -> list[float]:
+    """CPU seconds of the whole chain of runs (each executable once), ``repeats`` times: one entry each."""
+    return [sum(core_cpu(d) for d in out_dirs) for _ in range(repeats)]
+
+
 def special_points(res) -> list:
     return [pt for b in res.branches for pt in b.points if pt.point_type.name not in ("REGULAR", "END_POINT")]
 
@@ -68,10 +73,10 @@ def main() -> None:
                 break
             results.append(auto.restart(f, dict(settings, **run.get("switch_settings", {})), at, icu=[1, 11],
                                         isw=-1, transpile=True, keep_output=True))
-        cpu = sum(core_cpu(r.output_directory) for r in results)
+        cpus = runs_cpu([r.output_directory for r in results], int(job.get("repeats", 1)))
         special = [(pt.point_type.name, pt.parameters[0]) for r in results for pt in special_points(r)]
         points = sum(len(b.points) for r in results for b in r.branches)
-        out.append(dict(name=run["name"], cpu=cpu, points=points, special=special, switched=len(results) - 1))
+        out.append(dict(name=run["name"], cpu=min(cpus), cpus=cpus, points=points, special=special, switched=len(results) - 1))
         for r in results:
             shutil.rmtree(r.output_directory, ignore_errors=True)
     print(json.dumps(out))

@@ -5,14 +5,8 @@ Ueda oscillator x'' + 0.1x' + x^3 = B cos t continued in B: its symmetric orbit 
 symmetry-breaking pitchfork, the symmetric branch's two folds, and the asymmetric branch reached by switching
 there, with its period-doubling cascade 1 -> 2 -> 4 -> 8.
 
-Reference (independent of rotorrub's shooting): each bifurcation's defining system solved directly with
-scipy (``fsolve``, xtol 1e-14) on ``solve_ivp`` (DOP853, rtol 1e-13, atol 1e-14) with the variational
-equations from the analytic Jacobian:
-  * fold:              P(y) - y = 0,            det(M - I) = 0      (P: the period map, M = dP/dy)
-  * period doubling:   P^n(y) - y = 0,          det(M_n + I) = 0
-  * symmetric fold:    G(y) - y = 0,            det(DG - I) = 0     (G(y) = -phi_pi(y): the half-period map
-  * symmetry breaking: G(y) - y = 0,            det(DG + I) = 0      composed with the symmetry; P = G o G)
-The unknowns (y, parameter) start at rotorrub's located point; the defining systems are regular there.
+Reference (independent of rotorrub's shooting): each bifurcation's defining system solved directly with scipy
+(tests/orbit_reference.py).
 """
 
 from __future__ import annotations
@@ -21,8 +15,8 @@ import math
 
 import numpy as np
 import pytest
+from orbit_reference import reference_duffing_fold, reference_ueda, ueda_variational
 from scipy.integrate import solve_ivp
-from scipy.optimize import fsolve
 
 from rotorrub.dynamics.orbits import continue_branch, find_orbit
 
@@ -37,59 +31,6 @@ def ueda(t, y, p):
 def duffing_tau(t, y, p):  # in tau = w t (period 2 pi), y = (x, dx/dtau)
     w = p[0]
     return np.array([y[1], (-0.2 * w * y[1] - y[0] - y[0] ** 3 + np.cos(t)) / (w * w)])
-
-
-# ---- the independent reference ------------------------------------------------------------------
-def _ueda_var(t, u, b):
-    x, v = u[0], u[1]
-    V = u[2:].reshape(2, 2)
-    J = np.array([[0.0, 1.0], [-3.0 * x * x, -0.1]])
-    return np.concatenate([[v, -0.1 * v - x ** 3 + b * math.cos(t)], (J @ V).ravel()])
-
-
-def _duffing_var(t, u, w):
-    x, v = u[0], u[1]
-    V = u[2:].reshape(2, 2)
-    J = np.array([[0.0, 1.0], [-1.0 - 3.0 * x * x, -0.2]])
-    return np.concatenate([[v, -0.2 * v - x - x ** 3 + math.cos(w * t)], (J @ V).ravel()])
-
-
-def _flow(rhs, y, q, t_end):
-    s = solve_ivp(rhs, (0.0, t_end), np.concatenate([y, np.eye(2).ravel()]), method="DOP853", rtol=1e-13,
-                  atol=1e-14, args=(q,))
-    return s.y[:2, -1], s.y[2:, -1].reshape(2, 2)
-
-
-def _solve(eqs, guess):
-    x, info, ier, msg = fsolve(eqs, guess, xtol=1e-14, full_output=True)
-    assert np.max(np.abs(eqs(x))) < 1e-10, msg
-    return x
-
-
-def reference_ueda(kind, y, b, n=1):
-    """The Ueda bifurcation of ``kind`` near the orbit ``y`` at B = ``b`` (period n): (B, y)."""
-    def eqs(u):
-        yy, bb = u[:2], u[2]
-        if kind in ("symmetric-fold", "branch-point"):
-            e, V = _flow(_ueda_var, yy, bb, math.pi)
-            e, V = -e, -V
-            sign = -1.0 if kind == "symmetric-fold" else 1.0
-        else:
-            e, V = _flow(_ueda_var, yy, bb, TWO_PI * n)
-            sign = -1.0 if kind == "fold" else 1.0
-        return np.concatenate([e - yy, [np.linalg.det(V + sign * np.eye(2))]])
-
-    u = _solve(eqs, np.concatenate([y, [b]]))
-    return u[2], u[:2]
-
-
-def reference_duffing_fold(x0, v0, w):
-    """The Duffing fold near (x, dx/dt) = (x0, v0) at w (original time t, period 2 pi / w)."""
-    def eqs(u):
-        e, V = _flow(_duffing_var, u[:2], u[2], TWO_PI / u[2])
-        return np.concatenate([e - u[:2], [np.linalg.det(V - np.eye(2))]])
-
-    return _solve(eqs, np.array([x0, v0, w]))[2]
 
 
 # ---- the tests ----------------------------------------------------------------------------------
@@ -109,7 +50,7 @@ def test_duffing_folds_to_1e_10_without_jac():
 def symmetric_start():
     o = find_orbit(ueda, [2.717, 0.438], [6.5], period=TWO_PI)
     assert o.ok
-    half = solve_ivp(_ueda_var, (0.0, math.pi), np.concatenate([o.state, np.eye(2).ravel()]), method="DOP853",
+    half = solve_ivp(ueda_variational, (0.0, math.pi), np.concatenate([o.state, np.eye(2).ravel()]), method="DOP853",
                      rtol=1e-12, atol=1e-13, args=(6.5,)).y[:2, -1]
     assert np.max(np.abs(half + o.state)) < 1e-8  # x(t + pi) = -x(t): the symmetric orbit
     return o.state

@@ -30,12 +30,16 @@ Numerical contract of :func:`continue_branch`:
   the monodromy and parameter column); the iterate expected to converge (or
   found converged) is evaluated with its monodromy, which then replaces the
   matrix, and is accepted when that run's residual is below ``tol`` too.
-  Where the chord fails (near a branch point the last point's matrix may
+  Where it is not (the two runs take their own step sizes, and over a long
+  period n their integration errors can differ by more than ``tol``), the
+  rest of that corrector is Newton on the runs with the monodromy, which
+  converges on the one map. Where the chord fails (near a branch point the last point's matrix may
   not serve) Newton as above is tried at the same step. A point then costs
   about four state-only runs and one full run (three or four full runs
   before). Maps, the switches and the locations keep Newton.
 * **Adaptive step**: ``ds`` grows by 1.5 after a corrector that took at
-  most 2 steps (3 chord steps), shrinks by 0.6 after 5 or more (7 chord
+  most 2 steps (4 chord steps: a chord step is a third of a Newton step's
+  cost, so a longer step that needs one more pays), shrinks by 0.6 after 5 or more (7 chord
   steps; a chord that fell back to Newton does not grow it), is halved after a failure
   (or a turn of the tangent by more than ~25 degrees); never above
   ``max_step``; below ``min_step`` the branch ends (status
@@ -127,7 +131,7 @@ DM = 1e-5  # forward-difference step of the scaled parameter
 MAX_CORRECTOR = 8
 MAX_CHORD = 12
 CHORD = True
-CHORD_GROW, CHORD_SHRINK = 3, 7
+CHORD_GROW, CHORD_SHRINK = 4, 7
 LOCATE_RTOL = 1e-12  # the parameter bracket of a located bifurcation, relative
 LOCATE_SOLVER_RTOL, LOCATE_SOLVER_ATOL = 1e-12, 1e-14  # the integration of a location's trial points (or tighter)
 LOCATE_TOL = 1e-13  # the trial points' Newton tolerance (reached, or the residual stalls below the branch's tol)
@@ -352,6 +356,8 @@ class _Continuer:
         z_prev = F_prev = None
         ev = None
         full = False  # whether the next evaluation is a run with the monodromy
+        confirming = False  # whether that run checks an iterate that converged on a state-only run
+        newton_only = False  # the runs with and without the monodromy disagree beyond tol: Newton from here
         steps = 0  # chord steps taken (the step-size control's count)
         for it in range(MAX_CHORD + 2):
             ev = self.evaluate(pmap, z[:size], z[size], monodromy=full)
@@ -363,8 +369,15 @@ class _Continuer:
             if res <= bound:
                 if full:
                     return z, ev, steps
-                full = True  # converged on a state-only run: the same iterate again with its monodromy
+                full = confirming = True  # converged on a state-only run: the same iterate with its monodromy
                 continue
+            if confirming:
+                # The run with the monodromy takes its own step sizes (its error control includes the tangent
+                # vectors), so the two maps differ by their integration errors; where that exceeds tol (a
+                # long period n, an unstable orbit) alternating between them never settles. Newton's method
+                # on the one map (a run with the monodromy at every iterate) does.
+                newton_only = True
+            confirming = False
             if steps >= MAX_CHORD or res > 2.0 * last:
                 return None, ev, steps
             if full:  # the exact matrix at this iterate
@@ -376,7 +389,7 @@ class _Continuer:
                 A[:size] += np.outer(F - F_prev - A[:size] @ dz, dz) / float(dz @ dz)
             # the next residual expected below a tenth of the tolerance (the last rate, at least linear): that
             # iterate is evaluated with its monodromy at once
-            full = math.isfinite(last) and res * (res / last) <= 0.1 * bound
+            full = newton_only or (math.isfinite(last) and res * (res / last) <= 0.1 * bound)
             last, z_prev, F_prev = res, z, F
             try:
                 z = z + np.linalg.solve(A, np.concatenate([-F, [-float(t @ (z - z_pred))]]))
@@ -486,10 +499,14 @@ class _Continuer:
         tv = self.test_values(pt, branch)
         ds = self.step
         bend = None  # dt/ds from the last step: the predictor's second-order term (None: a straight predictor)
+        drift = None  # (dM/ds, d(dF/dm)/ds) over the last step, where bend is known: the chord matrix extrapolated
         while len(branch.points) < self.max_points:
             z_pred = self.predict(z, t, bend, ds)
             if CHORD and not pmap.discrete:
-                z_new, ev_new, iters = self.correct_chord(pmap, z_pred, t, ev.monodromy, Fm)
+                M_chord, Fm_chord = ev.monodromy, Fm
+                if drift is not None:  # the matrix at the predictor to second order, as the predictor itself
+                    M_chord, Fm_chord = M_chord + ds * drift[0], Fm_chord + ds * drift[1]
+                z_new, ev_new, iters = self.correct_chord(pmap, z_pred, t, M_chord, Fm_chord)
                 if z_new is None and ev_new is not None and ev_new.ok:
                     # The chord's matrix is the last point's: near a branch point (where [M - I | dF/dm; t] loses
                     # rank) it may not serve; Newton's, refreshed at each iterate, before a shorter step. The step
@@ -577,6 +594,9 @@ class _Continuer:
                 break
             # maps: a straight predictor (a corrector step costs no integration there, and the points stay as before)
             bend = None if self._crossed is not None or pmap.discrete else self.bend(z, t, z_new, t_new)
+            step_len = float(np.linalg.norm(z_new - z))
+            drift = None if bend is None or step_len == 0.0 else (
+                (ev_new.monodromy - ev.monodromy) / step_len, (Fm_new - Fm) / step_len)
             z, ev, t, Fm, tv = z_new, ev_new, t_new, Fm_new, tv_new
             grow, shrink = (CHORD_GROW, CHORD_SHRINK) if CHORD and not pmap.discrete else (2, 5)
             ds = min(ds * 1.5, self.max_step) if iters <= grow else (ds * 0.6 if iters >= shrink else ds)
@@ -610,8 +630,9 @@ class _Continuer:
                 w = ga / (ga - gb)
                 z_c = z_a + w * (z_b - z_a)
                 h = 1e-3 * abs(float(np.linalg.norm(z_b - z_a)) * t_a[size])
-                near = self.branch_point_from_afar(pmap, z_c, t_a, h)
-                if near is not None:  # again from there: a centre within the offsets (as a located one is)
+                # the first estimate from orbits at the branch's own tolerance (it only centres the second)
+                near = self.branch_point_from_afar(pmap, z_c, t_a, h, tight=False)
+                if near is not None:  # again from there at the location's tolerance, the offsets back at h
                     z_c = np.concatenate([near.state[pmap.free], [(near.value - self.v0) / self.span]])
                     near = self.branch_point_from_afar(pmap, z_c, t_a, h)
             if near is not None:
@@ -694,8 +715,10 @@ class _Continuer:
             return None
         return z, ev, Fm, self.tangent(ev.monodromy, Fm, t)
 
-    def fixed_parameter_orbit(self, pmap: ShootingMap, y: np.ndarray, m: float) -> tuple[np.ndarray, Evaluation] | None:
-        """Newton at the fixed scaled parameter ``m`` from ``y`` to LOCATE_TOL (or the best residual below tol)."""
+    def fixed_parameter_orbit(self, pmap: ShootingMap, y: np.ndarray, m: float,
+                              tol: float = LOCATE_TOL) -> tuple[np.ndarray, Evaluation] | None:
+        """Newton at the fixed scaled parameter ``m`` from ``y`` to ``tol`` (or the best residual below the
+        branch's tol)."""
         p = self.p(m)
         if p is None:
             return None
@@ -708,7 +731,7 @@ class _Continuer:
             if res < best_res:
                 best, best_res = (y.copy(), ev), res
             scale = max(1.0, float(np.max(np.abs(y))))
-            if res <= LOCATE_TOL * scale or (res <= self.tol * scale and res > 0.3 * last) or res > 2.0 * last:
+            if res <= tol * scale or (res <= self.tol * scale and res > 0.3 * last) or res > 2.0 * last:
                 break
             last = res
             try:
@@ -719,7 +742,7 @@ class _Continuer:
             return None
         return best
 
-    def branch_point_from_afar(self, pmap, zs, t_a, h) -> BranchPoint | None:
+    def branch_point_from_afar(self, pmap, zs, t_a, h, tight: bool = True) -> BranchPoint | None:
         """A branch point crossed by the branch (the parameter monotone through it), from orbits a little away.
 
         At the branch point itself the two branches cross and every corrector's matrix loses rank; a pitchfork's
@@ -728,11 +751,12 @@ class _Continuer:
         the order of the square root of the offset): the fold test is evaluated on the branch's orbits at the
         four parameter offsets +-h, +-2h (``h`` in the scaled parameter, at least BP_OFFSET relative: nearer, the
         orbits themselves lose accuracy as M - I becomes singular) around ``zs``
-        (``t_a``: the branch's tangent there), and the zero, the state and the multipliers there come from the cubic through
+        (``t_a``: the branch's tangent there; the orbits integrated at the location's tolerance unless not
+        ``tight``), and the zero, the state and the multipliers there come from the cubic through
         them (interpolation error of order h^4). None if one of them fails.
         """
         size = zs.size - 1
-        fine = self.fine(pmap)
+        fine = self.fine(pmap) if tight else pmap
         tm = t_a[size] if abs(t_a[size]) > 1e-12 else 1e-12
         h = max(h, BP_OFFSET * max(abs(self.value(zs[size])), 1e-300) / max(abs(self.span), 1e-300))
         offsets = np.array([-2.0, -1.0, 1.0, 2.0])
@@ -741,7 +765,8 @@ class _Continuer:
             ys, gs = [], []
             for o in offsets:
                 m = centre[size] + o * h
-                r = self.fixed_parameter_orbit(fine, centre[:size] + (o * h / tm) * t_a[:size], m)
+                r = self.fixed_parameter_orbit(fine, centre[:size] + (o * h / tm) * t_a[:size], m,
+                                               tol=LOCATE_TOL if tight else self.tol)
                 if r is None:
                     return None
                 ys.append(r[0])
