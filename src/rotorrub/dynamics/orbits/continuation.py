@@ -499,14 +499,10 @@ class _Continuer:
         tv = self.test_values(pt, branch)
         ds = self.step
         bend = None  # dt/ds from the last step: the predictor's second-order term (None: a straight predictor)
-        drift = None  # (dM/ds, d(dF/dm)/ds) over the last step, where bend is known: the chord matrix extrapolated
         while len(branch.points) < self.max_points:
             z_pred = self.predict(z, t, bend, ds)
             if CHORD and not pmap.discrete:
-                M_chord, Fm_chord = ev.monodromy, Fm
-                if drift is not None:  # the matrix at the predictor to second order, as the predictor itself
-                    M_chord, Fm_chord = M_chord + ds * drift[0], Fm_chord + ds * drift[1]
-                z_new, ev_new, iters = self.correct_chord(pmap, z_pred, t, M_chord, Fm_chord)
+                z_new, ev_new, iters = self.correct_chord(pmap, z_pred, t, ev.monodromy, Fm)
                 if z_new is None and ev_new is not None and ev_new.ok:
                     # The chord's matrix is the last point's: near a branch point (where [M - I | dF/dm; t] loses
                     # rank) it may not serve; Newton's, refreshed at each iterate, before a shorter step. The step
@@ -594,9 +590,6 @@ class _Continuer:
                 break
             # maps: a straight predictor (a corrector step costs no integration there, and the points stay as before)
             bend = None if self._crossed is not None or pmap.discrete else self.bend(z, t, z_new, t_new)
-            step_len = float(np.linalg.norm(z_new - z))
-            drift = None if bend is None or step_len == 0.0 else (
-                (ev_new.monodromy - ev.monodromy) / step_len, (Fm_new - Fm) / step_len)
             z, ev, t, Fm, tv = z_new, ev_new, t_new, Fm_new, tv_new
             grow, shrink = (CHORD_GROW, CHORD_SHRINK) if CHORD and not pmap.discrete else (2, 5)
             ds = min(ds * 1.5, self.max_step) if iters <= grow else (ds * 0.6 if iters >= shrink else ds)
