@@ -34,7 +34,7 @@ mesh intervals at EPSL = EPSU = EPSS = 1e-7, and NTST 120 at 1e-10; NCOL = 4); r
 rtol 1e-8: the defaults' ratio of the two) and with AUTO's largest step DSMAX as ``max_step`` (the
 default is 10 x ``step``; the two arclengths are not scaled alike: AUTO's includes the orbit's L2 norm over
 the period and the raw parameter, rotorrub's the state at t = 0 and the parameter scaled to the interval).
-The ratio lines compare (a) the defaults of both, (b) at equal
+The ratio lines compare (a) rotorrub's defaults with AUTO's first complete setting of the ladder, (b) at equal
 accuracy: the fastest complete rotorrub row whose error is at most the AUTO row's, for every complete AUTO
 row; both errors are printed beside the ratio.
 """
@@ -272,14 +272,15 @@ def main() -> None:
                       f"  {r['points']:4d} points  err {err:.1e}{note}  {sp}")
     for name in names:
         label, cpu, err, _ = ours[name][0]
-        default_auto = next((a for a in autos[name] if a[0] == "ntst 60 eps 1e-07"), None)
-        if default_auto is None:
+        # AUTO's first complete setting of the ladder (NTST 60 where it completes) against rotorrub's defaults
+        first_auto = autos[name][0] if autos[name] else None
+        if first_auto is None:
             ref = ISSUE_AUTO_CPU[name]
             print(f"ratio    {name:<9} defaults: rotorrub {cpu:.3f} / AUTO {ref:.3f} (issue's figure: AUTO not measured "
                   f"complete here) = {cpu / ref:5.2f}  (target <= 1)")
         else:
-            print(f"ratio    {name:<9} defaults: rotorrub {cpu:.3f} (err {err:.0e}) / AUTO ntst 60 {default_auto[1]:.3f} "
-                  f"(err {default_auto[2]:.0e}) = {cpu / default_auto[1]:5.2f}  (target <= 1)")
+            print(f"ratio    {name:<9} defaults: rotorrub {cpu:.3f} (err {err:.0e}) / AUTO {first_auto[0]} {first_auto[1]:.3f} "
+                  f"(err {first_auto[2]:.0e}) = {cpu / first_auto[1]:5.2f}  (target <= 1)")
         for a_label, a_cpu, a_err, _ in autos[name]:
             matching = [o for o in ours[name] if o[3] == 0 and o[2] <= a_err]
             if not matching:
