@@ -528,7 +528,7 @@ NOT_GENERATED = {
     "--coord": "a state name: MATRIX rows", "--initial": "STATE=VALUE: MATRIX rows",
     "--param": "a key: MATRIX rows", "--param2": "a key: MATRIX rows", "--profile": "a profile or file: test_runup",
     "--rigid-preset": "a preset name: MATRIX rows", "--stator-preset": "a preset name: MATRIX rows",
-    "--modes-out": "a path: tests/rotor/test_fe_cli.py", "--ucs-out": "a path: tests/rotor/test_fe_cli.py",
+    "--modes-out": "a path: tests/cli/test_fe_cli.py", "--ucs-out": "a path: tests/cli/test_fe_cli.py",
 }
 # Text options that hold numbers (ranges, lists): their generated cases, spelled per option.
 NUMBER_TEXT = {

@@ -122,9 +122,8 @@ def section_dimension(points: np.ndarray, q1: float = 0.02, q2: float = 0.1) -> 
     return float(math.log(q2 / q1) / math.log(r2 / r1))
 
 
-# Below 400 samples (n_cut = 40 displacements) a periodic series is not told from chaos:
-# measured on random period-3 and period-5 cycles, K = 0.9-0.97 at N = 100, 0.03-0.2 at
-# N = 200, |K| <= 0.05 from N = 400 (periods 2-5).
+# Below 400 samples (n_cut = 40 displacements) a periodic series is not told from chaos: a short
+# period-3 cycle reads as chaotic (tests/dynamics/test_classify.py holds periods 2-7 regular from 400 on).
 ZERO_ONE_MIN_SAMPLES = 400
 ZERO_ONE_CUT = 10  # D_c(n) is used for n <= N / ZERO_ONE_CUT (Gottwald & Melbourne's n_cut = N/10)
 ZERO_ONE_C_RANGE = (math.pi / 5, 4 * math.pi / 5)  # away from the resonances at c = 0 and c = pi
