@@ -117,6 +117,38 @@ def run_rotorrub(name: str, f: Callable, jac: Callable | None, kw: dict, setting
     return min(cpus), cpus, br
 
 
+def breakdown(f: Callable, kw: dict) -> str:
+    """Where one more default call's CPU time goes: the period-map runs by kind, and the rest (Python)."""
+    from rotorrub.dynamics.orbits import continue_branch
+    from rotorrub.dynamics.orbits.maps import ShootingMap
+
+    kw = dict(kw)
+    y0, p, to = kw.pop("y0"), kw.pop("p"), kw.pop("to")
+    spent: dict[str, list[float]] = {}
+    call_map = ShootingMap.__call__
+
+    def timed(self, y, p, monodromy=True, direction=None):
+        t0 = time.process_time()
+        ev = call_map(self, y, p, monodromy, direction)
+        tight = getattr(self.solver, "rtol", 1.0) <= 1e-12
+        kind = ("location " if tight else "") + ("with monodromy" if monodromy else "state-only")
+        entry = spent.setdefault(kind, [0, 0.0])
+        entry[0] += 1
+        entry[1] += time.process_time() - t0
+        return ev
+
+    ShootingMap.__call__ = timed
+    try:
+        t0 = time.process_time()
+        continue_branch(f, y0, p, param=0, to=to, period=TWO_PI, **kw)
+        total = time.process_time() - t0
+    finally:
+        ShootingMap.__call__ = call_map
+    runs = sum(v[1] for v in spent.values())
+    parts = ", ".join(f"{n} {kind} runs {t:.3f} s ({1e6 * t / n:.0f} us each)" for kind, (n, t) in sorted(spent.items()))
+    return f"{parts}; outside the runs {total - runs:.3f} s (of {total:.3f} s, timed calls)"
+
+
 def references(name: str, br) -> list[tuple[str, float]]:
     """(kind, value) of every bifurcation rotorrub located, each solved again by the independent reference."""
     sys.path.insert(0, str(HERE.parent / "tests"))
@@ -246,6 +278,7 @@ def main() -> None:
                 print(f"rotorrub {name:<9} {variant:<5} {label:<9} {cpu:6.3f} s (runs {' '.join(f'{c:.3f}' for c in cpus)})"
                       f"  {count_points(br):4d} points  err {err:.1e}{f' ({missed} missed)' if missed else ''}  {bifs}")
         print(f"reference {name:<9} " + ", ".join(f"{k} {v:.14g}" for k, v in refs[name]))
+        print(f"where    {name:<9} plain default: {breakdown(f, kw)}")
 
     autos: dict[str, list[tuple[str, float, float, int]]] = {name: [] for name in names}
     if not args.bifpy_python:
