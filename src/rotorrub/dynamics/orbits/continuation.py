@@ -33,14 +33,16 @@ Numerical contract of :func:`continue_branch`:
   Where it is not (the two runs take their own step sizes, and over a long
   period n their integration errors can differ by more than ``tol``), the
   rest of that corrector is Newton on the runs with the monodromy, which
-  converges on the one map. Where the chord fails (near a branch point the last point's matrix may
-  not serve) Newton as above is tried at the same step. A point then costs
+  converges on the one map. Where the chord fails (near a branch point the
+  last point's matrix may not serve) Newton as above is tried at the same
+  step. A point then costs
   about four state-only runs and one full run (three or four full runs
   before). Maps, the switches and the locations keep Newton.
 * **Adaptive step**: ``ds`` grows by 1.5 after a corrector that took at
   most 2 steps (4 chord steps: a chord step is a third of a Newton step's
-  cost, so a longer step that needs one more pays), shrinks by 0.6 after 5 or more (7 chord
-  steps; a chord that fell back to Newton does not grow it), is halved after a failure
+  cost, so a longer step that needs one more pays), shrinks by 0.6 after 5
+  or more (7 chord steps; a chord that fell back to Newton does not grow
+  it), is halved after a failure
   (or a turn of the tangent by more than ~25 degrees); never above
   ``max_step``; below ``min_step`` the branch ends (status
   ``step-too-small``). A physical failure (the rotor's bearing failure) or
