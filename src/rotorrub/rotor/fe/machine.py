@@ -604,16 +604,28 @@ def machine_matrices(m: Machine, speed: float) -> dict:
     Mr = B.T.T @ M @ B.T
     Dr = B.T.T @ (C + W * G) @ B.T
     Kr = B.T.T @ K @ B.T
-    F = rotor.unbalance_force(W).astype(complex)
+    F = rotor.unbalance_force(W).astype(complex) + bow_force(m)
+    return {"M": Mr, "D": Dr, "K": Kr, "T": T, "F": F, "Fg": weight_force(m, W), "speed": W}
+
+
+def bow_force(m: Machine) -> np.ndarray:
+    """The bows' synchronous force amplitude [N] on every degree of freedom of ``m.nonlinear_rotor`` (complex:
+    x + i y rotating with the shaft; the bow pulls the shaft as its stiffness times the bow's offset)."""
+    F = np.zeros(m.nonlinear_rotor.n_dof, complex)
     for b in m.bows:
         f = bow_stiffness(m, b.node) * b.magnitude * np.exp(1j * b.phase)
         F[4 * b.node] += f
         F[4 * b.node + 1] += -1j * f
-    Mfull, _, _, _ = rotor.matrices(W)
+    return F
+
+
+def weight_force(m: Machine, speed: float) -> np.ndarray:
+    """The weight [N] on every degree of freedom of ``m.nonlinear_rotor`` (gravity along -y)."""
+    rotor = m.nonlinear_rotor
+    Mfull, _, _, _ = rotor.matrices(speed)
     ey = np.zeros(rotor.n_dof)
     ey[1::4] = 1.0
-    Fg = -m.gravity * (Mfull @ ey)
-    return {"M": Mr, "D": Dr, "K": Kr, "T": T, "F": F, "Fg": Fg, "speed": W}
+    return -m.gravity * (Mfull @ ey)
 
 
 def machine_system(m: Machine, speed: float):

@@ -17,7 +17,7 @@ from ..models.rotor import BEARING_FAILURE
 from ..models.runup import N_HEADER, R_KIND
 from ..params.schema import ParameterError, check_speed
 from .assembly import reduced
-from .machine import basis, bow_stiffness
+from .machine import basis, bow_force, weight_force
 
 
 def runup_vectors(m, speed_ref: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -41,15 +41,8 @@ def runup_vectors(m, speed_ref: float) -> tuple[np.ndarray, np.ndarray, np.ndarr
     Minv = np.linalg.inv(Mr)
     to_acc = Minv @ T.T / (W**2 * h)
     Fu = rotor.unbalance_force(W).astype(complex)  # ~ W^2: speed-independent after to_acc
-    Fb = np.zeros(rotor.n_dof, complex)
-    for b in m.bows:
-        f = bow_stiffness(m, b.node) * b.magnitude * np.exp(1j * b.phase)
-        Fb[4 * b.node] += f
-        Fb[4 * b.node + 1] += -1j * f
-    Mfull, _, _, _ = rotor.matrices(W)
-    ey = np.zeros(rotor.n_dof)
-    ey[1::4] = 1.0
-    Fg = to_acc @ (-m.gravity * (Mfull @ ey))
+    Fb = bow_force(m)
+    Fg = to_acc @ weight_force(m, W)
     uc, us = to_acc @ Fu.real, to_acc @ (-Fu.imag)
     zR, zRR = np.zeros(R), np.zeros((R, R))
     parts = {k: {"Ak": zRR, "Ad": zRR, "Fc": zR, "Fs": zR, "Fg": zR, "g": 0.0, "rubs": [], "films": []} for k in range(4)}
